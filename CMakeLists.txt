@@ -1,0 +1,72 @@
+# ddh - direct-driven hydraulics toolkit. The library (static and shared), the ddh command,
+# the tests (CTest + cmocka) and the benchmark. Dependencies are Debian 12 packages; see
+# scripts/install-deps.
+cmake_minimum_required(VERSION 3.20)
+project(ddh VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(DDH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DDH_WERROR "Treat warnings as errors" ON)
+option(DDH_TESTS "Build the tests" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes)
+if(DDH_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(DDH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
+find_path(UDUNITS_INCLUDE udunits2.h PATH_SUFFIXES udunits2 REQUIRED)
+find_library(UDUNITS_LIB udunits2 REQUIRED)
+find_path(SUNDIALS_INCLUDE cvodes/cvodes.h REQUIRED)
+foreach(lib sundials_cvodes sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense)
+  find_library(${lib}_LIB ${lib} REQUIRED)
+  list(APPEND SUNDIALS_LIBS ${${lib}_LIB})
+endforeach()
+
+set(DDH_SOURCES
+  src/util/error.c src/util/num.c
+  src/model/spec.c src/model/units.c src/model/compile.c src/model/sections.c
+  src/components/fluid.c src/components/node.c src/components/pmsm.c src/components/pump.c
+  src/components/gearbox.c src/components/cylinder.c src/components/accumulator.c
+  src/components/mass.c src/components/boom.c src/components/check_valve.c
+  src/components/relief_valve.c src/components/orifice.c src/components/hose.c
+  src/components/tank.c
+  src/sim/rhs.c src/sim/solver.c
+  src/io/csv.c src/io/json.c)
+
+add_library(ddh_obj OBJECT ${DDH_SOURCES})
+target_include_directories(ddh_obj PUBLIC include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE})
+target_link_libraries(ddh_obj PUBLIC PkgConfig::FYAML)
+
+set(DDH_LINK PkgConfig::FYAML ${UDUNITS_LIB} ${SUNDIALS_LIBS} m)
+add_library(ddh_static STATIC $<TARGET_OBJECTS:ddh_obj>)
+set_target_properties(ddh_static PROPERTIES OUTPUT_NAME ddh)
+target_include_directories(ddh_static PUBLIC include)
+target_link_libraries(ddh_static PUBLIC ${DDH_LINK})
+add_library(ddh_shared SHARED $<TARGET_OBJECTS:ddh_obj>)
+set_target_properties(ddh_shared PROPERTIES OUTPUT_NAME ddh VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_include_directories(ddh_shared PUBLIC include)
+target_link_libraries(ddh_shared PRIVATE ${DDH_LINK})
+
+add_executable(ddh cli/main.c cli/common.c cli/simulate.c cli/check.c cli/params.c)
+target_link_libraries(ddh PRIVATE ddh_static)
+
+add_executable(ddh-bench bench/bench_sim.c)
+target_link_libraries(ddh-bench PRIVATE ddh_static)
+
+if(DDH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

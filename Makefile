@@ -1,0 +1,32 @@
+# Thin wrapper over CMake. `make demo` and `make test` are the whole quick start.
+BUILD      ?= build
+TESTBUILD  ?= build-test
+JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
+
+.PHONY: all build demo test bench deps clean
+
+all: build
+
+deps:
+	@scripts/install-deps
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DDDH_TESTS=OFF
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	@echo
+	$(BUILD)/ddh simulate models/prototype2.yaml --out $(BUILD)/prototype2.csv
+
+test: deps
+	cmake -S . -B $(TESTBUILD) -DCMAKE_BUILD_TYPE=Debug -DDDH_SANITIZE=ON
+	cmake --build $(TESTBUILD) -j $(JOBS)
+	cd $(TESTBUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	$(BUILD)/ddh-bench models/prototype2.yaml
+
+clean:
+	rm -rf $(BUILD) $(TESTBUILD)

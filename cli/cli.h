@@ -1,0 +1,32 @@
+/* cli.h - the ddh command: one file per subcommand, sharing option parsing. */
+#ifndef DDH_CLI_H
+#define DDH_CLI_H
+
+#include "ddh/ddh.h"
+
+#include <stdbool.h>
+
+#define CLI_MAX_SETS 256
+
+/* options shared by the commands that take a model */
+typedef struct cli_model_opts {
+  const char *model;
+  const char *sets[CLI_MAX_SETS];
+  int nsets;
+} cli_model_opts;
+
+/* If argv[*i] is "--set" (with value) or "--set=K=V", consume it. Returns 1 if consumed,
+ * 0 if not a --set, -1 on a usage error (message printed). */
+int cli_take_set(int argc, char **argv, int *i, cli_model_opts *o);
+/* value of option argv[*i] ("--opt VALUE" or "--opt=VALUE"), or NULL */
+const char *cli_value(int argc, char **argv, int *i, const char *name);
+int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+int cli_fail(const ddh_error *err);
+/* load, override and compile; prints the error and returns NULL on failure */
+ddh_model *cli_load(const cli_model_opts *o);
+
+int cmd_simulate(int argc, char **argv);
+int cmd_check(int argc, char **argv);
+int cmd_params(int argc, char **argv);
+
+#endif

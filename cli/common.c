@@ -1,0 +1,65 @@
+/* common.c - option helpers shared by the subcommands. */
+#include "cli.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+const char *cli_value(int argc, char **argv, int *i, const char *name) {
+  size_t n = strlen(name);
+  const char *a = argv[*i];
+  if (strncmp(a, name, n) != 0) {
+    return NULL;
+  }
+  if (a[n] == '=') {
+    return a + n + 1;
+  }
+  if (a[n] == 0 && *i + 1 < argc) {
+    (*i)++;
+    return argv[*i];
+  }
+  return NULL;
+}
+
+int cli_take_set(int argc, char **argv, int *i, cli_model_opts *o) {
+  const char *a = argv[*i];
+  if (strcmp(a, "--set") != 0 && strncmp(a, "--set=", 6) != 0) {
+    return 0;
+  }
+  const char *v = cli_value(argc, argv, i, "--set");
+  if (!v) {
+    cli_usage_error("simulate", "--set needs NAME.KEY=VALUE");
+    return -1;
+  }
+  if (o->nsets >= CLI_MAX_SETS) {
+    cli_usage_error("simulate", "at most %d --set options", CLI_MAX_SETS);
+    return -1;
+  }
+  o->sets[o->nsets++] = v;
+  return 1;
+}
+
+int cli_usage_error(const char *cmd, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  fprintf(stderr, "ddh %s: ", cmd);
+  vfprintf(stderr, fmt, ap);
+  fprintf(stderr, "\n(see 'ddh %s --help')\n", cmd);
+  va_end(ap);
+  return 2;
+}
+
+int cli_fail(const ddh_error *err) {
+  fprintf(stderr, "ddh: error: %s\n", err->msg);
+  return 1;
+}
+
+ddh_model *cli_load(const cli_model_opts *o) {
+  ddh_error err = {0};
+  ddh_model *m = NULL;
+  if (ddh_model_load(o->model, o->sets, o->nsets, &m, &err)) {
+    cli_fail(&err);
+    return NULL;
+  }
+  return m;
+}

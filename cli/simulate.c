@@ -1,0 +1,196 @@
+/* simulate.c - `ddh simulate MODEL`: run the scenario, print a short summary (or JSON),
+ * write the time series as CSV. */
+#include "cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char help[] =
+    "usage: ddh simulate MODEL [options]\n\n"
+    "Run the model's scenario and print a summary: pressures, positions, energy ledger.\n\n"
+    "options:\n"
+    "  --set NAME.KEY=VALUE  override a parameter, with units (repeatable), e.g.\n"
+    "                        --set payload.mass=200kg --set p1.drain=line_b\n"
+    "                        --set scenario.duration=20s\n"
+    "  --out FILE            write the time series as CSV (time_s + one column per output)\n"
+    "  --every DT            output interval, e.g. 1ms (default: scenario.output_interval)\n"
+    "  --rtol R              relative tolerance (default: solver.rtol, 1e-6)\n"
+    "  --t-end T             stop earlier than scenario.duration\n"
+    "  --json                print the summary as JSON instead of text\n"
+    "  --quiet               print nothing but errors\n"
+    "  --help                this text\n\n"
+    "exit status: 0 ok, 1 model or run error, 2 usage error\n";
+
+typedef struct run_ctx {
+  ddh_csv *csv;
+  int ncyl;
+  int pos[16];
+  double pmin[16], pmax[16];
+  long rows;
+  int io_failed;
+} run_ctx;
+
+static int on_sample(void *user, double t, const double *y, int ny) {
+  (void)ny;
+  run_ctx *r = user;
+  for (int i = 0; i < r->ncyl; i++) {
+    double v = y[r->pos[i]];
+    r->pmin[i] = v < r->pmin[i] ? v : r->pmin[i];
+    r->pmax[i] = v > r->pmax[i] ? v : r->pmax[i];
+  }
+  if (r->csv && ddh_csv_row(r->csv, t, y)) {
+    r->io_failed = 1;
+    return 1;
+  }
+  r->rows++;
+  return 0;
+}
+
+static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, const char *out) {
+  ddh_solver_stats s;
+  ddh_solver_stats_get(d, &s);
+  double dur = ddh_time(d);
+  printf("  %.4g s simulated in %.3g ms (%.0fx real time), %ld steps, %ld RHS evaluations\n",
+         dur, 1e3 * s.wall_s,
+         s.wall_s > 0 ? dur / s.wall_s : 0.0, s.steps, s.rhs_evals + s.lin_rhs_evals);
+  for (int i = 0; i < r->ncyl; i++) {
+    const char *name = ddh_output_name(m, r->pos[i]);
+    int len = (int)(strchr(name, '.') - name);
+    printf("  %.*s: position %.4f .. %.4f m\n", len, name, r->pmin[i], r->pmax[i]);
+  }
+  printf("  %-14s %9s %9s %9s\n", "pressure [MPa]", "min", "max", "final");
+  for (int i = 0; i < ddh_model_node_count(m); i++) {
+    double pmin, pmax, pfin, cav;
+    ddh_node_stats(m, d, i, &pmin, &pmax, &pfin, &cav);
+    printf("  %-14s %9.4f %9.4f %9.4f%s\n", ddh_model_node_name(m, i), pmin * 1e-6, pmax * 1e-6,
+           pfin * 1e-6, cav > 0 ? "  (cavitating)" : "");
+  }
+  ddh_energy e;
+  if (ddh_energy_get(m, d, &e) == DDH_OK) {
+    printf("  energy [J]: electrical in %.1f, regenerated %.1f, shaft %.1f, hydraulic %.1f,\n"
+           "              potential change %.1f, losses %.1f\n",
+           e.electrical_in, e.regenerated, e.shaft, e.hydraulic, e.potential_change, e.losses);
+    printf("  losses [J]:");
+    int col = 0;
+    for (int i = 0; i < ddh_energy_item_count(m); i++) {
+      if (strcmp(ddh_energy_item_kind(m, i), "loss") == 0) {
+        double v = ddh_energy_item_value(m, d, i);
+        if (fabs(v) < 0.05) {
+          continue;
+        }
+        printf("%s %s %.1f", col && col % 5 == 0 ? "\n             " : (col ? "," : ""),
+               ddh_energy_item_name(m, i), v);
+        col++;
+      }
+    }
+    printf("\n  balance: residual %.3g J (%.2g %% of electrical input)\n", e.residual,
+           e.electrical_in > 0 ? 100.0 * e.residual / e.electrical_in : 0.0);
+  }
+  if (out) {
+    printf("  wrote %s (%ld rows x %d columns)\n", out, r->rows, ddh_output_count(m) + 1);
+  }
+}
+
+int cmd_simulate(int argc, char **argv) {
+  cli_model_opts mo = {0};
+  const char *out = NULL, *every = NULL, *rtol = NULL, *tend = NULL;
+  bool json = false, quiet = false;
+  for (int i = 1; i < argc; i++) {
+    const char *v;
+    int k = cli_take_set(argc, argv, &i, &mo);
+    if (k < 0) {
+      return 2;
+    } else if (k > 0) {
+      continue;
+    }
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      fputs(help, stdout);
+      return 0;
+    } else if (strcmp(argv[i], "--json") == 0) {
+      json = true;
+    } else if (strcmp(argv[i], "--quiet") == 0) {
+      quiet = true;
+    } else if ((v = cli_value(argc, argv, &i, "--out"))) {
+      out = v;
+    } else if ((v = cli_value(argc, argv, &i, "--every"))) {
+      every = v;
+    } else if ((v = cli_value(argc, argv, &i, "--rtol"))) {
+      rtol = v;
+    } else if ((v = cli_value(argc, argv, &i, "--t-end"))) {
+      tend = v;
+    } else if (argv[i][0] == '-') {
+      return cli_usage_error("simulate", "unknown or incomplete option \"%s\"", argv[i]);
+    } else if (!mo.model) {
+      mo.model = argv[i];
+    } else {
+      return cli_usage_error("simulate", "one model file only (got \"%s\" too)", argv[i]);
+    }
+  }
+  if (!mo.model) {
+    return cli_usage_error("simulate", "missing MODEL file");
+  }
+  ddh_run_opts ro = {0};
+  ddh_error err = {0};
+  if (every && ddh_parse_quantity(every, "s", &ro.every, &err)) {
+    return cli_usage_error("simulate", "--every %s", err.msg);
+  }
+  if (tend && ddh_parse_quantity(tend, "s", &ro.t_end, &err)) {
+    return cli_usage_error("simulate", "--t-end %s", err.msg);
+  }
+  if (rtol && (ddh_parse_quantity(rtol, "", &ro.rtol, &err) || !(ro.rtol >= 1e-14 && ro.rtol <= 0.1))) {
+    return cli_usage_error("simulate", "--rtol \"%s\": expected a number in [1e-14, 0.1]", rtol);
+  }
+  if ((every && !(ro.every > 0)) || (tend && !(ro.t_end > 0))) {
+    return cli_usage_error("simulate", "--every and --t-end must be positive");
+  }
+  ddh_model *m = cli_load(&mo);
+  if (!m) {
+    return 1;
+  }
+  ddh_data *d = NULL;
+  if (ddh_data_create(m, &d, &err)) {
+    ddh_model_free(m);
+    return cli_fail(&err);
+  }
+  run_ctx r = {0};
+  for (int i = 0; i < ddh_output_count(m) && r.ncyl < 16; i++) {
+    const char *n = ddh_output_name(m, i);
+    size_t l = strlen(n);
+    if (l > 11 && strcmp(n + l - 11, ".position_m") == 0) {
+      r.pos[r.ncyl] = i;
+      r.pmin[r.ncyl] = INFINITY;
+      r.pmax[r.ncyl] = -INFINITY;
+      r.ncyl++;
+    }
+  }
+  int rc = 0;
+  if (out && ddh_csv_open(m, out, &r.csv, &err)) {
+    rc = cli_fail(&err);
+  }
+  if (!rc && ddh_simulate(m, d, &ro, on_sample, &r, &err)) {
+    if (r.io_failed) {
+      snprintf(err.msg, sizeof err.msg, "%s: writing the CSV failed", out);
+    }
+    rc = cli_fail(&err);
+  }
+  if (r.csv) {
+    if (rc) {
+      ddh_csv_abort(r.csv);
+    } else if (ddh_csv_commit(r.csv, &err)) {
+      rc = cli_fail(&err);
+    }
+  }
+  if (!rc && !quiet) {
+    if (json) {
+      ddh_summary_json(m, d, stdout);
+    } else {
+      printf("%s\n", mo.model);
+      text_summary(m, d, &r, out);
+    }
+  }
+  ddh_data_free(d);
+  ddh_model_free(m);
+  return rc;
+}

@@ -1,0 +1,81 @@
+/* model.h - model files to compiled models.
+ * A ddh_spec is the parsed model file (strings, with their file:line), editable by
+ * overrides; ddh_model_compile() validates it, converts every value to SI and
+ * precomputes derived constants into an immutable ddh_model that many simulations
+ * (threads) may share. */
+#ifndef DDH_MODEL_H
+#define DDH_MODEL_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct ddh_spec ddh_spec;
+typedef struct ddh_model ddh_model;
+
+/* Parse a YAML model file. On failure *out is NULL and err says where and why. */
+ddh_status ddh_spec_load(const char *path, ddh_spec **out, ddh_error *err);
+/* Parse a model from a string; `name` is used in messages in place of a path. */
+ddh_status ddh_spec_load_string(const char *text, const char *name, ddh_spec **out,
+                                ddh_error *err);
+void ddh_spec_free(ddh_spec *spec);
+
+/* Override one value: "payload.mass=200kg", "p1.drain=line_b", "scenario.duration=20 s",
+ * "scenario.motor_speed=[[0 s,0 rpm],[1 s,500 rpm]]". Checked fully at compile time. */
+ddh_status ddh_spec_set(ddh_spec *spec, const char *assignment, ddh_error *err);
+
+/* Validate and compile. The spec may be freed afterwards. */
+ddh_status ddh_model_compile(const ddh_spec *spec, ddh_model **out, ddh_error *err);
+void ddh_model_free(ddh_model *model);
+
+/* Convenience: load + overrides + compile. */
+ddh_status ddh_model_load(const char *path, const char *const *sets, int nsets,
+                          ddh_model **out, ddh_error *err);
+
+/* --- Introspection of a compiled model --- */
+int ddh_model_node_count(const ddh_model *m);
+const char *ddh_model_node_name(const ddh_model *m, int i);
+int ddh_model_component_count(const ddh_model *m);
+const char *ddh_model_component_name(const ddh_model *m, int i);
+const char *ddh_model_component_type(const ddh_model *m, int i);
+int ddh_model_component_index(const ddh_model *m, const char *name); /* -1 if absent */
+/* A compiled parameter in SI: "payload.mass", "p1.displacement", "fluid.viscosity",
+ * "line_a.volume". Returns DDH_ERR_KEY if unknown. */
+ddh_status ddh_model_param(const ddh_model *m, const char *key, double *value);
+double ddh_model_duration(const ddh_model *m); /* scenario duration [s] */
+int ddh_model_state_count(const ddh_model *m);
+
+/* --- The parameter tables (the same ones the parser uses) --- */
+/* Component and section types: "fluid", "environment", "solver", "scenario", "node",
+ * then "pmsm", "pump", ... Returns NULL past the end. */
+const char *ddh_type_name(int i);
+const char *ddh_type_summary(int i);
+int ddh_type_index(const char *name); /* -1 if unknown */
+int ddh_type_param_count(int type);
+typedef struct ddh_param_info {
+  const char *name;    /* key in the model file */
+  const char *kind;    /* "value", "node", "shaft", "load", "table", "text" */
+  const char *si_unit; /* unit of the SI value ("" = dimensionless) */
+  const char *unit;    /* unit values are shown in (e.g. "cm3/rev") */
+  double def;          /* default in SI (NaN: none) */
+  double min, max;     /* allowed range in SI */
+  int min_open, max_open; /* 1 if the bound itself is excluded */
+  int required;        /* 1 if it must be given */
+  const char *doc;     /* meaning */
+} ddh_param_info;
+ddh_status ddh_type_param(int type, int i, ddh_param_info *info);
+/* Default, min and max of every parameter of a type in its display unit (info.unit), for
+ * listings; n must be ddh_type_param_count(type). */
+ddh_status ddh_type_params_shown(int type, double *def, double *min, double *max, int n);
+
+/* --- Units at the edges (UDUNITS-2, with the aliases rev, Nm, cc, deg) --- */
+/* "10 ms" -> 0.01 for si_unit "s"; a bare number is taken as SI. */
+ddh_status ddh_parse_quantity(const char *text, const char *si_unit, double *out,
+                              ddh_error *err);
+/* Convert v from one unit to another ("Pa" -> "MPa"). */
+ddh_status ddh_convert(double v, const char *from, const char *to, double *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

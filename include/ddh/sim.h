@@ -1,0 +1,99 @@
+/* sim.h - simulation data, runs, outputs and the energy ledger.
+ * A ddh_data holds all mutable state of one simulation of one model (one allocation,
+ * plus the integrator's own memory, both made at creation; nothing allocates while
+ * stepping). Output channels are named "<name>.<quantity>_<unit>" in SI. */
+#ifndef DDH_SIM_H
+#define DDH_SIM_H
+
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct ddh_data ddh_data;
+
+typedef struct ddh_run_opts {
+  double rtol;     /* relative tolerance (0: model's solver.rtol, default 1e-6) */
+  double every;    /* output interval [s] (0: model's scenario.output_interval) */
+  double t_end;    /* end time [s] (0: scenario duration) */
+  double max_step; /* largest integrator step [s] (0: model's solver.max_step) */
+} ddh_run_opts;
+
+ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err);
+void ddh_data_free(ddh_data *d);
+
+/* Put the simulation at its initial state (t = 0) with the given options. */
+ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *opts,
+                     ddh_error *err);
+/* Integrate to time t (>= current time). Output samples fall due on the way; they are
+ * delivered through the callback given to ddh_simulate, or ignored here. */
+ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err);
+double ddh_time(const ddh_data *d);
+
+/* Called at every output time with the output vector (ddh_output_count values).
+ * Return non-zero to stop the run (DDH_ERR_ABORTED). */
+typedef int (*ddh_sample_fn)(void *user, double t, const double *y, int ny);
+/* reset + advance to the end, sampling every opts->every. */
+ddh_status ddh_simulate(const ddh_model *m, ddh_data *d, const ddh_run_opts *opts,
+                        ddh_sample_fn fn, void *user, ddh_error *err);
+
+/* --- Inputs (override the scenario while not NaN) --- */
+/* motor speed reference [rad/s] or torque reference [N m] of a pmsm component. */
+ddh_status ddh_set_input(const ddh_model *m, ddh_data *d, const char *key, double value);
+
+/* --- Outputs --- */
+int ddh_output_count(const ddh_model *m);
+const char *ddh_output_name(const ddh_model *m, int i); /* e.g. "line_b.p_Pa" */
+int ddh_output_index(const ddh_model *m, const char *name); /* -1 if absent */
+/* Evaluate all outputs at the current time into y[ddh_output_count]. */
+ddh_status ddh_outputs(const ddh_model *m, ddh_data *d, double *y);
+
+/* --- Run summary --- */
+typedef struct ddh_solver_stats {
+  long steps, rhs_evals, jac_evals, lin_rhs_evals, err_test_fails, nonlin_fails;
+  long events, reinits;
+  double wall_s;
+} ddh_solver_stats;
+ddh_status ddh_solver_stats_get(const ddh_data *d, ddh_solver_stats *s);
+/* Pressure statistics of node i over the run so far (taken at every internal step). */
+ddh_status ddh_node_stats(const ddh_model *m, const ddh_data *d, int i, double *p_min,
+                          double *p_max, double *p_final, double *cavitation_s);
+/* Total oil mass in the circuit [kg] (nodes, chambers, accumulators, minus what left
+ * through tanks), at the current state. Conserved by construction of the equations. */
+double ddh_oil_mass(const ddh_model *m, ddh_data *d);
+
+/* --- Energy ledger [J], integrated since reset --- */
+typedef struct ddh_energy {
+  double electrical_in;    /* drawn from the DC bus */
+  double regenerated;      /* returned to the DC bus */
+  double shaft;            /* net mechanical work of the motors on their shafts */
+  double hydraulic;        /* net hydraulic work on the cylinder pistons */
+  double potential_change; /* change of the loads' potential energy */
+  double stored_change;    /* change of all stored energy (potential, kinetic, gas,
+                              magnetic, fluid compression, ambient) */
+  double boundary;         /* energy that left through tanks (p*Q) */
+  double losses;           /* sum of all losses */
+  double residual;         /* electrical_in - regenerated - losses - stored_change -
+                              boundary */
+} ddh_energy;
+ddh_status ddh_energy_get(const ddh_model *m, ddh_data *d, ddh_energy *e);
+/* Itemised ledger: losses and stores per component, named "p1.leakage", ... */
+int ddh_energy_item_count(const ddh_model *m);
+const char *ddh_energy_item_name(const ddh_model *m, int i);
+const char *ddh_energy_item_kind(const ddh_model *m, int i); /* "loss", "store", ... */
+double ddh_energy_item_value(const ddh_model *m, const ddh_data *d, int i);
+
+/* --- Writers (write to a temporary file and rename: never a half-written file) --- */
+typedef struct ddh_csv ddh_csv;
+ddh_status ddh_csv_open(const ddh_model *m, const char *path, ddh_csv **out, ddh_error *err);
+ddh_status ddh_csv_row(ddh_csv *w, double t, const double *y);
+ddh_status ddh_csv_commit(ddh_csv *w, ddh_error *err); /* rename into place and free */
+void ddh_csv_abort(ddh_csv *w);                        /* remove temporary and free */
+/* JSON summary of the run (final state, node pressures, energy, solver). */
+ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,170 @@
+/* components.h - the parameter record of each component type (SI, immutable once
+ * compiled) and the flow laws that several components share. Included by internal.h. */
+#ifndef DDH_COMPONENTS_H
+#define DDH_COMPONENTS_H
+
+#include <math.h>
+
+/* PMSM servo motor with its frequency converter and the drive's speed loop (pmsm.c) */
+typedef struct ddh_pmsm {
+  double kt;               /* torque constant, torque per torque-producing amp [N m/A] */
+  double resistance;       /* winding resistance, line to line [ohm] */
+  double inductance;       /* winding inductance, line to line [H] */
+  double inertia;          /* rotor inertia [kg m^2] */
+  double torque_max;       /* peak torque, the speed loop's limit [N m] */
+  double torque_rated;     /* rated (continuous) torque [N m] */
+  double speed_max;        /* maximum speed; references are clamped to it [rad/s] */
+  double speed_rated;      /* nominal speed [rad/s] */
+  double friction_torque;  /* bearing Coulomb friction [N m] */
+  double viscous_friction; /* bearing viscous friction [N m s/rad] */
+  double iron_hysteresis;  /* hysteresis iron loss as a torque [N m] */
+  double iron_eddy;        /* eddy-current iron loss as a torque per speed [N m s/rad] */
+  double speed_smoothing;  /* regularization speed of sign(omega) [rad/s] */
+  double dc_voltage;       /* DC-bus voltage [V] */
+  double conv_idle;        /* converter standing loss [W] */
+  double conv_switch;      /* converter switching loss per amp [W/A] */
+  double conv_resistance;  /* converter conduction loss resistance [ohm] */
+  double current_bw;       /* current-loop bandwidth [1/s] (given in Hz) */
+  double speed_kp;         /* speed-loop proportional gain [N m s/rad] */
+  double speed_ki;         /* speed-loop integral gain [N m/rad] */
+  /* derived */
+  double r_eq, l_eq;   /* equivalent single-axis resistance [ohm], inductance [H] */
+  double u_max;        /* largest equivalent voltage the converter can apply [V] */
+  double kp_i, ki_i;   /* current PI gains [V/A], [V/(A s)] */
+  double j_total;      /* rotor + gearboxes + pumps, reflected to the motor [kg m^2] */
+  int table_speed;     /* scenario speed table, -1: none */
+  int table_torque;    /* scenario torque table, -1: none */
+} ddh_pmsm;
+
+/* External gear pump/motor, four-quadrant (pump.c) */
+typedef struct ddh_pump {
+  int shaft, a, b, drain; /* shaft component; nodes of ports a (inlet at w>0), b, drain */
+  double displacement;    /* [m^3/rad] */
+  double leak_internal;   /* laminar a<->b leakage coefficient at viscosity_ref [m^3/(s Pa)] */
+  double leak_external;   /* laminar port->drain coefficient, each port [m^3/(s Pa)] */
+  double eta_v, eta_hm;   /* datasheet efficiencies at the rated point [-], NaN: not given */
+  double rated_speed;     /* [rad/s] */
+  double rated_dp;        /* [Pa] */
+  double external_fraction; /* share of the leakage that goes to the drain [-] */
+  double friction_torque;   /* Coulomb torque loss [N m] */
+  double viscous_friction;  /* viscous torque loss [N m s/rad] */
+  double pressure_loss;     /* torque loss per ideal torque D*|dp| [-] */
+  double viscosity_ref;     /* viscosity the leakage coefficients refer to [m^2/s] */
+  double inertia;           /* [kg m^2] */
+  double max_pressure;      /* datasheet limit [Pa] */
+  double drain_limit;       /* leakage-line pressure limit, continuous (absolute) [Pa] */
+  double drain_limit_short; /* leakage-line pressure limit, short-term (absolute) [Pa] */
+  double min_speed, max_speed; /* datasheet speed range [rad/s] */
+  double speed_smoothing;   /* regularization of sign(omega) [rad/s] */
+  double ki, ke;            /* derived: coefficients at the fluid's viscosity */
+} ddh_pump;
+
+/* Gearbox between a motor and pumps (gearbox.c) */
+typedef struct ddh_gearbox {
+  int input;              /* the motor it is driven by */
+  double ratio;           /* input speed / output speed [-] */
+  double efficiency;      /* torque efficiency, both directions [-] */
+  double inertia;         /* on the input side [kg m^2] */
+  double speed_smoothing; /* [rad/s] */
+} ddh_gearbox;
+
+/* Asymmetric double-acting cylinder (cylinder.c) */
+typedef struct ddh_cylinder {
+  int cap, rod, load;       /* nodes of the chambers; the load component */
+  double piston_d, rod_d;   /* diameters [m] */
+  double stroke;            /* [m] */
+  double dead_cap, dead_rod; /* chamber volumes at the ends of the stroke [m^3] */
+  double x0;                /* initial extension [m] */
+  double piston_mass;       /* piston + rod (inertia only) [kg] */
+  double fc, fs, vs, bv;    /* Coulomb [N], static [N], Stribeck velocity [m/s], viscous [N s/m] */
+  double v_eps;             /* friction regularization velocity [m/s] */
+  double leakage;           /* cap<->rod laminar leakage [m^3/(s Pa)] */
+  double k_stop;            /* end-stop stiffness [N/m] */
+  double c_stop;            /* end-stop Hunt-Crossley damping [N s/m^2] */
+  double a1, a3, arod;      /* derived areas: piston, annulus, rod [m^2] */
+} ddh_cylinder;
+
+/* Gas-charged diaphragm accumulator (accumulator.c) */
+typedef struct ddh_accumulator {
+  int port;
+  double volume;    /* gas volume when empty [m^3] */
+  double precharge; /* gas precharge pressure (absolute) [Pa] */
+  double index;     /* polytropic index [-] */
+  double band;      /* empty/filling regularization band, fraction of precharge [-] */
+} ddh_accumulator;
+
+/* Loads: a mass on the rod (mass.c) and a planar boom with a tip load (boom.c) */
+typedef struct ddh_mass {
+  double mass;  /* [kg] */
+  double angle; /* inclination of the cylinder axis above horizontal [rad] */
+  int cyl;      /* derived: the cylinder carrying it, or -1 */
+  int boom;     /* derived: the boom carrying it at its tip, or -1 */
+} ddh_mass;
+
+typedef struct ddh_boom {
+  int tip;               /* mass component at the tip, or -1 */
+  double boom_mass;      /* [kg] */
+  double boom_length;    /* pivot to tip [m] */
+  double boom_cg;        /* pivot to the boom's centre of gravity [m] */
+  double boom_inertia;   /* about its centre of gravity [kg m^2], NaN: slender rod */
+  double tip_length;     /* pivot to the tip load [m], NaN: boom_length */
+  double base_x, base_y; /* cylinder base pin relative to the pivot [m] */
+  double attach_radius;  /* rod pin, along the boom from the pivot [m] */
+  double attach_offset;  /* rod pin, perpendicular to the boom [m] */
+  double retracted_length; /* pin-to-pin length of the cylinder at zero extension [m] */
+  /* derived */
+  int cyl;
+  double rp, phip, rb, phib; /* polar coordinates of the rod pin (boom frame) and base */
+  double jp;                 /* inertia about the pivot incl. tip load [kg m^2] */
+  double moment;             /* g * (first moment of mass about the pivot) [N m] */
+} ddh_boom;
+
+/* Check valve and pressure-relief valve (check_valve.c, relief_valve.c) */
+typedef struct ddh_valve {
+  int a, b;           /* inlet, outlet */
+  double crack;       /* cracking / set pressure difference a-b [Pa] */
+  double range;       /* pressure rise from cracked to fully open [Pa] */
+  double area;        /* fully open flow area [m^2] */
+  double cd;          /* discharge coefficient [-] */
+  double leak;        /* closed-valve area, fraction of area [-] */
+  double p_trans;     /* laminar-turbulent transition pressure difference [Pa] */
+} ddh_valve;
+
+/* Fixed orifice (orifice.c), hose or pipe resistance (hose.c), tank (tank.c) */
+typedef struct ddh_orifice {
+  int a, b;
+  double diameter, cd, p_trans; /* [m], [-], [Pa] */
+  double area;                  /* derived [m^2] */
+} ddh_orifice;
+
+typedef struct ddh_hose {
+  int a, b;
+  double length, diameter; /* [m] */
+  double friction_factor;  /* turbulent Darcy friction factor [-] */
+  double minor_loss;       /* sum of minor-loss coefficients [-] */
+  double rl, rt;           /* derived: laminar [Pa s/m^3], turbulent [Pa s^2/m^6] */
+} ddh_hose;
+
+typedef struct ddh_tank {
+  int port;
+  double pressure; /* absolute [Pa] */
+} ddh_tank;
+
+/* Sharp-edged orifice flow [m^3/s] with a laminar region below p_trans, so that
+ * dQ/d(dp) stays finite at dp = 0 (Q = cd*A*sqrt(2/rho)*dp/(dp^2+p_trans^2)^(1/4)). */
+static inline double ddh_orifice_law(double cd_area, double dp, double rho, double p_trans) {
+  return cd_area * sqrt(2.0 / rho) * dp / pow(dp * dp + p_trans * p_trans, 0.25);
+}
+
+/* C1 opening 0..1 for s in [0,1]: 3s^2 - 2s^3 */
+static inline double ddh_smoothstep(double s) {
+  if (s <= 0.0) {
+    return 0.0;
+  }
+  if (s >= 1.0) {
+    return 1.0;
+  }
+  return s * s * (3.0 - 2.0 * s);
+}
+
+#endif

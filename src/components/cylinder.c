@@ -1,0 +1,186 @@
+/* cylinder.c - asymmetric double-acting cylinder carrying a load.
+ *   V_cap = V_0,cap + A1 x,  V_rod = V_0,rod + A3 (L - x)
+ *   M(x) dv/dt = p_cap A1 - p_rod A3 - p_amb A_rod - F_f(v) + F_stop - F_load(x) - M'(x) v^2/2
+ *   F_f = (F_c + (F_s - F_c) exp(-(v/v_s)^2)) tanh(v/v_eps) + b v
+ *   end stops (Hunt-Crossley): F = delta (k + c d(delta)/dt) >= 0 beyond 0 and L,
+ *   located as events (root functions at x = 0 and x = L).
+ * M(x), M'(x), F_load(x) come from the load (mass or boom). See docs/components/cylinder.md. */
+#include "internal.h"
+
+#define S ddh_cylinder
+#define PR(f, n, si, sh, d, lo, hi, fl, doc) {n, P_REAL, offsetof(S, f), si, sh, d, lo, hi, fl, doc}
+static const ddh_param params[] = {
+    {"cap", P_NODE, offsetof(S, cap), "", "", NAN, 0, 0, PF_REQ, "piston-side (A1) chamber"},
+    {"rod", P_NODE, offsetof(S, rod), "", "", NAN, 0, 0, PF_REQ, "rod-side (A3) chamber"},
+    {"load", P_LOAD, offsetof(S, load), "", "", NAN, 0, 0, PF_REQ,
+     "the load on the rod: a mass or a boom"},
+    PR(piston_d, "piston_diameter", "m", "mm", NAN, 0, 10, PF_REQ | PF_LOX, "bore"),
+    PR(rod_d, "rod_diameter", "m", "mm", NAN, 0, 10, PF_REQ | PF_LOX, "rod diameter"),
+    PR(stroke, "stroke", "m", "mm", NAN, 0, 100, PF_REQ | PF_LOX, "stroke length"),
+    PR(dead_cap, "dead_volume_cap", "m3", "cm3", 20e-6, 0, 1, PF_LOX,
+       "cap chamber volume at zero extension"),
+    PR(dead_rod, "dead_volume_rod", "m3", "cm3", 20e-6, 0, 1, PF_LOX,
+       "rod chamber volume at full extension"),
+    PR(x0, "initial_position", "m", "mm", 0.02, 0, 100, 0, "extension at t = 0"),
+    PR(piston_mass, "piston_mass", "kg", "kg", 2.0, 0, 1e5, PF_LOX,
+       "moving mass of piston and rod (inertia only)"),
+    PR(fc, "friction_coulomb", "N", "N", 50, 0, 1e7, 0, "Coulomb (sliding) seal friction"),
+    PR(fs, "friction_static", "N", "N", 80, 0, 1e7, 0,
+       "breakaway friction (Stribeck peak), >= friction_coulomb"),
+    PR(vs, "stribeck_velocity", "m/s", "mm/s", 10e-3, 0, 10, PF_LOX, "Stribeck velocity"),
+    PR(bv, "friction_viscous", "N.s/m", "N.s/m", 1000, 0, 1e8, 0, "viscous friction"),
+    PR(v_eps, "friction_smoothing", "m/s", "mm/s", 1e-3, 0, 1, PF_LOX,
+       "velocity over which sign(v) is smoothed (tanh)"),
+    PR(leakage, "leakage", "m3/(s.Pa)", "m3/(s.Pa)", 0, 0, 1e-6, 0,
+       "laminar leakage across the piston"),
+    PR(k_stop, "stop_stiffness", "N/m", "N/m", 1e8, 0, 1e12, PF_LOX, "end-stop stiffness"),
+    PR(c_stop, "stop_damping", "N.s/m2", "N.s/m2", 1e9, 0, 1e14, 0,
+       "end-stop Hunt-Crossley damping"),
+};
+#undef PR
+
+static const char *const xname[] = {"position", "velocity"};
+static const double xnom[] = {1e-2, 1e-2}; /* 10 mm, 10 mm/s */
+static const ddh_equant quants[] = {
+    {"friction", EQ_LOSS, "seal friction"},
+    {"leakage", EQ_LOSS, "leakage across the piston"},
+    {"end_stop", EQ_LOSS, "energy absorbed by the end stops"},
+    {"hydraulic_work", EQ_INFO, "hydraulic work on the piston, integral of (p1 A1 - p3 A3) v"},
+};
+static const ddh_chan chans[] = {
+    {"position", "m", "extension"},
+    {"velocity", "m_s", "extension speed"},
+    {"force", "N", "hydraulic force p_cap A1 - p_rod A3 - p_amb A_rod"},
+    {"friction", "N", "seal friction force"},
+    {"cap_flow", "m3_s", "volume rate of the cap chamber A1 v"},
+    {"rod_flow", "m3_s", "volume rate out of the rod chamber A3 v"},
+};
+
+static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
+  S *p = &c->u.cylinder;
+  if (p->rod_d >= p->piston_d) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s:%d: %s.rod_diameter: %.4g m must be smaller than piston_diameter %.4g m",
+                    m->path, c->line, c->name, p->rod_d, p->piston_d);
+  }
+  if (p->x0 > p->stroke) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s:%d: %s.initial_position: %.4g m is outside the stroke [0, %.4g] m",
+                    m->path, c->line, c->name, p->x0, p->stroke);
+  }
+  if (p->fs < p->fc) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s:%d: %s.friction_static: %.4g N must be >= friction_coulomb %.4g N",
+                    m->path, c->line, c->name, p->fs, p->fc);
+  }
+  if (p->cap == p->rod) {
+    return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: cap and rod name the same node", m->path,
+                    c->line, c->name);
+  }
+  p->a1 = 0.25 * DDH_PI * p->piston_d * p->piston_d;
+  p->arod = 0.25 * DDH_PI * p->rod_d * p->rod_d;
+  p->a3 = p->a1 - p->arod;
+  return DDH_OK;
+}
+
+static void init(const ddh_model *m, const ddh_comp *c, double *x) {
+  (void)m;
+  x[c->x] = c->u.cylinder.x0;
+  x[c->x + 1] = 0.0;
+}
+
+/* end-stop force on the piston (positive = extending) and its dissipated power */
+static double stop_force(const S *p, double x, double v, double *loss, double *stored) {
+  double f = 0.0;
+  *loss = 0.0;
+  *stored = 0.0;
+  if (x > p->stroke) {
+    double d = x - p->stroke;
+    double fc = d * (p->k_stop + p->c_stop * v);
+    fc = fc > 0 ? fc : 0.0;
+    f = -fc;
+    *loss = (fc - p->k_stop * d) * v;
+    *stored = 0.5 * p->k_stop * d * d;
+  } else if (x < 0) {
+    double d = -x;
+    double fc = d * (p->k_stop - p->c_stop * v);
+    fc = fc > 0 ? fc : 0.0;
+    f = fc;
+    *loss = -(fc - p->k_stop * d) * v;
+    *stored = 0.5 * p->k_stop * d * d;
+  }
+  return f;
+}
+
+static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
+                 ddh_work *w) {
+  (void)t;
+  const S *p = &c->u.cylinder;
+  double pos = x[c->x], v = x[c->x + 1];
+  double pc = w->p[p->cap], pr = w->p[p->rod];
+  w->vsp[p->cap] += p->dead_cap + p->a1 * pos;
+  w->vsp[p->rod] += p->dead_rod + p->a3 * (p->stroke - pos);
+  w->dvdt[p->cap] += p->a1 * v;
+  w->dvdt[p->rod] -= p->a3 * v;
+  double ql = p->leakage * (pc - pr);
+  ddh_flow(w, p->cap, p->rod, ql);
+  double fh = pc * p->a1 - pr * p->a3 - m->env.ambient_pressure * p->arod;
+  double ff = (p->fc + (p->fs - p->fc) * exp(-(v / p->vs) * (v / p->vs))) * tanh(v / p->v_eps) +
+              p->bv * v;
+  double sloss, sstore;
+  double fs = stop_force(p, pos, v, &sloss, &sstore);
+  double mass = p->piston_mass + w->lm[p->load];
+  dx[c->x] = v;
+  dx[c->x + 1] = (fh - ff + fs - w->lf[p->load] - 0.5 * w->ldm[p->load] * v * v) / mass;
+  double *q = w->qd + c->q;
+  q[0] = ff * v;
+  q[1] = ql * (pc - pr);
+  q[2] = sloss;
+  q[3] = (pc * p->a1 - pr * p->a3) * v;
+  double *s = w->sc + c->s;
+  s[0] = fh;
+  s[1] = ff;
+  s[2] = mass;
+}
+
+static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+                double *y) {
+  (void)m;
+  const S *p = &c->u.cylinder;
+  double v = x[c->x + 1];
+  y[0] = x[c->x];
+  y[1] = v;
+  y[2] = w->sc[c->s];
+  y[3] = w->sc[c->s + 1];
+  y[4] = p->a1 * v;
+  y[5] = p->a3 * v;
+}
+
+/* kinetic energy of everything moving with the rod, end-stop spring, work against the
+ * ambient pressure on the rod end (the load's potential is the load's) */
+static double stored(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w) {
+  const S *p = &c->u.cylinder;
+  double pos = x[c->x], v = x[c->x + 1];
+  double loss, spring;
+  (void)stop_force(p, pos, v, &loss, &spring);
+  return 0.5 * w->sc[c->s + 2] * v * v + spring + m->env.ambient_pressure * p->arod * pos;
+}
+
+static void roots(const ddh_model *m, const ddh_comp *c, const double *x, double *g) {
+  (void)m;
+  g[0] = x[c->x];
+  g[1] = x[c->x] - c->u.cylinder.stroke;
+}
+
+const ddh_ctype ddh_type_cylinder = {
+    .name = "cylinder",
+    .summary = "asymmetric double-acting cylinder with seal friction and end stops",
+    .par = params, .npar = (int)(sizeof params / sizeof params[0]),
+    .order = 60,
+    .nx = 2, .xname = xname, .xnom = xnom,
+    .nq = 4, .q = quants,
+    .ny = 6, .y = chans,
+    .nscratch = 3,
+    .nroots = 2,
+    .setup = setup, .init = init, .eval = eval, .out = out, .stored = stored, .roots = roots,
+};

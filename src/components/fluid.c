@@ -1,0 +1,38 @@
+/* fluid.c - the hydraulic fluid: a liquid with entrained air that moves with it.
+ * Specific volume per unit liquid mass (air mass neglected):
+ *   v(p) = (1/rho_l) [ exp(-(p - p_r)/K_l) + a (p_r/p)^(1/n) ],  a = alpha / (1 - alpha)
+ *   rho = 1/v,  d(rho)/dp = -rho^2 dv/dp,  K_eff = rho / (d(rho)/dp)
+ * The air term makes the effective bulk modulus fall steeply below ~1 MPa (it matters on
+ * the low-pressure side of a DDH) and keeps the pressure positive when a volume expands. */
+#include "internal.h"
+
+#define S ddh_fluid
+#define PR(f, n, si, sh, d, lo, hi, fl, doc) {n, P_REAL, offsetof(S, f), si, sh, d, lo, hi, fl, doc}
+const ddh_param ddh_fluid_params[] = {
+    PR(density, "density", "kg/m3", "kg/m3", 870, 500, 2000, 0,
+       "liquid density at the reference pressure"),
+    PR(bulk_modulus, "bulk_modulus", "Pa", "MPa", 1.5e9, 1e6, 1e11, 0,
+       "isothermal bulk modulus of the air-free liquid"),
+    PR(air_fraction, "air_fraction", "", "", 0.005, 0, 0.5, PF_HIX,
+       "entrained air volume fraction at the reference pressure"),
+    PR(air_index, "air_polytropic_index", "", "", 1.0, 1.0, 2.0, 0,
+       "polytropic index of the entrained air"),
+    PR(viscosity, "viscosity", "m2/s", "cSt", 46e-6, 1e-7, 1e-2, 0,
+       "kinematic viscosity (ISO VG 46 at 40 degC by default)"),
+    PR(ref_pressure, "reference_pressure", "Pa", "MPa", 101325, 1e3, 1e7, 0,
+       "absolute pressure at which density and air fraction are given"),
+    PR(vapour_pressure, "cavitation_pressure", "Pa", "kPa", 2e3, 1, 1e5, 0,
+       "absolute pressure below which a node is counted as cavitating"),
+};
+const int ddh_fluid_nparams = (int)(sizeof ddh_fluid_params / sizeof ddh_fluid_params[0]);
+#undef PR
+
+void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho) {
+  double el = exp(-(p - f->ref_pressure) / f->bulk_modulus);
+  double air = f->air_ratio * pow(f->ref_pressure / p, 1.0 / f->air_index);
+  double v = (el + air) / f->density;
+  double dv = (-el / f->bulk_modulus - air / (f->air_index * p)) / f->density;
+  double r = 1.0 / v;
+  *rho = r;
+  *drho = -r * r * dv;
+}

@@ -1,0 +1,60 @@
+/* orifice.c - fixed sharp-edged orifice between a and b:
+ *   Q = Cd A sqrt(2/rho) dp / (dp^2 + p_t^2)^(1/4),  A = pi d^2 / 4. */
+#include "internal.h"
+
+#define S ddh_orifice
+#define PR(f, n, si, sh, d, lo, hi, fl, doc) {n, P_REAL, offsetof(S, f), si, sh, d, lo, hi, fl, doc}
+static const ddh_param params[] = {
+    {"a", P_NODE, offsetof(S, a), "", "", NAN, 0, 0, PF_REQ, "port a"},
+    {"b", P_NODE, offsetof(S, b), "", "", NAN, 0, 0, PF_REQ, "port b"},
+    PR(diameter, "diameter", "m", "mm", NAN, 0, 1, PF_REQ | PF_LOX, "orifice diameter"),
+    PR(cd, "discharge_coefficient", "", "", 0.7, 0, 1, PF_LOX, "discharge coefficient"),
+    PR(p_trans, "transition_pressure", "Pa", "kPa", 1e3, 0, 1e7, PF_LOX,
+       "laminar-turbulent transition pressure difference"),
+};
+#undef PR
+
+static const ddh_equant quants[] = {{"throttling", EQ_LOSS, "throttling loss dp Q"}};
+static const ddh_chan chans[] = {{"flow", "m3_s", "flow a -> b"}};
+
+static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
+  S *o = &c->u.orifice;
+  if (o->a == o->b) {
+    return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: ports a and b name the same node", m->path,
+                    c->line, c->name);
+  }
+  o->area = 0.25 * DDH_PI * o->diameter * o->diameter;
+  return DDH_OK;
+}
+
+static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
+                 ddh_work *w) {
+  (void)m;
+  (void)t;
+  (void)x;
+  (void)dx;
+  const S *o = &c->u.orifice;
+  double dp = w->p[o->a] - w->p[o->b];
+  double q = ddh_orifice_law(o->cd * o->area, dp, 0.5 * (w->rho[o->a] + w->rho[o->b]), o->p_trans);
+  ddh_flow(w, o->a, o->b, q);
+  w->qd[c->q] = dp * q;
+  w->sc[c->s] = q;
+}
+
+static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+                double *y) {
+  (void)m;
+  (void)x;
+  y[0] = w->sc[c->s];
+}
+
+const ddh_ctype ddh_type_orifice = {
+    .name = "orifice",
+    .summary = "fixed orifice (turbulent, laminar near zero flow)",
+    .par = params, .npar = (int)(sizeof params / sizeof params[0]),
+    .order = 30,
+    .nq = 1, .q = quants,
+    .ny = 1, .y = chans,
+    .nscratch = 1,
+    .setup = setup, .eval = eval, .out = out,
+};

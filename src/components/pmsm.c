@@ -1,0 +1,220 @@
+/* pmsm.c - PMSM servo motor, frequency converter and the drive's speed loop.
+ * Surface PMSM under field-oriented control (i_d = 0), written as one equivalent axis:
+ *   L_eq di/dt = u - R_eq i - kt w,     T_e = kt i,   R_eq = 1.5 R_ll, L_eq = 1.5 L_ll
+ *   J dw/dt = T_e - T_fric(w) - T_iron(w) - T_load,  dtheta/dt = w
+ * Speed PI (anti-windup by back-calculation) -> torque reference, clamped to +-torque_max;
+ * current PI with back-EMF feed-forward -> voltage, clamped to +-u_max = sqrt(3/2) V_dc.
+ * DC-bus power P_dc = u i + P_conv, P_conv = P_idle + k_sw |i| + R_c i^2; P_dc < 0 is
+ * energy regenerated to the bus. See docs/components/pmsm.md. */
+#include "internal.h"
+
+#define S ddh_pmsm
+#define PR(f, n, si, sh, d, lo, hi, fl, doc) {n, P_REAL, offsetof(S, f), si, sh, d, lo, hi, fl, doc}
+static const ddh_param params[] = {
+    PR(kt, "torque_constant", "N.m/A", "Nm/A", NAN, 0, 100, PF_REQ | PF_LOX,
+       "torque per amp of torque-producing current (datasheet Kt)"),
+    PR(resistance, "resistance", "ohm", "ohm", NAN, 0, 1e3, PF_REQ | PF_LOX,
+       "winding resistance, line to line"),
+    PR(inductance, "inductance", "H", "mH", NAN, 0, 10, PF_REQ | PF_LOX,
+       "winding inductance, line to line"),
+    PR(inertia, "inertia", "kg.m2", "kg.m2", NAN, 0, 100, PF_REQ | PF_LOX, "rotor inertia"),
+    PR(torque_max, "max_torque", "N.m", "Nm", NAN, 0, 1e4, PF_REQ | PF_LOX,
+       "peak torque: the drive's torque limit"),
+    PR(torque_rated, "rated_torque", "N.m", "Nm", NAN, 0, 1e4, PF_OPT | PF_LOX,
+       "rated continuous torque (reported)"),
+    PR(speed_max, "max_speed", "rad/s", "rpm", NAN, 0, 1e4, PF_REQ | PF_LOX | PF_ANGLE,
+       "maximum speed; speed references are clamped to it"),
+    PR(speed_rated, "rated_speed", "rad/s", "rpm", NAN, 0, 1e4, PF_OPT | PF_LOX | PF_ANGLE,
+       "nominal speed (reported)"),
+    PR(friction_torque, "friction_torque", "N.m", "Nm", 0.02, 0, 100, 0,
+       "bearing Coulomb friction torque"),
+    PR(viscous_friction, "viscous_friction", "N.m.s", "Nm.s/rad", 1e-5, 0, 10, PF_ANGLE,
+       "bearing viscous friction"),
+    PR(iron_hysteresis, "iron_loss_torque", "N.m", "Nm", 0.02, 0, 100, 0,
+       "hysteresis iron loss, as a speed-independent drag torque"),
+    PR(iron_eddy, "iron_loss_viscous", "N.m.s", "Nm.s/rad", 2e-5, 0, 10, PF_ANGLE,
+       "eddy-current iron loss, as a drag torque per speed"),
+    PR(speed_smoothing, "speed_smoothing", "rad/s", "rad/s", 1.0, 0, 100, PF_LOX | PF_ANGLE,
+       "speed over which friction's sign(w) is smoothed (tanh)"),
+    PR(dc_voltage, "dc_voltage", "V", "V", 560, 0, 2000, PF_LOX, "DC-bus voltage"),
+    PR(conv_idle, "converter_idle_loss", "W", "W", 0, 0, 1e4, 0,
+       "converter standing loss (auxiliaries)"),
+    PR(conv_switch, "converter_switching_loss", "W/A", "W/A", 1.5, 0, 1e3, 0,
+       "converter switching loss per amp of motor current"),
+    PR(conv_resistance, "converter_resistance", "ohm", "ohm", 0.3, 0, 100, 0,
+       "converter conduction-loss resistance"),
+    PR(current_bw, "current_bandwidth", "1/s", "Hz", 500, 1, 1e5, 0,
+       "bandwidth of the converter's current loop"),
+    PR(speed_kp, "speed_kp", "N.m.s", "Nm.s/rad", 0.5, 0, 1e3, PF_LOX | PF_ANGLE,
+       "speed-loop proportional gain"),
+    PR(speed_ki, "speed_ki", "N.m", "Nm/rad", 10, 0, 1e6, PF_ANGLE,
+       "speed-loop integral gain"),
+};
+#undef PR
+
+static const char *const xname[] = {"speed", "angle", "current", "speed_integral",
+                                    "current_integral"};
+static const double xnom[] = {10.0, 100.0, 1.0, 1.0, 10.0}; /* rad/s, rad, A, N m, V */
+static const ddh_equant quants[] = {
+    {"electrical_in", EQ_SUPPLY, "energy drawn from the DC bus"},
+    {"regenerated", EQ_RETURN, "energy returned to the DC bus"},
+    {"copper", EQ_LOSS, "winding resistance loss R i^2"},
+    {"iron", EQ_LOSS, "iron loss (hysteresis and eddy currents)"},
+    {"friction", EQ_LOSS, "bearing friction"},
+    {"converter", EQ_LOSS, "frequency converter loss"},
+    {"shaft", EQ_INFO, "mechanical work delivered to the shaft load"},
+};
+static const ddh_chan chans[] = {
+    {"speed", "rad_s", "shaft speed"},
+    {"speed_ref", "rad_s", "speed reference after clamping"},
+    {"torque", "Nm", "electromagnetic torque kt*i"},
+    {"shaft_torque", "Nm", "torque drawn by the pumps / gearbox"},
+    {"current", "A", "torque-producing current"},
+    {"voltage", "V", "equivalent axis voltage"},
+    {"dc_power", "W", "power drawn from the DC bus (negative: regenerating)"},
+    {"angle", "rad", "shaft angle"},
+};
+
+static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
+  (void)m;
+  (void)err;
+  S *p = &c->u.pmsm;
+  p->r_eq = 1.5 * p->resistance;
+  p->l_eq = 1.5 * p->inductance;
+  p->u_max = sqrt(1.5) * p->dc_voltage;
+  double wc = 2.0 * DDH_PI * p->current_bw;
+  p->kp_i = p->l_eq * wc;
+  p->ki_i = p->r_eq * wc;
+  p->j_total = p->inertia; /* compile.c adds what hangs on the shaft */
+  return DDH_OK;
+}
+
+static double clampd(double v, double lim) { return v > lim ? lim : (v < -lim ? -lim : v); }
+
+/* torque reference from the speed loop (or the torque input), before the current loop */
+typedef struct drive_cmd {
+  double wref, traw, tref;
+  bool torque_mode;
+} drive_cmd;
+
+static drive_cmd command(const ddh_model *m, const ddh_comp *c, double t, const double *x,
+                         const ddh_work *w) {
+  const S *p = &c->u.pmsm;
+  int ci = (int)(c - m->comp);
+  drive_cmd d = {0};
+  double tin = w->in_torque[ci];
+  if (!isnan(tin) || (p->table_torque >= 0 && isnan(w->in_speed[ci]))) {
+    d.torque_mode = true;
+    d.traw = isnan(tin) ? ddh_table_eval(&m->tables[p->table_torque], t) : tin;
+    d.tref = clampd(d.traw, p->torque_max);
+    return d;
+  }
+  double win = w->in_speed[ci];
+  if (isnan(win)) {
+    win = p->table_speed >= 0 ? ddh_table_eval(&m->tables[p->table_speed], t) : 0.0;
+  }
+  d.wref = clampd(win, p->speed_max);
+  d.traw = p->speed_kp * (d.wref - x[c->x]) + x[c->x + 3];
+  d.tref = clampd(d.traw, p->torque_max);
+  return d;
+}
+
+static void init(const ddh_model *m, const ddh_comp *c, double *x) {
+  (void)m;
+  for (int i = 0; i < 5; i++) {
+    x[c->x + i] = 0.0;
+  }
+}
+
+static void pre(const ddh_model *m, const ddh_comp *c, const double *x, ddh_work *w) {
+  w->w[c - m->comp] = x[c->x];
+}
+
+static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
+                 ddh_work *w) {
+  const S *p = &c->u.pmsm;
+  int ci = (int)(c - m->comp);
+  double om = x[c->x], i = x[c->x + 2], zi = x[c->x + 4];
+  drive_cmd d = command(m, c, t, x, w);
+  /* speed loop integrator with back-calculation anti-windup */
+  dx[c->x + 3] = d.torque_mode ? 0.0
+                               : p->speed_ki * (d.wref - om) +
+                                     (d.tref - d.traw) * (p->speed_ki / p->speed_kp);
+  /* current loop: PI + back-EMF feed-forward, voltage-limited */
+  double iref = d.tref / p->kt;
+  double ei = iref - i;
+  double uraw = p->kp_i * ei + zi + p->kt * om;
+  double u = clampd(uraw, p->u_max);
+  dx[c->x + 4] = p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i);
+  dx[c->x + 2] = (u - p->r_eq * i - p->kt * om) / p->l_eq;
+  /* mechanics of the whole rotor group */
+  double te = p->kt * i;
+  double sgn = ddh_ssign(om, p->speed_smoothing);
+  double tf = p->friction_torque * sgn + p->viscous_friction * om;
+  double tfe = p->iron_hysteresis * sgn + p->iron_eddy * om;
+  double tload = w->tq[ci];
+  dx[c->x] = (te - tf - tfe - tload) / p->j_total;
+  dx[c->x + 1] = om;
+  /* DC bus */
+  double pconv = p->conv_idle + p->conv_switch * ddh_sabs(i, 1e-3) + p->conv_resistance * i * i;
+  double pdc = u * i + pconv;
+  double *q = w->qd + c->q;
+  q[0] = pdc > 0 ? pdc : 0.0;
+  q[1] = pdc < 0 ? -pdc : 0.0;
+  q[2] = p->r_eq * i * i;
+  q[3] = tfe * om;
+  q[4] = tf * om;
+  q[5] = pconv;
+  q[6] = tload * om;
+  double *s = w->sc + c->s;
+  s[0] = d.torque_mode ? NAN : d.wref;
+  s[1] = te;
+  s[2] = tload;
+  s[3] = u;
+  s[4] = pdc;
+}
+
+static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+                double *y) {
+  (void)m;
+  const double *s = w->sc + c->s;
+  y[0] = x[c->x];
+  y[1] = s[0];
+  y[2] = s[1];
+  y[3] = s[2];
+  y[4] = x[c->x + 2];
+  y[5] = s[3];
+  y[6] = s[4];
+  y[7] = x[c->x + 1];
+}
+
+/* hold the initial load: integrators start at the holding torque and its voltage */
+static void settle(const ddh_model *m, const ddh_comp *c, double *x, const ddh_work *w) {
+  const S *p = &c->u.pmsm;
+  double t = w->tq[c - m->comp];
+  t = clampd(t, p->torque_max);
+  x[c->x + 2] = t / p->kt;
+  x[c->x + 3] = t;
+  x[c->x + 4] = p->r_eq * t / p->kt;
+}
+
+static double stored(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w) {
+  (void)m;
+  (void)w;
+  const S *p = &c->u.pmsm;
+  double om = x[c->x], i = x[c->x + 2];
+  return 0.5 * p->j_total * om * om + 0.5 * p->l_eq * i * i;
+}
+
+const ddh_ctype ddh_type_pmsm = {
+    .name = "pmsm",
+    .summary = "PMSM servo motor + frequency converter + drive speed loop (one shaft)",
+    .par = params, .npar = (int)(sizeof params / sizeof params[0]),
+    .order = 70,
+    .nx = 5, .xname = xname, .xnom = xnom,
+    .nq = 7, .q = quants,
+    .ny = 8, .y = chans,
+    .nscratch = 5,
+    .setup = setup, .init = init, .pre = pre, .eval = eval, .out = out, .stored = stored,
+    .settle = settle,
+};

@@ -1,0 +1,292 @@
+/* internal.h - the compiled model, the simulation data and the component table.
+ * Shared by src/ only. Every physical field is SI; the unit is written beside it. */
+#ifndef DDH_INTERNAL_H
+#define DDH_INTERNAL_H
+
+#include "ddh/ddh.h"
+#include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
+
+#define DDH_NAME_MAX 48
+#define DDH_PI 3.14159265358979323846
+
+/* ---------- errors (src/util/error.c) ---------- */
+ddh_status ddh_fail(ddh_error *err, ddh_status s, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* ---------- locale-independent numbers (src/util/num.c) ---------- */
+/* Parse a decimal number at s; *end past it. Returns false if none. */
+bool ddh_parse_number(const char *s, double *v, const char **end);
+/* Format v with %.*g in the C locale into buf. */
+void ddh_format_number(char *buf, size_t n, double v, int digits);
+
+/* ---------- units (src/model/units.c) ---------- */
+typedef struct ddh_units ddh_units;
+ddh_status ddh_units_create(ddh_units **out, ddh_error *err);
+void ddh_units_free(ddh_units *u);
+/* Convert "11 cm3/rev" (or a bare SI number) to SI `si_unit`. On failure writes a short
+ * reason into why. angle: the quantity involves an angle, so the unit must name one. */
+bool ddh_units_to_si(ddh_units *u, const char *text, const char *si_unit, bool angle,
+                     double *out, char *why, size_t nwhy);
+/* Convert an SI value into unit `to` (for display); returns false if impossible. */
+bool ddh_units_from_si(ddh_units *u, double v, const char *si_unit, const char *to,
+                       double *out);
+
+/* ---------- the spec: the parsed model file (src/model/spec.c) ---------- */
+typedef struct spec_entry {
+  char *key;
+  char *text;   /* scalar text, or NULL for a table */
+  int nrows;    /* table: rows of 2 cells */
+  char **cells; /* table cells, row-major */
+  int line;
+  const char *origin; /* file path or "--set ..." (owned by the spec) */
+} spec_entry;
+
+typedef struct spec_block {
+  char *name;
+  int line;
+  const char *origin;
+  spec_entry *e;
+  int n, cap;
+} spec_block;
+
+enum { SEC_FLUID, SEC_ENV, SEC_SOLVER, SEC_SCENARIO, SEC_COUNT };
+
+struct ddh_spec {
+  char *path;
+  spec_block sec[SEC_COUNT];
+  spec_block *nodes;
+  int nnodes, capnodes;
+  spec_block *comps;
+  int ncomps, capcomps;
+  char **origins;
+  int norigins;
+  ddh_units *units;
+};
+const spec_entry *ddh_spec_find(const spec_block *b, const char *key);
+
+/* ---------- parameter tables ---------- */
+enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE };
+#define PF_REQ 1u    /* must be given */
+#define PF_OPT 2u    /* may stay unset (NaN): "not given" */
+#define PF_LOX 4u    /* lower bound excluded */
+#define PF_HIX 8u    /* upper bound excluded */
+#define PF_ANGLE 16u /* value involves an angle: the unit must name one (rev, rad, rpm) */
+#define PF_PORTOPT 32u
+
+typedef struct ddh_param {
+  const char *name;
+  int kind;
+  size_t off;        /* offset of the double (P_REAL) or int (ports) in the struct */
+  const char *si;    /* SI unit of the stored value, "" = dimensionless */
+  const char *shown; /* unit for display */
+  double def, lo, hi;
+  unsigned flags;
+  const char *doc;
+} ddh_param;
+
+/* ---------- fluid, environment, solver, scenario ---------- */
+typedef struct ddh_fluid {
+  double density;        /* liquid density at reference pressure [kg/m^3] */
+  double bulk_modulus;   /* isothermal bulk modulus of the liquid [Pa] */
+  double air_fraction;   /* entrained air volume fraction at reference pressure [-] */
+  double air_index;      /* polytropic index of the entrained air [-] */
+  double viscosity;      /* kinematic viscosity [m^2/s] */
+  double ref_pressure;   /* reference (absolute) pressure of density/air fraction [Pa] */
+  double vapour_pressure; /* below this a node counts as cavitating [Pa] */
+  double air_ratio;      /* derived: air_fraction/(1-air_fraction) [-] */
+} ddh_fluid;
+
+typedef struct ddh_env {
+  double gravity;          /* [m/s^2] */
+  double ambient_pressure; /* absolute pressure around the machine [Pa] */
+} ddh_env;
+
+typedef struct ddh_solver_par {
+  double rtol;     /* relative tolerance [-] */
+  double max_step; /* [s], 0 = unlimited */
+  double atol_pressure; /* absolute tolerance scale of pressures per unit rtol [Pa] */
+} ddh_solver_par;
+
+typedef struct ddh_table {
+  int n;
+  double *t; /* breakpoint times [s], strictly increasing */
+  double *v; /* values [SI] */
+} ddh_table;
+double ddh_table_eval(const ddh_table *tb, double t);
+
+typedef struct ddh_scenario {
+  double duration;        /* [s] */
+  double output_interval; /* [s] */
+} ddh_scenario;
+
+/* ---------- nodes ---------- */
+typedef struct ddh_node {
+  char name[DDH_NAME_MAX];
+  int line;
+  double volume;       /* fixed line volume [m^3] */
+  double p0;           /* initial absolute pressure [Pa], NaN: from equilibrium */
+  double wall_modulus; /* effective bulk modulus of the hose walls [Pa], NaN: rigid */
+  int fixed;           /* held at p_fixed by a tank */
+  double p_fixed;      /* [Pa] */
+  int nports;          /* how many component ports name this node */
+  int x;               /* state index of the pressure, -1 if fixed */
+  int q;               /* quadrature index of its compression energy */
+} ddh_node;
+
+/* ---------- components ---------- */
+typedef struct ddh_model ddh_model;
+typedef struct ddh_comp ddh_comp;
+typedef struct ddh_work ddh_work;
+
+typedef struct ddh_chan {
+  const char *name; /* quantity, e.g. "position" */
+  const char *unit; /* column suffix unit, e.g. "m", "m3_s" */
+  const char *doc;
+} ddh_chan;
+
+enum { EQ_LOSS, EQ_STORE, EQ_SUPPLY, EQ_RETURN, EQ_BOUNDARY, EQ_INFO, EQ_MASS };
+typedef struct ddh_equant {
+  const char *name;
+  int kind;
+  const char *doc;
+} ddh_equant;
+
+typedef struct ddh_ctype {
+  const char *name, *summary;
+  const ddh_param *par;
+  int npar;
+  int order; /* evaluation order: lower first */
+  int nx;
+  const char *const *xname;
+  const double *xnom; /* nominal magnitudes, for absolute tolerances */
+  int nq;
+  const ddh_equant *q;
+  int ny;
+  const ddh_chan *y;
+  int nscratch;
+  int nroots;
+  /* derive constants and check the component against the rest of the model */
+  ddh_status (*setup)(ddh_model *m, ddh_comp *c, ddh_error *err);
+  /* initial values of its states in the full state vector x */
+  void (*init)(const ddh_model *m, const ddh_comp *c, double *x);
+  /* kinematics needed by others before the force/flow pass (shaft speeds) */
+  void (*pre)(const ddh_model *m, const ddh_comp *c, const double *x, ddh_work *w);
+  /* flows, forces, torques, own derivatives, loss powers */
+  void (*eval)(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
+               ddh_work *w);
+  /* after node pressure derivatives are known */
+  void (*post)(const ddh_model *m, const ddh_comp *c, const double *x, ddh_work *w);
+  /* output channels from state and the last eval */
+  void (*out)(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+              double *y);
+  /* closed-form stored energy [J] (potential, kinetic, gas, magnetic) */
+  double (*stored)(const ddh_model *m, const ddh_comp *c, const double *x,
+                   const ddh_work *w);
+  /* after a first evaluation at t = 0: start controllers in balance with the load */
+  void (*settle)(const ddh_model *m, const ddh_comp *c, double *x, const ddh_work *w);
+  /* root functions (event locations) */
+  void (*roots)(const ddh_model *m, const ddh_comp *c, const double *x, double *g);
+} ddh_ctype;
+
+extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
+    ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve,
+    ddh_type_relief_valve, ddh_type_orifice, ddh_type_hose, ddh_type_tank;
+extern const ddh_ctype *const ddh_ctypes[];
+extern const int ddh_nctypes;
+const ddh_ctype *ddh_ctype_find(const char *name);
+
+/* section tables (fluid.c, node.c, sim/scenario.c) */
+extern const ddh_param ddh_fluid_params[], ddh_env_params[], ddh_solver_params[],
+    ddh_scenario_params[], ddh_node_params[];
+extern const int ddh_fluid_nparams, ddh_env_nparams, ddh_solver_nparams,
+    ddh_scenario_nparams, ddh_node_nparams;
+
+/* fluid properties at absolute pressure p: mixture density [kg/m^3], d(rho)/dp */
+void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho);
+
+#include "components/components.h"
+
+/* ---------- evaluation (src/sim/rhs.c) ---------- */
+/* Full evaluation at (t, x): fills w and dx. Returns 0, or 1 (recoverable: a pressure
+ * left the physical domain, the integrator retries with a smaller step). */
+int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, double *dx);
+
+struct ddh_comp {
+  char name[DDH_NAME_MAX];
+  const ddh_ctype *type;
+  int line;
+  int x, q, y, s, r; /* offsets: state, quadrature, output, scratch, root */
+  union {
+    ddh_pmsm pmsm;
+    ddh_pump pump;
+    ddh_gearbox gearbox;
+    ddh_cylinder cylinder;
+    ddh_accumulator acc;
+    ddh_mass mass;
+    ddh_boom boom;
+    ddh_valve valve;
+    ddh_orifice orifice;
+    ddh_hose hose;
+    ddh_tank tank;
+  } u;
+};
+
+struct ddh_model {
+  char path[512];
+  ddh_fluid fluid;
+  ddh_env env;
+  ddh_solver_par solver;
+  ddh_scenario scen;
+  int nnodes;
+  ddh_node *node;
+  int ncomps;
+  ddh_comp *comp;
+  int *order; /* component indices in evaluation order */
+  int nx, nq, ny, ns, nr; /* states, quadratures, component outputs, scratch, roots */
+  int nyall;              /* outputs incl. node channels */
+  double *x0;             /* initial state */
+  double *xnom;           /* nominal magnitude per state */
+  char (*yname)[2 * DDH_NAME_MAX + 16]; /* output names */
+  char (*qname)[2 * DDH_NAME_MAX + 16]; /* energy item names */
+  int *qkind;
+  int ntables;
+  ddh_table *tables; /* scenario tables; owned */
+  int nbreaks;
+  double *breaks; /* every table breakpoint time, sorted, unique [s] */
+};
+
+/* ---------- the work area of one evaluation (part of ddh_data) ---------- */
+struct ddh_work {
+  double t;
+  double *p, *rho, *drho; /* per node: pressure [Pa], density, d(rho)/dp */
+  double *mdot;  /* per node: net mass inflow [kg/s] */
+  double *qvol;  /* per node: net volumetric inflow as the components see it [m^3/s] */
+  double *dvdt;  /* per node: rate of growth of chamber volumes [m^3/s] */
+  double *cacc;  /* per node: accumulator oil capacitance d(V_oil)/dp [m^3/Pa] */
+  double *vsp;   /* per node: liquid-filled volume incl. chambers and accumulators [m^3] */
+  double *pdot;  /* per node: dp/dt [Pa/s] */
+  double *w;     /* per component: shaft speed at this component's shaft [rad/s] */
+  double *tq;    /* per component: torque drawn from this shaft [N m] */
+  double *lm;    /* per load: effective mass at the rod [kg] */
+  double *ldm;   /* per load: d(mass)/dx [kg/m] */
+  double *lf;    /* per load: force against extension (gravity) [N] */
+  double *sc;    /* per component scratch (flows, torques for outputs) */
+  double *qd;    /* quadrature derivatives: loss powers [W] */
+  double *in_speed, *in_torque; /* per component inputs, NaN = scenario */
+};
+
+/* mass/volume flow Q [m^3/s] from node a to node b, by the average port density */
+static inline void ddh_flow(ddh_work *w, int a, int b, double q) {
+  double rho = 0.5 * (w->rho[a] + w->rho[b]);
+  w->mdot[a] -= rho * q;
+  w->mdot[b] += rho * q;
+  w->qvol[a] -= q;
+  w->qvol[b] += q;
+}
+/* smooth sign and magnitude (regularizations, documented per component) */
+static inline double ddh_ssign(double v, double eps) { return tanh(v / eps); }
+static inline double ddh_sabs(double v, double eps) { return sqrt(v * v + eps * eps) - eps; }
+
+#endif

@@ -1,0 +1,136 @@
+/* json.c - the run summary as JSON (C locale): final state, node pressure statistics,
+ * the energy ledger with losses per component, oil mass balance, solver statistics. */
+#define _POSIX_C_SOURCE 200809L
+#include "sim/data.h"
+
+#include <locale.h>
+#include <stdio.h>
+#include <string.h>
+
+static void num(FILE *f, double v) {
+  if (isfinite(v)) {
+    fprintf(f, "%.10g", v);
+  } else {
+    fputs("null", f);
+  }
+}
+
+static void kv(FILE *f, const char *k, double v, bool comma) {
+  fprintf(f, "\"%s\": ", k);
+  num(f, v);
+  if (comma) {
+    fputs(", ", f);
+  }
+}
+
+ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
+  if (!m || !d || !f || !d->ready) {
+    return DDH_ERR_ARG;
+  }
+  ddh_energy e;
+  ddh_status st = ddh_energy_get(m, d, &e);
+  if (st) {
+    return st;
+  }
+  double mass = ddh_oil_mass(m, d);
+  ddh_solver_stats s;
+  ddh_solver_stats_get(d, &s);
+  locale_t c = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+  locale_t old = c ? uselocale(c) : (locale_t)0;
+  fprintf(f, "{\n  \"model\": \"%s\",\n  \"ddh_version\": \"%s\",\n", m->path, ddh_version());
+  /* final state: the first cylinder at top level, all of them by name */
+  fputs("  \"final\": {", f);
+  kv(f, "time_s", d->t, true);
+  int first = 1;
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *cy = &m->comp[i];
+    if (cy->type == &ddh_type_cylinder && first) {
+      kv(f, "position_m", d->x[cy->x], true);
+      kv(f, "velocity_m_s", d->x[cy->x + 1], true);
+      first = 0;
+    }
+  }
+  fputs("\"components\": {", f);
+  int n = 0;
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *cc = &m->comp[i];
+    if (cc->type == &ddh_type_cylinder) {
+      fprintf(f, "%s\"%s\": {", n++ ? ", " : "", cc->name);
+      kv(f, "position_m", d->x[cc->x], true);
+      kv(f, "velocity_m_s", d->x[cc->x + 1], false);
+      fputs("}", f);
+    } else if (cc->type == &ddh_type_pmsm) {
+      fprintf(f, "%s\"%s\": {", n++ ? ", " : "", cc->name);
+      kv(f, "speed_rad_s", d->x[cc->x], true);
+      kv(f, "angle_rad", d->x[cc->x + 1], false);
+      fputs("}", f);
+    }
+  }
+  fputs("}},\n  \"nodes\": {", f);
+  for (int i = 0; i < m->nnodes; i++) {
+    double pmin, pmax, pfin, cav;
+    ddh_node_stats(m, d, i, &pmin, &pmax, &pfin, &cav);
+    fprintf(f, "%s\n    \"%s\": {", i ? "," : "", m->node[i].name);
+    kv(f, "p_min_Pa", pmin, true);
+    kv(f, "p_max_Pa", pmax, true);
+    kv(f, "p_final_Pa", pfin, true);
+    kv(f, "cavitation_s", cav, false);
+    fputs("}", f);
+  }
+  fputs("\n  },\n  \"energy_J\": {\n    ", f);
+  kv(f, "electrical_in", e.electrical_in, true);
+  kv(f, "regenerated", e.regenerated, true);
+  kv(f, "shaft", e.shaft, true);
+  kv(f, "hydraulic", e.hydraulic, true);
+  fputs("\n    ", f);
+  kv(f, "potential_change", e.potential_change, true);
+  kv(f, "stored_change", e.stored_change, true);
+  kv(f, "boundary", e.boundary, true);
+  kv(f, "losses_total", e.losses, true);
+  fputs("\n    \"losses\": {", f);
+  n = 0;
+  for (int i = 0; i < m->nq; i++) {
+    if (m->qkind[i] == EQ_LOSS) {
+      fprintf(f, "%s\"%s\": ", n++ ? ", " : "", m->qname[i]);
+      num(f, d->xq[i]);
+    }
+  }
+  fputs("},\n    \"stores\": {", f);
+  n = 0;
+  for (int i = 0; i < m->nq; i++) {
+    if (m->qkind[i] == EQ_STORE) {
+      fprintf(f, "%s\"%s\": ", n++ ? ", " : "", m->qname[i]);
+      num(f, d->xq[i]);
+    }
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *cc = &m->comp[i];
+    if (cc->type->stored) {
+      fprintf(f, "%s\"%s\": ", n++ ? ", " : "", cc->name);
+      num(f, cc->type->stored(m, cc, d->x, &d->w) - d->e0[i]);
+    }
+  }
+  fputs("},\n    ", f);
+  kv(f, "residual", e.residual, true);
+  kv(f, "residual_relative", e.electrical_in > 0 ? e.residual / e.electrical_in : NAN, false);
+  fputs("\n  },\n  \"oil_mass_kg\": {", f);
+  kv(f, "initial", d->mass0, true);
+  kv(f, "final", mass, true);
+  kv(f, "relative_change", (mass - d->mass0) / d->mass0, false);
+  fputs("},\n  \"solver\": {", f);
+  kv(f, "rtol", d->rtol, true);
+  kv(f, "steps", (double)s.steps, true);
+  kv(f, "rhs_evals", (double)(s.rhs_evals + s.lin_rhs_evals), true);
+  kv(f, "jac_evals", (double)s.jac_evals, true);
+  kv(f, "err_test_fails", (double)s.err_test_fails, true);
+  kv(f, "nonlin_fails", (double)s.nonlin_fails, true);
+  kv(f, "events", (double)s.events, true);
+  kv(f, "reinits", (double)s.reinits, true);
+  kv(f, "wall_s", s.wall_s, false);
+  fputs("}\n}\n", f);
+  if (c) {
+    uselocale(old);
+    freelocale(c);
+  }
+  return ferror(f) ? DDH_ERR_IO : DDH_OK;
+}

@@ -1,0 +1,945 @@
+/* compile.c - spec -> ddh_model: every value parsed with its unit into SI and range-checked
+ * against the parameter tables, ports resolved to nodes and components, the netlist
+ * checked (dangling nodes, wrong component kinds, shared loads), initial pressures of
+ * cylinder chambers found from static equilibrium, and the state, quadrature, output and
+ * root vectors laid out. The result is immutable. */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const ddh_ctype *const ddh_ctypes[] = {
+    &ddh_type_pmsm,         &ddh_type_pump,        &ddh_type_gearbox, &ddh_type_cylinder,
+    &ddh_type_accumulator,  &ddh_type_mass,        &ddh_type_boom,    &ddh_type_check_valve,
+    &ddh_type_relief_valve, &ddh_type_orifice,     &ddh_type_hose,    &ddh_type_tank,
+};
+const int ddh_nctypes = (int)(sizeof ddh_ctypes / sizeof ddh_ctypes[0]);
+
+const ddh_ctype *ddh_ctype_find(const char *name) {
+  for (int i = 0; i < ddh_nctypes; i++) {
+    if (strcmp(ddh_ctypes[i]->name, name) == 0) {
+      return ddh_ctypes[i];
+    }
+  }
+  return NULL;
+}
+
+/* "file:line" or "--set a.b=c" of an entry */
+static const char *where(const spec_entry *e, const spec_block *b, char *buf, size_t n) {
+  if (e && e->line > 0) {
+    snprintf(buf, n, "%s:%d", e->origin, e->line);
+  } else if (e) {
+    snprintf(buf, n, "%s", e->origin);
+  } else {
+    snprintf(buf, n, "%s:%d", b->origin ? b->origin : "?", b->line);
+  }
+  return buf;
+}
+
+static void list_keys(const ddh_param *tab, int n, const char *extra, char *buf, size_t len) {
+  size_t o = 0;
+  buf[0] = 0;
+  if (extra) {
+    o += (size_t)snprintf(buf + o, len - o, "%s", extra);
+  }
+  for (int i = 0; i < n && o < len; i++) {
+    o += (size_t)snprintf(buf + o, len - o, "%s%s", o ? ", " : "", tab[i].name);
+  }
+}
+
+static void show(ddh_units *u, const ddh_param *p, double v, char *buf, size_t n) {
+  double d = v;
+  const char *unit = p->si;
+  if (p->shown && p->shown[0] && ddh_units_from_si(u, v, p->si, p->shown, &d)) {
+    unit = p->shown;
+  } else {
+    d = v;
+  }
+  char num[40];
+  ddh_format_number(num, sizeof num, d, 6);
+  snprintf(buf, n, "%s%s%s", num, unit[0] ? " " : "", unit);
+}
+
+static ddh_status range_error(ddh_units *u, const ddh_param *p, const char *at,
+                              const char *owner, const char *text, ddh_error *err) {
+  char lo[64], hi[64];
+  show(u, p, p->lo, lo, sizeof lo);
+  show(u, p, p->hi, hi, sizeof hi);
+  return ddh_fail(err, DDH_ERR_RANGE, "%s: %s.%s: \"%s\" is out of range %s%s, %s%s (%s)", at,
+                  owner, p->name, text, (p->flags & PF_LOX) ? "(" : "[", lo, hi,
+                  (p->flags & PF_HIX) ? ")" : "]", p->doc);
+}
+
+/* One value with unit into SI, range-checked. */
+static ddh_status parse_real(ddh_units *u, const ddh_param *p, const spec_entry *e,
+                             const char *text, const char *at, const char *owner, double *out,
+                             ddh_error *err) {
+  char why[256];
+  if (!ddh_units_to_si(u, text, p->si, (p->flags & PF_ANGLE) != 0, out, why, sizeof why)) {
+    (void)e;
+    return ddh_fail(err, DDH_ERR_UNIT, "%s: %s.%s: \"%s\": %s (expected a value in %s, e.g. %s)",
+                    at, owner, p->name, text, why, p->shown[0] ? p->shown : "SI",
+                    p->shown[0] ? p->shown : "1.0");
+  }
+  double v = *out;
+  bool bad = v < p->lo || v > p->hi || ((p->flags & PF_LOX) && v == p->lo) ||
+             ((p->flags & PF_HIX) && v == p->hi);
+  if (bad) {
+    return range_error(u, p, at, owner, text, err);
+  }
+  return DDH_OK;
+}
+
+static int find_node(const ddh_spec *s, const char *name) {
+  for (int i = 0; i < s->nnodes; i++) {
+    if (strcmp(s->nodes[i].name, name) == 0) {
+      return i;
+    }
+  }
+  return -1;
+}
+
+static int find_comp(const ddh_spec *s, const char *name) {
+  for (int i = 0; i < s->ncomps; i++) {
+    if (strcmp(s->comps[i].name, name) == 0) {
+      return i;
+    }
+  }
+  return -1;
+}
+
+static void names_of(const spec_block *list, int n, char *buf, size_t len) {
+  size_t o = 0;
+  buf[0] = 0;
+  for (int i = 0; i < n && o < len; i++) {
+    o += (size_t)snprintf(buf + o, len - o, "%s%s", i ? ", " : "", list[i].name);
+  }
+}
+
+/* Apply a block's entries to the record at base using the table; unset values get
+ * their defaults; required ones must be present. skip: key handled by the caller. */
+static ddh_status apply(const ddh_spec *s, const spec_block *b, const ddh_param *tab, int n,
+                        void *base, const char *owner, const char *kind, const char *skip,
+                        ddh_error *err) {
+  char at[600];
+  bool *seen = calloc((size_t)n + 1, sizeof *seen);
+  if (!seen) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  ddh_status st = DDH_OK;
+  for (int k = 0; k < b->n && !st; k++) {
+    const spec_entry *e = &b->e[k];
+    where(e, b, at, sizeof at);
+    if (skip && strcmp(e->key, skip) == 0) {
+      continue;
+    }
+    int pi = -1;
+    for (int i = 0; i < n; i++) {
+      if (strcmp(tab[i].name, e->key) == 0) {
+        pi = i;
+      }
+    }
+    if (pi < 0) {
+      char keys[1500];
+      list_keys(tab, n, skip, keys, sizeof keys);
+      st = ddh_fail(err, DDH_ERR_KEY, "%s: %s: unknown key \"%s\" for a %s (allowed: %s)", at,
+                    owner, e->key, kind, keys);
+      break;
+    }
+    const ddh_param *p = &tab[pi];
+    seen[pi] = true;
+    if (p->kind == P_TABLE) {
+      continue; /* tables are the scenario's, read by the caller */
+    }
+    if (!e->text) {
+      st = ddh_fail(err, DDH_ERR_UNIT, "%s: %s.%s: expected a single value, got a table", at,
+                    owner, p->name);
+      break;
+    }
+    if (p->kind == P_REAL) {
+      st = parse_real(s->units, p, e, e->text, at, owner, (double *)((char *)base + p->off), err);
+    } else if (p->kind == P_NODE) {
+      int idx = find_node(s, e->text);
+      if (idx < 0) {
+        char nodes[1500];
+        names_of(s->nodes, s->nnodes, nodes, sizeof nodes);
+        st = ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.%s: \"%s\" is not a node (nodes: %s)", at,
+                      owner, p->name, e->text, nodes);
+      }
+      *(int *)((char *)base + p->off) = idx;
+    } else {
+      int idx = find_comp(s, e->text);
+      if (idx < 0) {
+        char comps[1500];
+        names_of(s->comps, s->ncomps, comps, sizeof comps);
+        st = ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.%s: \"%s\" is not a component (components: %s)",
+                      at, owner, p->name, e->text, comps);
+      }
+      *(int *)((char *)base + p->off) = idx;
+    }
+  }
+  for (int i = 0; i < n && !st; i++) {
+    const ddh_param *p = &tab[i];
+    if (seen[i] || p->kind == P_TABLE) {
+      continue;
+    }
+    where(NULL, b, at, sizeof at);
+    if (p->flags & PF_REQ) {
+      const char *what = p->kind == P_REAL ? "key" : "port";
+      st = ddh_fail(err, DDH_ERR_KEY, "%s: %s: missing %s \"%s\" (%s%s%s)", at, owner, what,
+                    p->name, p->doc, p->shown[0] ? ", in " : "", p->shown);
+    } else if (p->kind == P_REAL) {
+      *(double *)((char *)base + p->off) = p->def;
+    } else {
+      *(int *)((char *)base + p->off) = -1;
+    }
+  }
+  free(seen);
+  return st;
+}
+
+void ddh_model_free(ddh_model *m) {
+  if (!m) {
+    return;
+  }
+  for (int i = 0; i < m->ntables; i++) {
+    free(m->tables[i].t);
+    free(m->tables[i].v);
+  }
+  free(m->tables);
+  free(m->breaks);
+  free(m->node);
+  free(m->comp);
+  free(m->order);
+  free(m->x0);
+  free(m->xnom);
+  free(m->yname);
+  free(m->qname);
+  free(m->qkind);
+  free(m);
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* one scenario table -> SI, times strictly increasing */
+static ddh_status read_table(const ddh_spec *s, const spec_entry *e, const ddh_param *p,
+                             ddh_table *tb, ddh_error *err) {
+  char at[600];
+  where(e, &s->sec[SEC_SCENARIO], at, sizeof at);
+  if (e->text || e->nrows < 1) {
+    return ddh_fail(err, DDH_ERR_UNIT, "%s: scenario.%s: expected a table [[time, value], ...]",
+                    at, e->key);
+  }
+  tb->n = e->nrows;
+  tb->t = malloc((size_t)e->nrows * sizeof(double));
+  tb->v = malloc((size_t)e->nrows * sizeof(double));
+  if (!tb->t || !tb->v) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  static const ddh_param tcol = {"time", P_REAL, 0, "s", "s", 0, 0, 1e7, 0, "table time"};
+  for (int r = 0; r < e->nrows; r++) {
+    char owner[80];
+    snprintf(owner, sizeof owner, "scenario.%s[%d]", e->key, r + 1);
+    ddh_status st = parse_real(s->units, &tcol, e, e->cells[2 * r], at, owner, &tb->t[r], err);
+    if (!st) {
+      st = parse_real(s->units, p, e, e->cells[2 * r + 1], at, owner, &tb->v[r], err);
+    }
+    if (st) {
+      return st;
+    }
+    if (r > 0 && !(tb->t[r] > tb->t[r - 1])) {
+      return ddh_fail(err, DDH_ERR_RANGE,
+                      "%s: scenario.%s: row %d: time %s must be later than the row before", at,
+                      e->key, r + 1, e->cells[2 * r]);
+    }
+  }
+  return DDH_OK;
+}
+
+static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *err) {
+  const spec_block *b = &s->sec[SEC_SCENARIO];
+  int nmotors = 0, only = -1;
+  for (int i = 0; i < m->ncomps; i++) {
+    if (m->comp[i].type == &ddh_type_pmsm) {
+      nmotors++;
+      only = i;
+      m->comp[i].u.pmsm.table_speed = -1;
+      m->comp[i].u.pmsm.table_torque = -1;
+    }
+  }
+  m->tables = calloc((size_t)b->n + 1, sizeof *m->tables);
+  if (!m->tables) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  char at[600];
+  for (int k = 0; k < b->n; k++) {
+    const spec_entry *e = &b->e[k];
+    int kind = -1;
+    const char *rest = NULL;
+    if (strncmp(e->key, "motor_speed", 11) == 0) {
+      kind = 0;
+      rest = e->key + 11;
+    } else if (strncmp(e->key, "motor_torque", 12) == 0) {
+      kind = 1;
+      rest = e->key + 12;
+    } else {
+      continue;
+    }
+    where(e, b, at, sizeof at);
+    int mi = -1;
+    if (rest[0] == 0) {
+      if (nmotors != 1) {
+        return ddh_fail(err, DDH_ERR_KEY,
+                        "%s: scenario.%s: the model has %d pmsm motors; name one as %s.NAME", at,
+                        e->key, nmotors, e->key);
+      }
+      mi = only;
+    } else if (rest[0] == '.') {
+      mi = ddh_model_component_index(m, rest + 1);
+      if (mi < 0 || m->comp[mi].type != &ddh_type_pmsm) {
+        return ddh_fail(err, DDH_ERR_KEY, "%s: scenario.%s: \"%s\" is not a pmsm component", at,
+                        e->key, rest + 1);
+      }
+    } else {
+      continue; /* apply() reports the unknown key */
+    }
+    const ddh_param *p = &ddh_scenario_params[2 + kind];
+    ddh_status st = read_table(s, e, p, &m->tables[m->ntables], err);
+    m->ntables++;
+    if (st) {
+      return st;
+    }
+    ddh_pmsm *pm = &m->comp[mi].u.pmsm;
+    int *slot = kind == 0 ? &pm->table_speed : &pm->table_torque;
+    if (pm->table_speed >= 0 || pm->table_torque >= 0) {
+      return ddh_fail(err, DDH_ERR_KEY,
+                      "%s: scenario.%s: motor \"%s\" already has a speed or torque table", at,
+                      e->key, m->comp[mi].name);
+    }
+    *slot = m->ntables - 1;
+  }
+  /* breakpoints: every table time inside the run */
+  int nb = 0;
+  for (int i = 0; i < m->ntables; i++) {
+    nb += m->tables[i].n;
+  }
+  m->breaks = malloc((size_t)(nb + 1) * sizeof(double));
+  if (!m->breaks) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  for (int i = 0; i < m->ntables; i++) {
+    for (int j = 0; j < m->tables[i].n; j++) {
+      double t = m->tables[i].t[j];
+      if (t > 0 && t < m->scen.duration) {
+        m->breaks[m->nbreaks++] = t;
+      }
+    }
+  }
+  qsort(m->breaks, (size_t)m->nbreaks, sizeof(double), cmp_double);
+  int u = 0;
+  for (int i = 0; i < m->nbreaks; i++) {
+    if (u == 0 || m->breaks[i] > m->breaks[u - 1]) {
+      m->breaks[u++] = m->breaks[i];
+    }
+  }
+  m->nbreaks = u;
+  return DDH_OK;
+}
+
+/* A load's effective force at extension x (for the initial equilibrium). */
+static double load_force(const ddh_model *m, int load, double xext) {
+  const ddh_comp *lc = &m->comp[load];
+  const ddh_comp *cy = &m->comp[lc->type == &ddh_type_mass ? lc->u.mass.cyl : lc->u.boom.cyl];
+  double *x = calloc((size_t)m->nx + 1, sizeof(double));
+  double *lm = calloc((size_t)m->ncomps, sizeof(double));
+  double *ldm = calloc((size_t)m->ncomps, sizeof(double));
+  double *lf = calloc((size_t)m->ncomps, sizeof(double));
+  double f = NAN;
+  if (x && lm && ldm && lf) {
+    x[cy->x] = xext;
+    ddh_work w;
+    memset(&w, 0, sizeof w);
+    w.lm = lm;
+    w.ldm = ldm;
+    w.lf = lf;
+    lc->type->eval(m, lc, 0.0, x, NULL, &w);
+    f = lf[load];
+  }
+  free(x);
+  free(lm);
+  free(ldm);
+  free(lf);
+  return f;
+}
+
+static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
+  for (int i = 0; i < m->nnodes; i++) {
+    if (m->node[i].fixed) {
+      m->node[i].p0 = m->node[i].p_fixed;
+    }
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    if (c->type != &ddh_type_cylinder) {
+      continue;
+    }
+    const ddh_cylinder *cy = &c->u.cylinder;
+    ddh_node *nc = &m->node[cy->cap], *nr = &m->node[cy->rod];
+    double fl = load_force(m, cy->load, cy->x0);
+    if (isnan(fl)) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    double pamb = m->env.ambient_pressure * cy->arod;
+    if (isnan(nc->p0) && !isnan(nr->p0)) {
+      nc->p0 = (nr->p0 * cy->a3 + pamb + fl) / cy->a1;
+    } else if (isnan(nr->p0) && !isnan(nc->p0)) {
+      nr->p0 = (nc->p0 * cy->a1 - pamb - fl) / cy->a3;
+    } else if (isnan(nr->p0) && isnan(nc->p0)) {
+      return ddh_fail(err, DDH_ERR_KEY,
+                      "%s:%d: %s: give initial_pressure of node \"%s\" or \"%s\"; the other "
+                      "follows from static equilibrium",
+                      m->path, c->line, c->name, nc->name, nr->name);
+    }
+    if (nc->p0 <= 0 || nr->p0 <= 0) {
+      return ddh_fail(err, DDH_ERR_RANGE,
+                      "%s:%d: %s: static equilibrium needs a non-positive chamber pressure "
+                      "(cap %.4g Pa, rod %.4g Pa); raise the given initial_pressure",
+                      m->path, c->line, c->name, nc->p0, nr->p0);
+    }
+  }
+  for (int i = 0; i < m->nnodes; i++) {
+    if (isnan(m->node[i].p0)) {
+      return ddh_fail(err, DDH_ERR_KEY,
+                      "%s:%d: node %s: missing key \"initial_pressure\" (only cylinder chambers "
+                      "can be found from equilibrium)",
+                      m->path, m->node[i].line, m->node[i].name);
+    }
+  }
+  return DDH_OK;
+}
+
+static ddh_status layout(ddh_model *m, ddh_error *err) {
+  m->order = malloc((size_t)(m->ncomps + 1) * sizeof(int));
+  if (!m->order) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    m->order[i] = i;
+  }
+  /* insertion sort by (order, index): deterministic and re-entrant */
+  for (int i = 1; i < m->ncomps; i++) {
+    int v = m->order[i], j = i - 1;
+    while (j >= 0) {
+      const ddh_comp *a = &m->comp[m->order[j]], *b = &m->comp[v];
+      if (a->type->order < b->type->order ||
+          (a->type->order == b->type->order && m->order[j] < v)) {
+        break;
+      }
+      m->order[j + 1] = m->order[j];
+      j--;
+    }
+    m->order[j + 1] = v;
+  }
+  int nx = 0, nq = 0, ny = 0, ns = 0, nr = 0;
+  for (int i = 0; i < m->nnodes; i++) {
+    m->node[i].x = m->node[i].fixed ? -1 : nx++;
+    m->node[i].q = m->node[i].fixed ? -1 : nq++;
+  }
+  int ynode = m->nnodes;
+  ny = ynode;
+  for (int k = 0; k < m->ncomps; k++) {
+    ddh_comp *c = &m->comp[m->order[k]];
+    c->x = nx;
+    nx += c->type->nx;
+    c->q = nq;
+    nq += c->type->nq;
+    c->y = ny;
+    ny += c->type->ny;
+    c->s = ns;
+    ns += c->type->nscratch;
+    c->r = nr;
+    nr += c->type->nroots;
+  }
+  m->nx = nx;
+  m->nq = nq;
+  m->nyall = ny;
+  m->ny = ny - ynode;
+  m->ns = ns;
+  m->nr = nr;
+  m->x0 = calloc((size_t)nx + 1, sizeof(double));
+  m->xnom = calloc((size_t)nx + 1, sizeof(double));
+  m->yname = calloc((size_t)ny + 1, sizeof *m->yname);
+  m->qname = calloc((size_t)nq + 1, sizeof *m->qname);
+  m->qkind = calloc((size_t)nq + 1, sizeof *m->qkind);
+  if (!m->x0 || !m->xnom || !m->yname || !m->qname || !m->qkind) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  for (int i = 0; i < m->nnodes; i++) {
+    snprintf(m->yname[i], sizeof m->yname[i], "%s.p_Pa", m->node[i].name);
+    if (m->node[i].x >= 0) {
+      m->x0[m->node[i].x] = m->node[i].p0;
+      m->xnom[m->node[i].x] = m->solver.atol_pressure;
+      snprintf(m->qname[m->node[i].q], sizeof m->qname[0], "%s.compression", m->node[i].name);
+      m->qkind[m->node[i].q] = EQ_STORE;
+    }
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    ddh_comp *c = &m->comp[i];
+    for (int j = 0; j < c->type->ny; j++) {
+      snprintf(m->yname[c->y + j], sizeof m->yname[0], "%s.%s_%s", c->name, c->type->y[j].name,
+               c->type->y[j].unit);
+    }
+    for (int j = 0; j < c->type->nq; j++) {
+      snprintf(m->qname[c->q + j], sizeof m->qname[0], "%s.%s", c->name, c->type->q[j].name);
+      m->qkind[c->q + j] = c->type->q[j].kind;
+    }
+    for (int j = 0; j < c->type->nx; j++) {
+      m->xnom[c->x + j] = c->type->xnom[j];
+    }
+    if (c->type->init) {
+      c->type->init(m, c, m->x0);
+    }
+  }
+  return DDH_OK;
+}
+
+ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err) {
+  if (!s || !out) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_model_compile: spec and out are required");
+  }
+  *out = NULL;
+  ddh_model *m = calloc(1, sizeof *m);
+  if (!m) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  snprintf(m->path, sizeof m->path, "%s", s->path);
+  ddh_status st;
+  char at[600];
+  /* sections */
+  st = apply(s, &s->sec[SEC_FLUID], ddh_fluid_params, ddh_fluid_nparams, &m->fluid, "fluid",
+             "fluid", NULL, err);
+  if (!st) {
+    st = apply(s, &s->sec[SEC_ENV], ddh_env_params, ddh_env_nparams, &m->env, "environment",
+               "environment section", NULL, err);
+  }
+  if (!st) {
+    st = apply(s, &s->sec[SEC_SOLVER], ddh_solver_params, ddh_solver_nparams, &m->solver,
+               "solver", "solver section", NULL, err);
+  }
+  if (!st && !s->sec[SEC_SCENARIO].name) {
+    st = ddh_fail(err, DDH_ERR_KEY, "%s: missing section \"scenario\" (duration and references)",
+                  s->path);
+  }
+  if (!st) {
+    /* scenario: per-motor table keys "motor_speed.NAME" are accepted by scenario_tables */
+    spec_block sc = s->sec[SEC_SCENARIO];
+    spec_entry *keep = malloc((size_t)(sc.n + 1) * sizeof *keep);
+    if (!keep) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    } else {
+      int n = 0;
+      for (int i = 0; i < sc.n; i++) {
+        if (strncmp(sc.e[i].key, "motor_speed.", 12) && strncmp(sc.e[i].key, "motor_torque.", 13)) {
+          keep[n++] = sc.e[i];
+        }
+      }
+      sc.e = keep;
+      sc.n = n;
+      st = apply(s, &sc, ddh_scenario_params, ddh_scenario_nparams, &m->scen, "scenario",
+                 "scenario section", NULL, err);
+      free(keep);
+    }
+  }
+  m->fluid.air_ratio = m->fluid.air_fraction / (1.0 - m->fluid.air_fraction);
+  /* nodes */
+  if (!st && s->nnodes == 0) {
+    st = ddh_fail(err, DDH_ERR_NETLIST, "%s: the model has no nodes", s->path);
+  }
+  if (!st) {
+    m->nnodes = s->nnodes;
+    m->node = calloc((size_t)s->nnodes, sizeof *m->node);
+    if (!m->node) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+  }
+  for (int i = 0; !st && i < s->nnodes; i++) {
+    ddh_node *n = &m->node[i];
+    snprintf(n->name, sizeof n->name, "%s", s->nodes[i].name);
+    n->line = s->nodes[i].line;
+    st = apply(s, &s->nodes[i], ddh_node_params, ddh_node_nparams, n, n->name, "node", NULL, err);
+  }
+  /* components */
+  if (!st && s->ncomps == 0) {
+    st = ddh_fail(err, DDH_ERR_NETLIST, "%s: the model has no components", s->path);
+  }
+  if (!st) {
+    m->ncomps = s->ncomps;
+    m->comp = calloc((size_t)s->ncomps, sizeof *m->comp);
+    if (!m->comp) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+  }
+  for (int i = 0; !st && i < s->ncomps; i++) {
+    const spec_block *b = &s->comps[i];
+    ddh_comp *c = &m->comp[i];
+    snprintf(c->name, sizeof c->name, "%s", b->name);
+    c->line = b->line;
+    const spec_entry *te = ddh_spec_find(b, "type");
+    if (!te || !te->text) {
+      st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: %s: missing key \"type\"", b->origin, b->line,
+                    b->name);
+      break;
+    }
+    c->type = ddh_ctype_find(te->text);
+    if (!c->type) {
+      char types[600];
+      size_t o = 0;
+      for (int k = 0; k < ddh_nctypes; k++) {
+        o += (size_t)snprintf(types + o, sizeof types - o, "%s%s", k ? ", " : "",
+                              ddh_ctypes[k]->name);
+      }
+      st = ddh_fail(err, DDH_ERR_KEY, "%s: %s.type: unknown component type \"%s\" (types: %s)",
+                    where(te, b, at, sizeof at), b->name, te->text, types);
+      break;
+    }
+    st = apply(s, b, c->type->par, c->type->npar, &c->u, c->name, c->type->name, "type", err);
+  }
+  /* netlist: count ports on nodes, check kinds of shaft and load references */
+  for (int i = 0; !st && i < m->ncomps; i++) {
+    ddh_comp *c = &m->comp[i];
+    for (int k = 0; k < c->type->npar && !st; k++) {
+      const ddh_param *p = &c->type->par[k];
+      if (p->kind == P_REAL || p->kind == P_TABLE) {
+        continue;
+      }
+      int idx = *(int *)((char *)&c->u + p->off);
+      if (idx < 0) {
+        continue;
+      }
+      if (p->kind == P_NODE) {
+        m->node[idx].nports++;
+      } else if (p->kind == P_SHAFT) {
+        const ddh_ctype *t = m->comp[idx].type;
+        if (t != &ddh_type_pmsm && t != &ddh_type_gearbox) {
+          st = ddh_fail(err, DDH_ERR_NETLIST,
+                        "%s:%d: %s.%s: \"%s\" is a %s; a shaft is a pmsm or a gearbox", m->path,
+                        c->line, c->name, p->name, m->comp[idx].name, t->name);
+        }
+      } else if (p->kind == P_LOAD && c->type == &ddh_type_cylinder) {
+        ddh_comp *l = &m->comp[idx];
+        if (l->type != &ddh_type_mass && l->type != &ddh_type_boom) {
+          st = ddh_fail(err, DDH_ERR_NETLIST,
+                        "%s:%d: %s.load: \"%s\" is a %s; a load is a mass or a boom", m->path,
+                        c->line, c->name, l->name, l->type->name);
+        }
+      }
+    }
+  }
+  /* loads know their cylinder; a tip mass knows its boom */
+  for (int i = 0; !st && i < m->ncomps; i++) {
+    if (m->comp[i].type == &ddh_type_mass) {
+      m->comp[i].u.mass.cyl = -1;
+      m->comp[i].u.mass.boom = -1;
+    } else if (m->comp[i].type == &ddh_type_boom) {
+      m->comp[i].u.boom.cyl = -1;
+    }
+  }
+  for (int i = 0; !st && i < m->ncomps; i++) {
+    ddh_comp *c = &m->comp[i];
+    int *slot = NULL;
+    const char *what = NULL;
+    if (c->type == &ddh_type_cylinder) {
+      ddh_comp *l = &m->comp[c->u.cylinder.load];
+      slot = l->type == &ddh_type_mass ? &l->u.mass.cyl : &l->u.boom.cyl;
+      what = l->name;
+    } else if (c->type == &ddh_type_boom && c->u.boom.tip >= 0) {
+      ddh_comp *l = &m->comp[c->u.boom.tip];
+      if (l->type == &ddh_type_mass) {
+        slot = &l->u.mass.boom;
+        what = l->name;
+      }
+    }
+    if (slot) {
+      if (*slot >= 0) {
+        st = ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: load \"%s\" is already carried by \"%s\"",
+                      m->path, c->line, c->name, what, m->comp[*slot].name);
+      }
+      *slot = i;
+    }
+  }
+  for (int i = 0; !st && i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    bool lonely = (c->type == &ddh_type_boom && c->u.boom.cyl < 0) ||
+                  (c->type == &ddh_type_mass && c->u.mass.cyl < 0 && c->u.mass.boom < 0);
+    bool twice = c->type == &ddh_type_mass && c->u.mass.cyl >= 0 && c->u.mass.boom >= 0;
+    if (lonely || twice) {
+      st = ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s:%d: %s: a %s must be carried by exactly one cylinder%s", m->path, c->line,
+                    c->name, c->type->name, c->type == &ddh_type_mass ? " or boom" : "");
+    }
+  }
+  /* component setup (derived constants, cross-checks; tanks fix their nodes) */
+  for (int i = 0; !st && i < m->ncomps; i++) {
+    ddh_comp *c = &m->comp[i];
+    if (c->type->setup) {
+      st = c->type->setup(m, c, err);
+    }
+  }
+  /* inertia hanging on each motor's shaft */
+  for (int i = 0; !st && i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    double j = 0.0, ratio = 1.0;
+    int shaft = -1;
+    if (c->type == &ddh_type_pump) {
+      j = c->u.pump.inertia;
+      shaft = c->u.pump.shaft;
+    } else if (c->type == &ddh_type_gearbox) {
+      m->comp[c->u.gearbox.input].u.pmsm.j_total += c->u.gearbox.inertia;
+      continue;
+    } else {
+      continue;
+    }
+    if (m->comp[shaft].type == &ddh_type_gearbox) {
+      ratio = m->comp[shaft].u.gearbox.ratio;
+      shaft = m->comp[shaft].u.gearbox.input;
+    }
+    m->comp[shaft].u.pmsm.j_total += j / (ratio * ratio);
+  }
+  /* nodes: connected, sized */
+  for (int i = 0; !st && i < m->nnodes; i++) {
+    const ddh_node *n = &m->node[i];
+    if (n->nports == 0) {
+      st = ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: node %s is dangling: no component port names it",
+                    m->path, n->line, n->name);
+    } else if (!n->fixed && isnan(n->volume)) {
+      st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"volume\" (in L)", m->path,
+                    n->line, n->name);
+    }
+  }
+  if (!st) {
+    st = scenario_tables(s, m, err);
+  }
+  if (!st) {
+    st = layout(m, err);
+  }
+  if (!st) {
+    st = initial_pressures(m, err);
+  }
+  if (!st) {
+    for (int i = 0; i < m->nnodes; i++) {
+      if (m->node[i].x >= 0) {
+        m->x0[m->node[i].x] = m->node[i].p0;
+      }
+    }
+  }
+  if (st) {
+    ddh_model_free(m);
+    return st;
+  }
+  *out = m;
+  return DDH_OK;
+}
+
+ddh_status ddh_model_load(const char *path, const char *const *sets, int nsets, ddh_model **out,
+                          ddh_error *err) {
+  ddh_spec *s = NULL;
+  ddh_status st = ddh_spec_load(path, &s, err);
+  for (int i = 0; !st && i < nsets; i++) {
+    st = ddh_spec_set(s, sets[i], err);
+  }
+  if (!st) {
+    st = ddh_model_compile(s, out, err);
+  }
+  ddh_spec_free(s);
+  return st;
+}
+
+/* ---------- introspection ---------- */
+int ddh_model_node_count(const ddh_model *m) { return m->nnodes; }
+const char *ddh_model_node_name(const ddh_model *m, int i) {
+  return i >= 0 && i < m->nnodes ? m->node[i].name : NULL;
+}
+int ddh_model_component_count(const ddh_model *m) { return m->ncomps; }
+const char *ddh_model_component_name(const ddh_model *m, int i) {
+  return i >= 0 && i < m->ncomps ? m->comp[i].name : NULL;
+}
+const char *ddh_model_component_type(const ddh_model *m, int i) {
+  return i >= 0 && i < m->ncomps ? m->comp[i].type->name : NULL;
+}
+int ddh_model_component_index(const ddh_model *m, const char *name) {
+  for (int i = 0; i < m->ncomps; i++) {
+    if (strcmp(m->comp[i].name, name) == 0) {
+      return i;
+    }
+  }
+  return -1;
+}
+double ddh_model_duration(const ddh_model *m) { return m->scen.duration; }
+int ddh_model_state_count(const ddh_model *m) { return m->nx; }
+
+static bool lookup(const ddh_param *tab, int n, const void *base, const char *key, double *v) {
+  for (int i = 0; i < n; i++) {
+    if (tab[i].kind == P_REAL && strcmp(tab[i].name, key) == 0) {
+      *v = *(const double *)((const char *)base + tab[i].off);
+      return true;
+    }
+  }
+  return false;
+}
+
+ddh_status ddh_model_param(const ddh_model *m, const char *key, double *value) {
+  const char *dot = key ? strchr(key, '.') : NULL;
+  if (!m || !dot || !value) {
+    return DDH_ERR_ARG;
+  }
+  char owner[DDH_NAME_MAX];
+  size_t n = (size_t)(dot - key);
+  if (n >= sizeof owner) {
+    return DDH_ERR_KEY;
+  }
+  memcpy(owner, key, n);
+  owner[n] = 0;
+  const char *k = dot + 1;
+  bool ok = false;
+  if (strcmp(owner, "fluid") == 0) {
+    ok = lookup(ddh_fluid_params, ddh_fluid_nparams, &m->fluid, k, value);
+  } else if (strcmp(owner, "environment") == 0) {
+    ok = lookup(ddh_env_params, ddh_env_nparams, &m->env, k, value);
+  } else if (strcmp(owner, "solver") == 0) {
+    ok = lookup(ddh_solver_params, ddh_solver_nparams, &m->solver, k, value);
+  } else if (strcmp(owner, "scenario") == 0) {
+    ok = lookup(ddh_scenario_params, ddh_scenario_nparams, &m->scen, k, value);
+  } else {
+    for (int i = 0; i < m->nnodes && !ok; i++) {
+      if (strcmp(m->node[i].name, owner) == 0) {
+        ok = lookup(ddh_node_params, ddh_node_nparams, &m->node[i], k, value);
+      }
+    }
+    int ci = ddh_model_component_index(m, owner);
+    if (!ok && ci >= 0) {
+      ok = lookup(m->comp[ci].type->par, m->comp[ci].type->npar, &m->comp[ci].u, k, value);
+    }
+  }
+  return ok ? DDH_OK : DDH_ERR_KEY;
+}
+
+/* ---------- the parameter tables, for ddh params and the docs ---------- */
+typedef struct section {
+  const char *name, *summary;
+  const ddh_param *par;
+  const int *n;
+} section;
+static const section sections[] = {
+    {"fluid", "hydraulic fluid with entrained air (section fluid:)", ddh_fluid_params,
+     &ddh_fluid_nparams},
+    {"environment", "gravity and ambient pressure (section environment:)", ddh_env_params,
+     &ddh_env_nparams},
+    {"solver", "integrator settings (section solver:)", ddh_solver_params, &ddh_solver_nparams},
+    {"scenario", "duration, output interval and reference tables (section scenario:)",
+     ddh_scenario_params, &ddh_scenario_nparams},
+    {"node", "hydraulic node: a lumped volume with a pressure state (under nodes:)",
+     ddh_node_params, &ddh_node_nparams},
+};
+#define NSECTIONS ((int)(sizeof sections / sizeof sections[0]))
+
+static bool type_table(int t, const ddh_param **par, int *n, const char **name,
+                       const char **summary) {
+  if (t < 0) {
+    return false;
+  }
+  if (t < NSECTIONS) {
+    *par = sections[t].par;
+    *n = *sections[t].n;
+    *name = sections[t].name;
+    *summary = sections[t].summary;
+    return true;
+  }
+  t -= NSECTIONS;
+  if (t >= ddh_nctypes) {
+    return false;
+  }
+  *par = ddh_ctypes[t]->par;
+  *n = ddh_ctypes[t]->npar;
+  *name = ddh_ctypes[t]->name;
+  *summary = ddh_ctypes[t]->summary;
+  return true;
+}
+
+const char *ddh_type_name(int i) {
+  const ddh_param *p;
+  int n;
+  const char *name, *sum;
+  return type_table(i, &p, &n, &name, &sum) ? name : NULL;
+}
+const char *ddh_type_summary(int i) {
+  const ddh_param *p;
+  int n;
+  const char *name, *sum;
+  return type_table(i, &p, &n, &name, &sum) ? sum : NULL;
+}
+int ddh_type_index(const char *name) {
+  for (int i = 0; ddh_type_name(i); i++) {
+    if (strcmp(ddh_type_name(i), name) == 0) {
+      return i;
+    }
+  }
+  return -1;
+}
+int ddh_type_param_count(int t) {
+  const ddh_param *p;
+  int n;
+  const char *name, *sum;
+  return type_table(t, &p, &n, &name, &sum) ? n : 0;
+}
+ddh_status ddh_type_param(int t, int i, ddh_param_info *info) {
+  const ddh_param *p;
+  int n;
+  const char *name, *sum;
+  if (!info || !type_table(t, &p, &n, &name, &sum) || i < 0 || i >= n) {
+    return DDH_ERR_ARG;
+  }
+  static const char *const kinds[] = {"value", "node", "shaft", "load", "table"};
+  const ddh_param *q = &p[i];
+  info->name = q->name;
+  info->kind = kinds[q->kind];
+  info->si_unit = q->si;
+  info->unit = q->shown;
+  info->def = q->def;
+  info->min = q->lo;
+  info->max = q->hi;
+  info->min_open = (q->flags & PF_LOX) != 0;
+  info->max_open = (q->flags & PF_HIX) != 0;
+  info->required = (q->flags & PF_REQ) != 0;
+  info->doc = q->doc;
+  return DDH_OK;
+}
+
+ddh_status ddh_type_params_shown(int t, double *def, double *lo, double *hi, int n) {
+  const ddh_param *p;
+  int np;
+  const char *name, *sum;
+  if (!type_table(t, &p, &np, &name, &sum) || n != np) {
+    return DDH_ERR_ARG;
+  }
+  ddh_units *u = NULL;
+  ddh_status st = ddh_units_create(&u, NULL);
+  if (st) {
+    return st;
+  }
+  for (int i = 0; i < n; i++) {
+    double *dst[3] = {&def[i], &lo[i], &hi[i]};
+    double src[3] = {p[i].def, p[i].lo, p[i].hi};
+    for (int k = 0; k < 3; k++) {
+      if (!ddh_units_from_si(u, src[k], p[i].si, p[i].shown, dst[k])) {
+        *dst[k] = src[k];
+      }
+    }
+  }
+  ddh_units_free(u);
+  return DDH_OK;
+}

@@ -1,0 +1,507 @@
+/* spec.c - the model file as parsed text: sections, nodes and components, each a list of
+ * key -> scalar or 2-column table, with the file:line of every entry. libfyaml reads the
+ * YAML; nothing here knows about units or physics (compile.c does). */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <libfyaml.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const sec_names[SEC_COUNT] = {"fluid", "environment", "solver", "scenario"};
+
+static char *dupn(const char *s, size_t n) {
+  char *d = malloc(n + 1);
+  if (d) {
+    memcpy(d, s, n);
+    d[n] = 0;
+  }
+  return d;
+}
+
+static void entry_free(spec_entry *e) {
+  free(e->key);
+  free(e->text);
+  for (int i = 0; i < 2 * e->nrows; i++) {
+    free(e->cells[i]);
+  }
+  free(e->cells);
+  memset(e, 0, sizeof *e);
+}
+
+static void block_free(spec_block *b) {
+  for (int i = 0; i < b->n; i++) {
+    entry_free(&b->e[i]);
+  }
+  free(b->e);
+  free(b->name);
+  memset(b, 0, sizeof *b);
+}
+
+void ddh_spec_free(ddh_spec *s) {
+  if (!s) {
+    return;
+  }
+  for (int i = 0; i < SEC_COUNT; i++) {
+    block_free(&s->sec[i]);
+  }
+  for (int i = 0; i < s->nnodes; i++) {
+    block_free(&s->nodes[i]);
+  }
+  for (int i = 0; i < s->ncomps; i++) {
+    block_free(&s->comps[i]);
+  }
+  free(s->nodes);
+  free(s->comps);
+  for (int i = 0; i < s->norigins; i++) {
+    free(s->origins[i]);
+  }
+  free(s->origins);
+  ddh_units_free(s->units);
+  free(s->path);
+  free(s);
+}
+
+const spec_entry *ddh_spec_find(const spec_block *b, const char *key) {
+  for (int i = 0; i < b->n; i++) {
+    if (strcmp(b->e[i].key, key) == 0) {
+      return &b->e[i];
+    }
+  }
+  return NULL;
+}
+
+static int node_line(struct fy_node *n) {
+  struct fy_token *t = fy_node_get_scalar_token(n);
+  if (!t) {
+    return 0;
+  }
+  const struct fy_mark *mk = fy_token_start_mark(t);
+  return mk ? mk->line + 1 : 0;
+}
+
+static char *scalar_dup(struct fy_node *n) {
+  size_t len = 0;
+  const char *s = fy_node_get_scalar(n, &len);
+  return s ? dupn(s, len) : NULL;
+}
+
+/* A key's value: a scalar, or a sequence of [time, value] pairs. */
+static ddh_status read_value(struct fy_node *v, spec_entry *e, const char *origin,
+                             ddh_error *err) {
+  if (!v || fy_node_get_type(v) == FYNT_SCALAR) {
+    e->text = v ? scalar_dup(v) : dupn("", 0);
+    return e->text ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  if (fy_node_get_type(v) != FYNT_SEQUENCE) {
+    return ddh_fail(err, DDH_ERR_SYNTAX,
+                    "%s:%d: %s: expected a value or a table [[time, value], ...], got a mapping",
+                    origin, e->line, e->key);
+  }
+  int n = fy_node_sequence_item_count(v);
+  e->cells = calloc((size_t)(2 * (n > 0 ? n : 1)), sizeof(char *));
+  if (!e->cells) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  void *it = NULL;
+  struct fy_node *row;
+  while ((row = fy_node_sequence_iterate(v, &it)) != NULL) {
+    if (fy_node_get_type(row) != FYNT_SEQUENCE || fy_node_sequence_item_count(row) != 2) {
+      return ddh_fail(err, DDH_ERR_SYNTAX,
+                      "%s:%d: %s: row %d of the table must be a pair [time, value]", origin,
+                      e->line, e->key, e->nrows + 1);
+    }
+    void *it2 = NULL;
+    for (int k = 0; k < 2; k++) {
+      struct fy_node *cell = fy_node_sequence_iterate(row, &it2);
+      if (fy_node_get_type(cell) != FYNT_SCALAR) {
+        return ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: %s: row %d: cells must be values",
+                        origin, e->line, e->key, e->nrows + 1);
+      }
+      e->cells[2 * e->nrows + k] = scalar_dup(cell);
+      if (!e->cells[2 * e->nrows + k]) {
+        return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      }
+    }
+    e->nrows++;
+  }
+  return DDH_OK;
+}
+
+static spec_entry *block_add(spec_block *b, const char *key, int line, const char *origin) {
+  if (b->n == b->cap) {
+    int cap = b->cap ? 2 * b->cap : 8;
+    spec_entry *e = realloc(b->e, (size_t)cap * sizeof *e);
+    if (!e) {
+      return NULL;
+    }
+    b->e = e;
+    b->cap = cap;
+  }
+  spec_entry *e = &b->e[b->n];
+  memset(e, 0, sizeof *e);
+  e->key = dupn(key, strlen(key));
+  if (!e->key) {
+    return NULL;
+  }
+  e->line = line;
+  e->origin = origin;
+  b->n++;
+  return e;
+}
+
+/* Fill block b from a YAML mapping. */
+static ddh_status read_block(struct fy_node *map, spec_block *b, const char *what,
+                             const char *origin, ddh_error *err) {
+  if (fy_node_get_type(map) != FYNT_MAPPING) {
+    return ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: %s must be a mapping of key: value", origin,
+                    b->line, what);
+  }
+  void *it = NULL;
+  struct fy_node_pair *pair;
+  while ((pair = fy_node_mapping_iterate(map, &it)) != NULL) {
+    struct fy_node *k = fy_node_pair_key(pair);
+    char *key = k ? scalar_dup(k) : NULL;
+    if (!key) {
+      return ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: %s: keys must be plain names", origin,
+                      b->line, what);
+    }
+    int line = node_line(k);
+    if (ddh_spec_find(b, key)) {
+      ddh_status s = ddh_fail(err, DDH_ERR_KEY, "%s:%d: %s.%s is given twice", origin, line,
+                              what, key);
+      free(key);
+      return s;
+    }
+    spec_entry *e = block_add(b, key, line, origin);
+    free(key);
+    if (!e) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    ddh_status s = read_value(fy_node_pair_value(pair), e, origin, err);
+    if (s) {
+      return s;
+    }
+  }
+  return DDH_OK;
+}
+
+static ddh_status read_list(struct fy_node *map, spec_block **list, int *n, int *cap,
+                            const char *what, const char *origin, int line, ddh_error *err) {
+  if (fy_node_get_type(map) != FYNT_MAPPING) {
+    return ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: %s must be a mapping of name: {...}", origin,
+                    line, what);
+  }
+  void *it = NULL;
+  struct fy_node_pair *pair;
+  while ((pair = fy_node_mapping_iterate(map, &it)) != NULL) {
+    struct fy_node *k = fy_node_pair_key(pair);
+    char *name = k ? scalar_dup(k) : NULL;
+    if (!name) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    int kl = node_line(k);
+    size_t len = strlen(name);
+    bool ok = len > 0 && len < DDH_NAME_MAX;
+    for (size_t i = 0; ok && i < len; i++) {
+      char ch = name[i];
+      ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || ch == '_' || ch == '-' ||
+           (i > 0 && ch >= '0' && ch <= '9');
+    }
+    for (int i = 0; ok && i < *n; i++) {
+      ok = strcmp((*list)[i].name, name) != 0;
+    }
+    if (!ok) {
+      ddh_status s = ddh_fail(err, DDH_ERR_KEY,
+                              "%s:%d: %s name \"%s\" is a duplicate or not a name (letters, digits, "
+                              "'_' or '-', at most %d characters, not starting with a digit)",
+                              origin, kl, what, name, DDH_NAME_MAX - 1);
+      free(name);
+      return s;
+    }
+    if (*n == *cap) {
+      int nc = *cap ? 2 * *cap : 8;
+      spec_block *nb = realloc(*list, (size_t)nc * sizeof *nb);
+      if (!nb) {
+        free(name);
+        return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      }
+      *list = nb;
+      *cap = nc;
+    }
+    spec_block *b = &(*list)[*n];
+    memset(b, 0, sizeof *b);
+    b->name = name;
+    b->line = kl;
+    b->origin = origin;
+    (*n)++;
+    char where[DDH_NAME_MAX + 16];
+    snprintf(where, sizeof where, "%s", name);
+    ddh_status s = read_block(fy_node_pair_value(pair), b, where, origin, err);
+    if (s) {
+      return s;
+    }
+  }
+  return DDH_OK;
+}
+
+static void quiet_output(struct fy_diag *diag, void *user, const char *buf, size_t len) {
+  (void)diag;
+  (void)user;
+  (void)buf;
+  (void)len;
+}
+
+static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_error *err) {
+  *out = NULL;
+  ddh_spec *s = calloc(1, sizeof *s);
+  if (!s) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  s->path = dupn(path, strlen(path));
+  if (!s->path) {
+    ddh_spec_free(s);
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  ddh_status st = ddh_units_create(&s->units, err);
+  if (st) {
+    ddh_spec_free(s);
+    return st;
+  }
+  struct fy_diag_cfg dcfg;
+  fy_diag_cfg_default(&dcfg);
+  dcfg.fp = NULL;
+  dcfg.output_fn = quiet_output;
+  dcfg.colorize = false;
+  struct fy_diag *diag = fy_diag_create(&dcfg);
+  if (!diag) {
+    ddh_spec_free(s);
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  fy_diag_set_collect_errors(diag, true);
+  struct fy_parse_cfg cfg = {.search_path = "", .flags = FYPCF_QUIET, .diag = diag};
+  struct fy_document *doc = text ? fy_document_build_from_string(&cfg, text, FY_NT)
+                                 : fy_document_build_from_file(&cfg, path);
+  if (!doc) {
+    void *it = NULL;
+    struct fy_diag_error *de = fy_diag_errors_iterate(diag, &it);
+    FILE *probe = text ? NULL : fopen(path, "r");
+    if (!text && !probe) {
+      st = ddh_fail(err, DDH_ERR_IO, "%s: cannot open the model file", path);
+    } else if (de) {
+      st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d:%d: YAML syntax: %s", path, de->line + 1,
+                    de->column + 1, de->msg ? de->msg : "invalid");
+    } else {
+      st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: not a valid YAML document", path);
+    }
+    if (probe) {
+      fclose(probe);
+    }
+    fy_diag_unref(diag);
+    ddh_spec_free(s);
+    return st;
+  }
+  struct fy_node *root = fy_document_root(doc);
+  if (!root || fy_node_get_type(root) != FYNT_MAPPING) {
+    st = ddh_fail(err, DDH_ERR_SYNTAX,
+                  "%s:1: a model file is a mapping with nodes:, components: and scenario:", path);
+    goto done;
+  }
+  void *it = NULL;
+  struct fy_node_pair *pair;
+  while ((pair = fy_node_mapping_iterate(root, &it)) != NULL) {
+    struct fy_node *k = fy_node_pair_key(pair);
+    struct fy_node *v = fy_node_pair_value(pair);
+    char *key = k ? scalar_dup(k) : NULL;
+    int line = k ? node_line(k) : 0;
+    if (!key) {
+      st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: top-level keys must be names", path);
+      goto done;
+    }
+    if (!v) {
+      st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: %s is empty", path, line, key);
+      free(key);
+      goto done;
+    }
+    int sec = -1;
+    for (int i = 0; i < SEC_COUNT; i++) {
+      if (strcmp(key, sec_names[i]) == 0) {
+        sec = i;
+      }
+    }
+    if (sec >= 0) {
+      s->sec[sec].name = key;
+      s->sec[sec].line = line;
+      s->sec[sec].origin = s->path;
+      st = read_block(v, &s->sec[sec], sec_names[sec], s->path, err);
+    } else if (strcmp(key, "nodes") == 0) {
+      st = read_list(v, &s->nodes, &s->nnodes, &s->capnodes, "node", s->path, line, err);
+      free(key);
+    } else if (strcmp(key, "components") == 0) {
+      st = read_list(v, &s->comps, &s->ncomps, &s->capcomps, "component", s->path, line, err);
+      free(key);
+    } else if (strcmp(key, "name") == 0 || strcmp(key, "description") == 0) {
+      free(key); /* free-text keys */
+    } else {
+      st = ddh_fail(err, DDH_ERR_KEY,
+                    "%s:%d: unknown top-level key \"%s\" (allowed: name, description, fluid, "
+                    "environment, solver, nodes, components, scenario)",
+                    path, line, key);
+      free(key);
+    }
+    if (st) {
+      goto done;
+    }
+  }
+  /* node names and component names share one namespace, for --set */
+  for (int i = 0; i < s->nnodes; i++) {
+    for (int j = 0; j < s->ncomps; j++) {
+      if (strcmp(s->nodes[i].name, s->comps[j].name) == 0) {
+        st = ddh_fail(err, DDH_ERR_KEY,
+                      "%s:%d: \"%s\" names both a node and a component; names must be unique",
+                      path, s->comps[j].line, s->comps[j].name);
+        goto done;
+      }
+    }
+  }
+done:
+  fy_document_destroy(doc);
+  fy_diag_unref(diag);
+  if (st) {
+    ddh_spec_free(s);
+    return st;
+  }
+  *out = s;
+  return DDH_OK;
+}
+
+ddh_status ddh_spec_load(const char *path, ddh_spec **out, ddh_error *err) {
+  if (!path || !out) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_spec_load: path and out are required");
+  }
+  return build(NULL, path, out, err);
+}
+
+ddh_status ddh_spec_load_string(const char *text, const char *name, ddh_spec **out,
+                                ddh_error *err) {
+  if (!text || !out) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_spec_load_string: text and out are required");
+  }
+  return build(text, name ? name : "<string>", out, err);
+}
+
+/* "a.b=value": set key b of section/node/component a. The value may be a YAML table. */
+ddh_status ddh_spec_set(ddh_spec *s, const char *assign, ddh_error *err) {
+  if (!s || !assign) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_spec_set: spec and assignment are required");
+  }
+  const char *eq = strchr(assign, '=');
+  const char *dot = strchr(assign, '.');
+  if (!eq || !dot || dot > eq || dot == assign || eq == dot + 1) {
+    return ddh_fail(err, DDH_ERR_ARG,
+                    "--set %s: expected NAME.KEY=VALUE, e.g. payload.mass=200kg", assign);
+  }
+  char **no = realloc(s->origins, (size_t)(s->norigins + 1) * sizeof *no);
+  if (!no) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  s->origins = no;
+  size_t ol = strlen(assign) + 8;
+  char *origin = malloc(ol);
+  if (!origin) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  snprintf(origin, ol, "--set %s", assign);
+  s->origins[s->norigins++] = origin;
+
+  char owner[DDH_NAME_MAX];
+  size_t on = (size_t)(dot - assign);
+  if (on >= sizeof owner) {
+    return ddh_fail(err, DDH_ERR_KEY, "%s: name too long", origin);
+  }
+  memcpy(owner, assign, on);
+  owner[on] = 0;
+  char key[128];
+  size_t kn = (size_t)(eq - dot - 1);
+  if (kn >= sizeof key) {
+    return ddh_fail(err, DDH_ERR_KEY, "%s: key too long", origin);
+  }
+  memcpy(key, dot + 1, kn);
+  key[kn] = 0;
+  const char *value = eq + 1;
+
+  spec_block *b = NULL;
+  for (int i = 0; i < SEC_COUNT && !b; i++) {
+    if (strcmp(owner, sec_names[i]) == 0) {
+      b = &s->sec[i];
+      if (!b->name) {
+        b->name = dupn(owner, strlen(owner));
+        b->origin = origin;
+      }
+    }
+  }
+  for (int i = 0; i < s->nnodes && !b; i++) {
+    if (strcmp(owner, s->nodes[i].name) == 0) {
+      b = &s->nodes[i];
+    }
+  }
+  for (int i = 0; i < s->ncomps && !b; i++) {
+    if (strcmp(owner, s->comps[i].name) == 0) {
+      b = &s->comps[i];
+    }
+  }
+  if (!b) {
+    return ddh_fail(err, DDH_ERR_KEY,
+                    "%s: no node, component or section named \"%s\" in %s", origin, owner,
+                    s->path);
+  }
+  /* replace an existing entry, or add one */
+  spec_entry *e = NULL;
+  for (int i = 0; i < b->n; i++) {
+    if (strcmp(b->e[i].key, key) == 0) {
+      e = &b->e[i];
+      entry_free(e);
+      e->key = dupn(key, kn);
+      if (!e->key) {
+        return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      }
+    }
+  }
+  if (!e) {
+    e = block_add(b, key, 0, origin);
+    if (!e) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+  }
+  e->line = 0;
+  e->origin = origin;
+  while (*value == ' ') {
+    value++;
+  }
+  if (*value != '[') {
+    e->text = dupn(value, strlen(value));
+    return e->text ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  /* a table: parse it as YAML */
+  struct fy_diag_cfg dcfg;
+  fy_diag_cfg_default(&dcfg);
+  dcfg.fp = NULL;
+  dcfg.output_fn = quiet_output;
+  struct fy_diag *diag = fy_diag_create(&dcfg);
+  if (!diag) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  struct fy_parse_cfg cfg = {.search_path = "", .flags = FYPCF_QUIET, .diag = diag};
+  struct fy_document *doc = fy_document_build_from_string(&cfg, value, FY_NT);
+  ddh_status st;
+  if (!doc || !fy_document_root(doc)) {
+    st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: the table is not valid YAML", origin);
+  } else {
+    st = read_value(fy_document_root(doc), e, origin, err);
+  }
+  if (doc) {
+    fy_document_destroy(doc);
+  }
+  fy_diag_unref(diag);
+  return st;
+}

@@ -1,0 +1,68 @@
+/* rhs.c - one evaluation of the network: node properties, the components' kinematics,
+ * flows, forces and torques in evaluation order, then the node pressure equations
+ *   dp/dt = (sum(mdot) - rho dV_ch/dt) / (V d(rho)/dp + rho (C_acc + V_line/K_wall))
+ * and the components that need dp/dt (accumulator flows, tank balances). No allocation. */
+#include "internal.h"
+
+#include <string.h>
+
+int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, double *dx) {
+  const int nn = m->nnodes, nc = m->ncomps;
+  w->t = t;
+  for (int i = 0; i < nn; i++) {
+    const ddh_node *n = &m->node[i];
+    double p = n->fixed ? n->p_fixed : x[n->x];
+    if (!(p > 0.0) || !isfinite(p)) {
+      return 1; /* outside the fluid model's domain: ask for a smaller step */
+    }
+    w->p[i] = p;
+    ddh_fluid_props(&m->fluid, p, &w->rho[i], &w->drho[i]);
+    w->mdot[i] = 0.0;
+    w->qvol[i] = 0.0;
+    w->dvdt[i] = 0.0;
+    w->cacc[i] = 0.0;
+    w->vsp[i] = n->fixed ? 0.0
+                         : n->volume * (isnan(n->wall_modulus)
+                                            ? 1.0
+                                            : 1.0 + (p - m->fluid.ref_pressure) / n->wall_modulus);
+    w->pdot[i] = 0.0;
+  }
+  memset(w->tq, 0, (size_t)nc * sizeof *w->tq);
+  /* kinematics first: motors before the gearboxes they drive (reverse order) */
+  for (int k = nc - 1; k >= 0; k--) {
+    const ddh_comp *c = &m->comp[m->order[k]];
+    if (c->type->pre) {
+      c->type->pre(m, c, x, w);
+    }
+  }
+  for (int k = 0; k < nc; k++) {
+    const ddh_comp *c = &m->comp[m->order[k]];
+    if (c->type->eval) {
+      c->type->eval(m, c, t, x, dx, w);
+    }
+  }
+  for (int i = 0; i < nn; i++) {
+    const ddh_node *n = &m->node[i];
+    if (n->fixed) {
+      continue;
+    }
+    double cwall = isnan(n->wall_modulus) ? 0.0 : n->volume / n->wall_modulus;
+    double denom = w->drho[i] * w->vsp[i] + w->rho[i] * (w->cacc[i] + cwall);
+    double pd = (w->mdot[i] - w->rho[i] * w->dvdt[i]) / denom;
+    w->pdot[i] = pd;
+    dx[n->x] = pd;
+    w->qd[n->q] = w->p[i] * (w->qvol[i] - w->dvdt[i] - w->cacc[i] * pd);
+  }
+  for (int k = 0; k < nc; k++) {
+    const ddh_comp *c = &m->comp[m->order[k]];
+    if (c->type->post) {
+      c->type->post(m, c, x, w);
+    }
+  }
+  for (int i = 0; i < m->nx; i++) {
+    if (!isfinite(dx[i])) {
+      return 1;
+    }
+  }
+  return 0;
+}

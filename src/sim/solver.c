@@ -1,0 +1,554 @@
+/* solver.c - the simulation data and the CVODES driver: BDF with a dense direct linear
+ * solver and difference-quotient Jacobian, vector absolute tolerances from the nominal
+ * magnitude of each state, stop times at every scenario breakpoint (then re-initialized,
+ * as the reference has a kink there), root functions for the end stops, and the energy
+ * ledger integrated as quadratures (without error control). */
+#define _POSIX_C_SOURCE 200809L
+#include "sim/data.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
+  ddh_data *d = ud;
+  d->w.qd = d->qds;
+  return ddh_rhs_eval(d->m, &d->w, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+static int f_quad(sunrealtype t, N_Vector y, N_Vector yqdot, void *ud) {
+  ddh_data *d = ud;
+  d->w.qd = N_VGetArrayPointer(yqdot);
+  int r = ddh_rhs_eval(d->m, &d->w, t, N_VGetArrayPointer(y), d->dx);
+  d->w.qd = d->qds;
+  return r;
+}
+
+static int f_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *ud) {
+  (void)t;
+  ddh_data *d = ud;
+  const ddh_model *m = d->m;
+  const double *x = N_VGetArrayPointer(y);
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    if (c->type->roots) {
+      c->type->roots(m, c, x, g + c->r);
+    }
+  }
+  return 0;
+}
+
+static void err_handler(int code, const char *module, const char *function, char *msg,
+                        void *ud) {
+  ddh_data *d = ud;
+  snprintf(d->cverr, sizeof d->cverr, "%s %s (%d): %s", module, function, code, msg);
+}
+
+void ddh_data_free(ddh_data *d) {
+  if (!d) {
+    return;
+  }
+  if (d->cv) {
+    CVodeFree(&d->cv);
+  }
+  if (d->LS) {
+    SUNLinSolFree(d->LS);
+  }
+  if (d->A) {
+    SUNMatDestroy(d->A);
+  }
+  if (d->y) {
+    N_VDestroy(d->y);
+  }
+  if (d->yq) {
+    N_VDestroy(d->yq);
+  }
+  if (d->atol) {
+    N_VDestroy(d->atol);
+  }
+  if (d->ytmp) {
+    N_VDestroy(d->ytmp);
+  }
+  if (d->ctx) {
+    SUNContext_Free(&d->ctx);
+  }
+  free(d);
+}
+
+ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
+  if (!m || !out) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_data_create: model and out are required");
+  }
+  *out = NULL;
+  size_t nx = (size_t)m->nx, nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
+  size_t ndoubles = 3 * nx + 2 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
+                    + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 2 * nc;  /* work */
+  ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
+  if (!d) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  d->m = m;
+  double *p = (double *)(d + 1);
+#define TAKE(field, n) \
+  do {                 \
+    field = p;         \
+    p += (n);          \
+  } while (0)
+  TAKE(d->x, nx);
+  TAKE(d->xs, nx);
+  TAKE(d->dx, nx);
+  TAKE(d->xq, nq + 1);
+  TAKE(d->qds, nq);
+  TAKE(d->yout, (size_t)m->nyall);
+  TAKE(d->e0, nc);
+  TAKE(d->pmin, nn);
+  TAKE(d->pmax, nn);
+  TAKE(d->cav, nn);
+  ddh_work *w = &d->w;
+  TAKE(w->p, nn);
+  TAKE(w->rho, nn);
+  TAKE(w->drho, nn);
+  TAKE(w->mdot, nn);
+  TAKE(w->qvol, nn);
+  TAKE(w->dvdt, nn);
+  TAKE(w->cacc, nn);
+  TAKE(w->vsp, nn);
+  TAKE(w->pdot, nn);
+  p += nn; /* spare */
+  TAKE(w->w, nc);
+  TAKE(w->tq, nc);
+  TAKE(w->lm, nc);
+  TAKE(w->ldm, nc);
+  TAKE(w->lf, nc);
+  p += nc; /* spare */
+  TAKE(w->sc, (size_t)m->ns);
+  TAKE(w->in_speed, nc);
+  TAKE(w->in_torque, nc);
+#undef TAKE
+  w->qd = d->qds;
+  for (size_t i = 0; i < nc; i++) {
+    w->in_speed[i] = NAN;
+    w->in_torque[i] = NAN;
+  }
+  ddh_status st = DDH_OK;
+  if (SUNContext_Create(NULL, &d->ctx)) {
+    st = ddh_fail(err, DDH_ERR_NOMEM, "cannot create the SUNDIALS context");
+    goto fail;
+  }
+  d->y = N_VMake_Serial((sunindextype)nx, d->x, d->ctx);
+  d->yq = N_VMake_Serial((sunindextype)(nq > 0 ? nq : 1), d->xq, d->ctx);
+  d->atol = N_VNew_Serial((sunindextype)nx, d->ctx);
+  d->ytmp = N_VMake_Serial((sunindextype)nx, d->xs, d->ctx);
+  d->A = d->y ? SUNDenseMatrix((sunindextype)nx, (sunindextype)nx, d->ctx) : NULL;
+  d->LS = d->A ? SUNLinSol_Dense(d->y, d->A, d->ctx) : NULL;
+  d->cv = CVodeCreate(CV_BDF, d->ctx);
+  if (!d->y || !d->yq || !d->atol || !d->ytmp || !d->A || !d->LS || !d->cv) {
+    st = ddh_fail(err, DDH_ERR_NOMEM, "cannot allocate the integrator");
+    goto fail;
+  }
+  memcpy(d->x, m->x0, nx * sizeof(double));
+  if (CVodeInit(d->cv, f_rhs, 0.0, d->y) || CVodeSetUserData(d->cv, d) ||
+      CVodeSetErrHandlerFn(d->cv, err_handler, d) || CVodeSetLinearSolver(d->cv, d->LS, d->A) ||
+      CVodeQuadInit(d->cv, f_quad, d->yq) || CVodeSetMaxNumSteps(d->cv, 500000) ||
+      CVodeSetMaxHnilWarns(d->cv, -1) ||
+      (m->nr > 0 && CVodeRootInit(d->cv, m->nr, f_roots))) {
+    st = ddh_fail(err, DDH_ERR_SOLVER, "cannot set up CVODES: %s", d->cverr);
+    goto fail;
+  }
+  *out = d;
+  return DDH_OK;
+fail:
+  ddh_data_free(d);
+  return st;
+}
+
+static void add_counters(ddh_data *d) {
+  long v;
+  if (CVodeGetNumSteps(d->cv, &v) == CV_SUCCESS) {
+    d->acc.steps += v;
+  }
+  if (CVodeGetNumRhsEvals(d->cv, &v) == CV_SUCCESS) {
+    d->acc.rhs_evals += v;
+  }
+  if (CVodeGetNumJacEvals(d->cv, &v) == CV_SUCCESS) {
+    d->acc.jac_evals += v;
+  }
+  if (CVodeGetNumLinRhsEvals(d->cv, &v) == CV_SUCCESS) {
+    d->acc.lin_rhs_evals += v;
+  }
+  if (CVodeGetNumErrTestFails(d->cv, &v) == CV_SUCCESS) {
+    d->acc.err_test_fails += v;
+  }
+  if (CVodeGetNumNonlinSolvConvFails(d->cv, &v) == CV_SUCCESS) {
+    d->acc.nonlin_fails += v;
+  }
+}
+
+ddh_status ddh_solver_stats_get(const ddh_data *d, ddh_solver_stats *s) {
+  if (!d || !s) {
+    return DDH_ERR_ARG;
+  }
+  ddh_data tmp = *d;
+  memset(&tmp.acc, 0, sizeof tmp.acc);
+  add_counters(&tmp);
+  *s = d->acc;
+  s->steps += tmp.acc.steps;
+  s->rhs_evals += tmp.acc.rhs_evals;
+  s->jac_evals += tmp.acc.jac_evals;
+  s->lin_rhs_evals += tmp.acc.lin_rhs_evals;
+  s->err_test_fails += tmp.acc.err_test_fails;
+  s->nonlin_fails += tmp.acc.nonlin_fails;
+  return DDH_OK;
+}
+
+/* outputs at (t, x): node pressures, then every component's channels */
+static ddh_status outputs_at(ddh_data *d, double t, const double *x, double *y) {
+  const ddh_model *m = d->m;
+  if (ddh_rhs_eval(m, &d->w, t, x, d->dx)) {
+    return DDH_ERR_SOLVER;
+  }
+  for (int i = 0; i < m->nnodes; i++) {
+    y[i] = d->w.p[i];
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    if (c->type->out) {
+      c->type->out(m, c, x, &d->w, y + c->y);
+    }
+  }
+  return DDH_OK;
+}
+
+ddh_status ddh_outputs(const ddh_model *m, ddh_data *d, double *y) {
+  if (!m || !d || !y || d->m != m) {
+    return DDH_ERR_ARG;
+  }
+  return outputs_at(d, d->t, d->x, y);
+}
+
+static double stored_of(ddh_data *d, int i) {
+  const ddh_comp *c = &d->m->comp[i];
+  return c->type->stored ? c->type->stored(d->m, c, d->x, &d->w) : 0.0;
+}
+
+double ddh_oil_mass(const ddh_model *m, ddh_data *d) {
+  if (ddh_rhs_eval(m, &d->w, d->t, d->x, d->dx)) {
+    return NAN;
+  }
+  double mass = 0.0;
+  for (int i = 0; i < m->nnodes; i++) {
+    if (!m->node[i].fixed) {
+      mass += d->w.rho[i] * d->w.vsp[i];
+    }
+  }
+  if (d->ready && m->nq > 0 && d->t > 0) {
+    double tq;
+    CVodeGetQuad(d->cv, &tq, d->yq);
+  }
+  for (int i = 0; i < m->nq; i++) {
+    if (m->qkind[i] == EQ_MASS) {
+      mass += d->xq[i];
+    }
+  }
+  return mass;
+}
+
+static void track(ddh_data *d, double t_prev, double t) {
+  const ddh_model *m = d->m;
+  for (int i = 0; i < m->nnodes; i++) {
+    double p = m->node[i].fixed ? m->node[i].p_fixed : d->x[m->node[i].x];
+    d->pmin[i] = p < d->pmin[i] ? p : d->pmin[i];
+    d->pmax[i] = p > d->pmax[i] ? p : d->pmax[i];
+    if (p < m->fluid.vapour_pressure) {
+      d->cav[i] += t - t_prev;
+    }
+  }
+}
+
+ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh_error *err) {
+  if (!m || !d || d->m != m) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_reset: the data were not created for this model");
+  }
+  ddh_run_opts def = {0};
+  if (!o) {
+    o = &def;
+  }
+  d->rtol = o->rtol > 0 ? o->rtol : m->solver.rtol;
+  d->every = o->every > 0 ? o->every : m->scen.output_interval;
+  d->t_end = o->t_end > 0 ? o->t_end : m->scen.duration;
+  d->max_step = o->max_step > 0 ? o->max_step : m->solver.max_step;
+  if (!(d->rtol >= 1e-14 && d->rtol <= 0.1)) {
+    return ddh_fail(err, DDH_ERR_RANGE, "rtol %g is out of range [1e-14, 0.1]", d->rtol);
+  }
+  memcpy(d->x, m->x0, (size_t)m->nx * sizeof(double));
+  memset(d->xq, 0, (size_t)(m->nq + 1) * sizeof(double));
+  /* start the drives in balance with their loads */
+  if (ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx)) {
+    return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model "
+                    "(a pressure is not positive)", m->path);
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    if (c->type->settle) {
+      c->type->settle(m, c, d->x, &d->w);
+    }
+  }
+  if (ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx)) {
+    return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model", m->path);
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    d->e0[i] = stored_of(d, i);
+  }
+  double *at = N_VGetArrayPointer(d->atol);
+  for (int i = 0; i < m->nx; i++) {
+    at[i] = d->rtol * m->xnom[i];
+  }
+  d->cverr[0] = 0;
+  if (CVodeReInit(d->cv, 0.0, d->y) || CVodeSVtolerances(d->cv, d->rtol, d->atol) ||
+      CVodeQuadReInit(d->cv, d->yq) || CVodeSetMaxStep(d->cv, d->max_step) ||
+      CVodeSetStopTime(d->cv, d->t_end)) {
+    return ddh_fail(err, DDH_ERR_SOLVER, "cannot initialize CVODES: %s", d->cverr);
+  }
+  memset(&d->acc, 0, sizeof d->acc);
+  d->t = 0.0;
+  d->next_k = 0;
+  d->next_break = 0;
+  for (int i = 0; i < m->nnodes; i++) {
+    d->pmin[i] = INFINITY;
+    d->pmax[i] = -INFINITY;
+    d->cav[i] = 0.0;
+  }
+  track(d, 0.0, 0.0);
+  d->ready = true;
+  d->mass0 = ddh_oil_mass(m, d);
+  return DDH_OK;
+}
+
+double ddh_time(const ddh_data *d) { return d->t; }
+
+static ddh_status deliver(ddh_data *d, double t_upto, ddh_error *err) {
+  const ddh_model *m = d->m;
+  while (d->fn) {
+    double ts = (double)d->next_k * d->every;
+    if (ts > t_upto * (1 + 1e-12) + 1e-12 || ts > d->t_end * (1 + 1e-12)) {
+      break;
+    }
+    if (ts < d->t) {
+      /* within the last step: CVODES's interpolating polynomial */
+      if (CVodeGetDky(d->cv, ts, 0, d->ytmp) != CV_SUCCESS) {
+        return ddh_fail(err, DDH_ERR_SOLVER, "interpolation failed at t = %g s: %s", ts,
+                        d->cverr);
+      }
+    } else {
+      memcpy(d->xs, d->x, (size_t)m->nx * sizeof(double));
+    }
+    if (outputs_at(d, ts, d->xs, d->yout)) {
+      return ddh_fail(err, DDH_ERR_SOLVER, "output evaluation failed at t = %g s", ts);
+    }
+    if (d->fn(d->user, ts, d->yout, m->nyall)) {
+      return ddh_fail(err, DDH_ERR_ABORTED, "stopped by the caller at t = %g s", ts);
+    }
+    d->next_k++;
+  }
+  return DDH_OK;
+}
+
+ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err) {
+  if (!m || !d || d->m != m || !d->ready) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_advance: call ddh_reset first");
+  }
+  if (t > d->t_end) {
+    t = d->t_end;
+  }
+  ddh_status st = deliver(d, d->t, err);
+  while (!st && d->t < t) {
+    while (d->next_break < m->nbreaks && m->breaks[d->next_break] <= d->t) {
+      d->next_break++;
+    }
+    double tstop = t;
+    bool at_break = false;
+    if (d->next_break < m->nbreaks && m->breaks[d->next_break] <= tstop) {
+      tstop = m->breaks[d->next_break];
+      at_break = true;
+    }
+    CVodeSetStopTime(d->cv, tstop);
+    double tret = d->t;
+    int flag = CVode(d->cv, tstop, d->y, &tret, CV_ONE_STEP);
+    if (flag < 0) {
+      return ddh_fail(err, DDH_ERR_SOLVER, "%s: integration failed at t = %.6g s: %s", m->path,
+                      d->t, d->cverr[0] ? d->cverr : "CVODES error");
+    }
+    double t_prev = d->t;
+    d->t = tret;
+    track(d, t_prev, tret);
+    st = deliver(d, tret, err);
+    if (flag == CV_ROOT_RETURN) {
+      d->acc.events++;
+    }
+    if (flag == CV_TSTOP_RETURN && at_break && tret >= tstop) {
+      /* the reference has a kink here: restart the multistep method */
+      CVodeGetQuad(d->cv, &tret, d->yq);
+      add_counters(d);
+      d->acc.reinits++;
+      if (CVodeReInit(d->cv, tret, d->y) || CVodeQuadReInit(d->cv, d->yq)) {
+        return ddh_fail(err, DDH_ERR_SOLVER, "re-initialization failed at t = %g s: %s", tret,
+                        d->cverr);
+      }
+      d->next_break++;
+    }
+  }
+  if (m->nq > 0 && d->t > 0) {
+    double tq;
+    CVodeGetQuad(d->cv, &tq, d->yq); /* keep the ledger current for the accessors */
+  }
+  return st;
+}
+
+ddh_status ddh_simulate(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh_sample_fn fn,
+                        void *user, ddh_error *err) {
+  double t0 = now_s();
+  ddh_status st = ddh_reset(m, d, o, err);
+  if (st) {
+    return st;
+  }
+  d->fn = fn;
+  d->user = user;
+  st = ddh_advance(m, d, d->t_end, err);
+  d->fn = NULL;
+  d->user = NULL;
+  d->acc.wall_s = now_s() - t0;
+  return st;
+}
+
+ddh_status ddh_set_input(const ddh_model *m, ddh_data *d, const char *key, double value) {
+  if (!m || !d || !key) {
+    return DDH_ERR_ARG;
+  }
+  const char *dot = strchr(key, '.');
+  if (!dot) {
+    return DDH_ERR_KEY;
+  }
+  char name[DDH_NAME_MAX];
+  size_t n = (size_t)(dot - key);
+  if (n >= sizeof name) {
+    return DDH_ERR_KEY;
+  }
+  memcpy(name, key, n);
+  name[n] = 0;
+  int ci = ddh_model_component_index(m, name);
+  if (ci < 0 || m->comp[ci].type != &ddh_type_pmsm) {
+    return DDH_ERR_KEY;
+  }
+  if (strcmp(dot + 1, "speed_ref") == 0) {
+    d->w.in_speed[ci] = value;
+  } else if (strcmp(dot + 1, "torque_ref") == 0) {
+    d->w.in_torque[ci] = value;
+  } else {
+    return DDH_ERR_KEY;
+  }
+  return DDH_OK;
+}
+
+int ddh_output_count(const ddh_model *m) { return m->nyall; }
+const char *ddh_output_name(const ddh_model *m, int i) {
+  return i >= 0 && i < m->nyall ? m->yname[i] : NULL;
+}
+int ddh_output_index(const ddh_model *m, const char *name) {
+  for (int i = 0; i < m->nyall; i++) {
+    if (strcmp(m->yname[i], name) == 0) {
+      return i;
+    }
+  }
+  return -1;
+}
+
+ddh_status ddh_node_stats(const ddh_model *m, const ddh_data *d, int i, double *pmin,
+                          double *pmax, double *pfinal, double *cav) {
+  if (!m || !d || i < 0 || i >= m->nnodes) {
+    return DDH_ERR_ARG;
+  }
+  if (pmin) {
+    *pmin = d->pmin[i];
+  }
+  if (pmax) {
+    *pmax = d->pmax[i];
+  }
+  if (pfinal) {
+    *pfinal = m->node[i].fixed ? m->node[i].p_fixed : d->x[m->node[i].x];
+  }
+  if (cav) {
+    *cav = d->cav[i];
+  }
+  return DDH_OK;
+}
+
+/* ---------- energy ledger ---------- */
+ddh_status ddh_energy_get(const ddh_model *m, ddh_data *d, ddh_energy *e) {
+  if (!m || !d || !e || !d->ready) {
+    return DDH_ERR_ARG;
+  }
+  memset(e, 0, sizeof *e);
+  double tq;
+  if (m->nq > 0 && d->t > 0) {
+    CVodeGetQuad(d->cv, &tq, d->yq);
+  }
+  if (ddh_rhs_eval(m, &d->w, d->t, d->x, d->dx)) {
+    return DDH_ERR_SOLVER;
+  }
+  for (int i = 0; i < m->nq; i++) {
+    double v = d->xq[i];
+    switch (m->qkind[i]) {
+    case EQ_LOSS:
+      e->losses += v;
+      break;
+    case EQ_STORE:
+      e->stored_change += v;
+      break;
+    case EQ_SUPPLY:
+      e->electrical_in += v;
+      break;
+    case EQ_RETURN:
+      e->regenerated += v;
+      break;
+    case EQ_BOUNDARY:
+      e->boundary += v;
+      break;
+    default:
+      break;
+    }
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    double de = stored_of(d, i) - d->e0[i];
+    e->stored_change += de;
+    if (c->type == &ddh_type_mass || c->type == &ddh_type_boom) {
+      e->potential_change += de;
+    }
+    if (c->type == &ddh_type_pmsm) {
+      e->shaft += d->xq[c->q + 6];
+    }
+    if (c->type == &ddh_type_cylinder) {
+      e->hydraulic += d->xq[c->q + 3];
+    }
+  }
+  e->residual = e->electrical_in - e->regenerated - e->losses - e->stored_change - e->boundary;
+  return DDH_OK;
+}
+
+int ddh_energy_item_count(const ddh_model *m) { return m->nq; }
+const char *ddh_energy_item_name(const ddh_model *m, int i) {
+  return i >= 0 && i < m->nq ? m->qname[i] : NULL;
+}
+const char *ddh_energy_item_kind(const ddh_model *m, int i) {
+  static const char *const k[] = {"loss", "store", "supply", "return", "boundary", "info", "mass"};
+  return i >= 0 && i < m->nq ? k[m->qkind[i]] : NULL;
+}
+double ddh_energy_item_value(const ddh_model *m, const ddh_data *d, int i) {
+  return i >= 0 && i < m->nq ? d->xq[i] : NAN;
+}
