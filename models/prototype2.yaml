@@ -40,7 +40,7 @@ components:
     a: line_a
     b: line_c
     drain: line_a
-    volumetric_efficiency: 0.93       # catalogue class of small gear units, at the point below
+    volumetric_efficiency: 0.95       # catalogue class of small gear units, at the point below
     hydromechanical_efficiency: 0.88
     rated_speed: 1500 rpm
     rated_pressure: 10 MPa
@@ -57,7 +57,7 @@ components:
     a: line_b
     b: line_a
     drain: line_a
-    volumetric_efficiency: 0.93
+    volumetric_efficiency: 0.95
     hydromechanical_efficiency: 0.88
     rated_speed: 1500 rpm
     rated_pressure: 10 MPa

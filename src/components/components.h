@@ -46,6 +46,7 @@ typedef struct ddh_pump {
   double rated_speed;     /* [rad/s] */
   double rated_dp;        /* [Pa] */
   double external_fraction; /* share of the leakage that goes to the drain [-] */
+  double drag_leakage;      /* speed-driven (Couette) share of D|w| sent to the drain [-] */
   double friction_torque;   /* Coulomb torque loss [N m] */
   double viscous_friction;  /* viscous torque loss [N m s/rad] */
   double pressure_loss;     /* torque loss per ideal torque D*|dp| [-] */

@@ -2,7 +2,10 @@
  *   Q_th = D w (a -> b for w > 0),  Q_int = K_i (p_b - p_a) (b -> a),
  *   Q_ext,a = K_e (p_a - p_d), Q_ext,b = K_e (p_b - p_d) (ports -> drain),
  *   K = K_ref * nu_ref / nu (laminar gaps),
- *   T = D (p_b - p_a) + (T_c + c_p D |p_b - p_a|) tanh(w/w_s) + b w.
+ *   drag leakage (the paper's eqs 3-6): k_d D |w| of the displaced flow goes from the
+ *   delivery side to the drain instead, Q_d = k_d D w+ (b -> drain), k_d D w- (a -> drain)
+ *   T = D (p_b - p_a) + k_d D [(w+/w)(p_d - p_b) + (w-/w)(p_d - p_a)]    (ideal, lossless)
+ *     + (T_c + c_p D |p_b - p_a|) tanh(w/w_s) + b w.
  * A datasheet point (eta_v, eta_hm at rated speed and dp) can replace the coefficients:
  *   K_i + K_e = (1 - eta_v) D w_r / dp_r, K_e = f_ext (K_i + K_e); c_p = 1/eta_hm - 1 - ...
  * See docs/components/pump.md. */
@@ -35,6 +38,8 @@ static const ddh_param params[] = {
        "pressure difference of the datasheet efficiency point"),
     PR(external_fraction, "external_fraction", "", "", 0.3, 0, 1, 0,
        "share of the datasheet leakage that leaves through the drain"),
+    PR(drag_leakage, "drag_leakage", "", "", 0, 0, 0.5, 0,
+       "speed-proportional leakage: share of D|w| sent to the drain (the paper's 1 - eta_v)"),
     PR(friction_torque, "friction_torque", "N.m", "Nm", 0, 0, 1e3, 0, "Coulomb torque loss"),
     PR(viscous_friction, "viscous_friction", "N.m.s", "Nm.s/rad", 0, 0, 10, PF_ANGLE,
        "viscous torque loss"),
@@ -149,18 +154,27 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   ddh_flow(w, p->a, p->b, qth - qi);
   ddh_flow(w, p->a, p->drain, qea);
   ddh_flow(w, p->b, p->drain, qeb);
+  /* drag leakage from the delivery side: w+ = max(w, 0), w- = max(-w, 0), smoothed;
+   * g = (|w|_s)/w written so that it stays finite at w = 0 */
+  double g = om / (sqrt(om * om + 1e-6) + 1e-3);
+  double kd = p->drag_leakage * p->displacement;
+  double fp = 0.5 * (1.0 + g), fm = 0.5 * (g - 1.0); /* w+/w and w-/w */
+  double qdp = kd * om * fp, qdm = kd * om * fm;      /* both >= 0 */
+  ddh_flow(w, p->b, p->drain, qdp);
+  ddh_flow(w, p->a, p->drain, qdm);
+  double tdrag = kd * (fp * (pd - pb) + fm * (pd - pa));
   double sgn = ddh_ssign(om, p->speed_smoothing);
   double tloss = (p->friction_torque + p->pressure_loss * p->displacement * ddh_sabs(dp, 1e3)) *
                      sgn +
                  p->viscous_friction * om;
-  double torque = p->displacement * dp + tloss;
+  double torque = p->displacement * dp + tdrag + tloss;
   w->tq[p->shaft] += torque;
   w->qd[c->q] = qi * dp + qea * (pa - pd) + qeb * (pb - pd);
   w->qd[c->q + 1] = tloss * om;
   double *s = w->sc + c->s;
-  s[0] = qth - qi - qeb;
-  s[1] = qth - qi + qea;
-  s[2] = qea + qeb;
+  s[0] = qth - qi - qeb - qdp;
+  s[1] = qth - qi + qea + qdm;
+  s[2] = qea + qeb + qdp + qdm;
   s[3] = torque;
   s[4] = om;
   s[5] = dp;
