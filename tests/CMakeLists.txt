@@ -1,13 +1,12 @@
 # Tests: cmocka unit tests per component, physics invariants, paper figures, bad input.
 find_library(CMOCKA_LIB cmocka REQUIRED)
 set(DDH_MODELS ${PROJECT_SOURCE_DIR}/models)
-set(DDH_BAD ${PROJECT_SOURCE_DIR}/tests/bad)
 
 function(ddh_test name)
   add_executable(${name} ${name}.c testutil.c)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE})
   target_link_libraries(${name} PRIVATE ddh_static ${CMOCKA_LIB})
-  target_compile_definitions(${name} PRIVATE DDH_MODELS="${DDH_MODELS}" DDH_BAD="${DDH_BAD}"
+  target_compile_definitions(${name} PRIVATE DDH_MODELS="${DDH_MODELS}"
     DDH_EXE="$<TARGET_FILE:ddh>")
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")

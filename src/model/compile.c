@@ -79,9 +79,8 @@ static ddh_status parse_real(ddh_units *u, const ddh_param *p, const spec_entry 
   char why[256];
   if (!ddh_units_to_si(u, text, p->si, (p->flags & PF_ANGLE) != 0, out, why, sizeof why)) {
     (void)e;
-    return ddh_fail(err, DDH_ERR_UNIT, "%s: %s.%s: \"%s\": %s (expected a value in %s, e.g. %s)",
-                    at, owner, p->name, text, why, p->shown[0] ? p->shown : "SI",
-                    p->shown[0] ? p->shown : "1.0");
+    return ddh_fail(err, DDH_ERR_UNIT, "%s: %s.%s: \"%s\": %s (expected a value in %s)", at,
+                    owner, p->name, text, why, p->shown[0] ? p->shown : "SI units");
   }
   double v = *out;
   bool bad = v < p->lo || v > p->hi || ((p->flags & PF_LOX) && v == p->lo) ||

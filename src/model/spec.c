@@ -245,11 +245,23 @@ static ddh_status read_list(struct fy_node *map, spec_block **list, int *n, int 
   return DDH_OK;
 }
 
+/* libfyaml's diagnostics go here instead of stderr; the first one is kept (as text: the
+ * collected-error list of libfyaml 0.7 keeps parser tokens alive and leaks them). */
+typedef struct diag_text {
+  char msg[512];
+} diag_text;
+
 static void quiet_output(struct fy_diag *diag, void *user, const char *buf, size_t len) {
   (void)diag;
-  (void)user;
-  (void)buf;
-  (void)len;
+  diag_text *dt = user;
+  if (dt && !dt->msg[0]) {
+    size_t n = len < sizeof dt->msg - 1 ? len : sizeof dt->msg - 1;
+    memcpy(dt->msg, buf, n);
+    dt->msg[n] = 0;
+    while (n && (dt->msg[n - 1] == '\n' || dt->msg[n - 1] == ' ')) {
+      dt->msg[--n] = 0;
+    }
+  }
 }
 
 static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_error *err) {
@@ -269,28 +281,55 @@ static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_
     return st;
   }
   struct fy_diag_cfg dcfg;
+  diag_text dt = {{0}};
   fy_diag_cfg_default(&dcfg);
   dcfg.fp = NULL;
   dcfg.output_fn = quiet_output;
+  dcfg.user = &dt;
   dcfg.colorize = false;
+  dcfg.show_source = false;
+  dcfg.show_type = false;
+  dcfg.show_module = false;
+  dcfg.show_position = true;
   struct fy_diag *diag = fy_diag_create(&dcfg);
   if (!diag) {
     ddh_spec_free(s);
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
-  fy_diag_set_collect_errors(diag, true);
   struct fy_parse_cfg cfg = {.search_path = "", .flags = FYPCF_QUIET, .diag = diag};
   struct fy_document *doc = text ? fy_document_build_from_string(&cfg, text, FY_NT)
                                  : fy_document_build_from_file(&cfg, path);
   if (!doc) {
-    void *it = NULL;
-    struct fy_diag_error *de = fy_diag_errors_iterate(diag, &it);
     FILE *probe = text ? NULL : fopen(path, "r");
     if (!text && !probe) {
       st = ddh_fail(err, DDH_ERR_IO, "%s: cannot open the model file", path);
-    } else if (de) {
-      st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d:%d: YAML syntax: %s", path, de->line + 1,
-                    de->column + 1, de->msg ? de->msg : "invalid");
+    } else if (dt.msg[0]) {
+      /* libfyaml writes "line:col: message" (or "file:line:col: message") */
+      const char *m = dt.msg;
+      const char *base = strrchr(path, '/');
+      base = base ? base + 1 : path;
+      if (strncmp(m, path, strlen(path)) == 0) {
+        m += strlen(path);
+      } else if (strncmp(m, base, strlen(base)) == 0) {
+        m += strlen(base);
+      }
+      while (*m == ':' || *m == ' ') {
+        m++;
+      }
+      int line = 0, col = 0, used = 0;
+      if (sscanf(m, "%d:%d:%n", &line, &col, &used) == 2 && used > 0) {
+        m += used;
+      }
+      while (*m == ' ') {
+        m++;
+      }
+      if (strncmp(m, "error:", 6) == 0) {
+        m += 6;
+      }
+      while (*m == ' ') {
+        m++;
+      }
+      st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d:%d: YAML syntax: %s", path, line, col, m);
     } else {
       st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: not a valid YAML document", path);
     }

@@ -119,15 +119,15 @@ bool ddh_units_to_si(ddh_units *u, const char *text, const char *si_unit, bool a
     return false;
   }
   ut_free(given);
+  if (!convert(u, v, unit, si_unit, out)) {
+    snprintf(why, nwhy, "unit \"%s\" cannot be converted to %s", unit,
+             si_unit[0] ? si_unit : "a plain number");
+    return false;
+  }
   if (angle && !names_angle(unit)) {
     snprintf(why, nwhy,
              "the unit \"%s\" names no angle; write it per revolution or radian (rev, rad, rpm)",
              unit);
-    return false;
-  }
-  if (!convert(u, v, unit, si_unit, out)) {
-    snprintf(why, nwhy, "unit \"%s\" cannot be converted to %s", unit,
-             si_unit[0] ? si_unit : "a plain number");
     return false;
   }
   if (!isfinite(*out)) {

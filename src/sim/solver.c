@@ -19,7 +19,9 @@ static double now_s(void) {
 static int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
   ddh_data *d = ud;
   d->w.qd = d->qds;
-  return ddh_rhs_eval(d->m, &d->w, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  double *dy = N_VGetArrayPointer(ydot);
+  dy[0] = 0.0; /* the inert state of a model without states */
+  return ddh_rhs_eval(d->m, &d->w, t, N_VGetArrayPointer(y), dy);
 }
 
 static int f_quad(sunrealtype t, N_Vector y, N_Vector yqdot, void *ud) {
@@ -86,7 +88,9 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
     return ddh_fail(err, DDH_ERR_ARG, "ddh_data_create: model and out are required");
   }
   *out = NULL;
-  size_t nx = (size_t)m->nx, nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
+  /* a circuit whose nodes are all held by tanks has no states: integrate one inert state */
+  size_t nx = m->nx > 0 ? (size_t)m->nx : 1;
+  size_t nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
   size_t ndoubles = 3 * nx + 2 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
                     + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 2 * nc;  /* work */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
@@ -152,7 +156,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "cannot allocate the integrator");
     goto fail;
   }
-  memcpy(d->x, m->x0, nx * sizeof(double));
+  memcpy(d->x, m->x0, (size_t)m->nx * sizeof(double));
   if (CVodeInit(d->cv, f_rhs, 0.0, d->y) || CVodeSetUserData(d->cv, d) ||
       CVodeSetErrHandlerFn(d->cv, err_handler, d) || CVodeSetLinearSolver(d->cv, d->LS, d->A) ||
       CVodeQuadInit(d->cv, f_quad, d->yq) || CVodeSetMaxNumSteps(d->cv, 500000) ||
@@ -306,6 +310,7 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
     d->e0[i] = stored_of(d, i);
   }
   double *at = N_VGetArrayPointer(d->atol);
+  at[0] = 1.0; /* the inert state, if there are none */
   for (int i = 0; i < m->nx; i++) {
     at[i] = d->rtol * m->xnom[i];
   }

@@ -1,0 +1,197 @@
+/* test_badinput.c - broken model files and overrides: each gives a clear error (naming
+ * file:line, key, value, allowed range where they apply), a non-zero exit from the CLI,
+ * no crash and no output file left behind. Cases are edits of prototype2.yaml. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+typedef struct bad {
+  const char *what;
+  const char *find, *replace; /* edit of prototype2.yaml (NULL: none) */
+  const char *set;            /* an override (NULL: none) */
+  const char *expect;         /* must appear in the message */
+  int line;                   /* the message must name this line (0: not checked) */
+} bad;
+
+static const bad cases[] = {
+    {"unknown key", "    displacement: 11 cm3/rev", "    displacment: 11 cm3/rev", NULL,
+     "unknown key \"displacment\"", 39},
+    {"missing port", "    b: line_c\n    drain: line_a\n", "    b: line_c\n", NULL,
+     "missing port \"drain\"", 0},
+    {"dangling node", "  line_c: {volume: 0.1 L}", "  line_c: {volume: 0.1 L}\n  line_x: {volume: 1 L}",
+     NULL, "line_x is dangling", 0},
+    {"unit mismatch", "    displacement: 11 cm3/rev", "    displacement: 11 MPa", NULL,
+     "cannot be converted", 39},
+    {"angle missing", "    displacement: 11 cm3/rev", "    displacement: 11 cm3", NULL,
+     "names no angle", 39},
+    {"unknown unit", "    displacement: 11 cm3/rev", "    displacement: 11 cubits/rev", NULL,
+     "unknown unit", 39},
+    {"not a number", "    precharge: 0.15 MPa", "    precharge: low", NULL, "not a number", 0},
+    {"rod >= piston", "    rod_diameter: 30 mm", "    rod_diameter: 60 mm", NULL,
+     "must be smaller than piston_diameter", 0},
+    {"negative volume", "  line_a: {volume: 0.1 L,", "  line_a: {volume: -0.1 L,", NULL,
+     "out of range (0 L", 20},
+    {"precharge <= 0", "    precharge: 0.15 MPa", "    precharge: 0 MPa", NULL,
+     "out of range (0 MPa", 0},
+    {"efficiency > 1", "    volumetric_efficiency: 0.95       #", "    volumetric_efficiency: 1.2 #",
+     NULL, "out of range (0, 1]", 0},
+    {"unknown type", "    type: accumulator\n    port: line_b", "    type: acumulator\n    port: line_b",
+     NULL, "unknown component type \"acumulator\"", 0},
+    {"port names no node", "    a: line_b\n", "    a: line_x\n", NULL, "\"line_x\" is not a node", 0},
+    {"shaft is a pump", "    shaft: motor\n    displacement: 8", "    shaft: p1\n    displacement: 8",
+     NULL, "a shaft is a pmsm or a gearbox", 0},
+    {"load is a pump", "    load: payload", "    load: p2", NULL, "a load is a mass or a boom", 0},
+    {"YAML syntax", "  payload:\n    type: mass", "  payload:\n    type: [mass", NULL, "YAML syntax", 0},
+    {"no scenario", "scenario:\n  duration: 14 s", "ending:\n  duration: 14 s", NULL,
+     "unknown top-level key \"ending\"", 0},
+    {"times not increasing", "[5.5 s, 1000 rpm], [5.7 s, 0 rpm]", "[5.5 s, 1000 rpm], [5.4 s, 0 rpm]",
+     NULL, "must be later", 0},
+    {"missing required", "    displacement: 8 cm3/rev\n", "", NULL, "missing key \"displacement\"", 0},
+    {"duplicate key", "    polytropic_index: 1.4\n  acc_b:", "    polytropic_index: 1.4\n    volume: 2 L\n  acc_b:",
+     NULL, "duplicate key", 85},
+    {"initial position beyond stroke", "    initial_position: 20 mm", "    initial_position: 500 mm",
+     NULL, "outside the stroke", 0},
+    {"node without initial pressure", "  line_a: {volume: 0.1 L, initial_pressure: 0.38 MPa}",
+     "  line_a: {volume: 0.1 L}", NULL, "missing key \"initial_pressure\"", 0},
+    {"load carried twice", "  payload:\n    type: mass\n    mass: 150 kg",
+     "  payload:\n    type: mass\n    mass: 150 kg\n  cyl2: {type: cylinder, piston_diameter: 60 mm,"
+     " rod_diameter: 30 mm, stroke: 400 mm, cap: line_c, rod: line_b, load: payload}",
+     NULL, "already carried", 0},
+    {"set: unknown owner", NULL, NULL, "pump9.mass=3", "no node, component or section named", 0},
+    {"set: no equals", NULL, NULL, "payload.mass", "expected NAME.KEY=VALUE", 0},
+    {"set: out of range", NULL, NULL, "payload.mass=-5kg", "out of range (0 kg", 0},
+    {"set: node missing", NULL, NULL, "p1.drain=line_x", "\"line_x\" is not a node", 0},
+    {"set: unknown key", NULL, NULL, "payload.weight=5kg", "unknown key \"weight\"", 0},
+    {"set: unit mismatch", NULL, NULL, "acc_b.precharge=0.4 kg", "cannot be converted", 0},
+    {"set: rtol", NULL, NULL, "solver.rtol=2", "out of range", 0},
+};
+#define NCASES ((int)(sizeof cases / sizeof cases[0]))
+
+static char *slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  assert_non_null(f);
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)n + 1);
+  assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
+  s[n] = 0;
+  fclose(f);
+  return s;
+}
+
+/* write the edited model to dir/case.yaml */
+static void write_case(const bad *b, const char *path) {
+  char *src = slurp(tu_model("prototype2"));
+  const char *at = b->find ? strstr(src, b->find) : NULL;
+  if (b->find && !at) {
+    fail_msg("%s: the edit does not apply: %s", b->what, b->find);
+  }
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  if (at) {
+    fwrite(src, 1, (size_t)(at - src), f);
+    fputs(b->replace, f);
+    fputs(at + strlen(b->find), f);
+  } else {
+    fputs(src, f);
+  }
+  fclose(f);
+  free(src);
+}
+
+static void test_library_errors(void **state) {
+  (void)state;
+  char dir[] = "/tmp/ddh-bad-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  assert_true(NCASES >= 20);
+  for (int i = 0; i < NCASES; i++) {
+    const bad *b = &cases[i];
+    char path[256];
+    snprintf(path, sizeof path, "%s/case%02d.yaml", dir, i);
+    write_case(b, path);
+    ddh_error err = {0};
+    ddh_model *m = NULL;
+    const char *sets[1] = {b->set};
+    ddh_status st = ddh_model_load(path, sets, b->set ? 1 : 0, &m, &err);
+    if (st == DDH_OK) {
+      fail_msg("case %d (%s) was accepted", i, b->what);
+    }
+    assert_null(m);
+    if (!strstr(err.msg, b->expect)) {
+      fail_msg("case %d (%s): message \"%s\" lacks \"%s\"", i, b->what, err.msg, b->expect);
+    }
+    /* file errors name the file; overrides name the override */
+    const char *origin = b->set ? "--set" : path;
+    if (!strstr(err.msg, origin) && !strstr(err.msg, b->set ? b->set : path)) {
+      fail_msg("case %d (%s): message \"%s\" does not name %s", i, b->what, err.msg, origin);
+    }
+    if (b->line) {
+      char tag[300];
+      snprintf(tag, sizeof tag, "%s:%d:", path, b->line);
+      if (!strstr(err.msg, tag)) {
+        fail_msg("case %d (%s): message \"%s\" does not name line %d", i, b->what, err.msg, b->line);
+      }
+    }
+    print_message("%-30s -> %s\n", b->what, err.msg);
+    unlink(path);
+  }
+  rmdir(dir);
+}
+
+/* the command: exit status 1, the message on stderr, no CSV (nor temporary) left behind */
+static void test_cli_errors(void **state) {
+  (void)state;
+  char dir[] = "/tmp/ddh-badcli-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  for (int i = 0; i < NCASES; i++) {
+    const bad *b = &cases[i];
+    char path[256], out[256], msg[4096];
+    snprintf(path, sizeof path, "%s/case%02d.yaml", dir, i);
+    snprintf(out, sizeof out, "%s/out%02d.csv", dir, i);
+    write_case(b, path);
+    int rc = b->set ? tu_sh(msg, sizeof msg, "%s simulate '%s' --set '%s' --out '%s'", DDH_EXE, path,
+                            b->set, out)
+                    : tu_sh(msg, sizeof msg, "%s simulate '%s' --out '%s'", DDH_EXE, path, out);
+    if (rc != 1) {
+      fail_msg("case %d (%s): exit status %d, output: %s", i, b->what, rc, msg);
+    }
+    assert_non_null(strstr(msg, "error"));
+    assert_int_equal(access(out, F_OK), -1);
+    unlink(path);
+  }
+  /* nothing else may remain in the folder (no .tmp files) */
+  DIR *dp = opendir(dir);
+  struct dirent *de;
+  int left = 0;
+  while ((de = readdir(dp))) {
+    if (de->d_name[0] != '.') {
+      left++;
+      print_message("left behind: %s\n", de->d_name);
+    }
+  }
+  closedir(dp);
+  assert_int_equal(left, 0);
+  rmdir(dir);
+  /* a missing file and a run that cannot write its output */
+  char msg[4096];
+  assert_int_equal(tu_sh(msg, sizeof msg, "%s simulate /nonexistent/model.yaml", DDH_EXE), 1);
+  assert_non_null(strstr(msg, "cannot open"));
+  assert_int_equal(tu_sh(msg, sizeof msg, "%s simulate %s --out /nonexistent/dir/x.csv", DDH_EXE,
+                         tu_model("prototype2")),
+                   1);
+  assert_non_null(strstr(msg, "cannot create"));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_library_errors),
+      cmocka_unit_test(test_cli_errors),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,122 @@
+/* test_cli.c - the ddh command as a user meets it: help, version, params, check, simulate
+ * with CSV and JSON output, usage errors. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static char out[1 << 16];
+
+static void test_help_version(void **state) {
+  (void)state;
+  assert_int_equal(tu_sh(out, sizeof out, "%s --version", DDH_EXE), 0);
+  assert_non_null(strstr(out, DDH_VERSION_STRING));
+  assert_int_equal(tu_sh(out, sizeof out, "%s --help", DDH_EXE), 0);
+  assert_non_null(strstr(out, "simulate"));
+  const char *cmds[] = {"simulate", "check", "params"};
+  for (int i = 0; i < 3; i++) {
+    assert_int_equal(tu_sh(out, sizeof out, "%s %s --help", DDH_EXE, cmds[i]), 0);
+    assert_non_null(strstr(out, "usage: ddh"));
+    assert_int_equal(tu_sh(out, sizeof out, "%s help %s", DDH_EXE, cmds[i]), 0);
+    assert_non_null(strstr(out, "usage: ddh"));
+  }
+  assert_int_equal(tu_sh(out, sizeof out, "%s frobnicate", DDH_EXE), 2);
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate", DDH_EXE), 2);
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate x.yaml --bogus", DDH_EXE), 2);
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate x.yaml --every 5kg", DDH_EXE), 2);
+}
+
+static void test_params(void **state) {
+  (void)state;
+  assert_int_equal(tu_sh(out, sizeof out, "%s params", DDH_EXE), 0);
+  const char *types[] = {"pmsm", "pump", "cylinder", "accumulator", "mass", "boom", "check_valve",
+                         "relief_valve", "orifice", "hose", "tank", "gearbox", "node", "fluid"};
+  for (size_t i = 0; i < sizeof types / sizeof types[0]; i++) {
+    assert_non_null(strstr(out, types[i]));
+  }
+  assert_int_equal(tu_sh(out, sizeof out, "%s params pump", DDH_EXE), 0);
+  assert_non_null(strstr(out, "displacement"));
+  assert_non_null(strstr(out, "cm3/rev"));
+  assert_non_null(strstr(out, "drain"));
+  assert_int_equal(tu_sh(out, sizeof out, "%s params fluid", DDH_EXE), 0);
+  assert_non_null(strstr(out, "46")); /* the default viscosity shown in cSt */
+  assert_int_equal(tu_sh(out, sizeof out, "%s params nosuch", DDH_EXE), 1);
+}
+
+static void test_check(void **state) {
+  (void)state;
+  const char *models[] = {"prototype1", "prototype2", "prototype2-acc-a-only", "prototype2-case-2",
+                          "prototype2-case-3", "prototype2-case-4"};
+  for (int i = 0; i < 6; i++) {
+    assert_int_equal(tu_sh(out, sizeof out, "%s check %s", DDH_EXE, tu_model(models[i])), 0);
+    assert_non_null(strstr(out, "ok"));
+  }
+  assert_int_equal(tu_sh(out, sizeof out, "%s check %s --set p1.drain=line_b", DDH_EXE,
+                         tu_model("prototype2")),
+                   0);
+}
+
+static void test_simulate_csv_json(void **state) {
+  (void)state;
+  char csv[] = "/tmp/ddh-cli-XXXXXX";
+  int fd = mkstemp(csv);
+  assert_true(fd >= 0);
+  close(fd);
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --out %s --every 0.1s --set payload.mass=200kg",
+                         DDH_EXE, tu_model("prototype2"), csv),
+                   0);
+  assert_non_null(strstr(out, "line_b"));
+  assert_non_null(strstr(out, "residual"));
+  FILE *f = fopen(csv, "r");
+  assert_non_null(f);
+  char header[8192];
+  assert_non_null(fgets(header, sizeof header, f));
+  assert_int_equal(strncmp(header, "time_s,", 7), 0);
+  const char *names[] = {"cylinder.position_m", "line_b.p_Pa", "motor.speed_rad_s",
+                         "motor.torque_Nm", "acc_b.oil_volume_m3", "p1.drain_flow_m3_s"};
+  for (int i = 0; i < 6; i++) {
+    assert_non_null(strstr(header, names[i]));
+  }
+  int rows = 0;
+  char line[8192];
+  while (fgets(line, sizeof line, f)) {
+    rows++;
+    assert_null(strstr(line, "nan"));
+  }
+  fclose(f);
+  assert_int_equal(rows, 141); /* 0 .. 14 s every 0.1 s */
+  unlink(csv);
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --json --t-end 2s", DDH_EXE,
+                         tu_model("prototype2")),
+                   0);
+  const char *keys[] = {"\"final\"", "\"position_m\"", "\"nodes\"", "\"p_min_Pa\"", "\"p_max_Pa\"",
+                        "\"energy_J\"", "\"electrical_in\"", "\"regenerated\"", "\"shaft\"",
+                        "\"potential_change\"", "\"losses\"", "\"p1.leakage\"", "\"residual\"",
+                        "\"solver\"", "\"steps\"", "\"rhs_evals\"", "\"wall_s\""};
+  for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+    if (!strstr(out, keys[i])) {
+      fail_msg("JSON lacks %s: %s", keys[i], out);
+    }
+  }
+  /* a JSON checker from the system, where there is one */
+  if (access("/usr/bin/python3", X_OK) == 0) {
+    assert_int_equal(tu_sh(out, sizeof out,
+                           "%s simulate %s --json --t-end 1s | python3 -c 'import json,sys; "
+                           "json.load(sys.stdin)'",
+                           DDH_EXE, tu_model("prototype2")),
+                     0);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_help_version),
+      cmocka_unit_test(test_params),
+      cmocka_unit_test(test_check),
+      cmocka_unit_test(test_simulate_csv_json),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,293 @@
+/* test_components.c - each component against hand-derived values, in small circuits whose
+ * node pressures are pinned by tanks, so that a component's flows, torques and forces can
+ * be read off the outputs at a chosen state. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include "sim/data.h"
+
+#include <string.h>
+
+typedef struct rig {
+  ddh_model *m;
+  ddh_data *d;
+  double *y;
+} rig;
+
+static rig rig_make(const char *yaml) {
+  rig r = {0};
+  ddh_error err = {0};
+  ddh_spec *s = NULL;
+  if (ddh_spec_load_string(yaml, "rig", &s, &err) || ddh_model_compile(s, &r.m, &err) ||
+      ddh_data_create(r.m, &r.d, &err) || ddh_reset(r.m, r.d, NULL, &err)) {
+    fail_msg("%s", err.msg);
+  }
+  ddh_spec_free(s);
+  r.y = calloc((size_t)ddh_output_count(r.m), sizeof(double));
+  return r;
+}
+
+static void rig_free(rig *r) {
+  free(r->y);
+  ddh_data_free(r->d);
+  ddh_model_free(r->m);
+}
+
+/* set state k of component `name` */
+static void rig_state(rig *r, const char *name, int k, double v) {
+  int ci = ddh_model_component_index(r->m, name);
+  assert_true(ci >= 0);
+  r->d->x[r->m->comp[ci].x + k] = v;
+}
+
+static double rig_out(rig *r, const char *col) {
+  assert_int_equal(ddh_outputs(r->m, r->d, r->y), DDH_OK);
+  int i = ddh_output_index(r->m, col);
+  if (i < 0) {
+    fail_msg("no output %s", col);
+  }
+  return r->y[i];
+}
+
+static double rig_param(rig *r, const char *key) {
+  double v;
+  assert_int_equal(ddh_model_param(r->m, key, &v), DDH_OK);
+  return v;
+}
+
+#define MOTOR                                                                             \
+  "  m: {type: pmsm, torque_constant: 1 Nm/A, resistance: 1 ohm, inductance: 1 mH, inertia: " \
+  "0.01 kg.m2, max_torque: 100 Nm, max_speed: 10000 rpm}\n"
+#define TANKS                                                  \
+  "  ta: {type: tank, port: na, pressure: 0.2 MPa}\n"          \
+  "  tb: {type: tank, port: nb, pressure: 1.2 MPa}\n"          \
+  "  td: {type: tank, port: nd, pressure: 0.1 MPa}\n"
+#define NODES "nodes: {na: {}, nb: {}, nd: {}}\n"
+#define SCEN "scenario: {duration: 1 s}\n"
+
+static void test_pump_laminar(void **state) {
+  (void)state;
+  rig r = rig_make(NODES "components:\n" MOTOR TANKS
+                   "  p: {type: pump, shaft: m, displacement: 11 cm3/rev, a: na, b: nb, drain: nd,"
+                   " internal_leakage: 2e-12, external_leakage: 1e-12, pressure_torque_loss: 0.1,"
+                   " friction_torque: 0.05 Nm, viscous_friction: 1e-4}\n" SCEN);
+  const double D = 11e-6 / (2 * DDH_PI), w = 100, pa = 0.2e6, pb = 1.2e6, pd = 0.1e6;
+  rig_state(&r, "m", 0, w);
+  double dp = pb - pa;
+  assert_near(rig_out(&r, "p.flow_m3_s"), D * w - 2e-12 * dp - 1e-12 * (pb - pd), 1e-15);
+  assert_near(rig_out(&r, "p.suction_flow_m3_s"), D * w - 2e-12 * dp + 1e-12 * (pa - pd), 1e-15);
+  assert_near(rig_out(&r, "p.drain_flow_m3_s"), 1e-12 * (pa - pd) + 1e-12 * (pb - pd), 1e-15);
+  double dps = sqrt(dp * dp + 1e6) - 1e3;
+  double torque = D * dp + (0.05 + 0.1 * D * dps) * tanh(w / 1.0) + 1e-4 * w;
+  assert_near(rig_out(&r, "p.torque_Nm"), torque, 1e-12);
+  /* the motor sees it as its shaft load */
+  assert_near(rig_out(&r, "m.shaft_torque_Nm"), torque, 1e-12);
+  /* shaft power = hydraulic power out + the booked losses */
+  double qb = rig_out(&r, "p.flow_m3_s"), qa = rig_out(&r, "p.suction_flow_m3_s");
+  double qd = rig_out(&r, "p.drain_flow_m3_s");
+  double hyd = pb * qb + pd * qd - pa * qa;
+  double loss = 2e-12 * dp * dp + 1e-12 * ((pa - pd) * (pa - pd) + (pb - pd) * (pb - pd)) +
+                ((0.05 + 0.1 * D * dps) * tanh(w) + 1e-4 * w) * w;
+  assert_near(torque * w, hyd + loss, 1e-9);
+  rig_free(&r);
+}
+
+static void test_pump_drag_leakage(void **state) {
+  (void)state;
+  rig r = rig_make(NODES "components:\n" MOTOR TANKS
+                   "  p: {type: pump, shaft: m, displacement: 8 cm3/rev, a: na, b: nb, drain: nd,"
+                   " drag_leakage: 0.1}\n" SCEN);
+  const double D = 8e-6 / (2 * DDH_PI), pa = 0.2e6, pb = 1.2e6, pd = 0.1e6;
+  for (int dir = -1; dir <= 1; dir += 2) {
+    double w = 100.0 * dir;
+    rig_state(&r, "m", 0, w);
+    /* paper eqs 3-6: (1 - eta_v) n D to the drain, from the delivery side */
+    assert_near(rig_out(&r, "p.drain_flow_m3_s"), 0.1 * D * 100, 1e-6 * D * 100);
+    double t = rig_out(&r, "p.torque_Nm");
+    double expect = dir > 0 ? D * (pb - pa) + 0.1 * D * (pd - pb) : D * (pb - pa) - 0.1 * D * (pd - pa);
+    assert_near(t, expect, 1e-5 * fabs(expect));
+    /* lossless: shaft power equals hydraulic power exactly */
+    double qb = rig_out(&r, "p.flow_m3_s"), qa = rig_out(&r, "p.suction_flow_m3_s");
+    double qd = rig_out(&r, "p.drain_flow_m3_s");
+    assert_near(t * w, pb * qb + pd * qd - pa * qa, 1e-9 * fabs(t * w));
+  }
+  rig_free(&r);
+}
+
+static void test_pump_datasheet(void **state) {
+  (void)state;
+  rig r = rig_make(NODES "components:\n" MOTOR TANKS
+                   "  p: {type: pump, shaft: m, displacement: 11 cm3/rev, a: na, b: nb, drain: nd,"
+                   " volumetric_efficiency: 0.95, hydromechanical_efficiency: 0.9,"
+                   " rated_speed: 1500 rpm, rated_pressure: 10 MPa, external_fraction: 0.25}\n" SCEN);
+  const double D = 11e-6 / (2 * DDH_PI), wr = 1500 * 2 * DDH_PI / 60;
+  double k = 0.05 * D * wr / 10e6;
+  assert_near(rig_param(&r, "p.internal_leakage"), 0.75 * k, 1e-9 * k);
+  assert_near(rig_param(&r, "p.external_leakage"), 0.25 * k, 1e-9 * k);
+  assert_near(rig_param(&r, "p.pressure_torque_loss"), 1 / 0.9 - 1, 1e-12);
+  rig_free(&r);
+}
+
+static void test_gearbox(void **state) {
+  (void)state;
+  rig r = rig_make(NODES "components:\n" MOTOR TANKS
+                   "  g: {type: gearbox, input: m, ratio: 2, efficiency: 0.9}\n"
+                   "  p: {type: pump, shaft: g, displacement: 11 cm3/rev, a: na, b: nb, drain: nd}\n" SCEN);
+  const double D = 11e-6 / (2 * DDH_PI);
+  rig_state(&r, "m", 0, 100);
+  assert_near(rig_out(&r, "p.speed_rad_s"), 50, 1e-12);
+  double tp = D * 1e6;
+  double tin = tp / 2 + (1 / 0.9 - 1) * (sqrt(tp * tp / 4 + 1e-6) - 1e-3) * tanh(100.0);
+  assert_near(rig_out(&r, "m.shaft_torque_Nm"), tin, 1e-12);
+  assert_true(tin * 100 > tp * 50); /* the loss is positive */
+  rig_free(&r);
+}
+
+#define CYL_RIG                                                                          \
+  "nodes: {nc: {}, nr: {}}\ncomponents:\n"                                               \
+  "  tc: {type: tank, port: nc, pressure: 2 MPa}\n"                                      \
+  "  tr: {type: tank, port: nr, pressure: 0.5 MPa}\n"                                    \
+  "  c: {type: cylinder, piston_diameter: 60 mm, rod_diameter: 30 mm, stroke: 400 mm,"   \
+  " initial_position: 100 mm, cap: nc, rod: nr, load: w, friction_coulomb: 50,"          \
+  " friction_static: 80, stribeck_velocity: 10 mm/s, friction_viscous: 1000,"           \
+  " friction_smoothing: 1 mm/s}\n"
+
+static void test_cylinder(void **state) {
+  (void)state;
+  rig r = rig_make(CYL_RIG "  w: {type: mass, mass: 150 kg}\n" SCEN);
+  double a1 = DDH_PI * 0.06 * 0.06 / 4, ar = DDH_PI * 0.03 * 0.03 / 4, a3 = a1 - ar;
+  assert_near(rig_out(&r, "c.force_N"), 2e6 * a1 - 0.5e6 * a3 - 101325 * ar, 1e-9);
+  assert_near(rig_out(&r, "c.friction_N"), 0, 1e-12);
+  rig_state(&r, "c", 1, 0.05);
+  double ff = (50 + 30 * exp(-25.0)) * tanh(50.0) + 1000 * 0.05;
+  assert_near(rig_out(&r, "c.friction_N"), ff, 1e-9);
+  assert_near(rig_out(&r, "c.cap_flow_m3_s"), a1 * 0.05, 1e-15);
+  assert_near(rig_out(&r, "c.rod_flow_m3_s"), a3 * 0.05, 1e-15);
+  /* the payload's height is the extension times sin(90 deg) */
+  rig_state(&r, "c", 0, 0.3);
+  assert_near(rig_out(&r, "w.height_m"), 0.2, 1e-12);
+  rig_free(&r);
+}
+
+static void test_boom_kinematics(void **state) {
+  (void)state;
+  rig r = rig_make(CYL_RIG "  w: {type: boom, boom_mass: 20 kg, boom_length: 1.5 m, base_x: 0.1 m,"
+                   " base_y: -0.6 m, attach_radius: 0.5 m, retracted_length: 0.626 m, tip_load: tip}\n"
+                   "  tip: {type: mass, mass: 150 kg}\n" SCEN);
+  /* at x = 0.02 m the pins are 0.646 m apart: law of cosines by hand */
+  rig_state(&r, "c", 0, 0.02);
+  double rp = 0.5, rb = hypot(0.1, -0.6), s = 0.646;
+  double psi = acos((rp * rp + rb * rb - s * s) / (2 * rp * rb));
+  double th = psi + atan2(-0.6, 0.1);
+  assert_near(rig_out(&r, "w.angle_rad"), th, 1e-12);
+  /* the lever ds/dtheta against a central difference of the angle */
+  double h = 1e-6, lever = rig_out(&r, "w.lever_m");
+  rig_state(&r, "c", 0, 0.02 + h);
+  double tp = rig_out(&r, "w.angle_rad");
+  rig_state(&r, "c", 0, 0.02 - h);
+  double tm = rig_out(&r, "w.angle_rad");
+  assert_near(lever, 2 * h / (tp - tm), 1e-6);
+  assert_near(lever, rp * rb * sin(psi) / s, 1e-12);
+  rig_free(&r);
+}
+
+static void test_accumulator(void **state) {
+  (void)state;
+  const char *fmt = "nodes: {n: {}}\ncomponents:\n  t: {type: tank, port: n, pressure: %s}\n"
+                    "  a: {type: accumulator, port: n, volume: 1 L, precharge: 0.15 MPa,"
+                    " polytropic_index: 1.4}\n" SCEN;
+  char yaml[600];
+  snprintf(yaml, sizeof yaml, fmt, "0.5 MPa");
+  rig r = rig_make(yaml);
+  double vg = 1e-3 * pow(0.15 / 0.5, 1 / 1.4);
+  assert_near(rig_out(&r, "a.gas_volume_m3"), vg, 1e-12);
+  assert_near(rig_out(&r, "a.oil_volume_m3"), 1e-3 - vg, 1e-12);
+  assert_near(rig_out(&r, "a.gas_pressure_Pa"), 0.5e6, 1e-3);
+  rig_free(&r);
+  /* below the precharge it is empty, without a jump */
+  snprintf(yaml, sizeof yaml, fmt, "0.1 MPa");
+  r = rig_make(yaml);
+  assert_near(rig_out(&r, "a.oil_volume_m3"), 0, 1e-15);
+  rig_free(&r);
+}
+
+static void test_fluid(void **state) {
+  (void)state;
+  ddh_fluid f = {.density = 870, .bulk_modulus = 1.5e9, .air_fraction = 0, .air_index = 1,
+                 .viscosity = 46e-6, .ref_pressure = 1e5, .vapour_pressure = 2e3};
+  f.air_ratio = 0;
+  double rho, drho;
+  ddh_fluid_props(&f, 10.1e6, &rho, &drho);
+  assert_near(rho, 870 * exp(10e6 / 1.5e9), 1e-9);
+  assert_near(rho / drho, 1.5e9, 1e-3); /* air-free: K_eff = K_l */
+  /* with air the effective bulk modulus falls at low pressure; d(rho)/dp by differences */
+  f.air_fraction = 0.005;
+  f.air_ratio = 0.005 / 0.995;
+  double p[] = {0.2e6, 1e6, 10e6};
+  double keff[3];
+  for (int i = 0; i < 3; i++) {
+    double r1, r2, d1;
+    ddh_fluid_props(&f, p[i], &rho, &drho);
+    ddh_fluid_props(&f, p[i] * (1 + 1e-7), &r1, &d1);
+    ddh_fluid_props(&f, p[i] * (1 - 1e-7), &r2, &d1);
+    assert_near(drho, (r1 - r2) / (2e-7 * p[i]), 1e-6 * drho);
+    keff[i] = rho / drho;
+  }
+  assert_true(keff[0] < keff[1] && keff[1] < keff[2]);
+  /* by hand at 1 MPa: 1/K = (e^-x/K_l + a (p_r/p)^(1/n)/p) / (e^-x + a (p_r/p)^(1/n)) */
+  double a = 0.005 / 0.995, x = (1e6 - 1e5) / 1.5e9, air = a * 0.1;
+  double kinv = (exp(-x) / 1.5e9 + air / 1e6) / (exp(-x) + air);
+  assert_near(keff[1], 1 / kinv, 1e-6 / kinv);
+}
+
+static void test_orifice_valves_hose(void **state) {
+  (void)state;
+  rig r = rig_make("nodes: {na: {}, nb: {}}\ncomponents:\n"
+                   "  ta: {type: tank, port: na, pressure: 1.1 MPa}\n"
+                   "  tb: {type: tank, port: nb, pressure: 0.1 MPa}\n"
+                   "  o: {type: orifice, a: na, b: nb, diameter: 1 mm, discharge_coefficient: 0.7}\n"
+                   "  cv: {type: check_valve, a: na, b: nb, area: 1 mm2, cracking_pressure: 0.5 MPa,"
+                   " opening_range: 0.1 MPa}\n"
+                   "  cr: {type: check_valve, a: nb, b: na, area: 1 mm2}\n"
+                   "  rv: {type: relief_valve, a: na, b: nb, area: 1 mm2, set_pressure: 2 MPa}\n"
+                   "  h: {type: hose, a: na, b: nb, length: 2 m, diameter: 1 mm, friction_factor: 0}\n" SCEN);
+  ddh_fluid f = r.m->fluid;
+  double ra, rb, dr;
+  ddh_fluid_props(&f, 1.1e6, &ra, &dr);
+  ddh_fluid_props(&f, 0.1e6, &rb, &dr);
+  double rho = 0.5 * (ra + rb), dp = 1e6;
+  double area = DDH_PI * 1e-6 / 4;
+  double q = 0.7 * area * sqrt(2 * dp / rho);
+  assert_near(rig_out(&r, "o.flow_m3_s"), q, 1e-6 * q);
+  /* check valve fully open (dp above cracking + range), reverse one closed */
+  double qv = 0.7 * 1e-6 * sqrt(2 * dp / rho);
+  assert_near(rig_out(&r, "cv.flow_m3_s"), qv, 1e-5 * qv);
+  assert_near(rig_out(&r, "cv.opening_1"), 1.0, 0);
+  assert_true(fabs(rig_out(&r, "cr.flow_m3_s")) < 1e-5 * qv);
+  assert_near(rig_out(&r, "rv.opening_1"), 0.0, 0);
+  /* laminar hose: Hagen-Poiseuille */
+  double rl = 128 * 46e-6 * 870 * 2 / (DDH_PI * 1e-12);
+  assert_near(rig_out(&r, "h.flow_m3_s"), dp / rl, 1e-9 * dp / rl);
+  rig_free(&r);
+}
+
+static void test_table(void **state) {
+  (void)state;
+  double t[] = {0, 1, 3}, v[] = {0, 10, -10};
+  ddh_table tb = {3, t, v};
+  assert_near(ddh_table_eval(&tb, -1), 0, 0);
+  assert_near(ddh_table_eval(&tb, 0.5), 5, 1e-12);
+  assert_near(ddh_table_eval(&tb, 2), 0, 1e-12);
+  assert_near(ddh_table_eval(&tb, 9), -10, 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_pump_laminar),   cmocka_unit_test(test_pump_drag_leakage),
+      cmocka_unit_test(test_pump_datasheet), cmocka_unit_test(test_gearbox),
+      cmocka_unit_test(test_cylinder),       cmocka_unit_test(test_boom_kinematics),
+      cmocka_unit_test(test_accumulator),    cmocka_unit_test(test_fluid),
+      cmocka_unit_test(test_orifice_valves_hose), cmocka_unit_test(test_table),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,148 @@
+/* test_physics.c - conservation laws, statics with ideal machines, convergence. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include <math.h>
+#include <string.h>
+
+static double energy_rel_residual(const char *model, const char *const *sets, double rtol) {
+  tu_run r;
+  ddh_run_opts o = {.rtol = rtol};
+  tu_simulate(&r, model, sets, &o, NULL);
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(r.m, r.d, &e), DDH_OK);
+  print_message("%s: electrical in %.2f J, regenerated %.2f J, losses %.2f J, stored %.3f J, "
+                "residual %.3g J\n",
+                model, e.electrical_in, e.regenerated, e.losses, e.stored_change, e.residual);
+  assert_true(e.electrical_in > 100);
+  double rel = fabs(e.residual) / e.electrical_in;
+  tu_free(&r);
+  return rel;
+}
+
+/* The energy ledger closes: DC bus in = out + losses + stored change (+ tank). */
+static void test_energy_balance(void **state) {
+  (void)state;
+  assert_true(energy_rel_residual("prototype2", NULL, 0) < 1e-3);
+  assert_true(energy_rel_residual("prototype2-acc-a-only", NULL, 0) < 1e-3);
+  assert_true(energy_rel_residual("prototype1", NULL, 0) < 1e-3);
+  assert_true(energy_rel_residual("prototype2-case-4", NULL, 0) < 1e-3);
+}
+
+/* Oil mass in the closed circuit (all leakage routed to its own nodes) is conserved. */
+static void test_oil_mass(void **state) {
+  (void)state;
+  const char *sets[] = {"p1.drag_leakage=0.05", "p2.drag_leakage=0.05", NULL};
+  double rtols[] = {1e-6, 1e-8};
+  for (int k = 0; k < 2; k++) {
+    tu_run r;
+    ddh_run_opts o = {.rtol = rtols[k]};
+    tu_simulate(&r, "prototype2", sets, &o, NULL);
+    double m1 = ddh_oil_mass(r.m, r.d);
+    ddh_reset(r.m, r.d, &o, NULL);
+    double m0 = ddh_oil_mass(r.m, r.d);
+    double rel = fabs(m1 - m0) / m0;
+    print_message("rtol %g: oil mass %.9f kg -> %.9f kg, relative change %.3g\n", rtols[k], m0, m1,
+                  rel);
+    assert_true(m0 > 1.0 && m0 < 3.0);
+    assert_true(rel < 1e-6);
+    tu_free(&r);
+  }
+}
+
+/* Friction and leakage off: steady lifting obeys statics and the ideal-machine torque. */
+static void test_statics_ideal(void **state) {
+  (void)state;
+  const char *sets[] = {"cylinder.friction_coulomb=0", "cylinder.friction_static=0",
+                        "cylinder.friction_viscous=0", "p1.volumetric_efficiency=1",
+                        "p2.volumetric_efficiency=1", "p1.hydromechanical_efficiency=1",
+                        "p2.hydromechanical_efficiency=1", NULL};
+  const char *cols[] = {"line_a.p_Pa", "line_b.p_Pa", "line_c.p_Pa", "motor.shaft_torque_Nm",
+                        "cylinder.velocity_m_s", NULL};
+  tu_run r;
+  tu_simulate(&r, "prototype2", sets, NULL, cols);
+  const double a1 = DDH_PI * 0.06 * 0.06 / 4, a3 = a1 - DDH_PI * 0.03 * 0.03 / 4;
+  const double pamb = 101325, mg = 150 * 9.81;
+  const double d1 = 11e-6, d2 = 8e-6, w = 1000 * 2 * DDH_PI / 60;
+  for (double t = 2.5; t <= 5.0; t += 0.5) {
+    double pa = tu_at(&r, 0, t), pb = tu_at(&r, 1, t), pc = tu_at(&r, 2, t);
+    double force = (pc - pamb) * a1 - (pb - pamb) * a3;
+    assert_near(force, mg, 1e-3 * mg);
+    double torque = (d1 * (pc - pa) - d2 * (pb - pa)) / (2 * DDH_PI);
+    assert_near(tu_at(&r, 3, t), torque, 1e-3 * fabs(torque));
+    /* ideal pump, stiff fluid: the piston moves at D1 n / A1 */
+    double v = d1 / (2 * DDH_PI) * w / a1;
+    assert_near(tu_at(&r, 4, t), v, 2e-3 * v);
+  }
+  tu_free(&r);
+}
+
+/* Default tolerance against a tight reference run. */
+static void test_convergence(void **state) {
+  (void)state;
+  double res[2][4];
+  double rtol[2] = {0, 1e-10};
+  for (int k = 0; k < 2; k++) {
+    tu_run r;
+    ddh_run_opts o = {.rtol = rtol[k]};
+    tu_simulate(&r, "prototype2", NULL, &o, NULL);
+    double pmax;
+    int i = 0;
+    for (int n = 0; n < ddh_model_node_count(r.m); n++) {
+      ddh_node_stats(r.m, r.d, n, NULL, &pmax, NULL, NULL);
+      res[k][i++] = pmax;
+    }
+    double y[64];
+    assert_true(ddh_output_count(r.m) <= 64);
+    ddh_outputs(r.m, r.d, y);
+    res[k][3] = y[ddh_output_index(r.m, "cylinder.position_m")];
+    tu_free(&r);
+  }
+  for (int i = 0; i < 4; i++) {
+    print_message("quantity %d: default %.9g, rtol 1e-10 %.9g\n", i, res[0][i], res[1][i]);
+    assert_near(res[0][i], res[1][i], 1e-3 * fabs(res[1][i]));
+  }
+}
+
+/* Lowering the load drives the motor as a generator: energy goes back to the DC bus. */
+static void test_regeneration(void **state) {
+  (void)state;
+  const char *cols[] = {"motor.dc_power_W", NULL};
+  tu_run r;
+  tu_simulate(&r, "prototype2", NULL, NULL, cols);
+  ddh_energy e;
+  ddh_energy_get(r.m, r.d, &e);
+  assert_true(e.regenerated > 50);
+  assert_true(tu_mean(&r, 0, 8, 11) < 0);  /* lowering: generating */
+  assert_true(tu_mean(&r, 0, 2, 5) > 0);   /* lifting: motoring */
+  tu_free(&r);
+}
+
+/* Two data on one model give identical results: the model is not mutated by a run. */
+static void test_model_shared(void **state) {
+  (void)state;
+  ddh_model *m = tu_load("prototype2", NULL);
+  ddh_data *a = NULL, *b = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_data_create(m, &a, &err), DDH_OK);
+  assert_int_equal(ddh_data_create(m, &b, &err), DDH_OK);
+  ddh_run_opts o = {.t_end = 3};
+  assert_int_equal(ddh_simulate(m, a, &o, NULL, NULL, &err), DDH_OK);
+  assert_int_equal(ddh_simulate(m, b, &o, NULL, NULL, &err), DDH_OK);
+  double ya[64], yb[64];
+  ddh_outputs(m, a, ya);
+  ddh_outputs(m, b, yb);
+  assert_memory_equal(ya, yb, sizeof(double) * (size_t)ddh_output_count(m));
+  ddh_data_free(a);
+  ddh_data_free(b);
+  ddh_model_free(m);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_energy_balance), cmocka_unit_test(test_oil_mass),
+      cmocka_unit_test(test_statics_ideal),  cmocka_unit_test(test_convergence),
+      cmocka_unit_test(test_regeneration),   cmocka_unit_test(test_model_shared),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,118 @@
+/* test_units.c - values with units at the edges: UDUNITS conversions with ddh's aliases,
+ * the angle rule, bad numbers, locale independence. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include "internal.h"
+
+#include <locale.h>
+#include <string.h>
+
+static double si(const char *text, const char *unit, bool angle) {
+  ddh_units *u = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_units_create(&u, &err), DDH_OK);
+  double v = NAN;
+  char why[256];
+  bool ok = ddh_units_to_si(u, text, unit, angle, &v, why, sizeof why);
+  ddh_units_free(u);
+  if (!ok) {
+    fail_msg("%s: %s", text, why);
+  }
+  return v;
+}
+
+static const char *why_not(const char *text, const char *unit, bool angle) {
+  static char why[256];
+  ddh_units *u = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_units_create(&u, &err), DDH_OK);
+  double v;
+  bool ok = ddh_units_to_si(u, text, unit, angle, &v, why, sizeof why);
+  ddh_units_free(u);
+  if (ok) {
+    fail_msg("%s was accepted as %g %s", text, v, unit);
+  }
+  return why;
+}
+
+static void test_conversions(void **state) {
+  (void)state;
+  assert_near(si("11 cm3/rev", "m3", true), 11e-6 / (2 * DDH_PI), 1e-18);
+  assert_near(si("1000 rpm", "rad/s", true), 1000 * 2 * DDH_PI / 60, 1e-9);
+  assert_near(si("0.3 MPa", "Pa", false), 3e5, 1e-6);
+  assert_near(si("0.3MPa", "Pa", false), 3e5, 1e-6);
+  assert_near(si("3 bar", "Pa", false), 3e5, 1e-6);
+  assert_near(si("1 L", "m3", false), 1e-3, 1e-15);
+  assert_near(si("46 cSt", "m2/s", false), 46e-6, 1e-15);
+  assert_near(si("60 mm", "m", false), 0.06, 1e-15);
+  assert_near(si("10 L/min", "m3/s", false), 10e-3 / 60, 1e-15);
+  assert_near(si("1.3 Nm/A", "N.m/A", false), 1.3, 1e-12);
+  assert_near(si("5 cc", "m3", false), 5e-6, 1e-18);
+  assert_near(si("90 deg", "rad", true), DDH_PI / 2, 1e-12);
+  assert_near(si("150 kg", "kg", false), 150, 0);
+  assert_near(si("17.5 mH", "H", false), 17.5e-3, 1e-15);
+  assert_near(si("0.5", "Pa", false), 0.5, 0);      /* a bare number is SI */
+  assert_near(si("104.7", "rad/s", true), 104.7, 0); /* also for angle quantities */
+}
+
+static void test_rejections(void **state) {
+  (void)state;
+  assert_non_null(strstr(why_not("11 MPa", "m3", true), "cannot be converted"));
+  assert_non_null(strstr(why_not("11 cm3", "m3", true), "names no angle"));
+  assert_non_null(strstr(why_not("1000 Hz", "rad/s", true), "names no angle"));
+  assert_non_null(strstr(why_not("12 wibble", "m", false), "unknown unit"));
+  assert_non_null(strstr(why_not("abc", "m", false), "not a number"));
+  assert_non_null(strstr(why_not("inf", "m", false), "not a number"));
+  assert_non_null(strstr(why_not("nan Pa", "Pa", false), "not a number"));
+  assert_non_null(strstr(why_not("0x10", "m", false), "not a number"));
+  assert_non_null(strstr(why_not("1e400 Pa", "Pa", false), "not finite"));
+}
+
+static void test_public_helpers(void **state) {
+  (void)state;
+  double v;
+  ddh_error err = {0};
+  assert_int_equal(ddh_parse_quantity("10 ms", "s", &v, &err), DDH_OK);
+  assert_near(v, 0.01, 1e-15);
+  assert_int_equal(ddh_parse_quantity("10 kg", "s", &v, &err), DDH_ERR_UNIT);
+  assert_non_null(strstr(err.msg, "10 kg"));
+  assert_int_equal(ddh_convert(2.5e6, "Pa", "MPa", &v), DDH_OK);
+  assert_near(v, 2.5, 1e-12);
+  assert_int_equal(ddh_convert(1, "Pa", "kg", &v), DDH_ERR_UNIT);
+}
+
+/* A host that switched to a decimal-comma locale must not change what model files mean. */
+static void test_locale_independent(void **state) {
+  (void)state;
+  const char *names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "sv_SE.UTF-8"};
+  locale_t comma = (locale_t)0;
+  for (size_t i = 0; i < sizeof names / sizeof names[0] && !comma; i++) {
+    comma = newlocale(LC_NUMERIC_MASK, names[i], (locale_t)0);
+  }
+  if (!comma) {
+    print_message("skipped: no decimal-comma locale is installed on this machine\n");
+    skip();
+  }
+  locale_t old = uselocale(comma);
+  double v;
+  const char *end;
+  bool ok = ddh_parse_number("0.25 MPa", &v, &end);
+  char buf[32];
+  ddh_format_number(buf, sizeof buf, 0.25, 6);
+  uselocale(old);
+  freelocale(comma);
+  assert_true(ok);
+  assert_near(v, 0.25, 0);
+  assert_string_equal(buf, "0.25");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_conversions),
+      cmocka_unit_test(test_rejections),
+      cmocka_unit_test(test_public_helpers),
+      cmocka_unit_test(test_locale_independent),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
