@@ -111,8 +111,18 @@ static void test_simulate_csv_json(void **state) {
   }
 }
 
+/* the docs' parameter tables are the code's */
+static void test_docs_in_sync(void **state) {
+  (void)state;
+  int rc = tu_sh(out, sizeof out, "%s/../scripts/gen-docs --check %s", DDH_MODELS, DDH_EXE);
+  if (rc != 0) {
+    fail_msg("%s", out);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_docs_in_sync),
       cmocka_unit_test(test_help_version),
       cmocka_unit_test(test_params),
       cmocka_unit_test(test_check),
