@@ -29,7 +29,9 @@ const int ddh_fluid_nparams = (int)(sizeof ddh_fluid_params / sizeof ddh_fluid_p
 
 void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho) {
   double el = exp(-(p - f->ref_pressure) / f->bulk_modulus);
-  double air = f->air_ratio * pow(f->ref_pressure / p, 1.0 / f->air_index);
+  double ratio = f->ref_pressure / p;
+  /* isothermal air (the default) needs no pow() */
+  double air = f->air_ratio * (f->air_index == 1.0 ? ratio : pow(ratio, 1.0 / f->air_index));
   double v = (el + air) / f->density;
   double dv = (-el / f->bulk_modulus - air / (f->air_index * p)) / f->density;
   double r = 1.0 / v;

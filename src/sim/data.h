@@ -15,7 +15,7 @@ struct ddh_data {
   /* integrator */
   SUNContext ctx;
   void *cv;
-  N_Vector y, yq, atol, ytmp;
+  N_Vector y, atol, ytmp;
   SUNMatrix A;
   SUNLinearSolver LS;
   bool ready;        /* reset done */
@@ -34,6 +34,8 @@ struct ddh_data {
   double *xs;   /* interpolated state at an output time [nx] */
   double *dx;   /* derivative scratch [nx] */
   double *qds;  /* quadrature-derivative scratch [nq] */
+  double *qprev; /* ledger powers at the end of the last step [nq] */
+  double *qmid;  /* ledger powers at the middle of the current step [nq] */
   double *yout; /* outputs [nyall] */
   double *e0;   /* stored energy of each component at reset [ncomps] */
   double *pmin, *pmax, *cav; /* per node */

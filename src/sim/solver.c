@@ -1,8 +1,12 @@
 /* solver.c - the simulation data and the CVODES driver: BDF with a dense direct linear
- * solver and difference-quotient Jacobian, vector absolute tolerances from the nominal
+ * solver and difference-quotient Jacobian, BDF stability-limit detection, vector absolute
+ * tolerances from the nominal
  * magnitude of each state, stop times at every scenario breakpoint (then re-initialized,
- * as the reference has a kink there), root functions for the end stops, and the energy
- * ledger integrated as quadratures (without error control). */
+ * as the reference has a kink there), root functions for the end stops. The energy ledger
+ * is integrated alongside with Simpson's rule over every accepted internal step, the
+ * midpoint state taken from CVODES's interpolating polynomial: 4th order like the states,
+ * at a fraction of the cost of CVODES quadratures (which predict and correct every
+ * ledger item at every step). */
 #define _POSIX_C_SOURCE 200809L
 #include "sim/data.h"
 
@@ -22,14 +26,6 @@ static int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
   double *dy = N_VGetArrayPointer(ydot);
   dy[0] = 0.0; /* the inert state of a model without states */
   return ddh_rhs_eval(d->m, &d->w, t, N_VGetArrayPointer(y), dy);
-}
-
-static int f_quad(sunrealtype t, N_Vector y, N_Vector yqdot, void *ud) {
-  ddh_data *d = ud;
-  d->w.qd = N_VGetArrayPointer(yqdot);
-  int r = ddh_rhs_eval(d->m, &d->w, t, N_VGetArrayPointer(y), d->dx);
-  d->w.qd = d->qds;
-  return r;
 }
 
 static int f_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *ud) {
@@ -68,9 +64,6 @@ void ddh_data_free(ddh_data *d) {
   if (d->y) {
     N_VDestroy(d->y);
   }
-  if (d->yq) {
-    N_VDestroy(d->yq);
-  }
   if (d->atol) {
     N_VDestroy(d->atol);
   }
@@ -91,7 +84,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   /* a circuit whose nodes are all held by tanks has no states: integrate one inert state */
   size_t nx = m->nx > 0 ? (size_t)m->nx : 1;
   size_t nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
-  size_t ndoubles = 3 * nx + 2 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
+  size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
                     + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 2 * nc;  /* work */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
@@ -109,6 +102,8 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(d->dx, nx);
   TAKE(d->xq, nq + 1);
   TAKE(d->qds, nq);
+  TAKE(d->qprev, nq);
+  TAKE(d->qmid, nq);
   TAKE(d->yout, (size_t)m->nyall);
   TAKE(d->e0, nc);
   TAKE(d->pmin, nn);
@@ -146,21 +141,24 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
     goto fail;
   }
   d->y = N_VMake_Serial((sunindextype)nx, d->x, d->ctx);
-  d->yq = N_VMake_Serial((sunindextype)(nq > 0 ? nq : 1), d->xq, d->ctx);
   d->atol = N_VNew_Serial((sunindextype)nx, d->ctx);
   d->ytmp = N_VMake_Serial((sunindextype)nx, d->xs, d->ctx);
   d->A = d->y ? SUNDenseMatrix((sunindextype)nx, (sunindextype)nx, d->ctx) : NULL;
   d->LS = d->A ? SUNLinSol_Dense(d->y, d->A, d->ctx) : NULL;
   d->cv = CVodeCreate(CV_BDF, d->ctx);
-  if (!d->y || !d->yq || !d->atol || !d->ytmp || !d->A || !d->LS || !d->cv) {
+  if (!d->y || !d->atol || !d->ytmp || !d->A || !d->LS || !d->cv) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "cannot allocate the integrator");
     goto fail;
   }
   memcpy(d->x, m->x0, (size_t)m->nx * sizeof(double));
   if (CVodeInit(d->cv, f_rhs, 0.0, d->y) || CVodeSetUserData(d->cv, d) ||
       CVodeSetErrHandlerFn(d->cv, err_handler, d) || CVodeSetLinearSolver(d->cv, d->LS, d->A) ||
-      CVodeQuadInit(d->cv, f_quad, d->yq) || CVodeSetMaxNumSteps(d->cv, 500000) ||
+      CVodeSetMaxNumSteps(d->cv, 500000) ||
       CVodeSetMaxHnilWarns(d->cv, -1) ||
+      /* BDF orders 3-5 are not stable near the imaginary axis; the load on its oil column is
+       * a lightly damped mode, so let CVODES detect that and lower the order (it otherwise
+       * sustains a spurious ripple at the tolerance level and spends steps tracking it) */
+      CVodeSetStabLimDet(d->cv, SUNTRUE) ||
       (m->nr > 0 && CVodeRootInit(d->cv, m->nr, f_roots))) {
     st = ddh_fail(err, DDH_ERR_SOLVER, "cannot set up CVODES: %s", d->cverr);
     goto fail;
@@ -251,10 +249,6 @@ double ddh_oil_mass(const ddh_model *m, ddh_data *d) {
       mass += d->w.rho[i] * d->w.vsp[i];
     }
   }
-  if (d->ready && m->nq > 0 && d->t > 0) {
-    double tq;
-    CVodeGetQuad(d->cv, &tq, d->yq);
-  }
   for (int i = 0; i < m->nq; i++) {
     if (m->qkind[i] == EQ_MASS) {
       mass += d->xq[i];
@@ -315,8 +309,15 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
     at[i] = d->rtol * m->xnom[i];
   }
   d->cverr[0] = 0;
+  /* ledger powers at t = 0 start the first Simpson panel */
+  d->w.qd = d->qprev;
+  int r0 = ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx);
+  d->w.qd = d->qds;
+  if (r0) {
+    return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model", m->path);
+  }
   if (CVodeReInit(d->cv, 0.0, d->y) || CVodeSVtolerances(d->cv, d->rtol, d->atol) ||
-      CVodeQuadReInit(d->cv, d->yq) || CVodeSetMaxStep(d->cv, d->max_step) ||
+      CVodeSetMaxStep(d->cv, d->max_step) ||
       CVodeSetStopTime(d->cv, d->t_end)) {
     return ddh_fail(err, DDH_ERR_SOLVER, "cannot initialize CVODES: %s", d->cverr);
   }
@@ -336,6 +337,32 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
 }
 
 double ddh_time(const ddh_data *d) { return d->t; }
+
+/* Simpson's rule for the ledger over the step just taken: [t0, t1], x(t1) in d->x */
+static ddh_status ledger_step(ddh_data *d, double t0, double t1, ddh_error *err) {
+  const ddh_model *m = d->m;
+  if (m->nq == 0) {
+    return DDH_OK;
+  }
+  double tm = 0.5 * (t0 + t1);
+  if (CVodeGetDky(d->cv, tm, 0, d->ytmp) != CV_SUCCESS) {
+    return ddh_fail(err, DDH_ERR_SOLVER, "interpolation failed at t = %g s: %s", tm, d->cverr);
+  }
+  d->w.qd = d->qmid;
+  int r = ddh_rhs_eval(m, &d->w, tm, d->xs, d->dx);
+  double *q1 = d->qds;
+  d->w.qd = q1;
+  r = r ? r : ddh_rhs_eval(m, &d->w, t1, d->x, d->dx);
+  if (r) {
+    return ddh_fail(err, DDH_ERR_SOLVER, "ledger evaluation failed at t = %g s", t1);
+  }
+  double h6 = (t1 - t0) / 6.0;
+  for (int i = 0; i < m->nq; i++) {
+    d->xq[i] += h6 * (d->qprev[i] + 4.0 * d->qmid[i] + q1[i]);
+    d->qprev[i] = q1[i];
+  }
+  return DDH_OK;
+}
 
 static ddh_status deliver(ddh_data *d, double t_upto, ddh_error *err) {
   const ddh_model *m = d->m;
@@ -390,6 +417,12 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
                       d->t, d->cverr[0] ? d->cverr : "CVODES error");
     }
     double t_prev = d->t;
+    if (tret > t_prev) {
+      st = ledger_step(d, t_prev, tret, err);
+      if (st) {
+        return st;
+      }
+    }
     d->t = tret;
     track(d, t_prev, tret);
     st = deliver(d, tret, err);
@@ -398,19 +431,14 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
     }
     if (flag == CV_TSTOP_RETURN && at_break && tret >= tstop) {
       /* the reference has a kink here: restart the multistep method */
-      CVodeGetQuad(d->cv, &tret, d->yq);
       add_counters(d);
       d->acc.reinits++;
-      if (CVodeReInit(d->cv, tret, d->y) || CVodeQuadReInit(d->cv, d->yq)) {
+      if (CVodeReInit(d->cv, tret, d->y)) {
         return ddh_fail(err, DDH_ERR_SOLVER, "re-initialization failed at t = %g s: %s", tret,
                         d->cverr);
       }
       d->next_break++;
     }
-  }
-  if (m->nq > 0 && d->t > 0) {
-    double tq;
-    CVodeGetQuad(d->cv, &tq, d->yq); /* keep the ledger current for the accessors */
   }
   return st;
 }
@@ -499,10 +527,6 @@ ddh_status ddh_energy_get(const ddh_model *m, ddh_data *d, ddh_energy *e) {
     return DDH_ERR_ARG;
   }
   memset(e, 0, sizeof *e);
-  double tq;
-  if (m->nq > 0 && d->t > 0) {
-    CVodeGetQuad(d->cv, &tq, d->yq);
-  }
   if (ddh_rhs_eval(m, &d->w, d->t, d->x, d->dx)) {
     return DDH_ERR_SOLVER;
   }
