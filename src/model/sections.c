@@ -14,8 +14,8 @@ const int ddh_env_nparams = (int)(sizeof ddh_env_params / sizeof ddh_env_params[
 const ddh_param ddh_solver_params[] = {
     PR(ddh_solver_par, rtol, "rtol", "", "", 1e-6, 1e-12, 0.1, 0,
        "relative tolerance of the integrator"),
-    PR(ddh_solver_par, max_step, "max_step", "s", "s", 0, 0, 1e3, 0,
-       "largest integrator step (0: unlimited)"),
+    PR(ddh_solver_par, max_step, "max_step", "s", "ms", 0.05, 0, 1e3, 0,
+       "largest integrator step (0: unlimited); bounds the global error over long holds"),
     PR(ddh_solver_par, atol_pressure, "pressure_scale", "Pa", "kPa", 1e5, 1, 1e8, PF_LOX,
        "nominal pressure: absolute tolerance of pressures is rtol times this"),
 };

@@ -1,10 +1,10 @@
-/* solver.c - the simulation data and the CVODES driver: BDF with a dense direct linear
+/* solver.c - the simulation data and the CVODE driver: BDF with a dense direct linear
  * solver and difference-quotient Jacobian, BDF stability-limit detection, vector absolute
  * tolerances from the nominal
  * magnitude of each state, stop times at every scenario breakpoint (then re-initialized,
  * as the reference has a kink there), root functions for the end stops. The energy ledger
  * is integrated alongside with Simpson's rule over every accepted internal step, the
- * midpoint state taken from CVODES's interpolating polynomial: 4th order like the states,
+ * midpoint state taken from CVODE's interpolating polynomial: 4th order like the states,
  * at a fraction of the cost of CVODES quadratures (which predict and correct every
  * ledger item at every step). */
 #define _POSIX_C_SOURCE 200809L
@@ -156,11 +156,11 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
       CVodeSetMaxNumSteps(d->cv, 500000) ||
       CVodeSetMaxHnilWarns(d->cv, -1) ||
       /* BDF orders 3-5 are not stable near the imaginary axis; the load on its oil column is
-       * a lightly damped mode, so let CVODES detect that and lower the order (it otherwise
+       * a lightly damped mode, so let CVODE detect that and lower the order (it otherwise
        * sustains a spurious ripple at the tolerance level and spends steps tracking it) */
       CVodeSetStabLimDet(d->cv, SUNTRUE) ||
       (m->nr > 0 && CVodeRootInit(d->cv, m->nr, f_roots))) {
-    st = ddh_fail(err, DDH_ERR_SOLVER, "cannot set up CVODES: %s", d->cverr);
+    st = ddh_fail(err, DDH_ERR_SOLVER, "cannot set up CVODE: %s", d->cverr);
     goto fail;
   }
   *out = d;
@@ -319,7 +319,7 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   if (CVodeReInit(d->cv, 0.0, d->y) || CVodeSVtolerances(d->cv, d->rtol, d->atol) ||
       CVodeSetMaxStep(d->cv, d->max_step) ||
       CVodeSetStopTime(d->cv, d->t_end)) {
-    return ddh_fail(err, DDH_ERR_SOLVER, "cannot initialize CVODES: %s", d->cverr);
+    return ddh_fail(err, DDH_ERR_SOLVER, "cannot initialize CVODE: %s", d->cverr);
   }
   memset(&d->acc, 0, sizeof d->acc);
   d->t = 0.0;
@@ -372,7 +372,7 @@ static ddh_status deliver(ddh_data *d, double t_upto, ddh_error *err) {
       break;
     }
     if (ts < d->t) {
-      /* within the last step: CVODES's interpolating polynomial */
+      /* within the last step: CVODE's interpolating polynomial */
       if (CVodeGetDky(d->cv, ts, 0, d->ytmp) != CV_SUCCESS) {
         return ddh_fail(err, DDH_ERR_SOLVER, "interpolation failed at t = %g s: %s", ts,
                         d->cverr);
@@ -414,7 +414,7 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
     int flag = CVode(d->cv, tstop, d->y, &tret, CV_ONE_STEP);
     if (flag < 0) {
       return ddh_fail(err, DDH_ERR_SOLVER, "%s: integration failed at t = %.6g s: %s", m->path,
-                      d->t, d->cverr[0] ? d->cverr : "CVODES error");
+                      d->t, d->cverr[0] ? d->cverr : "CVODE error");
     }
     double t_prev = d->t;
     if (tret > t_prev) {
