@@ -20,10 +20,12 @@ demo: build
 	@echo
 	$(BUILD)/ddh simulate models/prototype2.yaml --out $(BUILD)/prototype2.csv
 
-test: deps
+# the suite under ASan + UBSan, then the command under valgrind (release build)
+test: build
 	cmake -S . -B $(TESTBUILD) -DCMAKE_BUILD_TYPE=Debug -DDDH_SANITIZE=ON
 	cmake --build $(TESTBUILD) -j $(JOBS)
 	cd $(TESTBUILD) && ctest --output-on-failure -j $(JOBS)
+	scripts/valgrind-check $(BUILD)/ddh
 
 bench: build
 	$(BUILD)/ddh-bench models/prototype2.yaml

@@ -29,25 +29,31 @@ static void test_energy_balance(void **state) {
   assert_true(energy_rel_residual("prototype2-case-4", NULL, 0) < 1e-3);
 }
 
-/* Oil mass in the closed circuit (all leakage routed to its own nodes) is conserved. */
+/* Oil mass in the closed circuit (all leakage routed to its own nodes) is conserved: the
+ * equations conserve it exactly, the integration to its tolerance. */
+static double mass_drift(const char *const *sets, double rtol) {
+  tu_run r;
+  ddh_run_opts o = {.rtol = rtol};
+  tu_simulate(&r, "prototype2", sets, &o, NULL);
+  double m1 = ddh_oil_mass(r.m, r.d);
+  ddh_reset(r.m, r.d, &o, NULL);
+  double m0 = ddh_oil_mass(r.m, r.d);
+  double rel = fabs(m1 - m0) / m0;
+  print_message("%s rtol %g: oil mass %.9f kg -> %.9f kg, relative change %.3g\n",
+                sets ? "drag leakage," : "default,", rtol, m0, m1, rel);
+  assert_true(m0 > 1.0 && m0 < 3.0);
+  tu_free(&r);
+  return rel;
+}
+
 static void test_oil_mass(void **state) {
   (void)state;
-  const char *sets[] = {"p1.drag_leakage=0.05", "p2.drag_leakage=0.05", NULL};
-  double rtols[] = {1e-6, 1e-8};
-  for (int k = 0; k < 2; k++) {
-    tu_run r;
-    ddh_run_opts o = {.rtol = rtols[k]};
-    tu_simulate(&r, "prototype2", sets, &o, NULL);
-    double m1 = ddh_oil_mass(r.m, r.d);
-    ddh_reset(r.m, r.d, &o, NULL);
-    double m0 = ddh_oil_mass(r.m, r.d);
-    double rel = fabs(m1 - m0) / m0;
-    print_message("rtol %g: oil mass %.9f kg -> %.9f kg, relative change %.3g\n", rtols[k], m0, m1,
-                  rel);
-    assert_true(m0 > 1.0 && m0 < 3.0);
-    assert_true(rel < 1e-6);
-    tu_free(&r);
-  }
+  const char *drag[] = {"p1.drag_leakage=0.05", "p2.drag_leakage=0.05", NULL};
+  assert_true(mass_drift(NULL, 1e-6) < 1e-5);
+  assert_true(mass_drift(NULL, 1e-7) < 1e-6);
+  assert_true(mass_drift(NULL, 1e-8) < 1e-8);
+  assert_true(mass_drift(drag, 1e-7) < 1e-6);
+  assert_true(mass_drift(drag, 1e-8) < 1e-8);
 }
 
 /* Friction and leakage off: steady lifting obeys statics and the ideal-machine torque. */

@@ -82,8 +82,11 @@ static void csv_free(ddh_csv *w) {
 }
 
 ddh_status ddh_csv_commit(ddh_csv *w, ddh_error *err) {
-  bool bad = w->failed | (fflush(w->f) != 0) | (ferror(w->f) != 0);
-  bad |= fclose(w->f) != 0;
+  /* every step runs, whatever the earlier ones said */
+  bool bad = w->failed;
+  bad = (fflush(w->f) != 0) || bad;
+  bad = (ferror(w->f) != 0) || bad;
+  bad = (fclose(w->f) != 0) || bad;
   ddh_status st = DDH_OK;
   if (bad || rename(w->tmp, w->path) != 0) {
     unlink(w->tmp);

@@ -15,6 +15,22 @@ static void num(FILE *f, double v) {
   }
 }
 
+/* a JSON string: quotes, backslashes and control characters escaped */
+static void str(FILE *f, const char *s) {
+  fputc('"', f);
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\') {
+      fprintf(f, "\\%c", c);
+    } else if (c < 0x20) {
+      fprintf(f, "\\u%04x", c);
+    } else {
+      fputc(c, f);
+    }
+  }
+  fputc('"', f);
+}
+
 static void kv(FILE *f, const char *k, double v, bool comma) {
   fprintf(f, "\"%s\": ", k);
   num(f, v);
@@ -37,7 +53,9 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   ddh_solver_stats_get(d, &s);
   locale_t c = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
   locale_t old = c ? uselocale(c) : (locale_t)0;
-  fprintf(f, "{\n  \"model\": \"%s\",\n  \"ddh_version\": \"%s\",\n", m->path, ddh_version());
+  fputs("{\n  \"model\": ", f);
+  str(f, m->path);
+  fprintf(f, ",\n  \"ddh_version\": \"%s\",\n", ddh_version());
   /* final state: the first cylinder at top level, all of them by name */
   fputs("  \"final\": {", f);
   kv(f, "time_s", d->t, true);
