@@ -60,7 +60,7 @@ static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, cons
     int len = (int)(strchr(name, '.') - name);
     printf("  %.*s: position %.4f .. %.4f m\n", len, name, r->pmin[i], r->pmax[i]);
   }
-  printf("  %-14s %9s %9s %9s\n", "pressure [MPa]", "min", "max", "final");
+  printf("  %-14s %9s %9s %9s\n", "pressure", "min", "max", "final  [MPa, absolute]");
   for (int i = 0; i < ddh_model_node_count(m); i++) {
     double pmin, pmax, pfin, cav;
     ddh_node_stats(m, d, i, &pmin, &pmax, &pfin, &cav);
@@ -186,7 +186,8 @@ int cmd_simulate(int argc, char **argv) {
     if (json) {
       ddh_summary_json(m, d, stdout);
     } else {
-      printf("%s\n", mo.model);
+      const char *desc = ddh_model_description(m);
+      printf("%s%s%s\n", mo.model, desc[0] ? ": " : "", desc);
       text_summary(m, d, &r, out);
     }
   }

@@ -55,6 +55,7 @@ enum { SEC_FLUID, SEC_ENV, SEC_SOLVER, SEC_SCENARIO, SEC_COUNT };
 
 struct ddh_spec {
   char *path;
+  char *name, *description; /* free text from the file, or NULL */
   spec_block sec[SEC_COUNT];
   spec_block *nodes;
   int nnodes, capnodes;
@@ -235,6 +236,8 @@ struct ddh_comp {
 
 struct ddh_model {
   char path[512];
+  char name[128];
+  char description[256];
   ddh_fluid fluid;
   ddh_env env;
   ddh_solver_par solver;

@@ -43,6 +43,8 @@ int ddh_model_component_index(const ddh_model *m, const char *name); /* -1 if ab
  * "line_a.volume". Returns DDH_ERR_KEY if unknown. */
 ddh_status ddh_model_param(const ddh_model *m, const char *key, double *value);
 double ddh_model_duration(const ddh_model *m); /* scenario duration [s] */
+const char *ddh_model_name(const ddh_model *m);        /* the file's name: ("" if none) */
+const char *ddh_model_description(const ddh_model *m); /* its description: ("" if none) */
 int ddh_model_state_count(const ddh_model *m);
 
 /* --- The parameter tables (the same ones the parser uses) --- */

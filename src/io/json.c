@@ -55,6 +55,10 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   locale_t old = c ? uselocale(c) : (locale_t)0;
   fputs("{\n  \"model\": ", f);
   str(f, m->path);
+  fputs(",\n  \"name\": ", f);
+  str(f, m->name);
+  fputs(", \"description\": ", f);
+  str(f, m->description);
   fprintf(f, ",\n  \"ddh_version\": \"%s\",\n", ddh_version());
   /* final state: the first cylinder at top level, all of them by name */
   fputs("  \"final\": {", f);

@@ -517,6 +517,8 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   snprintf(m->path, sizeof m->path, "%s", s->path);
+  snprintf(m->name, sizeof m->name, "%s", s->name ? s->name : "");
+  snprintf(m->description, sizeof m->description, "%s", s->description ? s->description : "");
   ddh_status st;
   char at[600];
   /* sections */
@@ -779,6 +781,8 @@ int ddh_model_component_index(const ddh_model *m, const char *name) {
   return -1;
 }
 double ddh_model_duration(const ddh_model *m) { return m->scen.duration; }
+const char *ddh_model_name(const ddh_model *m) { return m->name; }
+const char *ddh_model_description(const ddh_model *m) { return m->description; }
 int ddh_model_state_count(const ddh_model *m) { return m->nx; }
 
 static bool lookup(const ddh_param *tab, int n, const void *base, const char *key, double *v) {

@@ -58,6 +58,8 @@ void ddh_spec_free(ddh_spec *s) {
   }
   free(s->origins);
   ddh_units_free(s->units);
+  free(s->name);
+  free(s->description);
   free(s->path);
   free(s);
 }
@@ -380,7 +382,14 @@ static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_
       st = read_list(v, &s->comps, &s->ncomps, &s->capcomps, "component", s->path, line, err);
       free(key);
     } else if (strcmp(key, "name") == 0 || strcmp(key, "description") == 0) {
-      free(key); /* free-text keys */
+      char **slot = key[0] == 'n' ? &s->name : &s->description;
+      free(key);
+      if (fy_node_get_type(v) != FYNT_SCALAR) {
+        st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: name and description are text", path, line);
+      } else {
+        free(*slot);
+        *slot = scalar_dup(v);
+      }
     } else {
       st = ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: unknown top-level key \"%s\" (allowed: name, description, fluid, "
