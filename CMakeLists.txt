@@ -44,7 +44,8 @@ set(DDH_SOURCES
   src/components/relief_valve.c src/components/orifice.c src/components/hose.c
   src/components/tank.c
   src/sim/rhs.c src/sim/solver.c
-  src/io/csv.c src/io/json.c)
+  src/io/csv.c src/io/json.c
+  src/analysis/leakage.c)
 
 add_library(ddh_obj OBJECT ${DDH_SOURCES})
 target_include_directories(ddh_obj PUBLIC include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE})
@@ -60,7 +61,7 @@ set_target_properties(ddh_shared PROPERTIES OUTPUT_NAME ddh VERSION ${PROJECT_VE
 target_include_directories(ddh_shared PUBLIC include)
 target_link_libraries(ddh_shared PRIVATE ${DDH_LINK})
 
-add_executable(ddh cli/main.c cli/common.c cli/simulate.c cli/check.c cli/params.c)
+add_executable(ddh cli/main.c cli/common.c cli/simulate.c cli/check.c cli/params.c cli/leakage.c)
 target_link_libraries(ddh PRIVATE ddh_static)
 
 add_executable(ddh-bench bench/bench_sim.c)

@@ -28,5 +28,6 @@ ddh_model *cli_load(const cli_model_opts *o);
 int cmd_simulate(int argc, char **argv);
 int cmd_check(int argc, char **argv);
 int cmd_params(int argc, char **argv);
+int cmd_leakage(int argc, char **argv);
 
 #endif

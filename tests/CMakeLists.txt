@@ -12,7 +12,8 @@ function(ddh_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
 endfunction()
 
-foreach(t test_units test_components test_physics test_paper test_badinput test_cli test_alloc)
+foreach(t test_units test_components test_physics test_paper test_badinput test_cli test_alloc
+    test_leakage)
   ddh_test(${t})
 endforeach()
 # count libddh's allocations while a run advances

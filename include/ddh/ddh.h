@@ -55,5 +55,6 @@ const char *ddh_version(void);
 
 #include "ddh/model.h"
 #include "ddh/sim.h"
+#include "ddh/analysis.h"
 
 #endif

@@ -53,8 +53,8 @@ typedef struct ddh_pump {
   double viscosity_ref;     /* viscosity the leakage coefficients refer to [m^2/s] */
   double inertia;           /* [kg m^2] */
   double max_pressure;      /* datasheet limit [Pa] */
-  double drain_limit;       /* leakage-line pressure limit, continuous (absolute) [Pa] */
-  double drain_limit_short; /* leakage-line pressure limit, short-term (absolute) [Pa] */
+  double drain_limit;       /* leakage-line pressure limit, continuous, gauge [Pa] */
+  double drain_limit_short; /* leakage-line pressure limit, short-term, gauge [Pa] */
   double min_speed, max_speed; /* datasheet speed range [rad/s] */
   double speed_smoothing;   /* regularization of sign(omega) [rad/s] */
   double ki, ke;            /* derived: coefficients at the fluid's viscosity */

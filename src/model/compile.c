@@ -449,7 +449,7 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     m->node[i].x = m->node[i].fixed ? -1 : nx++;
     m->node[i].q = m->node[i].fixed ? -1 : nq++;
   }
-  int ynode = m->nnodes;
+  int ynode = 2 * m->nnodes; /* per node: pressure, oil mass */
   ny = ynode;
   for (int k = 0; k < m->ncomps; k++) {
     ddh_comp *c = &m->comp[m->order[k]];
@@ -480,6 +480,7 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   }
   for (int i = 0; i < m->nnodes; i++) {
     snprintf(m->yname[i], sizeof m->yname[i], "%s.p_Pa", m->node[i].name);
+    snprintf(m->yname[m->nnodes + i], sizeof m->yname[0], "%s.oil_mass_kg", m->node[i].name);
     if (m->node[i].x >= 0) {
       m->x0[m->node[i].x] = m->node[i].p0;
       m->xnom[m->node[i].x] = m->solver.atol_pressure;

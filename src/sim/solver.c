@@ -217,6 +217,8 @@ static ddh_status outputs_at(ddh_data *d, double t, const double *x, double *y) 
   }
   for (int i = 0; i < m->nnodes; i++) {
     y[i] = d->w.p[i];
+    /* oil in the node, its chambers and accumulators (NaN for a tank's boundless one) */
+    y[m->nnodes + i] = m->node[i].fixed ? NAN : d->w.rho[i] * d->w.vsp[i];
   }
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];

@@ -1,0 +1,240 @@
+/* leakage.c - `ddh leakage MODEL`: where to connect the pumps' external leakage lines.
+ * The paper's volume balances for Cases I-IV (and their sweep over the volumetric
+ * efficiency, its Figure 8), and with --simulate each case run with its drains re-routed. */
+#include "cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char help[] =
+    "usage: ddh leakage MODEL [options]\n\n"
+    "Where to connect the pumps' external leakage lines of a two-pump DDH (the paper's\n"
+    "Cases I-IV: drains of P1 and P2 to line A or to the rod-side line B).\n\n"
+    "options:\n"
+    "  --eta E               volumetric efficiency of the balances (default 0.9)\n"
+    "  --sweep A:B:STEP      the cycle balance for eta from A to B (the paper's Figure 8)\n"
+    "  --simulate            also run each case over the model's scenario and check each\n"
+    "                        drain line against the pump's limits (drain_limit continuous,\n"
+    "                        on the time average; drain_limit_short on the peak)\n"
+    "  --set NAME.KEY=VALUE  override a parameter (repeatable)\n"
+    "  --json | --csv        machine-readable output instead of the text tables\n"
+    "  --help                this text\n";
+
+static const char *const drain_letter[2] = {"A", "B"};
+
+/* cm3 for the tables, without printing rounding noise as "-0.00" */
+static double cm3(double v) {
+  v *= 1e6;
+  return fabs(v) < 5e-9 ? 0.0 : v;
+}
+
+int cmd_leakage(int argc, char **argv) {
+  cli_model_opts mo = {0};
+  const char *eta_s = NULL, *sweep_s = NULL;
+  bool simulate = false, json = false, csv = false;
+  for (int i = 1; i < argc; i++) {
+    const char *v;
+    int k = cli_take_set(argc, argv, &i, &mo);
+    if (k < 0) {
+      return 2;
+    } else if (k > 0) {
+      continue;
+    }
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      fputs(help, stdout);
+      return 0;
+    } else if (strcmp(argv[i], "--simulate") == 0) {
+      simulate = true;
+    } else if (strcmp(argv[i], "--json") == 0) {
+      json = true;
+    } else if (strcmp(argv[i], "--csv") == 0) {
+      csv = true;
+    } else if ((v = cli_value(argc, argv, &i, "--eta"))) {
+      eta_s = v;
+    } else if ((v = cli_value(argc, argv, &i, "--sweep"))) {
+      sweep_s = v;
+    } else if (argv[i][0] == '-') {
+      return cli_usage_error("leakage", "unknown or incomplete option \"%s\"", argv[i]);
+    } else if (!mo.model) {
+      mo.model = argv[i];
+    } else {
+      return cli_usage_error("leakage", "one model file only");
+    }
+  }
+  if (!mo.model) {
+    return cli_usage_error("leakage", "missing MODEL file");
+  }
+  if (json && csv) {
+    return cli_usage_error("leakage", "--json or --csv, not both");
+  }
+  ddh_error err = {0};
+  double eta = 0.9;
+  if (eta_s && (ddh_parse_quantity(eta_s, "", &eta, &err) || !(eta > 0 && eta <= 1))) {
+    return cli_usage_error("leakage", "--eta \"%s\": expected a number in (0, 1]", eta_s);
+  }
+  double s0 = 0, s1 = 0, ds = 0;
+  int nsweep = 0;
+  if (sweep_s) {
+    char extra;
+    if (sscanf(sweep_s, "%lf:%lf:%lf%c", &s0, &s1, &ds, &extra) != 3 || !(s0 > 0) ||
+        !(s1 <= 1) || !(s1 >= s0) || !(ds > 0)) {
+      return cli_usage_error("leakage", "--sweep \"%s\": expected A:B:STEP with 0 < A <= B <= 1",
+                             sweep_s);
+    }
+    nsweep = (int)floor((s1 - s0) / ds + 1e-9) + 1;
+    if (nsweep > 100000) {
+      return cli_usage_error("leakage", "--sweep: at most 100000 points");
+    }
+  }
+  ddh_model *m = cli_load(&mo);
+  if (!m) {
+    return 1;
+  }
+  ddh_ddh_topology t;
+  if (ddh_ddh_find(m, &t, &err)) {
+    ddh_model_free(m);
+    return cli_fail(&err);
+  }
+  const char *p1 = ddh_model_component_name(m, t.p1), *p2 = ddh_model_component_name(m, t.p2);
+  const char *na = ddh_model_node_name(m, t.node_a), *nb = ddh_model_node_name(m, t.node_b);
+  ddh_leakage_volumes v[DDH_LEAKAGE_CASES];
+  for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+    v[k] = ddh_leakage_analytic(&t, k, eta);
+  }
+  ddh_leakage_run run[DDH_LEAKAGE_CASES];
+  int rc = 0;
+  for (int k = 0; simulate && k < DDH_LEAKAGE_CASES; k++) {
+    if (ddh_leakage_simulate(mo.model, mo.sets, mo.nsets, k, &run[k], &err)) {
+      ddh_model_free(m);
+      return cli_fail(&err);
+    }
+  }
+  if (json) {
+    printf("{\n  \"model\": \"%s\",\n  \"geometry\": {\"stroke_m\": %.10g, \"A1_m2\": %.10g, "
+           "\"R_A\": %.10g, \"R_Q\": %.10g, \"p1\": \"%s\", \"p2\": \"%s\", \"line_a\": \"%s\", "
+           "\"line_b\": \"%s\"},\n  \"eta_v\": %.10g,\n  \"cases\": [",
+           mo.model, t.stroke, t.a1, t.ra, t.rq, p1, p2, na, nb, eta);
+    for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+      printf("%s\n    {\"case\": \"%s\", \"drains\": {\"%s\": \"%s\", \"%s\": \"%s\"}, "
+             "\"dV_up_m3\": %.10g, \"dV_down_m3\": %.10g, \"dV_total_m3\": %.10g",
+             k ? "," : "", ddh_leakage_case_name[k], p1,
+             ddh_leakage_case_drain[k][0] ? nb : na, p2, ddh_leakage_case_drain[k][1] ? nb : na,
+             v[k].up, v[k].down, v[k].total);
+      if (simulate) {
+        const ddh_leakage_run *r = &run[k];
+        printf(",\n     \"simulated\": {\"pumps\": {");
+        for (int i = 0; i < 2; i++) {
+          const ddh_leakage_pump *p = &r->pump[i];
+          printf("%s\"%s\": {\"drain_peak_Pa\": %.10g, \"drain_mean_Pa\": %.10g, "
+                 "\"time_above_limit_s\": %.10g, \"time_above_short_limit_s\": %.10g, "
+                 "\"limit_Pa\": %.10g, \"short_limit_Pa\": %.10g}",
+                 i ? ", " : "", i ? p2 : p1, p->p_peak, p->p_mean, p->t_above, p->t_above_short,
+                 p->limit, p->limit_short);
+        }
+        printf("}, \"drift_Pa\": {\"%s\": %.10g, \"%s\": %.10g}, \"dV_up_m3\": %.10g, "
+               "\"dV_down_m3\": %.10g, \"stroke_up_m\": %.10g, \"stroke_down_m\": %.10g, "
+               "\"verdict\": \"%s\", \"reason\": \"%s\"}",
+               na, r->drift_a, nb, r->drift_b, r->dv_up, r->dv_down, r->stroke_up,
+               r->stroke_down, r->ok ? "ok" : "fails", r->reason);
+      }
+      printf("}");
+    }
+    printf("\n  ]");
+    if (nsweep) {
+      printf(",\n  \"sweep\": [");
+      for (int i = 0; i < nsweep; i++) {
+        double e = s0 + i * ds;
+        printf("%s\n    {\"eta_v\": %.6g", i ? "," : "", e);
+        for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+          printf(", \"%s\": %.10g", ddh_leakage_case_name[k], ddh_leakage_analytic(&t, k, e).total);
+        }
+        printf("}");
+      }
+      printf("\n  ]");
+    }
+    printf("\n}\n");
+  } else if (csv) {
+    if (nsweep) {
+      printf("eta_v,case_I_m3,case_II_m3,case_III_m3,case_IV_m3\n");
+      for (int i = 0; i < nsweep; i++) {
+        double e = s0 + i * ds;
+        printf("%.6g", e);
+        for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+          printf(",%.10g", ddh_leakage_analytic(&t, k, e).total);
+        }
+        printf("\n");
+      }
+    } else {
+      printf("case,drain_%s,drain_%s,dV_up_m3,dV_down_m3,dV_total_m3%s\n", p1, p2,
+             simulate ? ",p1_drain_peak_Pa,p1_drain_mean_Pa,p2_drain_peak_Pa,p2_drain_mean_Pa,"
+                        "drift_a_Pa,drift_b_Pa,sim_dV_up_m3,sim_dV_down_m3,verdict"
+                      : "");
+      for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+        printf("%s,%s,%s,%.10g,%.10g,%.10g", ddh_leakage_case_name[k],
+               ddh_leakage_case_drain[k][0] ? nb : na, ddh_leakage_case_drain[k][1] ? nb : na,
+               v[k].up, v[k].down, v[k].total);
+        if (simulate) {
+          const ddh_leakage_run *r = &run[k];
+          printf(",%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%s", r->pump[0].p_peak,
+                 r->pump[0].p_mean, r->pump[1].p_peak, r->pump[1].p_mean, r->drift_a,
+                 r->drift_b, r->dv_up, r->dv_down, r->ok ? "ok" : "fails");
+        }
+        printf("\n");
+      }
+    }
+  } else {
+    printf("%s: l = %.4g m, A1 = %.4g cm2, R_A = %.4f, R_Q = %.4f\n", mo.model, t.stroke,
+           t.a1 * 1e4, t.ra, t.rq);
+    printf("P1 = %s (line A %s <-> cap side), P2 = %s (rod side %s <-> line A)\n\n", p1, na, p2,
+           nb);
+    printf("oil gained by line B over a full-stroke lift and lowering, eta_v = %.3g "
+           "(paper eqs 14-25) [cm3]\n",
+           eta);
+    printf("  case  drains P1,P2      lift     lower     cycle\n");
+    for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+      printf("  %-4s  %s, %s          %8.2f  %8.2f  %8.2f\n", ddh_leakage_case_name[k],
+             drain_letter[ddh_leakage_case_drain[k][0]],
+             drain_letter[ddh_leakage_case_drain[k][1]], cm3(v[k].up), cm3(v[k].down),
+             cm3(v[k].total));
+    }
+    if (nsweep) {
+      printf("\ncycle balance against volumetric efficiency (Figure 8) [cm3]\n");
+      printf("  eta_v      I        II       III      IV\n");
+      for (int i = 0; i < nsweep; i++) {
+        double e = s0 + i * ds;
+        printf("  %5.3f", e);
+        for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+          printf(" %8.2f", cm3(ddh_leakage_analytic(&t, k, e).total));
+        }
+        printf("\n");
+      }
+    }
+    if (simulate) {
+      printf("\nsimulated over the scenario: drain-line pressure above ambient [MPa]\n");
+      printf("  case  %-8s peak   mean  >limit   %-8s peak   mean  >limit   drift A  drift B  "
+             "verdict\n",
+             p1, p2);
+      for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+        const ddh_leakage_run *r = &run[k];
+        printf("  %-4s  %-8s %5.3f  %5.3f  %5.1f s   %-8s %5.3f  %5.3f  %5.1f s  %+7.3f  %+7.3f  "
+               "%s\n",
+               ddh_leakage_case_name[k], ddh_leakage_case_drain[k][0] ? nb : na,
+               1e-6 * r->pump[0].p_peak, 1e-6 * r->pump[0].p_mean, r->pump[0].t_above,
+               ddh_leakage_case_drain[k][1] ? nb : na, 1e-6 * r->pump[1].p_peak,
+               1e-6 * r->pump[1].p_mean, r->pump[1].t_above, 1e-6 * r->drift_a,
+               1e-6 * r->drift_b, r->ok ? "ok" : "fails");
+      }
+      printf("  limits (gauge): continuous %.3g MPa on the mean, short-term %.3g MPa on the peak\n",
+             1e-6 * run[0].pump[0].limit, 1e-6 * run[0].pump[0].limit_short);
+      for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+        if (!run[k].ok) {
+          printf("  case %s: %s\n", ddh_leakage_case_name[k], run[k].reason);
+        }
+      }
+    }
+  }
+  ddh_model_free(m);
+  return rc;
+}
