@@ -29,5 +29,6 @@ int cmd_simulate(int argc, char **argv);
 int cmd_check(int argc, char **argv);
 int cmd_params(int argc, char **argv);
 int cmd_leakage(int argc, char **argv);
+int cmd_energy(int argc, char **argv);
 
 #endif

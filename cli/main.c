@@ -12,6 +12,7 @@ static const struct {
     {"simulate", cmd_simulate, "run a model's scenario; summary, CSV, JSON"},
     {"check", cmd_check, "validate a model file without running it"},
     {"params", cmd_params, "list component types and their parameters"},
+    {"energy", cmd_energy, "energy audit per phase and the Sankey numbers (simulated or measured)"},
     {"leakage", cmd_leakage, "leakage-line Cases I-IV: volume balances, simulated drain pressures"},
 };
 

@@ -16,8 +16,8 @@ static void test_help_version(void **state) {
   assert_non_null(strstr(out, DDH_VERSION_STRING));
   assert_int_equal(tu_sh(out, sizeof out, "%s --help", DDH_EXE), 0);
   assert_non_null(strstr(out, "simulate"));
-  const char *cmds[] = {"simulate", "check", "params", "leakage"};
-  for (int i = 0; i < 4; i++) {
+  const char *cmds[] = {"simulate", "check", "params", "leakage", "energy"};
+  for (int i = 0; i < 5; i++) {
     assert_int_equal(tu_sh(out, sizeof out, "%s %s --help", DDH_EXE, cmds[i]), 0);
     assert_non_null(strstr(out, "usage: ddh"));
     assert_int_equal(tu_sh(out, sizeof out, "%s help %s", DDH_EXE, cmds[i]), 0);
@@ -49,8 +49,8 @@ static void test_params(void **state) {
 static void test_check(void **state) {
   (void)state;
   const char *models[] = {"prototype1", "prototype2", "prototype2-acc-a-only", "prototype2-case-2",
-                          "prototype2-case-3", "prototype2-case-4"};
-  for (int i = 0; i < 6; i++) {
+                          "prototype2-case-3", "prototype2-case-4", "prototype1-fig14"};
+  for (int i = 0; i < 7; i++) {
     assert_int_equal(tu_sh(out, sizeof out, "%s check %s", DDH_EXE, tu_model(models[i])), 0);
     assert_non_null(strstr(out, "ok"));
   }

@@ -54,6 +54,68 @@ typedef struct ddh_leakage_run {
 ddh_status ddh_leakage_simulate(const char *path, const char *const *sets, int nsets,
                                 int which_case, ddh_leakage_run *out, ddh_error *err);
 
+/* --- Energy audit (the paper's section 6, eqs 26-29, and its Sankey diagram, Fig 14) --- */
+enum { DDH_PHASE_LIFT, DDH_PHASE_LOWER, DDH_PHASE_HOLD, DDH_PHASE_TOTAL, DDH_PHASES };
+extern const char *const ddh_phase_name[DDH_PHASES]; /* "lift", "lower", "hold", "total" */
+enum {
+  DDH_LOSS_MACHINE,       /* electrical machine: copper, iron, bearing friction */
+  DDH_LOSS_CONVERTER,     /* frequency converter */
+  DDH_LOSS_PUMP_VOL,      /* pump leakage (volumetric) */
+  DDH_LOSS_PUMP_HM,       /* pump hydro-mechanical friction, gearbox */
+  DDH_LOSS_CYLINDER,      /* cylinder friction, leakage, end stops */
+  DDH_LOSS_THROTTLING,    /* orifices, hoses, check valves */
+  DDH_LOSS_RELIEF,        /* relief valves */
+  DDH_LOSS_ACCUMULATOR,   /* accumulators */
+  DDH_LOSS_GROUPS
+};
+extern const char *const ddh_loss_group_name[DDH_LOSS_GROUPS];
+
+typedef struct ddh_audit_phase {
+  double duration;     /* time spent in the phase [s] */
+  double travel;       /* piston travel, signed [m] */
+  double e_electrical; /* net energy into the motor terminals [J] (NaN: not measured) */
+  double e_dc_in;      /* drawn from the DC bus [J] (NaN: not known) */
+  double e_regen;      /* returned to the DC bus [J] (NaN: not known) */
+  double e_mech;       /* E_mech = integral of T Omega (eq 28) [J] */
+  double e_hydr;       /* E_hydr = integral of p v_c A, gauge pressures (eq 29) [J] */
+  double e_pot;        /* E_pot = m g dH (eq 27) [J] */
+  double loss[DDH_LOSS_GROUPS]; /* [J] (NaN: not known from measurements) */
+  double other;        /* energy stored meanwhile (accumulators, fluid, kinetic) [J] */
+  double eff_total;    /* lifting: E_pot / input; lowering: returned / released (NaN) */
+  double eff_machine;  /* E_mech / E_electrical (motoring) or its inverse (generating) */
+  double eff_hydromech;/* E_pot / E_mech (lifting) or E_mech / E_pot (lowering) */
+} ddh_audit_phase;
+
+typedef struct ddh_audit {
+  ddh_audit_phase ph[DDH_PHASES];
+  int simulated; /* 1: from a simulation's ledger, 0: from a measured series */
+} ddh_audit;
+
+/* Simulate the model's scenario and audit it, phase by phase: a sample interval belongs to
+ * lift or lower when the piston moves faster than v_threshold [m/s] up or down. */
+ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, double v_threshold,
+                              ddh_audit *out, ddh_error *err);
+
+/* A measured series, SI, absolute time [s]; pointers may be NULL where not measured
+ * (torque and speed, position and p_cap are required). */
+typedef struct ddh_series {
+  int n;
+  const double *t, *torque, *speed, *position, *p_cap, *p_rod, *voltage, *current;
+  double mass;        /* payload [kg] */
+  double gravity;     /* [m/s^2] */
+  double a1, a3;      /* piston and annulus areas [m^2] (a3 only with p_rod) */
+  double p_ambient;   /* subtracted from the pressures (0 if they are gauge) [Pa] */
+} ddh_series;
+ddh_status ddh_audit_series(const ddh_series *s, double v_threshold, ddh_audit *out,
+                            ddh_error *err);
+
+/* Read named columns of a CSV file with a header row (libcsv), converting each from its
+ * unit (units[k], "" or NULL = already SI) into si_units[k]. cols[k] receives a malloc'd
+ * array of *nrows values (the caller frees them). */
+ddh_status ddh_csv_read(const char *path, int ncols, const char *const *names,
+                        const char *const *units, const char *const *si_units, double **cols,
+                        int *nrows, ddh_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -63,6 +63,8 @@ static const ddh_equant quants[] = {
     {"friction", EQ_LOSS, "bearing friction"},
     {"converter", EQ_LOSS, "frequency converter loss"},
     {"shaft", EQ_INFO, "mechanical work delivered to the shaft load"},
+    {"electromagnetic", EQ_INFO, "integral of kt i w: the paper's E_mech from the drive's torque"},
+    {"terminal", EQ_INFO, "integral of u i: electrical energy at the motor terminals"},
 };
 static const ddh_chan chans[] = {
     {"speed", "rad_s", "shaft speed"},
@@ -166,6 +168,8 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   q[4] = tf * om;
   q[5] = pconv;
   q[6] = tload * om;
+  q[7] = te * om;
+  q[8] = u * i;
   double *s = w->sc + c->s;
   s[0] = d.torque_mode ? NAN : d.wref;
   s[1] = te;
@@ -212,7 +216,7 @@ const ddh_ctype ddh_type_pmsm = {
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .order = 70,
     .nx = 5, .xname = xname, .xnom = xnom,
-    .nq = 7, .q = quants,
+    .nq = 9, .q = quants,
     .ny = 8, .y = chans,
     .nscratch = 5,
     .setup = setup, .init = init, .pre = pre, .eval = eval, .out = out, .stored = stored,

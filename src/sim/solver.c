@@ -401,7 +401,9 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
     t = d->t_end;
   }
   ddh_status st = deliver(d, d->t, err);
-  while (!st && d->t < t) {
+  /* a target within rounding of the current time (k * dt against a breakpoint) is reached */
+  const double eps = 1e-12 * (fabs(t) > 1.0 ? fabs(t) : 1.0);
+  while (!st && d->t < t - eps) {
     while (d->next_break < m->nbreaks && m->breaks[d->next_break] <= d->t) {
       d->next_break++;
     }

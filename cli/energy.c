@@ -1,0 +1,334 @@
+/* energy.c - `ddh energy`: the energy audit per phase (lift, lower, hold) and in total,
+ * from a simulation of MODEL or from measured data (--measured FILE.csv with --map), with
+ * the losses as in the paper's Sankey diagram (Fig 14). */
+#include "cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char help[] =
+    "usage: ddh energy MODEL [--set NAME.KEY=VALUE]... [--threshold 1mm/s] [--json]\n"
+    "       ddh energy --measured FILE.csv --map KEY=COLUMN[:UNIT]... [--mass 150kg]\n"
+    "                  [--piston-diameter 60mm] [--rod-diameter 30mm] [--model MODEL]\n"
+    "                  [--absolute] [--threshold 1mm/s] [--json]\n\n"
+    "The energy audit of the paper's section 6 per phase (lift, lower, hold: by the piston's\n"
+    "speed) and in total: E_pot = m g dH, E_mech = integral of T Omega, E_hydr = integral\n"
+    "of p v A, the electrical input, efficiencies, and the losses as in the Sankey diagram.\n\n"
+    "measured data: a CSV with a header row; --map names its columns and their units:\n"
+    "  time, torque, speed, position, pressure (cap side)   required\n"
+    "  pressure_rod, voltage, current                       optional\n"
+    "  e.g. --map time=t_s --map torque=T_Nm --map speed=n:rpm --map position=x:mm\n"
+    "       --map pressure=p1:bar --map voltage=U:V --map current=I:A\n"
+    "  --mass, --piston-diameter, --rod-diameter give the load and the areas, or --model\n"
+    "  takes them from a model file; pressures are taken as gauge unless --absolute.\n";
+
+static const char *const keys[] = {"time", "torque", "speed", "position", "pressure",
+                                   "pressure_rod", "voltage", "current"};
+static const char *const si[] = {"s", "N.m", "rad/s", "m", "Pa", "Pa", "V", "A"};
+#define NKEYS 8
+
+static void row(const char *label, const ddh_audit *a, double (*get)(const ddh_audit_phase *),
+                double scale) {
+  printf("  %-28s", label);
+  for (int q = 0; q < DDH_PHASES; q++) {
+    double v = get(&a->ph[q]);
+    if (isnan(v)) {
+      printf(" %10s", "-");
+    } else {
+      printf(" %10.2f", scale * v);
+    }
+  }
+  printf("\n");
+}
+
+#define GETTER(name, expr)                                 \
+  static double name(const ddh_audit_phase *p) {           \
+    return expr;                                           \
+  }
+GETTER(g_dur, p->duration)
+GETTER(g_travel, p->travel)
+GETTER(g_el, p->e_electrical)
+GETTER(g_dc, p->e_dc_in)
+GETTER(g_rg, p->e_regen)
+GETTER(g_mech, p->e_mech)
+GETTER(g_hydr, p->e_hydr)
+GETTER(g_pot, p->e_pot)
+GETTER(g_other, p->other)
+GETTER(g_eff, p->eff_total)
+GETTER(g_effm, p->eff_machine)
+GETTER(g_effh, p->eff_hydromech)
+static int loss_k;
+static double g_loss(const ddh_audit_phase *p) { return p->loss[loss_k]; }
+
+/* the lift's Sankey: the electrical input split into the machine, hydro-mechanical losses,
+ * what was stored meanwhile and the potential energy gained */
+typedef struct band {
+  const char *name;
+  double j;
+} band;
+
+static int sankey(const ddh_audit *a, band *b, double *input) {
+  const ddh_audit_phase *p = &a->ph[DDH_PHASE_LIFT];
+  int n = 0;
+  *input = isnan(p->e_electrical) ? p->e_mech : p->e_electrical;
+  if (a->simulated) {
+    b[n++] = (band){"electrical machine", p->loss[DDH_LOSS_MACHINE]};
+    double hm = 0;
+    for (int g = DDH_LOSS_PUMP_VOL; g < DDH_LOSS_GROUPS; g++) {
+      hm += p->loss[g];
+    }
+    b[n++] = (band){"hydro-mechanical", hm};
+    b[n++] = (band){"stored", p->other};
+  } else {
+    if (!isnan(p->e_electrical)) {
+      b[n++] = (band){"electrical machine", p->e_electrical - p->e_mech};
+    }
+    b[n++] = (band){"hydro-mechanical", p->e_mech - p->e_pot};
+  }
+  b[n++] = (band){"potential energy", p->e_pot};
+  return n;
+}
+
+static void print_json(const char *source, const ddh_audit *a) {
+  printf("{\n  \"source\": \"%s\",\n  \"phases\": {", source);
+  for (int q = 0; q < DDH_PHASES; q++) {
+    const ddh_audit_phase *p = &a->ph[q];
+    double v[] = {p->duration, p->travel, p->e_electrical, p->e_dc_in, p->e_regen, p->e_mech,
+                  p->e_hydr, p->e_pot, p->other, p->eff_total, p->eff_machine, p->eff_hydromech};
+    const char *k[] = {"duration_s", "travel_m", "electrical_J", "dc_in_J", "regenerated_J",
+                       "E_mech_J", "E_hydr_J", "E_pot_J", "stored_J", "efficiency",
+                       "efficiency_machine", "efficiency_hydromechanical"};
+    printf("%s\n    \"%s\": {", q ? "," : "", ddh_phase_name[q]);
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+      printf("%s\"%s\": ", i ? ", " : "", k[i]);
+      isnan(v[i]) ? printf("null") : printf("%.10g", v[i]);
+    }
+    printf(", \"losses_J\": {");
+    for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+      printf("%s\"%s\": ", g ? ", " : "", ddh_loss_group_name[g]);
+      isnan(p->loss[g]) ? printf("null") : printf("%.10g", p->loss[g]);
+    }
+    printf("}}");
+  }
+  band b[8];
+  double input;
+  int n = sankey(a, b, &input);
+  printf("\n  },\n  \"sankey_lift\": {\"input_J\": %.10g, \"bands\": [", input);
+  for (int i = 0; i < n; i++) {
+    printf("%s{\"name\": \"%s\", \"J\": %.10g, \"share\": %.10g}", i ? ", " : "", b[i].name,
+           b[i].j, input != 0 ? b[i].j / input : 0.0);
+  }
+  printf("]}\n}\n");
+}
+
+static void print_text(const char *what, const ddh_audit *a, double vth) {
+  printf("energy audit of %s (%s; lift/lower: piston faster than %.3g mm/s)\n", what,
+         a->simulated ? "simulated" : "measured", 1e3 * vth);
+  printf("  %-28s %10s %10s %10s %10s\n", "", "lift", "lower", "hold", "total");
+  row("duration [s]", a, g_dur, 1);
+  row("travel [mm]", a, g_travel, 1e3);
+  row("electrical, terminals [J]", a, g_el, 1);
+  row("DC bus in [J]", a, g_dc, 1);
+  row("DC bus regenerated [J]", a, g_rg, 1);
+  row("E_mech = int T Omega [J]", a, g_mech, 1);
+  row("E_hydr = int p v A [J]", a, g_hydr, 1);
+  row("E_pot = m g dH [J]", a, g_pot, 1);
+  if (a->simulated) {
+    printf("  losses [J]\n");
+    for (loss_k = 0; loss_k < DDH_LOSS_GROUPS; loss_k++) {
+      char label[64];
+      snprintf(label, sizeof label, "  %s", ddh_loss_group_name[loss_k]);
+      row(label, a, g_loss, 1);
+    }
+    row("stored meanwhile [J]", a, g_other, 1);
+  }
+  row("efficiency [%]", a, g_eff, 100);
+  row("  electrical machine [%]", a, g_effm, 100);
+  row("  hydro-mechanical [%]", a, g_effh, 100);
+  band b[8];
+  double input;
+  int n = sankey(a, b, &input);
+  printf("lift, as the paper's Sankey (share of the %s input %.1f J):", isnan(a->ph[0].e_electrical) ? "mechanical" : "electrical", input);
+  for (int i = 0; i < n; i++) {
+    printf("%s %s %.1f %%", i ? "," : "", b[i].name, input != 0 ? 100 * b[i].j / input : 0.0);
+  }
+  printf("\n");
+}
+
+static int parse_q(const char *cmd, const char *text, const char *unit, double *v) {
+  ddh_error err = {0};
+  if (ddh_parse_quantity(text, unit, v, &err)) {
+    return cli_usage_error(cmd, "%s", err.msg);
+  }
+  return 0;
+}
+
+int cmd_energy(int argc, char **argv) {
+  cli_model_opts mo = {0};
+  const char *measured = NULL, *model_for_data = NULL;
+  const char *col[NKEYS] = {0}, *unit[NKEYS] = {0};
+  char mapbuf[NKEYS][256];
+  double vth = 1e-3, mass = NAN, dp = NAN, dr = NAN;
+  bool json = false, absolute = false;
+  for (int i = 1; i < argc; i++) {
+    const char *v;
+    int k = cli_take_set(argc, argv, &i, &mo);
+    if (k < 0) {
+      return 2;
+    } else if (k > 0) {
+      continue;
+    }
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      fputs(help, stdout);
+      return 0;
+    } else if (strcmp(argv[i], "--json") == 0) {
+      json = true;
+    } else if (strcmp(argv[i], "--absolute") == 0) {
+      absolute = true;
+    } else if ((v = cli_value(argc, argv, &i, "--measured"))) {
+      measured = v;
+    } else if ((v = cli_value(argc, argv, &i, "--model"))) {
+      model_for_data = v;
+    } else if ((v = cli_value(argc, argv, &i, "--threshold"))) {
+      if (parse_q("energy", v, "m/s", &vth) || !(vth > 0)) {
+        return 2;
+      }
+    } else if ((v = cli_value(argc, argv, &i, "--mass"))) {
+      if (parse_q("energy", v, "kg", &mass)) {
+        return 2;
+      }
+    } else if ((v = cli_value(argc, argv, &i, "--piston-diameter"))) {
+      if (parse_q("energy", v, "m", &dp)) {
+        return 2;
+      }
+    } else if ((v = cli_value(argc, argv, &i, "--rod-diameter"))) {
+      if (parse_q("energy", v, "m", &dr)) {
+        return 2;
+      }
+    } else if ((v = cli_value(argc, argv, &i, "--map"))) {
+      const char *eq = strchr(v, '=');
+      int kk = -1;
+      for (int j = 0; eq && j < NKEYS; j++) {
+        if (strlen(keys[j]) == (size_t)(eq - v) && strncmp(v, keys[j], (size_t)(eq - v)) == 0) {
+          kk = j;
+        }
+      }
+      if (kk < 0 || !eq[1]) {
+        return cli_usage_error("energy", "--map %s: expected KEY=COLUMN[:UNIT] with KEY one of "
+                               "time, torque, speed, position, pressure, pressure_rod, voltage, "
+                               "current", v);
+      }
+      snprintf(mapbuf[kk], sizeof mapbuf[kk], "%s", eq + 1);
+      char *colon = strrchr(mapbuf[kk], ':');
+      if (colon) {
+        *colon = 0;
+        unit[kk] = colon + 1;
+      }
+      col[kk] = mapbuf[kk];
+    } else if (argv[i][0] == '-') {
+      return cli_usage_error("energy", "unknown or incomplete option \"%s\"", argv[i]);
+    } else if (!mo.model) {
+      mo.model = argv[i];
+    } else {
+      return cli_usage_error("energy", "one model file only");
+    }
+  }
+  ddh_error err = {0};
+  ddh_audit a;
+  if (!measured) {
+    if (!mo.model) {
+      return cli_usage_error("energy", "missing MODEL file (or --measured FILE.csv)");
+    }
+    ddh_model *m = cli_load(&mo);
+    if (!m) {
+      return 1;
+    }
+    ddh_status st = ddh_audit_simulate(m, NULL, vth, &a, &err);
+    ddh_model_free(m);
+    if (st) {
+      return cli_fail(&err);
+    }
+    json ? print_json("simulation", &a) : print_text(mo.model, &a, vth);
+    return 0;
+  }
+  /* measured data */
+  for (int j = 0; j < 5; j++) {
+    if (!col[j]) {
+      return cli_usage_error("energy", "--measured needs --map %s=COLUMN[:UNIT]", keys[j]);
+    }
+  }
+  if (model_for_data || mo.model) {
+    cli_model_opts m2 = mo;
+    m2.model = model_for_data ? model_for_data : mo.model;
+    ddh_model *m = cli_load(&m2);
+    if (!m) {
+      return 1;
+    }
+    for (int i = 0; i < ddh_model_component_count(m); i++) {
+      char key[160];
+      const char *n = ddh_model_component_name(m, i);
+      const char *t = ddh_model_component_type(m, i);
+      if (strcmp(t, "cylinder") == 0) {
+        snprintf(key, sizeof key, "%s.piston_diameter", n);
+        if (isnan(dp)) {
+          ddh_model_param(m, key, &dp);
+        }
+        snprintf(key, sizeof key, "%s.rod_diameter", n);
+        if (isnan(dr)) {
+          ddh_model_param(m, key, &dr);
+        }
+      } else if (strcmp(t, "mass") == 0 && isnan(mass)) {
+        snprintf(key, sizeof key, "%s.mass", n);
+        ddh_model_param(m, key, &mass);
+      }
+    }
+    ddh_model_free(m);
+  }
+  if (isnan(mass) || isnan(dp)) {
+    return cli_usage_error("energy", "--measured needs --mass and --piston-diameter (or --model)");
+  }
+  if (col[5] && isnan(dr)) {
+    return cli_usage_error("energy", "a rod-side pressure needs --rod-diameter (or --model)");
+  }
+  const char *names[NKEYS], *units[NKEYS], *sis[NKEYS];
+  int idx[NKEYS], nc = 0;
+  for (int j = 0; j < NKEYS; j++) {
+    idx[j] = -1;
+    if (col[j]) {
+      idx[j] = nc;
+      names[nc] = col[j];
+      units[nc] = unit[j] ? unit[j] : "";
+      sis[nc] = si[j];
+      nc++;
+    }
+  }
+  double *data[NKEYS] = {0};
+  int n = 0;
+  if (ddh_csv_read(measured, nc, names, units, sis, data, &n, &err)) {
+    return cli_fail(&err);
+  }
+  ddh_series s = {0};
+  s.n = n;
+  const double **slot[NKEYS] = {&s.t, &s.torque, &s.speed, &s.position, &s.p_cap, &s.p_rod,
+                                &s.voltage, &s.current};
+  for (int j = 0; j < NKEYS; j++) {
+    *slot[j] = idx[j] >= 0 ? data[idx[j]] : NULL;
+  }
+  s.mass = mass;
+  s.gravity = 9.81;
+  s.a1 = 0.25 * 3.14159265358979323846 * dp * dp;
+  s.a3 = isnan(dr) ? 0 : s.a1 - 0.25 * 3.14159265358979323846 * dr * dr;
+  s.p_ambient = absolute ? 101325.0 : 0.0;
+  int rc = 0;
+  if (ddh_audit_series(&s, vth, &a, &err)) {
+    rc = cli_fail(&err);
+  } else {
+    json ? print_json("measured", &a) : print_text(measured, &a, vth);
+  }
+  for (int k = 0; k < nc; k++) {
+    free(data[k]);
+  }
+  return rc;
+}

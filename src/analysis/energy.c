@@ -1,0 +1,230 @@
+/* energy.c - the energy audit of the paper's section 6: per phase (lift, lower, hold) and
+ * in total, E_pot = m g dH (eq 27), E_mech = integral of T Omega (eq 28), E_hydr =
+ * integral of p v A (eq 29), the electrical input, efficiencies, and the losses grouped as
+ * in the paper's Sankey diagram (Fig 14). From a simulation the integrals come from the
+ * ledger (exact to the integration); from measurements, by the trapezoidal rule. */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+const char *const ddh_phase_name[DDH_PHASES] = {"lift", "lower", "hold", "total"};
+const char *const ddh_loss_group_name[DDH_LOSS_GROUPS] = {
+    "electrical_machine", "converter",  "pump_volumetric", "pump_hydromechanical",
+    "cylinder_friction",  "throttling", "relief",          "accumulator"};
+
+/* which loss group a ledger item belongs to, or -1 */
+static int loss_group(const ddh_comp *c, const char *quantity) {
+  const ddh_ctype *t = c->type;
+  if (t == &ddh_type_pmsm) {
+    return strcmp(quantity, "converter") == 0 ? DDH_LOSS_CONVERTER : DDH_LOSS_MACHINE;
+  }
+  if (t == &ddh_type_pump) {
+    return strcmp(quantity, "leakage") == 0 ? DDH_LOSS_PUMP_VOL : DDH_LOSS_PUMP_HM;
+  }
+  if (t == &ddh_type_gearbox) {
+    return DDH_LOSS_PUMP_HM;
+  }
+  if (t == &ddh_type_cylinder) {
+    return DDH_LOSS_CYLINDER;
+  }
+  if (t == &ddh_type_relief_valve) {
+    return DDH_LOSS_RELIEF;
+  }
+  if (t == &ddh_type_accumulator) {
+    return DDH_LOSS_ACCUMULATOR;
+  }
+  return DDH_LOSS_THROTTLING;
+}
+
+static void efficiencies(ddh_audit_phase *p) {
+  double in = isnan(p->e_electrical) ? p->e_mech : p->e_electrical;
+  p->eff_total = p->eff_machine = p->eff_hydromech = NAN;
+  if (p->e_pot > 0 && in > 0) {
+    p->eff_total = p->e_pot / in;
+    p->eff_hydromech = p->e_pot / p->e_mech;
+    p->eff_machine = p->e_mech / p->e_electrical;
+  } else if (p->e_pot < 0 && in < 0) {
+    p->eff_total = in / p->e_pot;
+    p->eff_hydromech = p->e_mech / p->e_pot;
+    p->eff_machine = p->e_electrical / p->e_mech;
+  }
+}
+
+static int phase_of(double dx, double dt, double vth) {
+  double v = dt > 0 ? dx / dt : 0.0;
+  return v > vth ? DDH_PHASE_LIFT : (v < -vth ? DDH_PHASE_LOWER : DDH_PHASE_HOLD);
+}
+
+/* cumulative audit quantities of a simulation at its current time */
+typedef struct snap {
+  double x, el, dc, regen, mech, hydr, pot, stored;
+  double loss[DDH_LOSS_GROUPS];
+} snap;
+
+static ddh_status take(const ddh_model *m, ddh_data *d, int cyl, snap *s) {
+  memset(s, 0, sizeof *s);
+  ddh_energy e;
+  ddh_status st = ddh_energy_get(m, d, &e);
+  if (st) {
+    return st;
+  }
+  const ddh_comp *cy = &m->comp[cyl];
+  s->pot = e.potential_change;
+  s->stored = e.stored_change;
+  s->dc = e.electrical_in;
+  s->regen = e.regenerated;
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    for (int j = 0; j < c->type->nq; j++) {
+      double v = ddh_energy_item_value(m, d, c->q + j);
+      const char *qn = c->type->q[j].name;
+      if (c->type->q[j].kind == EQ_LOSS) {
+        s->loss[loss_group(c, qn)] += v;
+      } else if (c->type == &ddh_type_pmsm && strcmp(qn, "electromagnetic") == 0) {
+        s->mech += v;
+      } else if (c->type == &ddh_type_pmsm && strcmp(qn, "terminal") == 0) {
+        s->el += v;
+      } else if (c == cy && strcmp(qn, "hydraulic_work") == 0) {
+        s->hydr += v;
+      }
+    }
+  }
+  return DDH_OK;
+}
+
+ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, double vth,
+                              ddh_audit *a, ddh_error *err) {
+  memset(a, 0, sizeof *a);
+  a->simulated = 1;
+  int cyl = -1;
+  for (int i = 0; i < m->ncomps; i++) {
+    if (m->comp[i].type == &ddh_type_cylinder) {
+      cyl = cyl < 0 ? i : -2;
+    }
+  }
+  if (cyl < 0) {
+    return ddh_fail(err, DDH_ERR_NETLIST, "%s: the energy audit needs exactly one cylinder",
+                    m->path);
+  }
+  ddh_data *d = NULL;
+  ddh_status st = ddh_data_create(m, &d, err);
+  if (!st) {
+    st = ddh_reset(m, d, opts, err);
+  }
+  const double every = opts && opts->every > 0 ? opts->every : m->scen.output_interval;
+  const double tend = opts && opts->t_end > 0 ? opts->t_end : m->scen.duration;
+  const ddh_cylinder *cy = &m->comp[cyl].u.cylinder;
+  const double pamb_rod = m->env.ambient_pressure * cy->arod;
+  snap prev, cur;
+  if (!st) {
+    st = take(m, d, cyl, &prev);
+  }
+  prev.x = st ? 0 : cy->x0;
+  for (long k = 1; !st; k++) {
+    double t1 = (double)k * every;
+    t1 = t1 > tend ? tend : t1;
+    double t0 = ddh_time(d);
+    st = ddh_advance(m, d, t1, err);
+    if (!st) {
+      st = take(m, d, cyl, &cur);
+    }
+    if (st) {
+      break;
+    }
+    double y[256];
+    if (ddh_output_count(m) <= 256 && ddh_outputs(m, d, y) == DDH_OK) {
+      cur.x = y[m->comp[cyl].y];
+    } else {
+      cur.x = prev.x;
+    }
+    double dx = cur.x - prev.x;
+    int ph = phase_of(dx, t1 - t0, vth);
+    for (int q = 0; q < 2; q++) {
+      ddh_audit_phase *p = &a->ph[q ? DDH_PHASE_TOTAL : ph];
+      p->duration += t1 - t0;
+      p->travel += dx;
+      p->e_electrical += cur.el - prev.el;
+      p->e_dc_in += cur.dc - prev.dc;
+      p->e_regen += cur.regen - prev.regen;
+      p->e_mech += cur.mech - prev.mech;
+      /* gauge: the ambient pressure's share of (p1 A1 - p3 A3) v is p_amb A_rod v */
+      p->e_hydr += (cur.hydr - prev.hydr) - pamb_rod * dx;
+      p->e_pot += cur.pot - prev.pot;
+      double lsum = 0.0;
+      for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+        p->loss[g] += cur.loss[g] - prev.loss[g];
+        lsum += cur.loss[g] - prev.loss[g];
+      }
+      /* stored meanwhile, other than potential energy: what closes the balance */
+      double dc_net = (cur.dc - prev.dc) - (cur.regen - prev.regen);
+      p->other += dc_net - lsum - (cur.pot - prev.pot);
+    }
+    prev = cur;
+    if (t1 >= tend) {
+      break;
+    }
+  }
+  for (int q = 0; q < DDH_PHASES; q++) {
+    efficiencies(&a->ph[q]);
+  }
+  ddh_data_free(d);
+  return st;
+}
+
+ddh_status ddh_audit_series(const ddh_series *s, double vth, ddh_audit *a, ddh_error *err) {
+  memset(a, 0, sizeof *a);
+  if (!s || s->n < 2 || !s->t || !s->torque || !s->speed || !s->position || !s->p_cap) {
+    return ddh_fail(err, DDH_ERR_ARG,
+                    "measured audit: time, torque, speed, position and pressure are required, "
+                    "with at least two rows");
+  }
+  if (s->p_rod && !(s->a3 > 0)) {
+    return ddh_fail(err, DDH_ERR_ARG, "measured audit: a rod pressure needs the rod area");
+  }
+  bool el = s->voltage && s->current;
+  for (int q = 0; q < DDH_PHASES; q++) {
+    ddh_audit_phase *p = &a->ph[q];
+    p->e_electrical = el ? 0.0 : NAN;
+    p->e_dc_in = p->e_regen = NAN;
+    for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+      p->loss[g] = NAN;
+    }
+    p->other = NAN;
+  }
+  for (int k = 1; k < s->n; k++) {
+    double dt = s->t[k] - s->t[k - 1];
+    if (!(dt > 0)) {
+      return ddh_fail(err, DDH_ERR_RANGE, "measured audit: time must increase (row %d: %g s "
+                      "after %g s)", k + 2, s->t[k], s->t[k - 1]);
+    }
+    double dx = s->position[k] - s->position[k - 1];
+    double v = dx / dt;
+    /* power at both ends of the interval; the velocity is the interval's */
+    double pm0 = s->torque[k - 1] * s->speed[k - 1], pm1 = s->torque[k] * s->speed[k];
+    double f0 = (s->p_cap[k - 1] - s->p_ambient) * s->a1, f1 = (s->p_cap[k] - s->p_ambient) * s->a1;
+    if (s->p_rod) {
+      f0 -= (s->p_rod[k - 1] - s->p_ambient) * s->a3;
+      f1 -= (s->p_rod[k] - s->p_ambient) * s->a3;
+    }
+    double pe0 = el ? s->voltage[k - 1] * s->current[k - 1] : 0.0;
+    double pe1 = el ? s->voltage[k] * s->current[k] : 0.0;
+    int ph = phase_of(dx, dt, vth);
+    for (int q = 0; q < 2; q++) {
+      ddh_audit_phase *p = &a->ph[q ? DDH_PHASE_TOTAL : ph];
+      p->duration += dt;
+      p->travel += dx;
+      p->e_mech += 0.5 * (pm0 + pm1) * dt;
+      p->e_hydr += 0.5 * (f0 + f1) * v * dt;
+      p->e_pot += s->mass * s->gravity * dx;
+      if (el) {
+        p->e_electrical += 0.5 * (pe0 + pe1) * dt;
+      }
+    }
+  }
+  for (int q = 0; q < DDH_PHASES; q++) {
+    efficiencies(&a->ph[q]);
+  }
+  return DDH_OK;
+}

@@ -1,0 +1,203 @@
+/* test_energy.c - the energy audit: a synthetic measured file whose integrals are known in
+ * closed form, a simulation exported to CSV and re-read as measurements, phase sums, the
+ * ledger, and the model calibrated to the paper's Figure 14. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static char out[1 << 16];
+
+/* lift 0-2 s at 0.05 m/s, hold 2-2.5 s, lower 2.5-4.5 s; torque 5 N m, speed +100 rad/s,
+ * ramping to -100 rad/s over the hold (written in rpm), position in mm, pressure 20 bar,
+ * 100 V x 2 A. Every integrand is linear between samples: the trapezoids are exact. */
+static void write_synthetic(const char *path) {
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fprintf(f, "t_s,T_Nm,n_rpm,x_mm,p1_bar,U_V,I_A\n");
+  for (int k = 0; k <= 450; k++) {
+    double t = 0.01 * k;
+    double x = t <= 2 ? 0.05 * t : (t <= 2.5 ? 0.1 : 0.1 - 0.05 * (t - 2.5));
+    double w = t <= 2 ? 100.0 : (t <= 2.5 ? 100.0 - 400.0 * (t - 2) : -100.0);
+    fprintf(f, "%.6f,5,%.12g,%.12g,20,100,2\n", t, w * 60 / (2 * DDH_PI), 1e3 * x);
+  }
+  fclose(f);
+}
+
+static double jnum(const char *json, const char *phase, const char *key) {
+  const char *p = strstr(json, phase);
+  if (!p) {
+    fail_msg("no phase %s in %s", phase, json);
+  }
+  char k[80];
+  snprintf(k, sizeof k, "\"%s\": ", key);
+  const char *q = strstr(p, k);
+  if (!q) {
+    fail_msg("no key %s after %s", key, phase);
+  }
+  return strncmp(q + strlen(k), "null", 4) == 0 ? NAN : atof(q + strlen(k));
+}
+
+static void test_synthetic_closed_form(void **state) {
+  (void)state;
+  char path[] = "/tmp/ddh-synth-XXXXXX";
+  int fd = mkstemp(path);
+  close(fd);
+  write_synthetic(path);
+  int rc = tu_sh(out, sizeof out,
+                 "%s energy --measured %s --map time=t_s --map torque=T_Nm --map speed=n_rpm:rpm "
+                 "--map position=x_mm:mm --map pressure=p1_bar:bar --map voltage=U_V --map "
+                 "current=I_A --mass 150kg --piston-diameter 60mm --json",
+                 DDH_EXE, path);
+  unlink(path);
+  if (rc) {
+    fail_msg("%s", out);
+  }
+  const double a1 = DDH_PI * 0.06 * 0.06 / 4, g = 9.81;
+  assert_near(jnum(out, "\"lift\"", "E_mech_J"), 1000, 1e-6);   /* 5 N m x 100 rad/s x 2 s */
+  assert_near(jnum(out, "\"hold\"", "E_mech_J"), 0, 1e-6);      /* the ramp through zero */
+  assert_near(jnum(out, "\"lower\"", "E_mech_J"), -1000, 1e-6);
+  assert_near(jnum(out, "\"lift\"", "E_hydr_J"), 2e6 * a1 * 0.1, 1e-6);
+  assert_near(jnum(out, "\"lower\"", "E_hydr_J"), -2e6 * a1 * 0.1, 1e-6);
+  assert_near(jnum(out, "\"lift\"", "E_pot_J"), 150 * g * 0.1, 1e-6);
+  assert_near(jnum(out, "\"lower\"", "E_pot_J"), -150 * g * 0.1, 1e-6);
+  assert_near(jnum(out, "\"lift\"", "electrical_J"), 400, 1e-6);
+  assert_near(jnum(out, "\"hold\"", "electrical_J"), 100, 1e-6);
+  assert_near(jnum(out, "\"lift\"", "duration_s"), 2, 1e-9);
+  assert_near(jnum(out, "\"hold\"", "duration_s"), 0.5, 1e-9);
+  assert_near(jnum(out, "\"total\"", "E_mech_J"), 0, 1e-6);
+  assert_near(jnum(out, "\"lift\"", "efficiency"), 150 * g * 0.1 / 400, 1e-9);
+}
+
+/* The audit of a simulation, and the same run exported as CSV and audited as measurements. */
+static void test_simulation_as_measured(void **state) {
+  (void)state;
+  char csv[] = "/tmp/ddh-asmeas-XXXXXX";
+  int fd = mkstemp(csv);
+  close(fd);
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --every 1ms --out %s --quiet", DDH_EXE,
+                         tu_model("prototype2"), csv),
+                   0);
+  char meas[1 << 14];
+  int rc = tu_sh(meas, sizeof meas,
+                 "%s energy --measured %s --map time=time_s --map torque=motor.torque_Nm --map "
+                 "speed=motor.speed_rad_s --map position=cylinder.position_m --map "
+                 "pressure=line_c.p_Pa --map pressure_rod=line_b.p_Pa --map "
+                 "voltage=motor.voltage_V --map current=motor.current_A --model %s --absolute "
+                 "--json",
+                 DDH_EXE, csv, tu_model("prototype2"));
+  unlink(csv);
+  if (rc) {
+    fail_msg("%s", meas);
+  }
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --json", DDH_EXE, tu_model("prototype2")),
+                   0);
+  const char *phases[] = {"\"lift\"", "\"lower\"", "\"total\""};
+  const char *keys[] = {"E_mech_J", "E_hydr_J", "E_pot_J", "electrical_J"};
+  for (int p = 0; p < 3; p++) {
+    for (int k = 0; k < 4; k++) {
+      double sim = jnum(out, phases[p], keys[k]), mes = jnum(meas, phases[p], keys[k]);
+      print_message("%-8s %-13s simulated %10.3f J, as measured %10.3f J\n", phases[p], keys[k],
+                    sim, mes);
+      /* lift and lower within 0.5 %; the cycle totals are small differences of large
+       * numbers, so they are held to 0.5 % of the lift's value */
+      double scale = p < 2 ? fabs(sim) : fabs(jnum(out, "\"lift\"", keys[k]));
+      assert_near(mes, sim, 5e-3 * scale);
+    }
+  }
+}
+
+static void test_phase_sums_and_ledger(void **state) {
+  (void)state;
+  ddh_model *m = tu_load("prototype2", NULL);
+  ddh_audit a;
+  ddh_error err = {0};
+  assert_int_equal(ddh_audit_simulate(m, NULL, 1e-3, &a, &err), DDH_OK);
+  const ddh_audit_phase *t = &a.ph[DDH_PHASE_TOTAL];
+  double sum_el = 0, sum_pot = 0, sum_dur = 0, sum_loss = 0;
+  for (int q = 0; q < 3; q++) {
+    sum_el += a.ph[q].e_electrical;
+    sum_pot += a.ph[q].e_pot;
+    sum_dur += a.ph[q].duration;
+    sum_loss += a.ph[q].loss[DDH_LOSS_PUMP_HM];
+  }
+  assert_near(sum_el, t->e_electrical, 1e-9);
+  assert_near(sum_pot, t->e_pot, 1e-9);
+  assert_near(sum_dur, 14.0, 1e-9);
+  assert_near(sum_loss, t->loss[DDH_LOSS_PUMP_HM], 1e-9);
+  /* the audit's totals are the run's ledger */
+  ddh_data *d = NULL;
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  assert_int_equal(ddh_simulate(m, d, NULL, NULL, NULL, &err), DDH_OK);
+  ddh_energy e;
+  ddh_energy_get(m, d, &e);
+  assert_near(t->e_dc_in, e.electrical_in, 1e-3);
+  assert_near(t->e_regen, e.regenerated, 1e-3);
+  assert_near(t->e_pot, e.potential_change, 1e-3);
+  /* lifting draws, lowering regenerates */
+  assert_true(a.ph[DDH_PHASE_LIFT].e_pot > 400 && a.ph[DDH_PHASE_LOWER].e_pot < -400);
+  assert_true(a.ph[DDH_PHASE_LOWER].e_regen > 100);
+  assert_between(a.ph[DDH_PHASE_LIFT].eff_total, 0.3, 0.9);
+  ddh_data_free(d);
+  ddh_model_free(m);
+}
+
+/* prototype1-fig14: the lift's Sankey as measured in the paper (Fig 14) */
+static void test_figure14_calibration(void **state) {
+  (void)state;
+  ddh_model *m = tu_load("prototype1-fig14", NULL);
+  ddh_audit a;
+  ddh_error err = {0};
+  assert_int_equal(ddh_audit_simulate(m, NULL, 1e-3, &a, &err), DDH_OK);
+  const ddh_audit_phase *p = &a.ph[DDH_PHASE_LIFT];
+  double in = p->e_electrical, hm = 0;
+  for (int g = DDH_LOSS_PUMP_VOL; g < DDH_LOSS_GROUPS; g++) {
+    hm += p->loss[g];
+  }
+  double machine = p->loss[DDH_LOSS_MACHINE] / in, hydro = hm / in, eff = p->e_pot / in;
+  print_message("lift: electrical machine %.1f %% (paper 20.7), hydro-mechanical %.1f %% (paper "
+                "33.4), lifting efficiency %.1f %% (paper ~46)\n",
+                100 * machine, 100 * hydro, 100 * eff);
+  assert_near(machine, 0.207, 0.01);
+  assert_near(hydro, 0.334, 0.01);
+  assert_near(eff, 0.459, 0.015);
+  ddh_model_free(m);
+}
+
+static void test_measured_errors(void **state) {
+  (void)state;
+  char path[] = "/tmp/ddh-badmeas-XXXXXX";
+  int fd = mkstemp(path);
+  close(fd);
+  FILE *f = fopen(path, "w");
+  fprintf(f, "t,T,w,x,p\n0,1,1,0,1\n0.1,1,abc,0,1\n");
+  fclose(f);
+  const char *map = "--map time=t --map torque=T --map speed=w --map position=x --map pressure=p "
+                    "--mass 1kg --piston-diameter 10mm";
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy --measured %s %s", DDH_EXE, path, map), 1);
+  assert_non_null(strstr(out, ":3: column \"w\": \"abc\" is not a number"));
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy --measured %s %s --map current=nope", DDH_EXE,
+                         path, map),
+                   1);
+  assert_non_null(strstr(out, "no column \"nope\""));
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy --measured %s --map time=t", DDH_EXE, path), 2);
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy --measured %s %s --map speed=w:furlong", DDH_EXE,
+                         path, map),
+                   1);
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy --measured /nonexistent.csv %s", DDH_EXE, map),
+                   1);
+  unlink(path);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_synthetic_closed_form), cmocka_unit_test(test_simulation_as_measured),
+      cmocka_unit_test(test_phase_sums_and_ledger), cmocka_unit_test(test_figure14_calibration),
+      cmocka_unit_test(test_measured_errors),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
