@@ -13,23 +13,17 @@ int cmd_check(int argc, char **argv) {
   cli_model_opts mo = {0};
   bool quiet = false;
   for (int i = 1; i < argc; i++) {
-    int k = cli_take_set(argc, argv, &i, &mo);
-    if (k < 0) {
-      return 2;
-    } else if (k > 0) {
+    int rc = -1;
+    if (cli_take_common(argc, argv, &i, &mo, "check", help, &rc)) {
+      if (rc >= 0) {
+        return rc;
+      }
       continue;
     }
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      fputs(help, stdout);
-      return 0;
-    } else if (strcmp(argv[i], "--quiet") == 0) {
+    if (strcmp(argv[i], "--quiet") == 0) {
       quiet = true;
-    } else if (argv[i][0] == '-') {
-      return cli_usage_error("check", "unknown option \"%s\"", argv[i]);
-    } else if (!mo.model) {
-      mo.model = argv[i];
     } else {
-      return cli_usage_error("check", "one model file only");
+      return cli_usage_error("check", "unknown option \"%s\"", argv[i]);
     }
   }
   if (!mo.model) {

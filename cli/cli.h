@@ -20,6 +20,11 @@ typedef struct cli_model_opts {
 int cli_take_set(int argc, char **argv, int *i, cli_model_opts *o);
 /* value of option argv[*i] ("--opt VALUE" or "--opt=VALUE"), or NULL */
 const char *cli_value(int argc, char **argv, int *i, const char *name);
+/* The arguments all model commands share: --set, --help and the MODEL file. Returns 1 if
+ * argv[*i] was one of them (then, if the command must exit now, *exit_code is set: 0 after
+ * --help, 2 on a usage error), 0 if it is the command's own. */
+int cli_take_common(int argc, char **argv, int *i, cli_model_opts *o, const char *cmd,
+                    const char *help, int *exit_code);
 int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 int cli_fail(const ddh_error *err);
 /* load, override and compile; prints the error and returns NULL on failure */

@@ -39,6 +39,32 @@ int cli_take_set(int argc, char **argv, int *i, cli_model_opts *o) {
   return 1;
 }
 
+int cli_take_common(int argc, char **argv, int *i, cli_model_opts *o, const char *cmd,
+                    const char *help, int *exit_code) {
+  int k = cli_take_set(argc, argv, i, o);
+  if (k != 0) {
+    if (k < 0) {
+      *exit_code = 2;
+    }
+    return 1;
+  }
+  const char *a = argv[*i];
+  if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+    fputs(help, stdout);
+    *exit_code = 0;
+    return 1;
+  }
+  if (a[0] == '-') {
+    return 0;
+  }
+  if (o->model) {
+    *exit_code = cli_usage_error(cmd, "one model file only (got \"%s\" too)", a);
+  } else {
+    o->model = a;
+  }
+  return 1;
+}
+
 int cli_usage_error(const char *cmd, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);

@@ -174,16 +174,14 @@ int cmd_energy(int argc, char **argv) {
   bool json = false, absolute = false;
   for (int i = 1; i < argc; i++) {
     const char *v;
-    int k = cli_take_set(argc, argv, &i, &mo);
-    if (k < 0) {
-      return 2;
-    } else if (k > 0) {
+    int rc = -1;
+    if (cli_take_common(argc, argv, &i, &mo, "energy", help, &rc)) {
+      if (rc >= 0) {
+        return rc;
+      }
       continue;
     }
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      fputs(help, stdout);
-      return 0;
-    } else if (strcmp(argv[i], "--json") == 0) {
+    if (strcmp(argv[i], "--json") == 0) {
       json = true;
     } else if (strcmp(argv[i], "--absolute") == 0) {
       absolute = true;
@@ -227,12 +225,8 @@ int cmd_energy(int argc, char **argv) {
         unit[kk] = colon + 1;
       }
       col[kk] = mapbuf[kk];
-    } else if (argv[i][0] == '-') {
-      return cli_usage_error("energy", "unknown or incomplete option \"%s\"", argv[i]);
-    } else if (!mo.model) {
-      mo.model = argv[i];
     } else {
-      return cli_usage_error("energy", "one model file only");
+      return cli_usage_error("energy", "unknown or incomplete option \"%s\"", argv[i]);
     }
   }
   ddh_error err = {0};

@@ -36,16 +36,14 @@ int cmd_leakage(int argc, char **argv) {
   bool simulate = false, json = false, csv = false;
   for (int i = 1; i < argc; i++) {
     const char *v;
-    int k = cli_take_set(argc, argv, &i, &mo);
-    if (k < 0) {
-      return 2;
-    } else if (k > 0) {
+    int rc = -1;
+    if (cli_take_common(argc, argv, &i, &mo, "leakage", help, &rc)) {
+      if (rc >= 0) {
+        return rc;
+      }
       continue;
     }
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      fputs(help, stdout);
-      return 0;
-    } else if (strcmp(argv[i], "--simulate") == 0) {
+    if (strcmp(argv[i], "--simulate") == 0) {
       simulate = true;
     } else if (strcmp(argv[i], "--json") == 0) {
       json = true;
@@ -55,12 +53,8 @@ int cmd_leakage(int argc, char **argv) {
       eta_s = v;
     } else if ((v = cli_value(argc, argv, &i, "--sweep"))) {
       sweep_s = v;
-    } else if (argv[i][0] == '-') {
-      return cli_usage_error("leakage", "unknown or incomplete option \"%s\"", argv[i]);
-    } else if (!mo.model) {
-      mo.model = argv[i];
     } else {
-      return cli_usage_error("leakage", "one model file only");
+      return cli_usage_error("leakage", "unknown or incomplete option \"%s\"", argv[i]);
     }
   }
   if (!mo.model) {

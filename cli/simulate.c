@@ -99,16 +99,14 @@ int cmd_simulate(int argc, char **argv) {
   bool json = false, quiet = false;
   for (int i = 1; i < argc; i++) {
     const char *v;
-    int k = cli_take_set(argc, argv, &i, &mo);
-    if (k < 0) {
-      return 2;
-    } else if (k > 0) {
+    int rc = -1;
+    if (cli_take_common(argc, argv, &i, &mo, "simulate", help, &rc)) {
+      if (rc >= 0) {
+        return rc;
+      }
       continue;
     }
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      fputs(help, stdout);
-      return 0;
-    } else if (strcmp(argv[i], "--json") == 0) {
+    if (strcmp(argv[i], "--json") == 0) {
       json = true;
     } else if (strcmp(argv[i], "--quiet") == 0) {
       quiet = true;
@@ -120,12 +118,8 @@ int cmd_simulate(int argc, char **argv) {
       rtol = v;
     } else if ((v = cli_value(argc, argv, &i, "--t-end"))) {
       tend = v;
-    } else if (argv[i][0] == '-') {
-      return cli_usage_error("simulate", "unknown or incomplete option \"%s\"", argv[i]);
-    } else if (!mo.model) {
-      mo.model = argv[i];
     } else {
-      return cli_usage_error("simulate", "one model file only (got \"%s\" too)", argv[i]);
+      return cli_usage_error("simulate", "unknown or incomplete option \"%s\"", argv[i]);
     }
   }
   if (!mo.model) {

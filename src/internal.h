@@ -15,6 +15,10 @@
 ddh_status ddh_fail(ddh_error *err, ddh_status s, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Split "owner.key" into owner (copied, at most DDH_NAME_MAX - 1 chars) and *key (points
+ * into text). Returns false if there is no dot or the owner is too long. */
+bool ddh_split_key(const char *text, char owner[DDH_NAME_MAX], const char **key);
+
 /* ---------- locale-independent numbers (src/util/num.c) ---------- */
 /* Parse a decimal number at s; *end past it. Returns false if none. */
 bool ddh_parse_number(const char *s, double *v, const char **end);
@@ -288,6 +292,17 @@ static inline void ddh_flow(ddh_work *w, int a, int b, double q) {
   w->qvol[a] -= q;
   w->qvol[b] += q;
 }
+/* Book a two-port flow q [m^3/s] from a to b: the flow, its dissipation dp q as the
+ * component's first ledger item and as its first scratch value (for outputs). */
+static inline void ddh_twoport_book(const ddh_comp *c, ddh_work *w, int a, int b, double q) {
+  ddh_flow(w, a, b, q);
+  w->qd[c->q] = (w->p[a] - w->p[b]) * q;
+  w->sc[c->s] = q;
+}
+/* An output function for components whose outputs are their scratch values (rhs.c). */
+void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+                     double *y);
+
 /* smooth sign and magnitude (regularizations, documented per component) */
 static inline double ddh_ssign(double v, double eps) { return tanh(v / eps); }
 static inline double ddh_sabs(double v, double eps) { return sqrt(v * v + eps * eps) - eps; }

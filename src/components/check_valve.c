@@ -27,8 +27,6 @@ static const ddh_chan chans[] = {{"flow", "m3_s", "flow a -> b"},
 
 void ddh_valve_eval(const ddh_model *m, const ddh_comp *c, double t, const double *x,
                     double *dx, ddh_work *w);
-void ddh_valve_out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                   double *y);
 ddh_status ddh_valve_setup(ddh_model *m, ddh_comp *c, ddh_error *err);
 
 void ddh_valve_eval(const ddh_model *m, const ddh_comp *c, double t, const double *x,
@@ -42,19 +40,10 @@ void ddh_valve_eval(const ddh_model *m, const ddh_comp *c, double t, const doubl
   double s = ddh_smoothstep((dp - v->crack) / v->range);
   double area = v->area * (v->leak + (1.0 - v->leak) * s);
   double q = ddh_orifice_law(v->cd * area, dp, 0.5 * (w->rho[v->a] + w->rho[v->b]), v->p_trans);
-  ddh_flow(w, v->a, v->b, q);
-  w->qd[c->q] = dp * q;
-  w->sc[c->s] = q;
+  ddh_twoport_book(c, w, v->a, v->b, q);
   w->sc[c->s + 1] = s;
 }
 
-void ddh_valve_out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                   double *y) {
-  (void)m;
-  (void)x;
-  y[0] = w->sc[c->s];
-  y[1] = w->sc[c->s + 1];
-}
 
 ddh_status ddh_valve_setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   if (c->u.valve.a == c->u.valve.b) {
@@ -72,5 +61,5 @@ const ddh_ctype ddh_type_check_valve = {
     .nq = 1, .q = quants,
     .ny = 2, .y = chans,
     .nscratch = 2,
-    .setup = ddh_valve_setup, .eval = ddh_valve_eval, .out = ddh_valve_out,
+    .setup = ddh_valve_setup, .eval = ddh_valve_eval, .out = ddh_out_scratch,
 };

@@ -52,13 +52,6 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   w->sc[c->s + 1] = w->tq[ci];
 }
 
-static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                double *y) {
-  (void)m;
-  (void)x;
-  y[0] = w->sc[c->s];
-  y[1] = w->sc[c->s + 1];
-}
 
 const ddh_ctype ddh_type_gearbox = {
     .name = "gearbox",
@@ -68,5 +61,5 @@ const ddh_ctype ddh_type_gearbox = {
     .nq = 1, .q = quants,
     .ny = 2, .y = chans,
     .nscratch = 2,
-    .setup = setup, .pre = pre, .eval = eval, .out = out,
+    .setup = setup, .pre = pre, .eval = eval, .out = ddh_out_scratch,
 };

@@ -46,17 +46,9 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   } else {
     q = dp / h->rl;
   }
-  ddh_flow(w, h->a, h->b, q);
-  w->qd[c->q] = dp * q;
-  w->sc[c->s] = q;
+  ddh_twoport_book(c, w, h->a, h->b, q);
 }
 
-static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                double *y) {
-  (void)m;
-  (void)x;
-  y[0] = w->sc[c->s];
-}
 
 const ddh_ctype ddh_type_hose = {
     .name = "hose",
@@ -66,5 +58,5 @@ const ddh_ctype ddh_type_hose = {
     .nq = 1, .q = quants,
     .ny = 1, .y = chans,
     .nscratch = 1,
-    .setup = setup, .eval = eval, .out = out,
+    .setup = setup, .eval = eval, .out = ddh_out_scratch,
 };

@@ -36,17 +36,9 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   const S *o = &c->u.orifice;
   double dp = w->p[o->a] - w->p[o->b];
   double q = ddh_orifice_law(o->cd * o->area, dp, 0.5 * (w->rho[o->a] + w->rho[o->b]), o->p_trans);
-  ddh_flow(w, o->a, o->b, q);
-  w->qd[c->q] = dp * q;
-  w->sc[c->s] = q;
+  ddh_twoport_book(c, w, o->a, o->b, q);
 }
 
-static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                double *y) {
-  (void)m;
-  (void)x;
-  y[0] = w->sc[c->s];
-}
 
 const ddh_ctype ddh_type_orifice = {
     .name = "orifice",
@@ -56,5 +48,5 @@ const ddh_ctype ddh_type_orifice = {
     .nq = 1, .q = quants,
     .ny = 1, .y = chans,
     .nscratch = 1,
-    .setup = setup, .eval = eval, .out = out,
+    .setup = setup, .eval = eval, .out = ddh_out_scratch,
 };

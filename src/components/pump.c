@@ -180,14 +180,6 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   s[5] = dp;
 }
 
-static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                double *y) {
-  (void)m;
-  (void)x;
-  for (int i = 0; i < 6; i++) {
-    y[i] = w->sc[c->s + i];
-  }
-}
 
 const ddh_ctype ddh_type_pump = {
     .name = "pump",
@@ -197,5 +189,5 @@ const ddh_ctype ddh_type_pump = {
     .nq = 2, .q = quants,
     .ny = 6, .y = chans,
     .nscratch = 6,
-    .setup = setup, .eval = eval, .out = out,
+    .setup = setup, .eval = eval, .out = ddh_out_scratch,
 };

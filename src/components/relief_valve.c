@@ -5,8 +5,6 @@
 
 void ddh_valve_eval(const ddh_model *m, const ddh_comp *c, double t, const double *x,
                     double *dx, ddh_work *w);
-void ddh_valve_out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                   double *y);
 ddh_status ddh_valve_setup(ddh_model *m, ddh_comp *c, ddh_error *err);
 
 #define S ddh_valve
@@ -38,5 +36,5 @@ const ddh_ctype ddh_type_relief_valve = {
     .nq = 1, .q = quants,
     .ny = 2, .y = chans,
     .nscratch = 2,
-    .setup = ddh_valve_setup, .eval = ddh_valve_eval, .out = ddh_valve_out,
+    .setup = ddh_valve_setup, .eval = ddh_valve_eval, .out = ddh_out_scratch,
 };

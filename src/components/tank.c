@@ -37,12 +37,6 @@ static void post(const ddh_model *m, const ddh_comp *c, const double *x, ddh_wor
   w->sc[c->s] = q;
 }
 
-static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                double *y) {
-  (void)m;
-  (void)x;
-  y[0] = w->sc[c->s];
-}
 
 const ddh_ctype ddh_type_tank = {
     .name = "tank",
@@ -52,5 +46,5 @@ const ddh_ctype ddh_type_tank = {
     .nq = 2, .q = quants,
     .ny = 1, .y = chans,
     .nscratch = 1,
-    .setup = setup, .post = post, .out = out,
+    .setup = setup, .post = post, .out = ddh_out_scratch,
 };

@@ -797,18 +797,14 @@ static bool lookup(const ddh_param *tab, int n, const void *base, const char *ke
 }
 
 ddh_status ddh_model_param(const ddh_model *m, const char *key, double *value) {
-  const char *dot = key ? strchr(key, '.') : NULL;
-  if (!m || !dot || !value) {
+  char owner[DDH_NAME_MAX];
+  const char *k;
+  if (!m || !value) {
     return DDH_ERR_ARG;
   }
-  char owner[DDH_NAME_MAX];
-  size_t n = (size_t)(dot - key);
-  if (n >= sizeof owner) {
+  if (!ddh_split_key(key, owner, &k)) {
     return DDH_ERR_KEY;
   }
-  memcpy(owner, key, n);
-  owner[n] = 0;
-  const char *k = dot + 1;
   bool ok = false;
   if (strcmp(owner, "fluid") == 0) {
     ok = lookup(ddh_fluid_params, ddh_fluid_nparams, &m->fluid, k, value);

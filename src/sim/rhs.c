@@ -66,3 +66,12 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
   }
   return 0;
 }
+
+void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+                     double *y) {
+  (void)m;
+  (void)x;
+  for (int i = 0; i < c->type->ny; i++) {
+    y[i] = w->sc[c->s + i];
+  }
+}

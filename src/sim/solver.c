@@ -467,24 +467,18 @@ ddh_status ddh_set_input(const ddh_model *m, ddh_data *d, const char *key, doubl
   if (!m || !d || !key) {
     return DDH_ERR_ARG;
   }
-  const char *dot = strchr(key, '.');
-  if (!dot) {
-    return DDH_ERR_KEY;
-  }
   char name[DDH_NAME_MAX];
-  size_t n = (size_t)(dot - key);
-  if (n >= sizeof name) {
+  const char *k;
+  if (!ddh_split_key(key, name, &k)) {
     return DDH_ERR_KEY;
   }
-  memcpy(name, key, n);
-  name[n] = 0;
   int ci = ddh_model_component_index(m, name);
   if (ci < 0 || m->comp[ci].type != &ddh_type_pmsm) {
     return DDH_ERR_KEY;
   }
-  if (strcmp(dot + 1, "speed_ref") == 0) {
+  if (strcmp(k, "speed_ref") == 0) {
     d->w.in_speed[ci] = value;
-  } else if (strcmp(dot + 1, "torque_ref") == 0) {
+  } else if (strcmp(k, "torque_ref") == 0) {
     d->w.in_torque[ci] = value;
   } else {
     return DDH_ERR_KEY;

@@ -1,8 +1,10 @@
-/* error.c - status strings (from the X-macro list in ddh.h) and the error record. */
+/* error.c - status strings (from the X-macro list in ddh.h), the error record, and the
+ * "owner.key" splitting that overrides, parameters and inputs share. */
 #include "internal.h"
 
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 const char *ddh_status_string(ddh_status s) {
   switch (s) {
@@ -26,4 +28,15 @@ ddh_status ddh_fail(ddh_error *err, ddh_status s, const char *fmt, ...) {
     err->status = s;
   }
   return s;
+}
+
+bool ddh_split_key(const char *text, char owner[DDH_NAME_MAX], const char **key) {
+  const char *dot = text ? strchr(text, '.') : NULL;
+  if (!dot || dot == text || (size_t)(dot - text) >= DDH_NAME_MAX) {
+    return false;
+  }
+  memcpy(owner, text, (size_t)(dot - text));
+  owner[dot - text] = 0;
+  *key = dot + 1;
+  return true;
 }
