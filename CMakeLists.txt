@@ -26,6 +26,7 @@ if(DDH_SANITIZE)
 endif()
 
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 find_path(UDUNITS_INCLUDE udunits2.h PATH_SUFFIXES udunits2 REQUIRED)
 find_library(UDUNITS_LIB udunits2 REQUIRED)
@@ -47,13 +48,14 @@ set(DDH_SOURCES
   src/components/tank.c
   src/sim/rhs.c src/sim/solver.c
   src/io/csv.c src/io/json.c
-  src/analysis/leakage.c src/analysis/energy.c src/io/measured.c)
+  src/analysis/leakage.c src/analysis/energy.c src/analysis/sweep.c
+  src/io/measured.c)
 
 add_library(ddh_obj OBJECT ${DDH_SOURCES})
 target_include_directories(ddh_obj PUBLIC include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE})
 target_link_libraries(ddh_obj PUBLIC PkgConfig::FYAML)
 
-set(DDH_LINK PkgConfig::FYAML ${UDUNITS_LIB} ${SUNDIALS_LIBS} ${CSV_LIB} m)
+set(DDH_LINK PkgConfig::FYAML ${UDUNITS_LIB} ${SUNDIALS_LIBS} ${CSV_LIB} Threads::Threads m)
 add_library(ddh_static STATIC $<TARGET_OBJECTS:ddh_obj>)
 set_target_properties(ddh_static PROPERTIES OUTPUT_NAME ddh)
 target_include_directories(ddh_static PUBLIC include)
@@ -64,8 +66,8 @@ target_include_directories(ddh_shared PUBLIC include)
 target_link_libraries(ddh_shared PRIVATE ${DDH_LINK})
 
 add_executable(ddh cli/main.c cli/common.c cli/simulate.c cli/check.c cli/params.c cli/leakage.c
-  cli/energy.c)
-target_link_libraries(ddh PRIVATE ddh_static)
+  cli/energy.c cli/sweep.c)
+target_link_libraries(ddh PRIVATE ddh_static Threads::Threads)
 
 add_executable(ddh-bench bench/bench_sim.c)
 target_link_libraries(ddh-bench PRIVATE ddh_static)

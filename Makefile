@@ -29,6 +29,10 @@ test: build
 
 bench: build
 	$(BUILD)/ddh-bench models/prototype2.yaml
+	$(BUILD)/ddh-bench models/prototype1.yaml
+	@rm -f $(BUILD)/bench-sweep-1.csv $(BUILD)/bench-sweep-2.csv
+	$(BUILD)/ddh sweep models/prototype2.yaml --vary payload.mass=100kg:200kg:100 --jobs 1 --out $(BUILD)/bench-sweep-1.csv
+	$(BUILD)/ddh sweep models/prototype2.yaml --vary payload.mass=100kg:200kg:100 --jobs 2 --out $(BUILD)/bench-sweep-2.csv
 
 clean:
 	rm -rf $(BUILD) $(TESTBUILD)

@@ -35,5 +35,6 @@ int cmd_check(int argc, char **argv);
 int cmd_params(int argc, char **argv);
 int cmd_leakage(int argc, char **argv);
 int cmd_energy(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
 
 #endif

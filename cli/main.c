@@ -13,6 +13,7 @@ static const struct {
     {"check", cmd_check, "validate a model file without running it"},
     {"params", cmd_params, "list component types and their parameters"},
     {"energy", cmd_energy, "energy audit per phase and the Sankey numbers (simulated or measured)"},
+    {"sweep", cmd_sweep, "design sweeps: a grid or random points, threads, resumable CSV"},
     {"leakage", cmd_leakage, "leakage-line Cases I-IV: volume balances, simulated drain pressures"},
 };
 

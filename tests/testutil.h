@@ -3,6 +3,7 @@
 #ifndef DDH_TESTUTIL_H
 #define DDH_TESTUTIL_H
 
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -109,6 +109,24 @@ typedef struct ddh_series {
 ddh_status ddh_audit_series(const ddh_series *s, double v_threshold, ddh_audit *out,
                             ddh_error *err);
 
+/* --- Sweeps: one design point --- */
+#define DDH_SWEEP_NODES 32
+typedef struct ddh_sweep_result {
+  int ok;                 /* 1: the run completed; 0: see error */
+  char error[1024];
+  int nnodes;
+  double p_min[DDH_SWEEP_NODES], p_max[DDH_SWEEP_NODES]; /* per node [Pa] */
+  double final_position;  /* first cylinder [m] */
+  double max_position;    /* highest extension reached, from the output samples [m] */
+  ddh_energy energy;      /* the run's ledger [J] */
+  long steps;
+  double wall_s;
+} ddh_sweep_result;
+/* Apply the overrides to spec (a caller-owned spec, reused point after point so that the
+ * file and the unit database are read once), compile and simulate; never fails for a bad
+ * point: the result says why. */
+void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_sweep_result *r);
+
 /* Read named columns of a CSV file with a header row (libcsv), converting each from its
  * unit (units[k], "" or NULL = already SI) into si_units[k]. cols[k] receives a malloc'd
  * array of *nrows values (the caller frees them). */

@@ -42,6 +42,8 @@ int ddh_model_component_index(const ddh_model *m, const char *name); /* -1 if ab
 /* A compiled parameter in SI: "payload.mass", "p1.displacement", "fluid.viscosity",
  * "line_a.volume". Returns DDH_ERR_KEY if unknown. */
 ddh_status ddh_model_param(const ddh_model *m, const char *key, double *value);
+/* SI unit of a parameter ("Pa", "m3", "" dimensionless), or NULL if there is no such key */
+const char *ddh_model_param_unit(const ddh_model *m, const char *key);
 double ddh_model_duration(const ddh_model *m); /* scenario duration [s] */
 const char *ddh_model_name(const ddh_model *m);        /* the file's name: ("" if none) */
 const char *ddh_model_description(const ddh_model *m); /* its description: ("" if none) */

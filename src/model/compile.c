@@ -786,46 +786,60 @@ const char *ddh_model_name(const ddh_model *m) { return m->name; }
 const char *ddh_model_description(const ddh_model *m) { return m->description; }
 int ddh_model_state_count(const ddh_model *m) { return m->nx; }
 
-static bool lookup(const ddh_param *tab, int n, const void *base, const char *key, double *v) {
-  for (int i = 0; i < n; i++) {
-    if (tab[i].kind == P_REAL && strcmp(tab[i].name, key) == 0) {
-      *v = *(const double *)((const char *)base + tab[i].off);
-      return true;
+/* the parameter table and record that "owner.key" refers to */
+static const ddh_param *find_param(const ddh_model *m, const char *key, const void **base) {
+  char owner[DDH_NAME_MAX];
+  const char *k;
+  if (!m || !ddh_split_key(key, owner, &k)) {
+    return NULL;
+  }
+  const ddh_param *tab = NULL;
+  int n = 0;
+  *base = NULL;
+  if (strcmp(owner, "fluid") == 0) {
+    tab = ddh_fluid_params, n = ddh_fluid_nparams, *base = &m->fluid;
+  } else if (strcmp(owner, "environment") == 0) {
+    tab = ddh_env_params, n = ddh_env_nparams, *base = &m->env;
+  } else if (strcmp(owner, "solver") == 0) {
+    tab = ddh_solver_params, n = ddh_solver_nparams, *base = &m->solver;
+  } else if (strcmp(owner, "scenario") == 0) {
+    tab = ddh_scenario_params, n = ddh_scenario_nparams, *base = &m->scen;
+  } else {
+    for (int i = 0; i < m->nnodes && !tab; i++) {
+      if (strcmp(m->node[i].name, owner) == 0) {
+        tab = ddh_node_params, n = ddh_node_nparams, *base = &m->node[i];
+      }
+    }
+    int ci = tab ? -1 : ddh_model_component_index(m, owner);
+    if (ci >= 0) {
+      tab = m->comp[ci].type->par, n = m->comp[ci].type->npar, *base = &m->comp[ci].u;
     }
   }
-  return false;
+  for (int i = 0; tab && i < n; i++) {
+    if (tab[i].kind == P_REAL && strcmp(tab[i].name, k) == 0) {
+      return &tab[i];
+    }
+  }
+  return NULL;
+}
+
+const char *ddh_model_param_unit(const ddh_model *m, const char *key) {
+  const void *base;
+  const ddh_param *p = find_param(m, key, &base);
+  return p ? p->si : NULL;
 }
 
 ddh_status ddh_model_param(const ddh_model *m, const char *key, double *value) {
-  char owner[DDH_NAME_MAX];
-  const char *k;
   if (!m || !value) {
     return DDH_ERR_ARG;
   }
-  if (!ddh_split_key(key, owner, &k)) {
+  const void *base;
+  const ddh_param *p = find_param(m, key, &base);
+  if (!p) {
     return DDH_ERR_KEY;
   }
-  bool ok = false;
-  if (strcmp(owner, "fluid") == 0) {
-    ok = lookup(ddh_fluid_params, ddh_fluid_nparams, &m->fluid, k, value);
-  } else if (strcmp(owner, "environment") == 0) {
-    ok = lookup(ddh_env_params, ddh_env_nparams, &m->env, k, value);
-  } else if (strcmp(owner, "solver") == 0) {
-    ok = lookup(ddh_solver_params, ddh_solver_nparams, &m->solver, k, value);
-  } else if (strcmp(owner, "scenario") == 0) {
-    ok = lookup(ddh_scenario_params, ddh_scenario_nparams, &m->scen, k, value);
-  } else {
-    for (int i = 0; i < m->nnodes && !ok; i++) {
-      if (strcmp(m->node[i].name, owner) == 0) {
-        ok = lookup(ddh_node_params, ddh_node_nparams, &m->node[i], k, value);
-      }
-    }
-    int ci = ddh_model_component_index(m, owner);
-    if (!ok && ci >= 0) {
-      ok = lookup(m->comp[ci].type->par, m->comp[ci].type->npar, &m->comp[ci].u, k, value);
-    }
-  }
-  return ok ? DDH_OK : DDH_ERR_KEY;
+  *value = *(const double *)((const char *)base + p->off);
+  return DDH_OK;
 }
 
 /* ---------- the parameter tables, for ddh params and the docs ---------- */

@@ -1,12 +1,18 @@
 /* units.c - values with units at the edges, SI inside. UDUNITS-2 parses and converts;
  * ddh adds the aliases fluid-power people write (rev, Nm, cc, deg). A bare number is SI.
  * Because UDUNITS treats the radian as dimensionless, "11 cm3" would silently convert to
- * m^3/rad; quantities per angle therefore must name their angle unit (rev, rad, rpm). */
+ * m^3/rad; quantities per angle therefore must name their angle unit (rev, rad, rpm).
+ * UDUNITS-2 is not thread-safe (its prefix maps and error handler are process-global), so
+ * every call into it holds units_lock: the one piece of static state in ddh, guarding the
+ * library's. Only loading and compiling touch units; simulations run in parallel freely. */
 #include "internal.h"
 
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <udunits2.h>
+
+static pthread_mutex_t units_lock = PTHREAD_MUTEX_INITIALIZER;
 
 struct ddh_units {
   ut_system *sys;
@@ -24,21 +30,28 @@ static bool alias(ut_system *sys, const char *name, const char *def) {
 
 ddh_status ddh_units_create(ddh_units **out, ddh_error *err) {
   *out = NULL;
+  pthread_mutex_lock(&units_lock);
   ut_set_error_message_handler(ut_ignore);
   ut_system *sys = ut_read_xml(NULL);
+  bool aliased = sys && alias(sys, "rev", "revolution") && alias(sys, "Nm", "N.m") &&
+                 alias(sys, "cc", "cm3") && alias(sys, "deg", "arc_degree");
+  if (sys && !aliased) {
+    ut_free_system(sys);
+  }
+  pthread_mutex_unlock(&units_lock);
   if (!sys) {
     return ddh_fail(err, DDH_ERR_IO,
-                    "cannot load the UDUNITS-2 unit database (package udunits-bin/libudunits2-data;"
-                    " or set UDUNITS2_XML_PATH)");
+                    "cannot load the UDUNITS-2 unit database (package libudunits2-data; or set "
+                    "UDUNITS2_XML_PATH)");
   }
-  if (!alias(sys, "rev", "revolution") || !alias(sys, "Nm", "N.m") || !alias(sys, "cc", "cm3") ||
-      !alias(sys, "deg", "arc_degree")) {
-    ut_free_system(sys);
+  if (!aliased) {
     return ddh_fail(err, DDH_ERR_IO, "cannot define the unit aliases rev, Nm, cc, deg");
   }
   ddh_units *u = calloc(1, sizeof *u);
   if (!u) {
+    pthread_mutex_lock(&units_lock);
     ut_free_system(sys);
+    pthread_mutex_unlock(&units_lock);
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   u->sys = sys;
@@ -48,7 +61,9 @@ ddh_status ddh_units_create(ddh_units **out, ddh_error *err) {
 
 void ddh_units_free(ddh_units *u) {
   if (u) {
+    pthread_mutex_lock(&units_lock);
     ut_free_system(u->sys);
+    pthread_mutex_unlock(&units_lock);
     free(u);
   }
 }
@@ -77,6 +92,7 @@ static void trim(char *s) {
 }
 
 static bool convert(ddh_units *u, double v, const char *from, const char *to, double *out) {
+  pthread_mutex_lock(&units_lock);
   ut_unit *f = ut_parse(u->sys, from[0] ? from : "1", UT_ASCII);
   ut_unit *t = ut_parse(u->sys, to[0] ? to : "1", UT_ASCII);
   bool ok = false;
@@ -90,6 +106,7 @@ static bool convert(ddh_units *u, double v, const char *from, const char *to, do
   }
   ut_free(f);
   ut_free(t);
+  pthread_mutex_unlock(&units_lock);
   return ok;
 }
 
@@ -113,12 +130,14 @@ bool ddh_units_to_si(ddh_units *u, const char *text, const char *si_unit, bool a
     *out = v; /* a bare number is SI */
     return isfinite(v) ? true : (snprintf(why, nwhy, "not finite"), false);
   }
+  pthread_mutex_lock(&units_lock);
   ut_unit *given = ut_parse(u->sys, unit, UT_ASCII);
+  ut_free(given);
+  pthread_mutex_unlock(&units_lock);
   if (!given) {
     snprintf(why, nwhy, "unknown unit \"%s\"", unit);
     return false;
   }
-  ut_free(given);
   if (!convert(u, v, unit, si_unit, out)) {
     snprintf(why, nwhy, "unit \"%s\" cannot be converted to %s", unit,
              si_unit[0] ? si_unit : "a plain number");

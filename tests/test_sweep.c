@@ -1,0 +1,187 @@
+/* test_sweep.c - ddh sweep: the grid, failed points, random points, resuming an
+ * interrupted sweep without losing or repeating a run. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static char out[1 << 16];
+
+static int read_lines(const char *path, char lines[][2048], int max) {
+  FILE *f = fopen(path, "r");
+  assert_non_null(f);
+  int n = 0;
+  while (n < max && fgets(lines[n], 2048, f)) {
+    n++;
+  }
+  fclose(f);
+  return n;
+}
+
+/* the row's fields up to (not including) the field `upto`, for comparisons */
+static void prefix_fields(const char *line, int upto, char *dst, size_t n) {
+  int f = 0;
+  size_t i = 0;
+  for (; line[i] && line[i] != '\n' && i + 1 < n; i++) {
+    if (line[i] == ',' && ++f == upto) {
+      break;
+    }
+    dst[i] = line[i];
+  }
+  dst[i] = 0;
+}
+
+static void tmpname(char *buf, size_t n, const char *tag) {
+  snprintf(buf, n, "/tmp/ddh-sweep-%s-%d.csv", tag, (int)getpid());
+  unlink(buf);
+}
+
+static void test_grid_and_failures(void **state) {
+  (void)state;
+  char path[256];
+  tmpname(path, sizeof path, "grid");
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s sweep %s --vary acc_b.precharge=0.2MPa:0.8MPa:3 --vary "
+                         "payload.mass=-50kg:250kg:3 --out %s --jobs 2 --set scenario.duration=3s",
+                         DDH_EXE, tu_model("prototype2"), path),
+                   0);
+  static char lines[64][2048];
+  int n = read_lines(path, lines, 64);
+  assert_int_equal(n, 10); /* header + 3 x 3 */
+  assert_int_equal(strncmp(lines[0], "run,acc_b.precharge,payload.mass,status,", 40), 0);
+  int ok = 0, failed = 0, seen[9] = {0};
+  for (int i = 1; i < n; i++) {
+    int run = atoi(lines[i]);
+    assert_true(run >= 0 && run < 9);
+    seen[run]++;
+    double pre, mass;
+    char status[16];
+    assert_int_equal(sscanf(lines[i], "%*d,%lf,%lf,%15[a-z]", &pre, &mass, status), 3);
+    /* the grid: precharge slowest, mass fastest */
+    assert_near(pre, 0.2e6 + 0.3e6 * (run / 3), 1e-6);
+    assert_near(mass, -50 + 150 * (run % 3), 1e-9);
+    if (strcmp(status, "ok") == 0) {
+      ok++;
+    } else {
+      failed++;
+      assert_true(mass <= 0);
+      assert_non_null(strstr(lines[i], "out of range")); /* the reason is kept */
+    }
+  }
+  for (int r = 0; r < 9; r++) {
+    assert_int_equal(seen[r], 1);
+  }
+  assert_int_equal(ok, 6);
+  assert_int_equal(failed, 3);
+  /* the file exists: only --resume may touch it */
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s --vary payload.mass=1kg:2kg:2 --out %s",
+                         DDH_EXE, tu_model("prototype2"), path),
+                   1);
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s sweep %s --vary payload.mass=1kg:2kg:2 --out %s --resume", DDH_EXE,
+                         tu_model("prototype2"), path),
+                   1);
+  assert_non_null(strstr(out, "header differs"));
+  unlink(path);
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s --vary payload.weight=1kg:2kg:2 --out %s",
+                         DDH_EXE, tu_model("prototype2"), path),
+                   2);
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s --vary payload.mass=1kg:2Pa:2 --out %s",
+                         DDH_EXE, tu_model("prototype2"), path),
+                   2);
+}
+
+static void test_resume(void **state) {
+  (void)state;
+  char full[256], part[256];
+  tmpname(full, sizeof full, "full");
+  tmpname(part, sizeof part, "part");
+  const char *args = "--vary payload.mass=100kg:200kg:8 --set scenario.duration=3s";
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s %s --out %s --jobs 2", DDH_EXE,
+                         tu_model("prototype2"), args, full),
+                   0);
+  static char a[16][2048], b[16][2048];
+  int na = read_lines(full, a, 16);
+  assert_int_equal(na, 9);
+  /* an interrupted sweep: header, three rows, half of a fourth */
+  FILE *f = fopen(part, "w");
+  fputs(a[0], f);
+  for (int i = 1; i <= 3; i++) {
+    fputs(a[i], f);
+  }
+  fwrite(a[4], 1, strlen(a[4]) / 2, f);
+  fclose(f);
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s %s --out %s --resume", DDH_EXE,
+                         tu_model("prototype2"), args, part),
+                   0);
+  assert_non_null(strstr(out, "3 resumed"));
+  int nb = read_lines(part, b, 16);
+  assert_int_equal(nb, 9);
+  /* every run once, with the same results as the uninterrupted sweep (wall time aside) */
+  int ncols = 1;
+  for (const char *p = a[0]; *p; p++) {
+    ncols += *p == ',';
+  }
+  for (int i = 1; i < nb; i++) {
+    char pb[2048], pa[2048];
+    prefix_fields(b[i], ncols - 2, pb, sizeof pb);
+    int found = 0;
+    for (int j = 1; j < na; j++) {
+      prefix_fields(a[j], ncols - 2, pa, sizeof pa);
+      found += strcmp(pa, pb) == 0;
+    }
+    if (found != 1) {
+      fail_msg("row %s of the resumed sweep matches %d rows of the full one", pb, found);
+    }
+  }
+  unlink(full);
+  unlink(part);
+}
+
+static void test_random(void **state) {
+  (void)state;
+  char p1[256], p2[256];
+  tmpname(p1, sizeof p1, "r1");
+  tmpname(p2, sizeof p2, "r2");
+  const char *args = "--random 6 --seed 7 --vary payload.mass=100kg:200kg --vary "
+                     "acc_b.precharge=0.3MPa:0.5MPa --set scenario.duration=2s";
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s %s --out %s --jobs 2", DDH_EXE,
+                         tu_model("prototype2"), args, p1),
+                   0);
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s %s --out %s --jobs 1", DDH_EXE,
+                         tu_model("prototype2"), args, p2),
+                   0);
+  static char a[16][2048], b[16][2048];
+  int na = read_lines(p1, a, 16), nb = read_lines(p2, b, 16);
+  assert_int_equal(na, 7);
+  assert_int_equal(nb, 7);
+  double va[6][2] = {{0}}, vb[6][2] = {{0}};
+  for (int i = 1; i < 7; i++) {
+    int r;
+    double m, p;
+    sscanf(a[i], "%d,%lf,%lf", &r, &m, &p);
+    va[r][0] = m, va[r][1] = p;
+    sscanf(b[i], "%d,%lf,%lf", &r, &m, &p);
+    vb[r][0] = m, vb[r][1] = p;
+  }
+  for (int r = 0; r < 6; r++) {
+    assert_near(va[r][0], vb[r][0], 0); /* reproducible from the seed */
+    assert_between(va[r][0], 100, 200);
+    assert_between(va[r][1], 0.3e6, 0.5e6);
+  }
+  assert_true(va[0][0] != va[1][0]);
+  unlink(p1);
+  unlink(p2);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_grid_and_failures),
+      cmocka_unit_test(test_resume),
+      cmocka_unit_test(test_random),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
