@@ -36,5 +36,6 @@ int cmd_params(int argc, char **argv);
 int cmd_leakage(int argc, char **argv);
 int cmd_energy(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_fit(int argc, char **argv);
 
 #endif

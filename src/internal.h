@@ -91,6 +91,11 @@ typedef struct ddh_param {
   const char *doc;
 } ddh_param;
 
+/* The table entry of a real parameter "owner.key" of a compiled model and the record it
+ * lives in (compile.c); NULL if there is none. */
+typedef struct ddh_model ddh_model;
+const ddh_param *ddh_param_find(const ddh_model *m, const char *key, const void **base);
+
 /* ---------- fluid, environment, solver, scenario ---------- */
 typedef struct ddh_fluid {
   double density;        /* liquid density at reference pressure [kg/m^3] */
@@ -256,6 +261,7 @@ struct ddh_model {
   double *x0;             /* initial state */
   double *xnom;           /* nominal magnitude per state */
   char (*yname)[2 * DDH_NAME_MAX + 16]; /* output names */
+  char (*yunit)[16];                    /* their SI units, UDUNITS syntax ("m3/s") */
   char (*qname)[2 * DDH_NAME_MAX + 16]; /* energy item names */
   int *qkind;
   int ntables;

@@ -127,6 +127,31 @@ typedef struct ddh_sweep_result {
  * point: the result says why. */
 void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_sweep_result *r);
 
+/* --- Calibration: nonlinear least squares (GSL multifit_nlinear, trust region) --- */
+#define DDH_FIT_MAX 16
+typedef struct ddh_fit_target {
+  const char *output; /* a model output channel, e.g. "line_c.p_Pa" */
+  const double *t, *y; /* measured times [s] and values [SI] */
+  int n;
+  double sigma;       /* residual scale [SI]; 0: the RMS of y about its mean */
+} ddh_fit_target;
+typedef struct ddh_fit_result {
+  int np;
+  double initial[DDH_FIT_MAX], value[DDH_FIT_MAX]; /* [SI] */
+  double ci95[DDH_FIT_MAX];  /* half-width of the 95 % confidence interval [SI] */
+  double rms_before, rms_after; /* scaled residual RMS [-] */
+  int iterations;
+  long simulations;
+  int converged;
+  char message[256];
+} ddh_fit_result;
+/* Fit the parameters ("p1.volumetric_efficiency", ...) of the model (with overrides) so
+ * that its outputs match the measured targets. GSL's error handler is switched off
+ * (process-wide) so that it never aborts. */
+ddh_status ddh_fit(const char *path, const char *const *sets, int nsets,
+                   const char *const *params, int np, const ddh_fit_target *targets, int nt,
+                   ddh_fit_result *out, ddh_error *err);
+
 /* Read named columns of a CSV file with a header row (libcsv), converting each from its
  * unit (units[k], "" or NULL = already SI) into si_units[k]. cols[k] receives a malloc'd
  * array of *nrows values (the caller frees them). */

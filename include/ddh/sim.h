@@ -46,6 +46,7 @@ ddh_status ddh_set_input(const ddh_model *m, ddh_data *d, const char *key, doubl
 int ddh_output_count(const ddh_model *m);
 const char *ddh_output_name(const ddh_model *m, int i); /* e.g. "line_b.p_Pa" */
 int ddh_output_index(const ddh_model *m, const char *name); /* -1 if absent */
+const char *ddh_output_unit(const ddh_model *m, int i); /* SI unit, UDUNITS syntax: "m3/s" */
 /* Evaluate all outputs at the current time into y[ddh_output_count]. */
 ddh_status ddh_outputs(const ddh_model *m, ddh_data *d, double *y);
 

@@ -215,6 +215,7 @@ void ddh_model_free(ddh_model *m) {
   free(m->x0);
   free(m->xnom);
   free(m->yname);
+  free(m->yunit);
   free(m->qname);
   free(m->qkind);
   free(m);
@@ -473,14 +474,17 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   m->x0 = calloc((size_t)nx + 1, sizeof(double));
   m->xnom = calloc((size_t)nx + 1, sizeof(double));
   m->yname = calloc((size_t)ny + 1, sizeof *m->yname);
+  m->yunit = calloc((size_t)ny + 1, sizeof *m->yunit);
   m->qname = calloc((size_t)nq + 1, sizeof *m->qname);
   m->qkind = calloc((size_t)nq + 1, sizeof *m->qkind);
-  if (!m->x0 || !m->xnom || !m->yname || !m->qname || !m->qkind) {
+  if (!m->x0 || !m->xnom || !m->yname || !m->yunit || !m->qname || !m->qkind) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   for (int i = 0; i < m->nnodes; i++) {
     snprintf(m->yname[i], sizeof m->yname[i], "%s.p_Pa", m->node[i].name);
     snprintf(m->yname[m->nnodes + i], sizeof m->yname[0], "%s.oil_mass_kg", m->node[i].name);
+    snprintf(m->yunit[i], sizeof m->yunit[0], "Pa");
+    snprintf(m->yunit[m->nnodes + i], sizeof m->yunit[0], "kg");
     if (m->node[i].x >= 0) {
       m->x0[m->node[i].x] = m->node[i].p0;
       m->xnom[m->node[i].x] = m->solver.atol_pressure;
@@ -493,6 +497,13 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     for (int j = 0; j < c->type->ny; j++) {
       snprintf(m->yname[c->y + j], sizeof m->yname[0], "%s.%s_%s", c->name, c->type->y[j].name,
                c->type->y[j].unit);
+      /* the column suffix with '_' for '/' is the unit: m3_s -> m3/s, Nm -> N.m */
+      char *u = m->yunit[c->y + j];
+      snprintf(u, sizeof m->yunit[0], "%s",
+               strcmp(c->type->y[j].unit, "Nm") == 0 ? "N.m" : c->type->y[j].unit);
+      for (char *q = u; *q; q++) {
+        *q = *q == '_' ? '/' : *q;
+      }
     }
     for (int j = 0; j < c->type->nq; j++) {
       snprintf(m->qname[c->q + j], sizeof m->qname[0], "%s.%s", c->name, c->type->q[j].name);
@@ -787,7 +798,7 @@ const char *ddh_model_description(const ddh_model *m) { return m->description; }
 int ddh_model_state_count(const ddh_model *m) { return m->nx; }
 
 /* the parameter table and record that "owner.key" refers to */
-static const ddh_param *find_param(const ddh_model *m, const char *key, const void **base) {
+const ddh_param *ddh_param_find(const ddh_model *m, const char *key, const void **base) {
   char owner[DDH_NAME_MAX];
   const char *k;
   if (!m || !ddh_split_key(key, owner, &k)) {
@@ -825,7 +836,7 @@ static const ddh_param *find_param(const ddh_model *m, const char *key, const vo
 
 const char *ddh_model_param_unit(const ddh_model *m, const char *key) {
   const void *base;
-  const ddh_param *p = find_param(m, key, &base);
+  const ddh_param *p = ddh_param_find(m, key, &base);
   return p ? p->si : NULL;
 }
 
@@ -834,7 +845,7 @@ ddh_status ddh_model_param(const ddh_model *m, const char *key, double *value) {
     return DDH_ERR_ARG;
   }
   const void *base;
-  const ddh_param *p = find_param(m, key, &base);
+  const ddh_param *p = ddh_param_find(m, key, &base);
   if (!p) {
     return DDH_ERR_KEY;
   }

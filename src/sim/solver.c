@@ -490,6 +490,10 @@ int ddh_output_count(const ddh_model *m) { return m->nyall; }
 const char *ddh_output_name(const ddh_model *m, int i) {
   return i >= 0 && i < m->nyall ? m->yname[i] : NULL;
 }
+const char *ddh_output_unit(const ddh_model *m, int i) {
+  return i >= 0 && i < m->nyall ? m->yunit[i] : NULL;
+}
+
 int ddh_output_index(const ddh_model *m, const char *name) {
   for (int i = 0; i < m->nyall; i++) {
     if (strcmp(m->yname[i], name) == 0) {

@@ -1,0 +1,117 @@
+/* test_fit.c - calibration: data made by the model with known parameters plus
+ * deterministic noise; the fit recovers the parameters within its confidence intervals. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+typedef struct cap {
+  FILE *f;
+  int col[3];
+  uint64_t rng;
+} cap;
+
+/* a reproducible standard-normal-ish noise: the sum of 12 uniforms, less 6 */
+static double noise(uint64_t *s) {
+  double a = 0;
+  for (int i = 0; i < 12; i++) {
+    *s = *s * 6364136223846793005ull + 1442695040888963407ull;
+    a += (double)(*s >> 11) / 9007199254740992.0;
+  }
+  return a - 6.0;
+}
+
+static int write_row(void *user, double t, const double *y, int ny) {
+  (void)ny;
+  cap *c = user;
+  fprintf(c->f, "%.6f,%.10g,%.10g,%.10g\n", t, (y[c->col[0]] + 2e3 * noise(&c->rng)) * 1e-5,
+          y[c->col[1]] + 0.02 * noise(&c->rng), (y[c->col[2]] + 1e-4 * noise(&c->rng)) * 1e3);
+  return 0;
+}
+
+static double jfield(const char *json, const char *param, const char *key) {
+  const char *p = strstr(json, param);
+  if (!p) {
+    fail_msg("no %s in %s", param, json);
+  }
+  char k[64];
+  snprintf(k, sizeof k, "\"%s\": ", key);
+  const char *q = strstr(p, k);
+  if (!q) {
+    fail_msg("no %s for %s", key, param);
+  }
+  return atof(q + strlen(k));
+}
+
+static void test_recovers_parameters(void **state) {
+  (void)state;
+  char path[] = "/tmp/ddh-fit-XXXXXX";
+  int fd = mkstemp(path);
+  close(fd);
+  const char *truth[] = {"scenario.duration=6s", "p1.volumetric_efficiency=0.9",
+                         "cylinder.friction_viscous=2500", NULL};
+  ddh_model *m = tu_load("prototype2", truth);
+  cap c = {fopen(path, "w"), {0}, 42};
+  assert_non_null(c.f);
+  c.col[0] = ddh_output_index(m, "line_c.p_Pa");
+  c.col[1] = ddh_output_index(m, "motor.torque_Nm");
+  c.col[2] = ddh_output_index(m, "cylinder.position_m");
+  fprintf(c.f, "t,p_bar,T,x_mm\n");
+  ddh_data *d = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  assert_int_equal(ddh_simulate(m, d, NULL, write_row, &c, &err), DDH_OK);
+  fclose(c.f);
+  ddh_data_free(d);
+  ddh_model_free(m);
+  char out[8192];
+  int rc = tu_sh(out, sizeof out,
+                 "%s fit %s --set scenario.duration=6s --measured %s --map time=t --match "
+                 "line_c.p_Pa=p_bar:bar --match motor.torque_Nm=T --match "
+                 "cylinder.position_m=x_mm:mm --fit p1.volumetric_efficiency --fit "
+                 "cylinder.friction_viscous --json",
+                 DDH_EXE, tu_model("prototype2"), path);
+  unlink(path);
+  if (rc) {
+    fail_msg("%s", out);
+  }
+  print_message("%s", out);
+  assert_non_null(strstr(out, "\"converged\": true"));
+  double v1 = jfield(out, "p1.volumetric_efficiency", "value");
+  double c1 = jfield(out, "p1.volumetric_efficiency", "ci95");
+  double v2 = jfield(out, "cylinder.friction_viscous", "value");
+  double c2 = jfield(out, "cylinder.friction_viscous", "ci95");
+  assert_true(c1 > 0 && c1 < 0.01);
+  assert_true(c2 > 0 && c2 < 250);
+  assert_near(v1, 0.9, 3 * c1);
+  assert_near(v2, 2500, 3 * c2);
+  assert_true(jfield(out, "\"model\"", "rms_after") < jfield(out, "\"model\"", "rms_before"));
+}
+
+static void test_errors(void **state) {
+  (void)state;
+  char out[4096];
+  assert_int_equal(tu_sh(out, sizeof out, "%s fit %s --measured x.csv --map time=t --match "
+                         "nosuch.p_Pa=p --fit p1.volumetric_efficiency", DDH_EXE,
+                         tu_model("prototype2")),
+                   2);
+  assert_int_equal(tu_sh(out, sizeof out, "%s fit %s", DDH_EXE, tu_model("prototype2")), 2);
+  ddh_fit_target t = {"line_c.p_Pa", (double[]){0, 1}, (double[]){1, 2}, 2, 0};
+  ddh_fit_result r;
+  ddh_error err = {0};
+  const char *bad[] = {"p1.nosuch"};
+  assert_int_equal(ddh_fit(tu_model("prototype2"), NULL, 0, bad, 1, &t, 1, &r, &err), DDH_ERR_KEY);
+  assert_non_null(strstr(err.msg, "p1.nosuch"));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_recovers_parameters),
+      cmocka_unit_test(test_errors),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
