@@ -50,6 +50,7 @@ set(DDH_SOURCES
   src/sim/rhs.c src/sim/solver.c
   src/io/csv.c src/io/json.c
   src/analysis/leakage.c src/analysis/energy.c src/analysis/sweep.c src/analysis/fit.c
+  src/analysis/size.c
   src/io/measured.c)
 
 add_library(ddh_obj OBJECT ${DDH_SOURCES})
@@ -67,8 +68,9 @@ target_include_directories(ddh_shared PUBLIC include)
 target_link_libraries(ddh_shared PRIVATE ${DDH_LINK})
 
 add_executable(ddh cli/main.c cli/common.c cli/simulate.c cli/check.c cli/params.c cli/leakage.c
-  cli/energy.c cli/sweep.c cli/fit.c)
+  cli/energy.c cli/sweep.c cli/fit.c cli/size.c)
 target_link_libraries(ddh PRIVATE ddh_static Threads::Threads)
+target_compile_definitions(ddh PRIVATE DDH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(ddh-bench bench/bench_sim.c)
 target_link_libraries(ddh-bench PRIVATE ddh_static)

@@ -15,6 +15,7 @@ static const struct {
     {"energy", cmd_energy, "energy audit per phase and the Sankey numbers (simulated or measured)"},
     {"sweep", cmd_sweep, "design sweeps: a grid or random points, threads, resumable CSV"},
     {"fit", cmd_fit, "calibrate loss parameters to measured data (least squares, GSL)"},
+    {"size", cmd_size, "design assistant: pump pair, accumulators, motor check"},
     {"leakage", cmd_leakage, "leakage-line Cases I-IV: volume balances, simulated drain pressures"},
 };
 

@@ -218,6 +218,9 @@ void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho);
 
 #include "components/components.h"
 
+/* force a load (mass or boom) puts on its cylinder's rod at extension x [N] (compile.c) */
+double ddh_load_force(const ddh_model *m, int load, double x);
+
 /* ---------- evaluation (src/sim/rhs.c) ---------- */
 /* Full evaluation at (t, x): fills w and dx. Returns 0, or 1 (recoverable: a pressure
  * left the physical domain, the integrator retries with a smaller step). */

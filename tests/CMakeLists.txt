@@ -13,7 +13,7 @@ function(ddh_test name)
 endfunction()
 
 foreach(t test_units test_components test_physics test_paper test_badinput test_cli test_alloc
-    test_leakage test_energy test_sweep test_fit)
+    test_leakage test_energy test_sweep test_fit test_size)
   ddh_test(${t})
 endforeach()
 # count libddh's allocations while a run advances

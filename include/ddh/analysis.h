@@ -152,6 +152,57 @@ ddh_status ddh_fit(const char *path, const char *const *sets, int nsets,
                    const char *const *params, int np, const ddh_fit_target *targets, int nt,
                    ddh_fit_result *out, ddh_error *err);
 
+/* --- Sizing: the DDH design assistant --- */
+typedef struct ddh_catalog_pump {
+  char name[64], series[96];
+  double displacement; /* [m^3/rad] */
+  double min_speed, max_speed; /* [rad/s] */
+  double max_pressure; /* [Pa] */
+  double drain_limit;  /* gauge [Pa] */
+} ddh_catalog_pump;
+/* Read a pump catalog (YAML: pumps: {NAME: {series, displacement, min_speed, ...}}). */
+ddh_status ddh_catalog_load(const char *path, ddh_catalog_pump **out, int *n, ddh_error *err);
+
+typedef struct ddh_size_opts {
+  double speed;        /* required piston speed, lifting [m/s] */
+  double a_lo, a_hi;   /* pressure band of line A (absolute) [Pa] */
+  double b_lo, b_hi;   /* pressure band of the rod side (absolute) [Pa] */
+  double index;        /* polytropic index of the accumulators' gas [-] */
+  double eta_hm;       /* pumps' hydro-mechanical efficiency for the torque [-] */
+  int same_series;     /* 1: only pairs of one series (a tandem unit) */
+} ddh_size_opts;
+
+#define DDH_SIZE_PAIRS 32
+typedef struct ddh_size_pair {
+  int p1, p2;          /* catalog indices: P1 (cap side), P2 (rod side) */
+  double rq, mismatch; /* R_Q = D2/D1, |R_Q - R_A| */
+  double speed;        /* shaft speed for the required piston speed [rad/s] */
+  int speed_ok;        /* within both pumps' speed ranges */
+} ddh_size_pair;
+
+typedef struct ddh_size_result {
+  double ra, a1, a3, stroke;      /* [-], [m^2], [m^2], [m] */
+  double load_force;              /* largest force of the load over the stroke [N] */
+  int npairs;
+  ddh_size_pair pair[DDH_SIZE_PAIRS]; /* ranked: in speed range first, then by mismatch */
+  int best;                       /* index into pair[], -1 if none */
+  double p_cap;                   /* piston-side pressure lifting the largest load [Pa] */
+  double dv_b, acc_b_volume, acc_b_precharge; /* rod side: stroke volume, accumulator [m^3, Pa] */
+  double dv_a, acc_a_volume, acc_a_precharge; /* line A likewise */
+  double torque, motor_speed;     /* required [N m], [rad/s] */
+  double rated_torque, max_torque, max_speed; /* the model's motor (NaN if not given) */
+  int ok;
+  char verdict[512];
+} ddh_size_result;
+/* Size the DDH of a model (its cylinder, load and motor) from a catalog. */
+ddh_status ddh_size(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
+                    const ddh_size_opts *o, ddh_size_result *r, ddh_error *err);
+/* Gas volume of an accumulator precharged to p0 that takes in dv while its pressure goes
+ * from p_lo to p_hi, polytropic index n: dv / ((p0/p_lo)^(1/n) - (p0/p_hi)^(1/n)) [m^3]. */
+double ddh_accumulator_volume(double dv, double p0, double p_lo, double p_hi, double n);
+/* The smallest standard accumulator size (0.075 ... 10 L) of at least v [m^3]; 0 if none. */
+double ddh_standard_accumulator(double v);
+
 /* Read named columns of a CSV file with a header row (libcsv), converting each from its
  * unit (units[k], "" or NULL = already SI) into si_units[k]. cols[k] receives a malloc'd
  * array of *nrows values (the caller frees them). */

@@ -351,8 +351,8 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
   return DDH_OK;
 }
 
-/* A load's effective force at extension x (for the initial equilibrium). */
-static double load_force(const ddh_model *m, int load, double xext) {
+/* A load's effective force at extension x (the initial equilibrium; sizing). */
+double ddh_load_force(const ddh_model *m, int load, double xext) {
   const ddh_comp *lc = &m->comp[load];
   const ddh_comp *cy = &m->comp[lc->type == &ddh_type_mass ? lc->u.mass.cyl : lc->u.boom.cyl];
   double *x = calloc((size_t)m->nx + 1, sizeof(double));
@@ -390,7 +390,7 @@ static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
     }
     const ddh_cylinder *cy = &c->u.cylinder;
     ddh_node *nc = &m->node[cy->cap], *nr = &m->node[cy->rod];
-    double fl = load_force(m, cy->load, cy->x0);
+    double fl = ddh_load_force(m, cy->load, cy->x0);
     if (isnan(fl)) {
       return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     }
