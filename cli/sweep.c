@@ -1,7 +1,9 @@
 /* sweep.c - `ddh sweep MODEL --vary KEY=A:B:N ... --out FILE`: a grid (or --random N) of
  * design points run on --jobs threads; one CSV row per run, appended as runs finish, so an
  * interrupted sweep resumes (--resume) where it stopped. Each worker reads the model file
- * once and recompiles it with each point's overrides. */
+ * once and recompiles it with each point's overrides. Built with MPI and started by mpirun,
+ * the runs are dealt out round-robin to the ranks (each with its own threads); rank 0 owns
+ * the file and appends the rows the others send as they finish. */
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 
@@ -14,6 +16,11 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#ifdef DDH_MPI
+#include <mpi.h>
+#define TAG_ROW 1
+#define TAG_DONE 2
+#endif
 
 static const char help[] =
     "usage: ddh sweep MODEL --vary KEY=A:B:N [--vary ...] --out FILE [options]\n\n"
@@ -50,6 +57,10 @@ typedef struct sweep {
   char *done; /* per run: finished already */
   long next, finished, failed, total_todo;
   pthread_mutex_t lock;
+  pthread_cond_t more;  /* a row was queued (ranks other than 0) */
+  char **queue;         /* rows waiting to be sent to rank 0 */
+  int nqueue, capqueue, workers_left;
+  int rank, nranks;
   int progress;
   double t0;
   int io_error;
@@ -120,7 +131,7 @@ static void *worker(void *arg) {
   ddh_sweep_result *r = malloc(sizeof *r);
   for (;;) {
     pthread_mutex_lock(&s->lock);
-    while (s->next < s->nruns && s->done[s->next]) {
+    while (s->next < s->nruns && (s->done[s->next] || s->next % s->nranks != s->rank)) {
       s->next++;
     }
     long run = s->next < s->nruns && !s->io_error ? s->next++ : -1;
@@ -164,8 +175,27 @@ static void *worker(void *arg) {
       n += snprintf(row + n, sizeof row - (size_t)n, "%s\n", msg);
     }
     pthread_mutex_lock(&s->lock);
-    if (fputs(row, s->out) < 0 || fflush(s->out) != 0) {
-      s->io_error = 1;
+    if (s->out) {
+      if (fputs(row, s->out) < 0 || fflush(s->out) != 0) {
+        s->io_error = 1;
+      }
+    } else {
+      /* another rank's row: queued for the main thread to send to rank 0 */
+      if (s->nqueue == s->capqueue) {
+        int cap = s->capqueue ? 2 * s->capqueue : 64;
+        char **q = realloc(s->queue, (size_t)cap * sizeof *q);
+        if (q) {
+          s->queue = q;
+          s->capqueue = cap;
+        }
+      }
+      char *copy = s->nqueue < s->capqueue ? strdup(row) : NULL;
+      if (copy) {
+        s->queue[s->nqueue++] = copy;
+      } else {
+        s->io_error = 1;
+      }
+      pthread_cond_signal(&s->more);
     }
     s->finished++;
     s->failed += !(r && r->ok);
@@ -174,8 +204,67 @@ static void *worker(void *arg) {
   }
   free(r);
   ddh_spec_free(spec);
+  pthread_mutex_lock(&s->lock);
+  s->workers_left--;
+  pthread_cond_signal(&s->more);
+  pthread_mutex_unlock(&s->lock);
   return NULL;
 }
+
+#ifdef DDH_MPI
+/* started by mpirun (OpenMPI, or a PMI/PMIx launcher)? */
+static int launched_by_mpirun(void) {
+  return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMIX_RANK") || getenv("PMI_SIZE");
+}
+
+/* rank 0: write the rows the other ranks send until all are done */
+static void receive_rows(sweep *s) {
+  int done = 0;
+  char *buf = malloc(16384);
+  while (buf && done < s->nranks - 1) {
+    MPI_Status st;
+    MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+    int len = 0;
+    MPI_Get_count(&st, MPI_CHAR, &len);
+    len = len < 16383 ? len : 16383;
+    MPI_Recv(buf, len, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (st.MPI_TAG == TAG_DONE) {
+      done++;
+      continue;
+    }
+    buf[len] = 0;
+    pthread_mutex_lock(&s->lock);
+    if (fputs(buf, s->out) < 0 || fflush(s->out) != 0) {
+      s->io_error = 1;
+    }
+    s->finished++;
+    s->failed += strstr(buf, ",failed,") != NULL;
+    progress(s);
+    pthread_mutex_unlock(&s->lock);
+  }
+  free(buf);
+}
+
+/* other ranks: send queued rows to rank 0 until the workers are done, then say so */
+static void send_rows(sweep *s) {
+  pthread_mutex_lock(&s->lock);
+  for (;;) {
+    while (s->nqueue == 0 && s->workers_left > 0) {
+      pthread_cond_wait(&s->more, &s->lock);
+    }
+    if (s->nqueue == 0) {
+      break;
+    }
+    char *row = s->queue[--s->nqueue];
+    pthread_mutex_unlock(&s->lock);
+    MPI_Send(row, (int)strlen(row), MPI_CHAR, 0, TAG_ROW, MPI_COMM_WORLD);
+    free(row);
+    pthread_mutex_lock(&s->lock);
+  }
+  pthread_mutex_unlock(&s->lock);
+  MPI_Send("", 0, MPI_CHAR, 0, TAG_DONE, MPI_COMM_WORLD);
+}
+#endif
 
 static int count_fields(const char *line) {
   int n = 1;
@@ -293,19 +382,36 @@ int cmd_sweep(int argc, char **argv) {
                 "wall_s,error\n");
   ddh_model_free(m);
   s.ncols = count_fields(header);
+  s.rank = 0;
+  s.nranks = 1;
+#ifdef DDH_MPI
+  int mpi = launched_by_mpirun();
+  if (mpi) {
+    int provided;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &s.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &s.nranks);
+  }
+#endif
   s.done = calloc((size_t)s.nruns, 1);
   if (!s.done) {
     fprintf(stderr, "ddh sweep: out of memory\n");
+#ifdef DDH_MPI
+    if (mpi) {
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+#endif
     return 1;
   }
-  /* a new file, or the rows of an interrupted one */
-  FILE *f = fopen(out, "r");
+  /* rank 0: a new file, or the rows of an interrupted one */
   long already = 0;
+  int file_error = 0;
+  FILE *f = s.rank == 0 ? fopen(out, "r") : NULL;
   if (f && !resume) {
     fclose(f);
-    free(s.done);
+    f = NULL;
     fprintf(stderr, "ddh sweep: %s exists; add --resume to continue it, or remove it\n", out);
-    return 1;
+    file_error = 1;
   }
   if (f) {
     char *line = NULL;
@@ -337,56 +443,100 @@ int cmd_sweep(int argc, char **argv) {
     free(line);
     fclose(f);
     if (bad || first) {
-      free(s.done);
       fprintf(stderr, "ddh sweep: %s is not this sweep's results (header differs)\n", out);
-      return 1;
-    }
-    if (truncate(out, keep) != 0) {
-      free(s.done);
+      file_error = 1;
+    } else if (truncate(out, keep) != 0) {
       fprintf(stderr, "ddh sweep: %s: %s\n", out, strerror(errno));
-      return 1;
+      file_error = 1;
+    } else {
+      s.out = fopen(out, "a");
     }
-    s.out = fopen(out, "a");
-  } else {
+  } else if (s.rank == 0 && !file_error) {
     s.out = fopen(out, "w");
     if (s.out && (fputs(header, s.out) < 0 || fflush(s.out) != 0)) {
       s.io_error = 1;
     }
   }
-  if (!s.out) {
-    free(s.done);
+  if (s.rank == 0 && !file_error && !s.out) {
     fprintf(stderr, "ddh sweep: %s: cannot write: %s\n", out, strerror(errno));
+    file_error = 1;
+  }
+#ifdef DDH_MPI
+  /* every rank learns whether to go on, and which runs the file has already */
+  if (mpi) {
+    MPI_Bcast(&file_error, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    MPI_Bcast(&already, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+    MPI_Bcast(s.done, (int)s.nruns, MPI_CHAR, 0, MPI_COMM_WORLD);
+  }
+#endif
+  if (file_error) {
+    if (s.out) {
+      fclose(s.out);
+    }
+    free(s.done);
+#ifdef DDH_MPI
+    if (mpi) {
+      MPI_Finalize();
+    }
+#endif
     return 1;
   }
   s.mo = &mo;
   s.total_todo = s.nruns - already;
-  s.progress = !quiet && isatty(STDERR_FILENO);
+  s.progress = !quiet && s.rank == 0 && isatty(STDERR_FILENO);
   s.t0 = now_s();
   pthread_mutex_init(&s.lock, NULL);
+  pthread_cond_init(&s.more, NULL);
   if (jobs > s.total_todo) {
     jobs = s.total_todo > 0 ? (int)s.total_todo : 1;
   }
   pthread_t th[256];
   int started = 0;
+  s.workers_left = jobs;
   for (int j = 0; j < jobs; j++) {
     started += pthread_create(&th[j], NULL, worker, &s) == 0;
   }
+  pthread_mutex_lock(&s.lock);
+  s.workers_left -= jobs - started;
+  pthread_mutex_unlock(&s.lock);
+#ifdef DDH_MPI
+  if (mpi && s.rank == 0) {
+    receive_rows(&s);
+  } else if (mpi) {
+    send_rows(&s);
+  }
+#endif
   for (int j = 0; j < started; j++) {
     pthread_join(th[j], NULL);
   }
+  free(s.queue);
   if (!started) {
     s.io_error = 1;
   }
   pthread_mutex_destroy(&s.lock);
-  int rc = fclose(s.out) != 0 || s.io_error;
+  pthread_cond_destroy(&s.more);
+  int rc = (s.out && fclose(s.out) != 0) || s.io_error;
+#ifdef DDH_MPI
+  if (mpi) {
+    int mine = rc, any = 0;
+    MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Finalize();
+    rc = any;
+    if (s.rank != 0) {
+      free(s.done);
+      return rc;
+    }
+  }
+#endif
   double el = now_s() - s.t0;
   if (s.progress) {
     fprintf(stderr, "\n");
   }
   if (!quiet) {
-    printf("%s: %ld runs (%ld resumed from the file), %ld failed, %.2f s on %d threads: %.0f "
-           "runs/min\n",
-           out, s.nruns, already, s.failed, el, started, el > 0 ? 60.0 * s.finished / el : 0.0);
+    printf("%s: %ld runs (%ld resumed from the file), %ld failed, %.2f s on %d threads x %d "
+           "ranks: %.0f runs/min\n",
+           out, s.nruns, already, s.failed, el, started, s.nranks,
+           el > 0 ? 60.0 * s.finished / el : 0.0);
   }
   free(s.done);
   if (rc) {

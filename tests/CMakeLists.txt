@@ -16,5 +16,9 @@ foreach(t test_units test_components test_physics test_paper test_badinput test_
     test_leakage test_energy test_sweep test_fit test_size)
   ddh_test(${t})
 endforeach()
+# the MPI sweep test runs only where ddh was built with MPI
+if(DDH_MPIEXEC)
+  target_compile_definitions(test_sweep PRIVATE DDH_MPIEXEC="${DDH_MPIEXEC}")
+endif()
 # count libddh's allocations while a run advances
 target_link_options(test_alloc PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)

@@ -177,8 +177,60 @@ static void test_random(void **state) {
   unlink(p2);
 }
 
+/* mpirun -n 2: the same rows as one process (wall time aside). OpenMPI keeps allocations
+ * to process exit in libraries without frame pointers, which LeakSanitizer cannot attribute
+ * (nor suppress): leak checking is off in the two ranks of this test only; every other test
+ * runs under LeakSanitizer and the command under valgrind. */
+static void test_mpi(void **state) {
+  (void)state;
+#ifndef DDH_MPIEXEC
+  print_message("skipped: ddh was built without MPI (Debian libopenmpi-dev not installed)\n");
+  skip();
+#else
+  char p1[256], p2[256];
+  tmpname(p1, sizeof p1, "mpi");
+  tmpname(p2, sizeof p2, "one");
+  const char *args = "--vary payload.mass=100kg:200kg:6 --set scenario.duration=3s --jobs 1";
+  int rc = tu_sh(out, sizeof out,
+                 "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                 "ASAN_OPTIONS=detect_leaks=0 %s -n 2 --oversubscribe --mca btl self,vader "
+                 "-x ASAN_OPTIONS %s sweep %s %s --out %s",
+                 DDH_MPIEXEC, DDH_EXE, tu_model("prototype2"), args, p1);
+  if (rc) {
+    fail_msg("mpirun: %s", out);
+  }
+  assert_non_null(strstr(out, "x 2 ranks"));
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s %s --out %s --quiet", DDH_EXE,
+                         tu_model("prototype2"), args, p2),
+                   0);
+  static char a[16][2048], b[16][2048];
+  int na = read_lines(p1, a, 16), nb = read_lines(p2, b, 16);
+  assert_int_equal(na, 7);
+  assert_int_equal(nb, 7);
+  int ncols = 1;
+  for (const char *p = a[0]; *p; p++) {
+    ncols += *p == ',';
+  }
+  for (int i = 1; i < na; i++) {
+    char pa[2048], pb[2048];
+    prefix_fields(a[i], ncols - 2, pa, sizeof pa);
+    int found = 0;
+    for (int j = 1; j < nb; j++) {
+      prefix_fields(b[j], ncols - 2, pb, sizeof pb);
+      found += strcmp(pa, pb) == 0;
+    }
+    if (found != 1) {
+      fail_msg("MPI row %s matches %d rows of the single-process sweep", pa, found);
+    }
+  }
+  unlink(p1);
+  unlink(p2);
+#endif
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_mpi),
       cmocka_unit_test(test_grid_and_failures),
       cmocka_unit_test(test_resume),
       cmocka_unit_test(test_random),
