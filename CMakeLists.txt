@@ -32,6 +32,7 @@ pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 find_path(UDUNITS_INCLUDE udunits2.h PATH_SUFFIXES udunits2 REQUIRED)
 find_library(UDUNITS_LIB udunits2 REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_path(CSV_INCLUDE csv.h REQUIRED)
 find_library(CSV_LIB csv REQUIRED)
 find_path(SUNDIALS_INCLUDE cvode/cvode.h REQUIRED)
@@ -51,14 +52,14 @@ set(DDH_SOURCES
   src/sim/rhs.c src/sim/solver.c
   src/io/csv.c src/io/json.c
   src/analysis/leakage.c src/analysis/energy.c src/analysis/sweep.c src/analysis/fit.c
-  src/analysis/size.c
+  src/analysis/size.c src/plot/ticks.c src/plot/figure.c
   src/io/measured.c)
 
 add_library(ddh_obj OBJECT ${DDH_SOURCES})
 target_include_directories(ddh_obj PUBLIC include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE})
-target_link_libraries(ddh_obj PUBLIC PkgConfig::FYAML PkgConfig::GSL)
+target_link_libraries(ddh_obj PUBLIC PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO)
 
-set(DDH_LINK PkgConfig::FYAML PkgConfig::GSL ${UDUNITS_LIB} ${SUNDIALS_LIBS} ${CSV_LIB} Threads::Threads m)
+set(DDH_LINK PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO ${UDUNITS_LIB} ${SUNDIALS_LIBS} ${CSV_LIB} Threads::Threads m)
 add_library(ddh_static STATIC $<TARGET_OBJECTS:ddh_obj>)
 set_target_properties(ddh_static PROPERTIES OUTPUT_NAME ddh)
 target_include_directories(ddh_static PUBLIC include)
@@ -69,7 +70,7 @@ target_include_directories(ddh_shared PUBLIC include)
 target_link_libraries(ddh_shared PRIVATE ${DDH_LINK})
 
 add_executable(ddh cli/main.c cli/common.c cli/simulate.c cli/check.c cli/params.c cli/leakage.c
-  cli/energy.c cli/sweep.c cli/fit.c cli/size.c)
+  cli/energy.c cli/sweep.c cli/fit.c cli/size.c cli/plot.c)
 target_link_libraries(ddh PRIVATE ddh_static Threads::Threads)
 target_compile_definitions(ddh PRIVATE DDH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 if(DDH_MPI)

@@ -38,5 +38,6 @@ int cmd_energy(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 int cmd_size(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
 
 #endif

@@ -12,7 +12,8 @@ static const char help[] =
     "usage: ddh energy MODEL [--set NAME.KEY=VALUE]... [--threshold 1mm/s] [--json]\n"
     "       ddh energy --measured FILE.csv --map KEY=COLUMN[:UNIT]... [--mass 150kg]\n"
     "                  [--piston-diameter 60mm] [--rod-diameter 30mm] [--model MODEL]\n"
-    "                  [--absolute] [--threshold 1mm/s] [--json]\n\n"
+    "                  [--absolute] [--threshold 1mm/s] [--json]\n"
+    "  --sankey FIG.png|svg|pdf   also draw the lift's Sankey diagram (the paper's Fig 14)\n\n"
     "The energy audit of the paper's section 6 per phase (lift, lower, hold: by the piston's\n"
     "speed) and in total: E_pot = m g dH, E_mech = integral of T Omega, E_hydr = integral\n"
     "of p v A, the electrical input, efficiencies, and the losses as in the Sankey diagram.\n\n"
@@ -157,6 +158,27 @@ static void print_text(const char *what, const ddh_audit *a, double vth) {
   printf("\n");
 }
 
+/* the lift's Sankey as a figure */
+static int draw_sankey(const char *path, const ddh_audit *a, const char *what) {
+  band b[8];
+  double input;
+  int n = sankey(a, b, &input);
+  ddh_sankey_band losses[8];
+  int nl = 0;
+  for (int i = 0; i < n - 1; i++) {
+    losses[nl++] = (ddh_sankey_band){b[i].name, b[i].j};
+  }
+  char title[300];
+  snprintf(title, sizeof title, "energy of the lift: %s", what);
+  ddh_error err = {0};
+  if (ddh_plot_sankey(path, title,
+                      isnan(a->ph[DDH_PHASE_LIFT].e_electrical) ? "mechanical input" : "electrical input",
+                      input, losses, nl, "potential energy", b[n - 1].j, 900, 520, &err)) {
+    return cli_fail(&err);
+  }
+  return 0;
+}
+
 static int parse_q(const char *cmd, const char *text, const char *unit, double *v) {
   ddh_error err = {0};
   if (ddh_parse_quantity(text, unit, v, &err)) {
@@ -167,7 +189,7 @@ static int parse_q(const char *cmd, const char *text, const char *unit, double *
 
 int cmd_energy(int argc, char **argv) {
   cli_model_opts mo = {0};
-  const char *measured = NULL, *model_for_data = NULL;
+  const char *measured = NULL, *model_for_data = NULL, *sankey_path = NULL;
   const char *col[NKEYS] = {0}, *unit[NKEYS] = {0};
   char mapbuf[NKEYS][256];
   double vth = 1e-3, mass = NAN, dp = NAN, dr = NAN;
@@ -187,6 +209,8 @@ int cmd_energy(int argc, char **argv) {
       absolute = true;
     } else if ((v = cli_value(argc, argv, &i, "--measured"))) {
       measured = v;
+    } else if ((v = cli_value(argc, argv, &i, "--sankey"))) {
+      sankey_path = v;
     } else if ((v = cli_value(argc, argv, &i, "--model"))) {
       model_for_data = v;
     } else if ((v = cli_value(argc, argv, &i, "--threshold"))) {
@@ -245,7 +269,7 @@ int cmd_energy(int argc, char **argv) {
       return cli_fail(&err);
     }
     json ? print_json("simulation", &a) : print_text(mo.model, &a, vth);
-    return 0;
+    return sankey_path ? draw_sankey(sankey_path, &a, mo.model) : 0;
   }
   /* measured data */
   for (int j = 0; j < 5; j++) {
@@ -320,6 +344,7 @@ int cmd_energy(int argc, char **argv) {
     rc = cli_fail(&err);
   } else {
     json ? print_json("measured", &a) : print_text(measured, &a, vth);
+    rc = sankey_path ? draw_sankey(sankey_path, &a, measured) : 0;
   }
   for (int k = 0; k < nc; k++) {
     free(data[k]);

@@ -16,6 +16,7 @@ static const struct {
     {"sweep", cmd_sweep, "design sweeps: a grid or random points, threads, resumable CSV"},
     {"fit", cmd_fit, "calibrate loss parameters to measured data (least squares, GSL)"},
     {"size", cmd_size, "design assistant: pump pair, accumulators, motor check"},
+    {"plot", cmd_plot, "draw columns of a run (and measurements) as PNG, SVG or PDF"},
     {"leakage", cmd_leakage, "leakage-line Cases I-IV: volume balances, simulated drain pressures"},
 };
 

@@ -22,8 +22,9 @@ bool ddh_split_key(const char *text, char owner[DDH_NAME_MAX], const char **key)
 /* ---------- locale-independent numbers (src/util/num.c) ---------- */
 /* Parse a decimal number at s; *end past it. Returns false if none. */
 bool ddh_parse_number(const char *s, double *v, const char **end);
-/* Format v with %.*g in the C locale into buf. */
+/* Format v with %.*g (or %.*f) in the C locale into buf. */
 void ddh_format_number(char *buf, size_t n, double v, int digits);
+void ddh_format_fixed(char *buf, size_t n, double v, int decimals);
 
 /* ---------- units (src/model/units.c) ---------- */
 typedef struct ddh_units ddh_units;

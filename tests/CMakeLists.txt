@@ -9,11 +9,12 @@ function(ddh_test name)
   target_compile_definitions(${name} PRIVATE DDH_MODELS="${DDH_MODELS}"
     DDH_EXE="$<TARGET_FILE:ddh>")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+    "CMOCKA_MESSAGE_OUTPUT=stdout;LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
 endfunction()
 
 foreach(t test_units test_components test_physics test_paper test_badinput test_cli test_alloc
-    test_leakage test_energy test_sweep test_fit test_size)
+    test_leakage test_energy test_sweep test_fit test_size test_plot)
   ddh_test(${t})
 endforeach()
 # the MPI sweep test runs only where ddh was built with MPI

@@ -56,5 +56,6 @@ const char *ddh_version(void);
 #include "ddh/model.h"
 #include "ddh/sim.h"
 #include "ddh/analysis.h"
+#include "ddh/plot.h"
 
 #endif

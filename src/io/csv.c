@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 struct ddh_csv {
@@ -32,6 +33,9 @@ ddh_status ddh_csv_open(const ddh_model *m, const char *path, ddh_csv **out, ddh
   memcpy(w->path, path, n + 1);
   snprintf(w->tmp, n + 16, "%s.tmp.XXXXXX", path);
   int fd = mkstemp(w->tmp);
+  if (fd >= 0) {
+    fchmod(fd, 0644); /* mkstemp makes it private; the result is an ordinary file */
+  }
   if (fd < 0 || !(w->f = fdopen(fd, "w"))) {
     if (fd >= 0) {
       close(fd);

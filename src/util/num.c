@@ -44,3 +44,13 @@ void ddh_format_number(char *buf, size_t n, double v, int digits) {
     freelocale(c);
   }
 }
+
+void ddh_format_fixed(char *buf, size_t n, double v, int decimals) {
+  locale_t c = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+  locale_t old = c ? uselocale(c) : (locale_t)0;
+  snprintf(buf, n, "%.*f", decimals, v);
+  if (c) {
+    uselocale(old);
+    freelocale(c);
+  }
+}

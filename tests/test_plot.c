@@ -1,0 +1,172 @@
+/* test_plot.c - figures: nice ticks over ranges from 1e-3 to 1e7, PNGs of the expected size
+ * that are not blank, SVGs that parse, PDFs, the Sankey, and `ddh plot` from a run. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include <cairo.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static void test_ticks(void **state) {
+  (void)state;
+  const double scales[] = {1e-3, 1e-2, 0.1, 1, 10, 100, 1e3, 1e4, 1e5, 1e6, 1e7};
+  const double spans[] = {0.37, 1.0, 2.9, 7.3, 10.0};
+  const double offsets[] = {0.0, -0.5, 3.21, -12.0};
+  int cases = 0;
+  for (size_t a = 0; a < sizeof scales / sizeof scales[0]; a++) {
+    for (size_t b = 0; b < sizeof spans / sizeof spans[0]; b++) {
+      for (size_t c = 0; c < sizeof offsets / sizeof offsets[0]; c++) {
+        for (int maxt = 3; maxt <= 9; maxt += 3) {
+          double lo = offsets[c] * scales[a], hi = lo + spans[b] * scales[a];
+          double t[64], step;
+          int n = ddh_nice_ticks(lo, hi, maxt, t, 64, &step);
+          cases++;
+          assert_true(n >= 2 && n <= maxt + 1);
+          assert_true(t[0] <= lo + 1e-9 * step && t[n - 1] >= hi - 1e-9 * step);
+          /* the step is 1, 2 or 5 times a power of ten */
+          double mant = step / pow(10.0, floor(log10(step) + 1e-12));
+          assert_true(fabs(mant - 1) < 1e-9 || fabs(mant - 2) < 1e-9 || fabs(mant - 5) < 1e-9);
+          /* labels tell the ticks apart (no two alike) and none is "-0" */
+          char lab[64][32];
+          for (int i = 0; i < n; i++) {
+            ddh_tick_label(t[i], step, lab[i], 32);
+            assert_true(strcmp(lab[i], "-0") != 0 && strncmp(lab[i], "-0.0", 4) != 0 ? 1
+                        : atof(lab[i]) != 0);
+            for (int j = 0; j < i; j++) {
+              if (strcmp(lab[i], lab[j]) == 0) {
+                fail_msg("range [%g, %g]: ticks %d and %d both read \"%s\"", lo, hi, i, j, lab[i]);
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  print_message("%d ranges from 1e-3 to 1e7\n", cases);
+  double t[8], step;
+  assert_int_equal(ddh_nice_ticks(0, 10, 6, t, 8, &step), 6);
+  assert_near(step, 2, 0);
+  assert_int_equal(ddh_nice_ticks(NAN, 1, 5, t, 8, &step), 0);
+  assert_true(ddh_nice_ticks(5, 5, 5, t, 8, &step) >= 2); /* a constant signal */
+}
+
+/* share of pixels that are not white */
+static double ink(const char *png, int *w, int *h) {
+  cairo_surface_t *s = cairo_image_surface_create_from_png(png);
+  assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+  *w = cairo_image_surface_get_width(s);
+  *h = cairo_image_surface_get_height(s);
+  cairo_surface_flush(s);
+  const unsigned char *d = cairo_image_surface_get_data(s);
+  int stride = cairo_image_surface_get_stride(s);
+  long dark = 0;
+  for (int y = 0; y < *h; y++) {
+    const uint32_t *row = (const uint32_t *)(d + (size_t)y * (size_t)stride);
+    for (int x = 0; x < *w; x++) {
+      dark += (row[x] & 0xffffff) != 0xffffff;
+    }
+  }
+  cairo_surface_destroy(s);
+  return (double)dark / ((double)*w * *h);
+}
+
+static void test_render(void **state) {
+  (void)state;
+  enum { N = 500 };
+  static double x[N], y1[N], y2[N];
+  for (int i = 0; i < N; i++) {
+    x[i] = 0.02 * i;
+    y1[i] = sin(x[i]);
+    y2[i] = 1e6 * cos(0.5 * x[i]);
+  }
+  ddh_plot_panel p[2] = {{"[-]", {{x, y1, N, "sin", 0}}, 1},
+                         {"[Pa]", {{x, y2, N, "cos", 0}, {x, y1, N, "dashed", 1}}, 2}};
+  ddh_error err = {0};
+  const char *png = "/tmp/ddh-test-plot.png", *svg = "/tmp/ddh-test-plot.svg",
+             *pdf = "/tmp/ddh-test-plot.pdf";
+  assert_int_equal(ddh_plot_panels(png, "title", "time [s]", p, 2, 800, 500, &err), DDH_OK);
+  int w, h;
+  double f = ink(png, &w, &h);
+  assert_int_equal(w, 800);
+  assert_int_equal(h, 500);
+  print_message("panel PNG: %.1f %% of the pixels drawn\n", 100 * f);
+  assert_true(f > 0.01 && f < 0.6);
+  struct stat sb;
+  assert_int_equal(stat(png, &sb), 0);
+  assert_int_equal(sb.st_mode & 0777, 0644);
+  assert_int_equal(ddh_plot_panels(svg, "title", "time [s]", p, 2, 800, 500, &err), DDH_OK);
+  char out[4096];
+  if (access("/usr/bin/python3", X_OK) == 0) {
+    assert_int_equal(tu_sh(out, sizeof out,
+                           "python3 -c 'import xml.dom.minidom,sys; "
+                           "d=xml.dom.minidom.parse(sys.argv[1]); "
+                           "assert d.documentElement.tagName==\"svg\"' %s", svg),
+                     0);
+  } else {
+    FILE *fs = fopen(svg, "r");
+    char head[256] = {0};
+    assert_true(fread(head, 1, sizeof head - 1, fs) > 0);
+    fclose(fs);
+    assert_non_null(strstr(head, "<svg"));
+  }
+  assert_int_equal(ddh_plot_panels(pdf, NULL, "t", p, 2, 800, 500, &err), DDH_OK);
+  FILE *fp = fopen(pdf, "rb");
+  char magic[5] = {0};
+  assert_int_equal(fread(magic, 1, 4, fp), 4);
+  fclose(fp);
+  assert_string_equal(magic, "%PDF");
+  ddh_sankey_band b[] = {{"machine", 20.7}, {"hydro-mechanical", 33.4}};
+  assert_int_equal(ddh_plot_sankey(png, "Sankey", "in", 100, b, 2, "out", 45.9, 900, 520, &err),
+                   DDH_OK);
+  f = ink(png, &w, &h);
+  print_message("Sankey PNG: %.1f %% of the pixels drawn\n", 100 * f);
+  assert_true(w == 900 && h == 520 && f > 0.05 && f < 0.8);
+  /* refused: unknown extension, nothing written */
+  assert_int_equal(ddh_plot_panels("/tmp/ddh-test-plot.gif", NULL, NULL, p, 2, 800, 500, &err),
+                   DDH_ERR_ARG);
+  assert_int_equal(access("/tmp/ddh-test-plot.gif", F_OK), -1);
+  unlink(png);
+  unlink(svg);
+  unlink(pdf);
+}
+
+static void test_cli(void **state) {
+  (void)state;
+  char out[4096];
+  const char *csv = "/tmp/ddh-test-plot-run.csv", *png = "/tmp/ddh-test-plot-run.png";
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --out %s --quiet --every 20ms", DDH_EXE,
+                         tu_model("prototype2"), csv),
+                   0);
+  /* units converted on the fly: bar and rpm from the run's Pa and rad/s */
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s plot %s --panel motor.speed_rpm --panel line_b.p_bar,line_a.p_bar "
+                         "--measured %s -o %s",
+                         DDH_EXE, csv, csv, png),
+                   0);
+  int w, h;
+  assert_true(ink(png, &w, &h) > 0.01);
+  assert_int_equal(tu_sh(out, sizeof out, "%s plot %s --panel nosuch.p_bar -o %s", DDH_EXE, csv,
+                         "/tmp/ddh-test-plot-none.png"),
+                   1);
+  assert_non_null(strstr(out, "nosuch.p_bar"));
+  assert_int_equal(access("/tmp/ddh-test-plot-none.png", F_OK), -1);
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --sankey %s", DDH_EXE,
+                         tu_model("prototype1-fig14"), png),
+                   0);
+  assert_true(ink(png, &w, &h) > 0.05);
+  unlink(csv);
+  unlink(png);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_ticks),
+      cmocka_unit_test(test_render),
+      cmocka_unit_test(test_cli),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
