@@ -39,5 +39,6 @@ int cmd_sweep(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 int cmd_size(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
+int cmd_figures(int argc, char **argv);
 
 #endif

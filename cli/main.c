@@ -17,6 +17,7 @@ static const struct {
     {"fit", cmd_fit, "calibrate loss parameters to measured data (least squares, GSL)"},
     {"size", cmd_size, "design assistant: pump pair, accumulators, motor check"},
     {"plot", cmd_plot, "draw columns of a run (and measurements) as PNG, SVG or PDF"},
+    {"figures", cmd_figures, "the paper's figure set (Figs 5, 8, 11-14) for a model"},
     {"leakage", cmd_leakage, "leakage-line Cases I-IV: volume balances, simulated drain pressures"},
 };
 

@@ -162,8 +162,36 @@ static void test_cli(void **state) {
   unlink(png);
 }
 
+static void test_figures(void **state) {
+  (void)state;
+  char out[4096];
+  const char *dir = "/tmp/ddh-test-figures";
+  assert_int_equal(tu_sh(out, sizeof out, "rm -rf %s && %s figures %s -o %s", dir, DDH_EXE,
+                         tu_model("prototype2"), dir),
+                   0);
+  assert_non_null(strstr(out, "6 figures"));
+  const char *names[] = {"fig05-speed-torque-pressure", "fig08-leakage-cases", "fig11-flows",
+                         "fig12-accumulator-b",         "fig13-pressures",     "fig14-sankey"};
+  for (int i = 0; i < 6; i++) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s.png", dir, names[i]);
+    int w, h;
+    double f = ink(path, &w, &h);
+    print_message("%s: %dx%d, %.1f %% drawn\n", names[i], w, h, 100 * f);
+    assert_true(w >= 900 && f > 0.01);
+  }
+  /* without an accumulator on the rod side, Fig 12 is skipped with a reason */
+  assert_int_equal(tu_sh(out, sizeof out, "rm -rf %s && %s figures %s -o %s --format svg", dir,
+                         DDH_EXE, tu_model("prototype1"), dir),
+                   0);
+  assert_non_null(strstr(out, "fig12: skipped"));
+  assert_non_null(strstr(out, "5 figures"));
+  tu_sh(out, sizeof out, "rm -rf %s", dir);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_figures),
       cmocka_unit_test(test_ticks),
       cmocka_unit_test(test_render),
       cmocka_unit_test(test_cli),

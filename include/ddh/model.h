@@ -39,6 +39,9 @@ int ddh_model_component_count(const ddh_model *m);
 const char *ddh_model_component_name(const ddh_model *m, int i);
 const char *ddh_model_component_type(const ddh_model *m, int i);
 int ddh_model_component_index(const ddh_model *m, const char *name); /* -1 if absent */
+/* The node (or component, for shaft and load ports) a component's port names: "line_a" for
+ * ("acc_a", "port"); NULL if the component has no such port or it is unset. */
+const char *ddh_model_component_port(const ddh_model *m, int i, const char *port);
 /* A compiled parameter in SI: "payload.mass", "p1.displacement", "fluid.viscosity",
  * "line_a.volume". Returns DDH_ERR_KEY if unknown. */
 ddh_status ddh_model_param(const ddh_model *m, const char *key, double *value);

@@ -792,6 +792,25 @@ int ddh_model_component_index(const ddh_model *m, const char *name) {
   }
   return -1;
 }
+const char *ddh_model_component_port(const ddh_model *m, int i, const char *port) {
+  if (!m || i < 0 || i >= m->ncomps || !port) {
+    return NULL;
+  }
+  const ddh_comp *c = &m->comp[i];
+  for (int k = 0; k < c->type->npar; k++) {
+    const ddh_param *p = &c->type->par[k];
+    if ((p->kind == P_NODE || p->kind == P_SHAFT || p->kind == P_LOAD) &&
+        strcmp(p->name, port) == 0) {
+      int idx = *(const int *)((const char *)&c->u + p->off);
+      if (idx < 0) {
+        return NULL;
+      }
+      return p->kind == P_NODE ? m->node[idx].name : m->comp[idx].name;
+    }
+  }
+  return NULL;
+}
+
 double ddh_model_duration(const ddh_model *m) { return m->scen.duration; }
 const char *ddh_model_name(const ddh_model *m) { return m->name; }
 const char *ddh_model_description(const ddh_model *m) { return m->description; }

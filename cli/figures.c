@@ -1,0 +1,331 @@
+/* figures.c - `ddh figures MODEL -o DIR/`: the seed paper's figure set for a model with its
+ * DDH topology: speed, torque and pressures (Fig 5), the leakage cases against the
+ * volumetric efficiency (Fig 8), the flows in lines A, B, C (Fig 11), the rod side with and
+ * without accumulator B (Fig 12), the pressures under the paper's simulation assumptions
+ * (Fig 13), and the Sankey of the lift (Fig 14). */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static const char help[] =
+    "usage: ddh figures MODEL -o DIR [--format png|svg|pdf] [--set NAME.KEY=VALUE]...\n\n"
+    "Draw the paper's figure set for the model (it needs the paper's DDH topology: a pump P1\n"
+    "between line A and the cap side, P2 between the rod side and line A):\n"
+    "  fig05-speed-torque-pressure   motor speed, torque, line pressures (Fig 5)\n"
+    "  fig08-leakage-cases           line-B balance of Cases I-IV against eta_v (Fig 8)\n"
+    "  fig11-flows                   flows in lines A, B, C (Fig 11)\n"
+    "  fig12-accumulator-b           rod side with and without accumulator B (Fig 12)\n"
+    "  fig13-pressures               pressures with ideal pumps, the paper's assumption (Fig 13)\n"
+    "  fig14-sankey                  the lift's Sankey diagram (Fig 14)\n";
+
+#define MAXCOL 8
+typedef struct series {
+  int n, cap, ncol;
+  int col[MAXCOL];
+  double scale[MAXCOL];
+  double *t, *y[MAXCOL];
+} series;
+
+static int on_sample(void *user, double t, const double *y, int ny) {
+  (void)ny;
+  series *s = user;
+  if (s->n == s->cap) {
+    s->cap = s->cap ? 2 * s->cap : 2048;
+    double *nt = realloc(s->t, (size_t)s->cap * sizeof(double));
+    if (!nt) {
+      return 1;
+    }
+    s->t = nt;
+    for (int k = 0; k < s->ncol; k++) {
+      double *ny2 = realloc(s->y[k], (size_t)s->cap * sizeof(double));
+      if (!ny2) {
+        return 1;
+      }
+      s->y[k] = ny2;
+    }
+  }
+  s->t[s->n] = t;
+  for (int k = 0; k < s->ncol; k++) {
+    s->y[k][s->n] = s->col[k] >= 0 ? y[s->col[k]] * s->scale[k] : NAN;
+  }
+  s->n++;
+  return 0;
+}
+
+static void series_free(series *s) {
+  free(s->t);
+  for (int k = 0; k < s->ncol; k++) {
+    free(s->y[k]);
+  }
+  memset(s, 0, sizeof *s);
+}
+
+/* run the model with extra overrides, recording the named outputs (scaled) */
+static int run(const cli_model_opts *mo, const char *const *extra, int nextra,
+               const char *const *names, const double *scale, int ncol, series *s,
+               ddh_error *err) {
+  const char *sets[CLI_MAX_SETS + 8];
+  int n = 0;
+  for (int i = 0; i < mo->nsets; i++) {
+    sets[n++] = mo->sets[i];
+  }
+  for (int i = 0; i < nextra; i++) {
+    sets[n++] = extra[i];
+  }
+  ddh_model *m = NULL;
+  if (ddh_model_load(mo->model, sets, n, &m, err)) {
+    return 1;
+  }
+  memset(s, 0, sizeof *s);
+  s->ncol = ncol;
+  for (int k = 0; k < ncol; k++) {
+    s->col[k] = ddh_output_index(m, names[k]);
+    s->scale[k] = scale[k];
+  }
+  ddh_data *d = NULL;
+  int rc = ddh_data_create(m, &d, err) || ddh_simulate(m, d, NULL, on_sample, s, err);
+  ddh_data_free(d);
+  ddh_model_free(m);
+  return rc;
+}
+
+static char fig_path[1200];
+static const char *figure(const char *dir, const char *name, const char *fmt) {
+  snprintf(fig_path, sizeof fig_path, "%s/%s.%s", dir, name, fmt);
+  return fig_path;
+}
+
+/* one panel of several series from one run */
+static ddh_plot_panel panel(const char *ylabel, const series *s, const char *const *labels,
+                            int from, int count, int dashed) {
+  ddh_plot_panel p;
+  memset(&p, 0, sizeof p);
+  p.ylabel = ylabel;
+  for (int k = 0; k < count && p.nlines < DDH_PLOT_LINES; k++) {
+    p.line[p.nlines++] = (ddh_plot_line){s->t, s->y[from + k], s->n, labels[k], dashed};
+  }
+  return p;
+}
+
+int cmd_figures(int argc, char **argv) {
+  cli_model_opts mo = {0};
+  const char *dir = NULL, *fmt = "png";
+  for (int i = 1; i < argc; i++) {
+    const char *v;
+    int rc = -1;
+    if (cli_take_common(argc, argv, &i, &mo, "figures", help, &rc)) {
+      if (rc >= 0) {
+        return rc;
+      }
+      continue;
+    }
+    if ((v = cli_value(argc, argv, &i, "--out")) || (v = cli_value(argc, argv, &i, "-o"))) {
+      dir = v;
+    } else if ((v = cli_value(argc, argv, &i, "--format"))) {
+      fmt = v;
+      if (strcmp(fmt, "png") && strcmp(fmt, "svg") && strcmp(fmt, "pdf")) {
+        return cli_usage_error("figures", "--format %s: png, svg or pdf", v);
+      }
+    } else {
+      return cli_usage_error("figures", "unknown or incomplete option \"%s\"", argv[i]);
+    }
+  }
+  if (!mo.model || !dir) {
+    return cli_usage_error("figures", "needs MODEL and -o DIR");
+  }
+  if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
+    fprintf(stderr, "ddh figures: %s: %s\n", dir, strerror(errno));
+    return 1;
+  }
+  ddh_model *m = cli_load(&mo);
+  if (!m) {
+    return 1;
+  }
+  ddh_error err = {0};
+  ddh_ddh_topology t;
+  if (ddh_ddh_find(m, &t, &err)) {
+    ddh_model_free(m);
+    return cli_fail(&err);
+  }
+  /* names: the motor, the pumps, lines A, B, C and the accumulators on A and B */
+  char motor[64] = "", pp1[64], pp2[64], na[64], nb[64], nc[64], acc_a[64] = "", acc_b[64] = "";
+  snprintf(pp1, sizeof pp1, "%s", ddh_model_component_name(m, t.p1));
+  snprintf(pp2, sizeof pp2, "%s", ddh_model_component_name(m, t.p2));
+  snprintf(na, sizeof na, "%s", ddh_model_node_name(m, t.node_a));
+  snprintf(nb, sizeof nb, "%s", ddh_model_node_name(m, t.node_b));
+  snprintf(nc, sizeof nc, "%s", ddh_model_node_name(m, t.node_c));
+  for (int i = 0; i < ddh_model_component_count(m); i++) {
+    const char *type = ddh_model_component_type(m, i), *name = ddh_model_component_name(m, i);
+    if (!motor[0] && strcmp(type, "pmsm") == 0) {
+      snprintf(motor, sizeof motor, "%s", name);
+    }
+    const char *port = strcmp(type, "accumulator") == 0 ? ddh_model_component_port(m, i, "port") : NULL;
+    if (port && strcmp(port, na) == 0 && !acc_a[0]) {
+      snprintf(acc_a, sizeof acc_a, "%s", name);
+    } else if (port && strcmp(port, nb) == 0 && !acc_b[0]) {
+      snprintf(acc_b, sizeof acc_b, "%s", name);
+    }
+  }
+  char c[8][160];
+  int rc = 0, made = 0;
+  series s;
+  /* Fig 5: speed, torque, pressures */
+  snprintf(c[0], sizeof c[0], "%s.speed_rad_s", motor);
+  snprintf(c[1], sizeof c[1], "%s.torque_Nm", motor);
+  snprintf(c[2], sizeof c[2], "%s.p_Pa", nc);
+  snprintf(c[3], sizeof c[3], "%s.p_Pa", nb);
+  snprintf(c[4], sizeof c[4], "%s.p_Pa", na);
+  const char *n5[] = {c[0], c[1], c[2], c[3], c[4]};
+  const double k5[] = {30 / 3.14159265358979323846, 1, 1e-6, 1e-6, 1e-6};
+  if (run(&mo, NULL, 0, n5, k5, 5, &s, &err)) {
+    ddh_model_free(m);
+    return cli_fail(&err);
+  }
+  {
+    char l0[96], l2[3][96];
+    snprintf(l0, sizeof l0, "%s", motor);
+    snprintf(l2[0], 96, "%s (P1, cap side)", nc);
+    snprintf(l2[1], 96, "%s (P2, rod side)", nb);
+    snprintf(l2[2], 96, "%s (line A)", na);
+    const char *lm[] = {l0}, *lp[] = {l2[0], l2[1], l2[2]};
+    ddh_plot_panel p[3] = {panel("speed [rpm]", &s, lm, 0, 1, 0),
+                           panel("torque [N m]", &s, lm, 1, 1, 0),
+                           panel("pressure [MPa]", &s, lp, 2, 3, 0)};
+    rc |= ddh_plot_panels(figure(dir, "fig05-speed-torque-pressure", fmt),
+                          "motor speed, torque and pressures (Fig. 5)", "time [s]", p, 3, 900,
+                          720, &err) != DDH_OK;
+    made += !rc;
+  }
+  series_free(&s);
+  /* Fig 11: flows in lines A, B, C [L/min] */
+  snprintf(c[0], sizeof c[0], "%s.flow_m3_s", acc_a[0] ? acc_a : pp2);
+  snprintf(c[1], sizeof c[1], "%s.suction_flow_m3_s", pp2);
+  snprintf(c[2], sizeof c[2], "%s.flow_m3_s", pp1);
+  const char *n11[] = {c[0], c[1], c[2]};
+  const double k11[] = {6e4, 6e4, 6e4};
+  if (!rc && !run(&mo, NULL, 0, n11, k11, 3, &s, &err)) {
+    char l[3][96];
+    snprintf(l[0], 96, "A: %s", acc_a[0] ? "into accumulator A" : "P2 into line A");
+    snprintf(l[1], 96, "B: out of the rod side (P2)");
+    snprintf(l[2], 96, "C: into the cap side (P1)");
+    const char *lf[] = {l[0], l[1], l[2]};
+    ddh_plot_panel p[1] = {panel("flow [L/min]", &s, lf, 0, 3, 0)};
+    rc |= ddh_plot_panels(figure(dir, "fig11-flows", fmt), "flows in lines A, B and C (Fig. 11)",
+                          "time [s]", p, 1, 900, 420, &err) != DDH_OK;
+    made += !rc;
+    series_free(&s);
+  }
+  /* Fig 12: the rod side with accumulator B, and with B shrunk to 1 cm3 */
+  if (!rc && acc_b[0]) {
+    series with, without;
+    char shrink[128];
+    snprintf(shrink, sizeof shrink, "%s.volume=1e-6", acc_b);
+    const char *ex[] = {shrink};
+    snprintf(c[0], sizeof c[0], "%s.p_Pa", nb);
+    const char *n12[] = {c[0]};
+    const double k12[] = {1e-6};
+    if (!run(&mo, NULL, 0, n12, k12, 1, &with, &err) &&
+        !run(&mo, ex, 1, n12, k12, 1, &without, &err)) {
+      ddh_plot_panel p;
+      memset(&p, 0, sizeof p);
+      p.ylabel = "rod-side pressure [MPa]";
+      p.line[0] = (ddh_plot_line){without.t, without.y[0], without.n, "accumulator A only", 0};
+      p.line[1] = (ddh_plot_line){with.t, with.y[0], with.n, "accumulators A + B", 0};
+      p.nlines = 2;
+      rc |= ddh_plot_panels(figure(dir, "fig12-accumulator-b", fmt),
+                            "rod side with accumulator A only and with A + B (Fig. 12)",
+                            "time [s]", &p, 1, 900, 420, &err) != DDH_OK;
+      made += !rc;
+    } else {
+      rc = 1;
+    }
+    series_free(&with);
+    series_free(&without);
+  } else if (!rc) {
+    printf("fig12: skipped, the model has no accumulator on the rod side %s\n", nb);
+  }
+  /* Fig 13: pressures with ideal pumps (the paper's simulation assumption) */
+  if (!rc) {
+    char e1[128], e2[128];
+    snprintf(e1, sizeof e1, "%s.volumetric_efficiency=1", pp1);
+    snprintf(e2, sizeof e2, "%s.volumetric_efficiency=1", pp2);
+    const char *ideal[] = {e1, e2};
+    snprintf(c[0], sizeof c[0], "%s.p_Pa", nc);
+    snprintf(c[1], sizeof c[1], "%s.p_Pa", nb);
+    snprintf(c[2], sizeof c[2], "%s.p_Pa", na);
+    const char *n13[] = {c[0], c[1], c[2]};
+    const double k13[] = {1e-6, 1e-6, 1e-6};
+    if (!run(&mo, ideal, 2, n13, k13, 3, &s, &err)) {
+      char l[3][96];
+      snprintf(l[0], 96, "p1: %s", nc);
+      snprintf(l[1], 96, "p3: %s", nb);
+      snprintf(l[2], 96, "p2, p4: %s", na);
+      const char *lp[] = {l[0], l[1], l[2]};
+      ddh_plot_panel p[2] = {panel("pressure [MPa]", &s, lp, 0, 2, 0),
+                             panel("pressure [MPa]", &s, lp + 2, 2, 1, 0)};
+      rc |= ddh_plot_panels(figure(dir, "fig13-pressures", fmt),
+                            "pressures with ideal pumps (Fig. 13)", "time [s]", p, 2, 900, 560,
+                            &err) != DDH_OK;
+      made += !rc;
+      series_free(&s);
+    } else {
+      printf("fig13: skipped, the pumps take no volumetric_efficiency (%s)\n", err.msg);
+      err.msg[0] = 0;
+    }
+  }
+  /* Fig 8: the line-B balance of the four cases against eta_v */
+  if (!rc) {
+    enum { NE = 31 };
+    static double eta[NE], dv[4][NE];
+    for (int i = 0; i < NE; i++) {
+      eta[i] = 0.7 + 0.01 * i;
+      for (int k = 0; k < 4; k++) {
+        dv[k][i] = 1e6 * ddh_leakage_analytic(&t, k, eta[i]).total;
+      }
+    }
+    ddh_plot_panel p;
+    memset(&p, 0, sizeof p);
+    p.ylabel = "line-B volume per cycle [cm3]";
+    static const char *lab[] = {"Case I", "Case II", "Case III", "Case IV"};
+    for (int k = 0; k < 4; k++) {
+      p.line[k] = (ddh_plot_line){eta, dv[k], NE, lab[k], 0};
+    }
+    p.nlines = 4;
+    rc |= ddh_plot_panels(figure(dir, "fig08-leakage-cases", fmt),
+                          "leakage-line cases against the volumetric efficiency (Fig. 8)",
+                          "volumetric efficiency [-]", &p, 1, 900, 480, &err) != DDH_OK;
+    made += !rc;
+  }
+  /* Fig 14: the Sankey of the lift */
+  if (!rc) {
+    ddh_audit a;
+    if (ddh_audit_simulate(m, NULL, 1e-3, &a, &err) == DDH_OK) {
+      const ddh_audit_phase *ph = &a.ph[DDH_PHASE_LIFT];
+      double hm = 0;
+      for (int g = DDH_LOSS_PUMP_VOL; g < DDH_LOSS_GROUPS; g++) {
+        hm += ph->loss[g];
+      }
+      ddh_sankey_band b[] = {{"electrical machine", ph->loss[DDH_LOSS_MACHINE]},
+                             {"hydro-mechanical", hm},
+                             {"stored", ph->other}};
+      rc |= ddh_plot_sankey(figure(dir, "fig14-sankey", fmt), "energy of the lift (Fig. 14)",
+                            "electrical input", ph->e_electrical, b, 3, "potential energy",
+                            ph->e_pot, 900, 520, &err) != DDH_OK;
+      made += !rc;
+    } else {
+      rc = 1;
+    }
+  }
+  ddh_model_free(m);
+  if (rc) {
+    return cli_fail(&err);
+  }
+  printf("%s: %d figures in %s/\n", mo.model, made, dir);
+  return 0;
+}
