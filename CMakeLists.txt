@@ -70,7 +70,7 @@ target_include_directories(ddh_shared PUBLIC include)
 target_link_libraries(ddh_shared PRIVATE ${DDH_LINK})
 
 add_executable(ddh cli/main.c cli/common.c cli/simulate.c cli/check.c cli/params.c cli/leakage.c
-  cli/energy.c cli/sweep.c cli/fit.c cli/size.c cli/plot.c cli/figures.c)
+  cli/energy.c cli/sweep.c cli/fit.c cli/size.c cli/plot.c cli/figures.c cli/report.c)
 target_link_libraries(ddh PRIVATE ddh_static Threads::Threads)
 target_compile_definitions(ddh PRIVATE DDH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 if(DDH_MPI)

@@ -4,6 +4,8 @@
 
 #include "ddh/ddh.h"
 
+#include <stdio.h>
+
 #include <stdbool.h>
 
 #define CLI_MAX_SETS 256
@@ -40,5 +42,9 @@ int cmd_fit(int argc, char **argv);
 int cmd_size(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_figures(int argc, char **argv);
+int cmd_report(int argc, char **argv);
+/* the paper's figure set of a model into dir (figures.c) */
+int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, FILE *note,
+                   int *made);
 
 #endif

@@ -113,37 +113,11 @@ static ddh_plot_panel panel(const char *ylabel, const series *s, const char *con
   return p;
 }
 
-int cmd_figures(int argc, char **argv) {
-  cli_model_opts mo = {0};
-  const char *dir = NULL, *fmt = "png";
-  for (int i = 1; i < argc; i++) {
-    const char *v;
-    int rc = -1;
-    if (cli_take_common(argc, argv, &i, &mo, "figures", help, &rc)) {
-      if (rc >= 0) {
-        return rc;
-      }
-      continue;
-    }
-    if ((v = cli_value(argc, argv, &i, "--out")) || (v = cli_value(argc, argv, &i, "-o"))) {
-      dir = v;
-    } else if ((v = cli_value(argc, argv, &i, "--format"))) {
-      fmt = v;
-      if (strcmp(fmt, "png") && strcmp(fmt, "svg") && strcmp(fmt, "pdf")) {
-        return cli_usage_error("figures", "--format %s: png, svg or pdf", v);
-      }
-    } else {
-      return cli_usage_error("figures", "unknown or incomplete option \"%s\"", argv[i]);
-    }
-  }
-  if (!mo.model || !dir) {
-    return cli_usage_error("figures", "needs MODEL and -o DIR");
-  }
-  if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
-    fprintf(stderr, "ddh figures: %s: %s\n", dir, strerror(errno));
-    return 1;
-  }
-  ddh_model *m = cli_load(&mo);
+/* The figure set of a model into dir (format png, svg or pdf); notes on skipped figures go
+ * to `note`. Returns 0, or 1 after printing the error. */
+int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, FILE *note,
+                   int *made_out) {
+  ddh_model *m = cli_load(mo);
   if (!m) {
     return 1;
   }
@@ -183,7 +157,7 @@ int cmd_figures(int argc, char **argv) {
   snprintf(c[4], sizeof c[4], "%s.p_Pa", na);
   const char *n5[] = {c[0], c[1], c[2], c[3], c[4]};
   const double k5[] = {30 / 3.14159265358979323846, 1, 1e-6, 1e-6, 1e-6};
-  if (run(&mo, NULL, 0, n5, k5, 5, &s, &err)) {
+  if (run(mo, NULL, 0, n5, k5, 5, &s, &err)) {
     ddh_model_free(m);
     return cli_fail(&err);
   }
@@ -209,7 +183,7 @@ int cmd_figures(int argc, char **argv) {
   snprintf(c[2], sizeof c[2], "%s.flow_m3_s", pp1);
   const char *n11[] = {c[0], c[1], c[2]};
   const double k11[] = {6e4, 6e4, 6e4};
-  if (!rc && !run(&mo, NULL, 0, n11, k11, 3, &s, &err)) {
+  if (!rc && !run(mo, NULL, 0, n11, k11, 3, &s, &err)) {
     char l[3][96];
     snprintf(l[0], 96, "A: %s", acc_a[0] ? "into accumulator A" : "P2 into line A");
     snprintf(l[1], 96, "B: out of the rod side (P2)");
@@ -230,8 +204,8 @@ int cmd_figures(int argc, char **argv) {
     snprintf(c[0], sizeof c[0], "%s.p_Pa", nb);
     const char *n12[] = {c[0]};
     const double k12[] = {1e-6};
-    if (!run(&mo, NULL, 0, n12, k12, 1, &with, &err) &&
-        !run(&mo, ex, 1, n12, k12, 1, &without, &err)) {
+    if (!run(mo, NULL, 0, n12, k12, 1, &with, &err) &&
+        !run(mo, ex, 1, n12, k12, 1, &without, &err)) {
       ddh_plot_panel p;
       memset(&p, 0, sizeof p);
       p.ylabel = "rod-side pressure [MPa]";
@@ -248,7 +222,7 @@ int cmd_figures(int argc, char **argv) {
     series_free(&with);
     series_free(&without);
   } else if (!rc) {
-    printf("fig12: skipped, the model has no accumulator on the rod side %s\n", nb);
+    fprintf(note, "fig12: skipped, the model has no accumulator on the rod side %s\n", nb);
   }
   /* Fig 13: pressures with ideal pumps (the paper's simulation assumption) */
   if (!rc) {
@@ -261,7 +235,7 @@ int cmd_figures(int argc, char **argv) {
     snprintf(c[2], sizeof c[2], "%s.p_Pa", na);
     const char *n13[] = {c[0], c[1], c[2]};
     const double k13[] = {1e-6, 1e-6, 1e-6};
-    if (!run(&mo, ideal, 2, n13, k13, 3, &s, &err)) {
+    if (!run(mo, ideal, 2, n13, k13, 3, &s, &err)) {
       char l[3][96];
       snprintf(l[0], 96, "p1: %s", nc);
       snprintf(l[1], 96, "p3: %s", nb);
@@ -275,7 +249,7 @@ int cmd_figures(int argc, char **argv) {
       made += !rc;
       series_free(&s);
     } else {
-      printf("fig13: skipped, the pumps take no volumetric_efficiency (%s)\n", err.msg);
+      fprintf(note, "fig13: skipped, the pumps take no volumetric_efficiency (%s)\n", err.msg);
       err.msg[0] = 0;
     }
   }
@@ -325,6 +299,44 @@ int cmd_figures(int argc, char **argv) {
   ddh_model_free(m);
   if (rc) {
     return cli_fail(&err);
+  }
+  *made_out = made;
+  return 0;
+}
+
+int cmd_figures(int argc, char **argv) {
+  cli_model_opts mo = {0};
+  const char *dir = NULL, *fmt = "png";
+  for (int i = 1; i < argc; i++) {
+    const char *v;
+    int rc = -1;
+    if (cli_take_common(argc, argv, &i, &mo, "figures", help, &rc)) {
+      if (rc >= 0) {
+        return rc;
+      }
+      continue;
+    }
+    if ((v = cli_value(argc, argv, &i, "--out")) || (v = cli_value(argc, argv, &i, "-o"))) {
+      dir = v;
+    } else if ((v = cli_value(argc, argv, &i, "--format"))) {
+      fmt = v;
+      if (strcmp(fmt, "png") && strcmp(fmt, "svg") && strcmp(fmt, "pdf")) {
+        return cli_usage_error("figures", "--format %s: png, svg or pdf", v);
+      }
+    } else {
+      return cli_usage_error("figures", "unknown or incomplete option \"%s\"", argv[i]);
+    }
+  }
+  if (!mo.model || !dir) {
+    return cli_usage_error("figures", "needs MODEL and -o DIR");
+  }
+  if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
+    fprintf(stderr, "ddh figures: %s: %s\n", dir, strerror(errno));
+    return 1;
+  }
+  int made = 0;
+  if (cli_figure_set(&mo, dir, fmt, stdout, &made)) {
+    return 1;
   }
   printf("%s: %d figures in %s/\n", mo.model, made, dir);
   return 0;

@@ -18,6 +18,7 @@ static const struct {
     {"size", cmd_size, "design assistant: pump pair, accumulators, motor check"},
     {"plot", cmd_plot, "draw columns of a run (and measurements) as PNG, SVG or PDF"},
     {"figures", cmd_figures, "the paper's figure set (Figs 5, 8, 11-14) for a model"},
+    {"report", cmd_report, "one self-contained HTML report of a model"},
     {"leakage", cmd_leakage, "leakage-line Cases I-IV: volume balances, simulated drain pressures"},
 };
 

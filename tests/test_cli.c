@@ -17,8 +17,8 @@ static void test_help_version(void **state) {
   assert_int_equal(tu_sh(out, sizeof out, "%s --help", DDH_EXE), 0);
   assert_non_null(strstr(out, "simulate"));
   const char *cmds[] = {"simulate", "check", "params", "leakage", "energy",
-                        "sweep",    "fit",   "size",   "plot", "figures"};
-  for (int i = 0; i < 10; i++) {
+                        "sweep",    "fit",   "size",   "plot", "figures", "report"};
+  for (int i = 0; i < 11; i++) {
     assert_int_equal(tu_sh(out, sizeof out, "%s %s --help", DDH_EXE, cmds[i]), 0);
     assert_non_null(strstr(out, "usage: ddh"));
     assert_int_equal(tu_sh(out, sizeof out, "%s help %s", DDH_EXE, cmds[i]), 0);

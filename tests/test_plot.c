@@ -189,8 +189,61 @@ static void test_figures(void **state) {
   tu_sh(out, sizeof out, "rm -rf %s", dir);
 }
 
+/* the report: self-contained, and a browser renders it */
+static void test_report(void **state) {
+  (void)state;
+  char out[4096];
+  const char *html = "/tmp/ddh-test-report.html", *shot = "/tmp/ddh-test-report.png";
+  assert_int_equal(tu_sh(out, sizeof out, "%s report %s -o %s", DDH_EXE, tu_model("prototype2"),
+                         html),
+                   0);
+  FILE *f = fopen(html, "r");
+  assert_non_null(f);
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *doc = malloc((size_t)n + 1);
+  assert_int_equal(fread(doc, 1, (size_t)n, f), (size_t)n);
+  doc[n] = 0;
+  fclose(f);
+  int svgs = 0;
+  for (const char *p = doc; (p = strstr(p, "<svg")); p++) {
+    svgs++;
+  }
+  assert_int_equal(svgs, 6);
+  assert_null(strstr(doc, "<script"));
+  assert_null(strstr(doc, "<link"));
+  assert_null(strstr(doc, "src=\"http"));
+  assert_non_null(strstr(doc, "Leakage lines"));
+  assert_non_null(strstr(doc, "within limits") ? strstr(doc, "within limits") : strstr(doc, ">ok<"));
+  /* ids are unique across the inlined figures (cairo names glyphs alike in each SVG) */
+  assert_non_null(strstr(doc, "id=\"f5-"));
+  free(doc);
+  if (access("/usr/bin/chromium", X_OK) != 0) {
+    print_message("skipped: Chromium is not installed (Debian package chromium)\n");
+    unlink(html);
+    skip();
+  }
+  int rc = tu_sh(out, sizeof out,
+                 "rm -rf /tmp/ddh-test-chromium && timeout 120 /usr/bin/chromium --headless "
+                 "--no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+                 "--disable-component-update --disable-sync --user-data-dir=/tmp/ddh-test-chromium "
+                 "--window-size=1100,3000 --screenshot=%s file://%s",
+                 shot, html);
+  if (rc != 0) {
+    fail_msg("chromium: %s", out);
+  }
+  int w, h;
+  double fr = ink(shot, &w, &h);
+  print_message("report rendered by Chromium: %dx%d, %.1f %% drawn\n", w, h, 100 * fr);
+  assert_true(w == 1100 && h == 3000 && fr > 0.03);
+  unlink(html);
+  unlink(shot);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_report),
       cmocka_unit_test(test_figures),
       cmocka_unit_test(test_ticks),
       cmocka_unit_test(test_render),
