@@ -1,11 +1,13 @@
 /* fit.c - `ddh fit MODEL`: calibrate chosen parameters against measured data (nonlinear
  * least squares, GSL) and print them with 95 % confidence intervals. */
+#define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static const char help[] =
     "usage: ddh fit MODEL --measured FILE.csv --map time=COLUMN[:UNIT]\n"
@@ -23,6 +25,14 @@ static const char help[] =
     "  --json                     machine-readable result\n";
 
 #define MAXT 16
+
+/* a progress line on a terminal, nothing otherwise */
+static void on_progress(void *user, int iteration, double rms, long sims) {
+  (void)user;
+  fprintf(stderr, "\rfit: iteration %d, scaled residual RMS %.4g, %ld simulations   ", iteration,
+          rms, sims);
+  fflush(stderr);
+}
 
 int cmd_fit(int argc, char **argv) {
   cli_model_opts mo = {0};
@@ -120,7 +130,13 @@ int cmd_fit(int argc, char **argv) {
   }
   ddh_fit_result r;
   int rc = 0;
-  if (ddh_fit(mo.model, mo.sets, mo.nsets, fitp, nf, tg, nm, &r, &err)) {
+  int tty = isatty(STDERR_FILENO);
+  ddh_status fst = ddh_fit(mo.model, mo.sets, mo.nsets, fitp, nf, tg, nm, tty ? on_progress : NULL,
+                           NULL, &r, &err);
+  if (tty) {
+    fprintf(stderr, "\n");
+  }
+  if (fst) {
     rc = cli_fail(&err);
   } else if (json) {
     printf("{\"model\": \"%s\", \"converged\": %s, \"message\": \"%s\", \"iterations\": %d, "

@@ -92,6 +92,44 @@ static void test_recovers_parameters(void **state) {
   assert_true(jfield(out, "\"model\"", "rms_after") < jfield(out, "\"model\"", "rms_before"));
 }
 
+static void count(void *user, int iteration, double rms, long sims) {
+  (void)rms;
+  (void)sims;
+  int *n = user;
+  *n = iteration > *n ? iteration : *n;
+}
+
+/* the progress callback is told about every iteration */
+static void test_progress(void **state) {
+  (void)state;
+  const char *sets[] = {"scenario.duration=2s"};
+  ddh_model *m = tu_load("prototype2", (const char *[]){"scenario.duration=2s", NULL});
+  ddh_data *d = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  static double t[201], y[201];
+  int col = ddh_output_index(m, "line_c.p_Pa"), n = 0;
+  assert_int_equal(ddh_reset(m, d, NULL, &err), DDH_OK);
+  for (int k = 0; k <= 200; k++) {
+    assert_int_equal(ddh_advance(m, d, 0.01 * k, &err), DDH_OK);
+    double out[64];
+    ddh_outputs(m, d, out);
+    t[n] = 0.01 * k;
+    y[n++] = out[col] * 1.01; /* 1 % off: something to fit */
+  }
+  ddh_data_free(d);
+  ddh_model_free(m);
+  ddh_fit_target tg = {"line_c.p_Pa", t, y, n, 0};
+  const char *params[] = {"cylinder.friction_viscous"};
+  ddh_fit_result r;
+  int iterations = 0;
+  assert_int_equal(ddh_fit(tu_model("prototype2"), sets, 1, params, 1, &tg, 1, count, &iterations,
+                           &r, &err),
+                   DDH_OK);
+  print_message("%d iterations reported, %d done\n", iterations, r.iterations);
+  assert_true(iterations >= 1 && iterations == r.iterations);
+}
+
 static void test_errors(void **state) {
   (void)state;
   char out[4096];
@@ -104,13 +142,15 @@ static void test_errors(void **state) {
   ddh_fit_result r;
   ddh_error err = {0};
   const char *bad[] = {"p1.nosuch"};
-  assert_int_equal(ddh_fit(tu_model("prototype2"), NULL, 0, bad, 1, &t, 1, &r, &err), DDH_ERR_KEY);
+  assert_int_equal(ddh_fit(tu_model("prototype2"), NULL, 0, bad, 1, &t, 1, NULL, NULL, &r, &err),
+                   DDH_ERR_KEY);
   assert_non_null(strstr(err.msg, "p1.nosuch"));
 }
 
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_recovers_parameters),
+      cmocka_unit_test(test_progress),
       cmocka_unit_test(test_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

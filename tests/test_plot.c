@@ -47,6 +47,40 @@ static void test_ticks(void **state) {
     }
   }
   print_message("%d ranges from 1e-3 to 1e7\n", cases);
+  /* labels do not overlap on an axis of 800 px at the figures' density (ddh_plot_panels
+   * asks for at most one tick per 70 px), measured in the figures' font */
+  cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 10, 10);
+  cairo_t *cr = cairo_create(sf);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 10);
+  int checked = 0;
+  for (size_t a = 0; a < sizeof scales / sizeof scales[0]; a++) {
+    for (size_t b = 0; b < sizeof spans / sizeof spans[0]; b++) {
+      for (size_t c = 0; c < sizeof offsets / sizeof offsets[0]; c++) {
+        double lo = offsets[c] * scales[a], hi = lo + spans[b] * scales[a];
+        double t[64], step;
+        int n = ddh_nice_ticks(lo, hi, 800 / 70, t, 64, &step);
+        double px = 800.0 / (t[n - 1] - t[0]);
+        for (int i = 1; i < n; i++) {
+          char l0[32], l1[32];
+          cairo_text_extents_t e0, e1;
+          ddh_tick_label(t[i - 1], step, l0, 32);
+          ddh_tick_label(t[i], step, l1, 32);
+          cairo_text_extents(cr, l0, &e0);
+          cairo_text_extents(cr, l1, &e1);
+          double gap = (t[i] - t[i - 1]) * px - 0.5 * (e0.width + e1.width);
+          if (gap < 2) {
+            fail_msg("range [%g, %g]: labels \"%s\" and \"%s\" overlap (gap %.1f px)", lo, hi,
+                     l0, l1, gap);
+          }
+          checked++;
+        }
+      }
+    }
+  }
+  cairo_destroy(cr);
+  cairo_surface_destroy(sf);
+  print_message("%d neighbouring labels, none overlapping\n", checked);
   double t[8], step;
   assert_int_equal(ddh_nice_ticks(0, 10, 6, t, 8, &step), 6);
   assert_near(step, 2, 0);

@@ -145,12 +145,15 @@ typedef struct ddh_fit_result {
   int converged;
   char message[256];
 } ddh_fit_result;
+/* Called after every iteration: its number, the scaled residual RMS, simulations so far. */
+typedef void (*ddh_fit_progress_fn)(void *user, int iteration, double rms, long simulations);
 /* Fit the parameters ("p1.volumetric_efficiency", ...) of the model (with overrides) so
- * that its outputs match the measured targets. GSL's error handler is switched off
- * (process-wide) so that it never aborts. */
+ * that its outputs match the measured targets; progress may be NULL. GSL's error handler
+ * is switched off (process-wide) so that it never aborts. */
 ddh_status ddh_fit(const char *path, const char *const *sets, int nsets,
                    const char *const *params, int np, const ddh_fit_target *targets, int nt,
-                   ddh_fit_result *out, ddh_error *err);
+                   ddh_fit_progress_fn progress, void *user, ddh_fit_result *out,
+                   ddh_error *err);
 
 /* --- Sizing: the DDH design assistant --- */
 typedef struct ddh_catalog_pump {

@@ -29,6 +29,8 @@ typedef struct fitctx {
   double *st, *sy; /* [ns], [ns * nt] */
   long sims;
   char error[1024];
+  ddh_fit_progress_fn progress;
+  void *user;
 } fitctx;
 
 static int on_sample(void *user, double t, const double *y, int ny) {
@@ -117,9 +119,17 @@ static double rms(const gsl_vector *f) {
   return gsl_blas_dnrm2(f) / sqrt((double)f->size);
 }
 
+static void on_iteration(const size_t iter, void *user, const gsl_multifit_nlinear_workspace *w) {
+  fitctx *c = user;
+  if (c->progress) {
+    c->progress(c->user, (int)iter, rms(gsl_multifit_nlinear_residual(w)), c->sims);
+  }
+}
+
 ddh_status ddh_fit(const char *path, const char *const *sets, int nsets,
                    const char *const *params, int np, const ddh_fit_target *tg, int nt,
-                   ddh_fit_result *out, ddh_error *err) {
+                   ddh_fit_progress_fn progress, void *user, ddh_fit_result *out,
+                   ddh_error *err) {
   memset(out, 0, sizeof *out);
   if (np < 1 || np > DDH_FIT_MAX || nt < 1 || nt > 16) {
     return ddh_fail(err, DDH_ERR_ARG, "fit: 1..%d parameters and 1..16 targets", DDH_FIT_MAX);
@@ -131,6 +141,8 @@ ddh_status ddh_fit(const char *path, const char *const *sets, int nsets,
   c.np = np;
   c.tg = tg;
   c.nt = nt;
+  c.progress = progress;
+  c.user = user;
   ddh_model *base = NULL;
   ddh_status st = ddh_spec_load(path, &c.spec, err);
   for (int i = 0; !st && i < nsets; i++) {
@@ -225,7 +237,7 @@ ddh_status ddh_fit(const char *path, const char *const *sets, int nsets,
     } else {
       out->rms_before = rms(gsl_multifit_nlinear_residual(w));
       int info = 0;
-      gs = gsl_multifit_nlinear_driver(50, 1e-8, 1e-8, 1e-8, NULL, NULL, &info, w);
+      gs = gsl_multifit_nlinear_driver(50, 1e-8, 1e-8, 1e-8, on_iteration, &c, &info, w);
       out->iterations = (int)gsl_multifit_nlinear_niter(w);
       out->converged = gs == GSL_SUCCESS;
       snprintf(out->message, sizeof out->message, "%s",
