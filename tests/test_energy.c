@@ -28,20 +28,6 @@ static void write_synthetic(const char *path) {
   fclose(f);
 }
 
-static double jnum(const char *json, const char *phase, const char *key) {
-  const char *p = strstr(json, phase);
-  if (!p) {
-    fail_msg("no phase %s in %s", phase, json);
-  }
-  char k[80];
-  snprintf(k, sizeof k, "\"%s\": ", key);
-  const char *q = strstr(p, k);
-  if (!q) {
-    fail_msg("no key %s after %s", key, phase);
-  }
-  return strncmp(q + strlen(k), "null", 4) == 0 ? NAN : atof(q + strlen(k));
-}
-
 static void test_synthetic_closed_form(void **state) {
   (void)state;
   char path[] = "/tmp/ddh-synth-XXXXXX";
@@ -58,19 +44,19 @@ static void test_synthetic_closed_form(void **state) {
     fail_msg("%s", out);
   }
   const double a1 = DDH_PI * 0.06 * 0.06 / 4, g = 9.81;
-  assert_near(jnum(out, "\"lift\"", "E_mech_J"), 1000, 1e-6);   /* 5 N m x 100 rad/s x 2 s */
-  assert_near(jnum(out, "\"hold\"", "E_mech_J"), 0, 1e-6);      /* the ramp through zero */
-  assert_near(jnum(out, "\"lower\"", "E_mech_J"), -1000, 1e-6);
-  assert_near(jnum(out, "\"lift\"", "E_hydr_J"), 2e6 * a1 * 0.1, 1e-6);
-  assert_near(jnum(out, "\"lower\"", "E_hydr_J"), -2e6 * a1 * 0.1, 1e-6);
-  assert_near(jnum(out, "\"lift\"", "E_pot_J"), 150 * g * 0.1, 1e-6);
-  assert_near(jnum(out, "\"lower\"", "E_pot_J"), -150 * g * 0.1, 1e-6);
-  assert_near(jnum(out, "\"lift\"", "electrical_J"), 400, 1e-6);
-  assert_near(jnum(out, "\"hold\"", "electrical_J"), 100, 1e-6);
-  assert_near(jnum(out, "\"lift\"", "duration_s"), 2, 1e-9);
-  assert_near(jnum(out, "\"hold\"", "duration_s"), 0.5, 1e-9);
-  assert_near(jnum(out, "\"total\"", "E_mech_J"), 0, 1e-6);
-  assert_near(jnum(out, "\"lift\"", "efficiency"), 150 * g * 0.1 / 400, 1e-9);
+  assert_near(tu_json_number(out, "\"lift\"", "E_mech_J"), 1000, 1e-6);   /* 5 N m x 100 rad/s x 2 s */
+  assert_near(tu_json_number(out, "\"hold\"", "E_mech_J"), 0, 1e-6);      /* the ramp through zero */
+  assert_near(tu_json_number(out, "\"lower\"", "E_mech_J"), -1000, 1e-6);
+  assert_near(tu_json_number(out, "\"lift\"", "E_hydr_J"), 2e6 * a1 * 0.1, 1e-6);
+  assert_near(tu_json_number(out, "\"lower\"", "E_hydr_J"), -2e6 * a1 * 0.1, 1e-6);
+  assert_near(tu_json_number(out, "\"lift\"", "E_pot_J"), 150 * g * 0.1, 1e-6);
+  assert_near(tu_json_number(out, "\"lower\"", "E_pot_J"), -150 * g * 0.1, 1e-6);
+  assert_near(tu_json_number(out, "\"lift\"", "electrical_J"), 400, 1e-6);
+  assert_near(tu_json_number(out, "\"hold\"", "electrical_J"), 100, 1e-6);
+  assert_near(tu_json_number(out, "\"lift\"", "duration_s"), 2, 1e-9);
+  assert_near(tu_json_number(out, "\"hold\"", "duration_s"), 0.5, 1e-9);
+  assert_near(tu_json_number(out, "\"total\"", "E_mech_J"), 0, 1e-6);
+  assert_near(tu_json_number(out, "\"lift\"", "efficiency"), 150 * g * 0.1 / 400, 1e-9);
 }
 
 /* The audit of a simulation, and the same run exported as CSV and audited as measurements. */
@@ -100,12 +86,12 @@ static void test_simulation_as_measured(void **state) {
   const char *keys[] = {"E_mech_J", "E_hydr_J", "E_pot_J", "electrical_J"};
   for (int p = 0; p < 3; p++) {
     for (int k = 0; k < 4; k++) {
-      double sim = jnum(out, phases[p], keys[k]), mes = jnum(meas, phases[p], keys[k]);
+      double sim = tu_json_number(out, phases[p], keys[k]), mes = tu_json_number(meas, phases[p], keys[k]);
       print_message("%-8s %-13s simulated %10.3f J, as measured %10.3f J\n", phases[p], keys[k],
                     sim, mes);
       /* lift and lower within 0.5 %; the cycle totals are small differences of large
        * numbers, so they are held to 0.5 % of the lift's value */
-      double scale = p < 2 ? fabs(sim) : fabs(jnum(out, "\"lift\"", keys[k]));
+      double scale = p < 2 ? fabs(sim) : fabs(tu_json_number(out, "\"lift\"", keys[k]));
       assert_near(mes, sim, 5e-3 * scale);
     }
   }

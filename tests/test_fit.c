@@ -33,20 +33,6 @@ static int write_row(void *user, double t, const double *y, int ny) {
   return 0;
 }
 
-static double jfield(const char *json, const char *param, const char *key) {
-  const char *p = strstr(json, param);
-  if (!p) {
-    fail_msg("no %s in %s", param, json);
-  }
-  char k[64];
-  snprintf(k, sizeof k, "\"%s\": ", key);
-  const char *q = strstr(p, k);
-  if (!q) {
-    fail_msg("no %s for %s", key, param);
-  }
-  return atof(q + strlen(k));
-}
-
 static void test_recovers_parameters(void **state) {
   (void)state;
   char path[] = "/tmp/ddh-fit-XXXXXX";
@@ -81,15 +67,15 @@ static void test_recovers_parameters(void **state) {
   }
   print_message("%s", out);
   assert_non_null(strstr(out, "\"converged\": true"));
-  double v1 = jfield(out, "p1.volumetric_efficiency", "value");
-  double c1 = jfield(out, "p1.volumetric_efficiency", "ci95");
-  double v2 = jfield(out, "cylinder.friction_viscous", "value");
-  double c2 = jfield(out, "cylinder.friction_viscous", "ci95");
+  double v1 = tu_json_number(out, "p1.volumetric_efficiency", "value");
+  double c1 = tu_json_number(out, "p1.volumetric_efficiency", "ci95");
+  double v2 = tu_json_number(out, "cylinder.friction_viscous", "value");
+  double c2 = tu_json_number(out, "cylinder.friction_viscous", "ci95");
   assert_true(c1 > 0 && c1 < 0.01);
   assert_true(c2 > 0 && c2 < 250);
   assert_near(v1, 0.9, 3 * c1);
   assert_near(v2, 2500, 3 * c2);
-  assert_true(jfield(out, "\"model\"", "rms_after") < jfield(out, "\"model\"", "rms_before"));
+  assert_true(tu_json_number(out, "\"model\"", "rms_after") < tu_json_number(out, "\"model\"", "rms_before"));
 }
 
 static void count(void *user, int iteration, double rms, long sims) {

@@ -34,6 +34,27 @@ static void prefix_fields(const char *line, int upto, char *dst, size_t n) {
   dst[i] = 0;
 }
 
+/* every data row of `a` matches exactly one row of `b` in all fields but the last two
+ * (wall time, error) */
+static void assert_same_rows(char a[][2048], int na, char b[][2048], int nb, const char *what) {
+  int ncols = 1;
+  for (const char *p = a[0]; *p; p++) {
+    ncols += *p == ',';
+  }
+  for (int i = 1; i < na; i++) {
+    char pa[2048], pb[2048];
+    prefix_fields(a[i], ncols - 2, pa, sizeof pa);
+    int found = 0;
+    for (int j = 1; j < nb; j++) {
+      prefix_fields(b[j], ncols - 2, pb, sizeof pb);
+      found += strcmp(pa, pb) == 0;
+    }
+    if (found != 1) {
+      fail_msg("%s: row %s matches %d rows of the other sweep", what, pa, found);
+    }
+  }
+}
+
 static void tmpname(char *buf, size_t n, const char *tag) {
   snprintf(buf, n, "/tmp/ddh-sweep-%s-%d.csv", tag, (int)getpid());
   unlink(buf);
@@ -121,22 +142,7 @@ static void test_resume(void **state) {
   int nb = read_lines(part, b, 16);
   assert_int_equal(nb, 9);
   /* every run once, with the same results as the uninterrupted sweep (wall time aside) */
-  int ncols = 1;
-  for (const char *p = a[0]; *p; p++) {
-    ncols += *p == ',';
-  }
-  for (int i = 1; i < nb; i++) {
-    char pb[2048], pa[2048];
-    prefix_fields(b[i], ncols - 2, pb, sizeof pb);
-    int found = 0;
-    for (int j = 1; j < na; j++) {
-      prefix_fields(a[j], ncols - 2, pa, sizeof pa);
-      found += strcmp(pa, pb) == 0;
-    }
-    if (found != 1) {
-      fail_msg("row %s of the resumed sweep matches %d rows of the full one", pb, found);
-    }
-  }
+  assert_same_rows(b, nb, a, na, "resumed");
   unlink(full);
   unlink(part);
 }
@@ -207,22 +213,7 @@ static void test_mpi(void **state) {
   int na = read_lines(p1, a, 16), nb = read_lines(p2, b, 16);
   assert_int_equal(na, 7);
   assert_int_equal(nb, 7);
-  int ncols = 1;
-  for (const char *p = a[0]; *p; p++) {
-    ncols += *p == ',';
-  }
-  for (int i = 1; i < na; i++) {
-    char pa[2048], pb[2048];
-    prefix_fields(a[i], ncols - 2, pa, sizeof pa);
-    int found = 0;
-    for (int j = 1; j < nb; j++) {
-      prefix_fields(b[j], ncols - 2, pb, sizeof pb);
-      found += strcmp(pa, pb) == 0;
-    }
-    if (found != 1) {
-      fail_msg("MPI row %s matches %d rows of the single-process sweep", pa, found);
-    }
-  }
+  assert_same_rows(a, na, b, nb, "mpirun -n 2");
   unlink(p1);
   unlink(p2);
 #endif

@@ -151,3 +151,17 @@ int tu_sh(char *out, size_t n, const char *fmt, ...) {
   int st = pclose(p);
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
+
+double tu_json_number(const char *json, const char *after, const char *key) {
+  const char *p = strstr(json, after);
+  if (!p) {
+    fail_msg("no %s in %s", after, json);
+  }
+  char k[96];
+  snprintf(k, sizeof k, "\"%s\": ", key);
+  const char *q = strstr(p, k);
+  if (!q) {
+    fail_msg("no key %s after %s", key, after);
+  }
+  return strncmp(q + strlen(k), "null", 4) == 0 ? NAN : atof(q + strlen(k));
+}

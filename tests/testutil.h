@@ -37,6 +37,9 @@ double tu_max(const tu_run *r, int c, double t0, double t1);
 double tu_min(const tu_run *r, int c, double t0, double t1);
 double tu_mean(const tu_run *r, int c, double t0, double t1);
 double tu_at(const tu_run *r, int c, double t);
+/* the number after "key": that follows `after` in a JSON text (NaN for null); fails the test
+ * if either is missing */
+double tu_json_number(const char *json, const char *after, const char *key);
 /* run the ddh command with the shell; returns its exit status, output in out */
 int tu_sh(char *out, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 

@@ -35,22 +35,21 @@ bool ddh_parse_number(const char *s, double *v, const char **end) {
   return true;
 }
 
-void ddh_format_number(char *buf, size_t n, double v, int digits) {
+/* printf of one number with a precision, in the C locale */
+static void format_c(char *buf, size_t n, const char *fmt, int precision, double v) {
   locale_t c = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
   locale_t old = c ? uselocale(c) : (locale_t)0;
-  snprintf(buf, n, "%.*g", digits, v);
+  snprintf(buf, n, fmt, precision, v);
   if (c) {
     uselocale(old);
     freelocale(c);
   }
 }
 
+void ddh_format_number(char *buf, size_t n, double v, int digits) {
+  format_c(buf, n, "%.*g", digits, v);
+}
+
 void ddh_format_fixed(char *buf, size_t n, double v, int decimals) {
-  locale_t c = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
-  locale_t old = c ? uselocale(c) : (locale_t)0;
-  snprintf(buf, n, "%.*f", decimals, v);
-  if (c) {
-    uselocale(old);
-    freelocale(c);
-  }
+  format_c(buf, n, "%.*f", decimals, v);
 }
