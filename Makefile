@@ -3,7 +3,7 @@ BUILD      ?= build
 TESTBUILD  ?= build-test
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all build demo test bench deps clean
+.PHONY: all build demo test bench deps clean check-clang
 
 all: build
 
@@ -27,6 +27,11 @@ test: build
 	cd $(TESTBUILD) && ctest --output-on-failure -j $(JOBS)
 	scripts/valgrind-check $(BUILD)/ddh
 
+# the same sources must build warning-free with clang too (-Werror)
+check-clang: deps
+	CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Debug
+	cmake --build build-clang -j $(JOBS)
+
 bench: build
 	$(BUILD)/ddh-bench models/prototype2.yaml
 	$(BUILD)/ddh-bench models/prototype1.yaml
@@ -35,4 +40,4 @@ bench: build
 	$(BUILD)/ddh sweep models/prototype2.yaml --vary payload.mass=100kg:200kg:100 --jobs 2 --out $(BUILD)/bench-sweep-2.csv
 
 clean:
-	rm -rf $(BUILD) $(TESTBUILD)
+	rm -rf $(BUILD) $(TESTBUILD) build-clang

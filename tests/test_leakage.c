@@ -71,8 +71,8 @@ static void test_simulated_drift_matches(void **state) {
   const char *sets[] = {
       "p1.volumetric_efficiency=1", "p2.volumetric_efficiency=1", "p1.drag_leakage=0.1",
       "p2.drag_leakage=0.1",
-      "scenario.motor_speed=[[0 s,0 rpm],[1 s,0 rpm],[1.2 s,1000 rpm],[5.5 s,1000 rpm],[5.7 s,0 "
-      "rpm],[7 s,0 rpm],[7.2 s,-1000 rpm],[10.5 s,-1000 rpm],[10.7 s,0 rpm]]"};
+      ("scenario.motor_speed=[[0 s,0 rpm],[1 s,0 rpm],[1.2 s,1000 rpm],[5.5 s,1000 rpm],[5.7 s,0 "
+       "rpm],[7 s,0 rpm],[7.2 s,-1000 rpm],[10.5 s,-1000 rpm],[10.7 s,0 rpm]]")};
   for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
     ddh_leakage_run r;
     ddh_error err = {0};
