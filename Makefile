@@ -3,12 +3,15 @@ BUILD      ?= build
 TESTBUILD  ?= build-test
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all build demo test bench deps clean check-clang
+.PHONY: all build demo test bench deps deps-test clean check-clang
 
 all: build
 
 deps:
 	@scripts/install-deps
+
+deps-test:
+	@scripts/install-deps --test
 
 $(BUILD)/CMakeCache.txt:
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DDDH_TESTS=OFF
@@ -21,14 +24,14 @@ demo: build
 	$(BUILD)/ddh simulate models/prototype2.yaml --out $(BUILD)/prototype2.csv
 
 # the suite under ASan + UBSan, then the command under valgrind (release build)
-test: build
+test: deps-test build
 	cmake -S . -B $(TESTBUILD) -DCMAKE_BUILD_TYPE=Debug -DDDH_SANITIZE=ON
 	cmake --build $(TESTBUILD) -j $(JOBS)
 	cd $(TESTBUILD) && ctest --output-on-failure -j $(JOBS)
 	scripts/valgrind-check $(BUILD)/ddh
 
 # the same sources must build warning-free with clang too (-Werror)
-check-clang: deps
+check-clang: deps-test
 	CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Debug
 	cmake --build build-clang -j $(JOBS)
 
