@@ -95,10 +95,10 @@ static int run(const cli_model_opts *mo, const char *const *extra, int nextra,
   return rc;
 }
 
-static char fig_path[1200];
-static const char *figure(const char *dir, const char *name, const char *fmt) {
-  snprintf(fig_path, sizeof fig_path, "%s/%s.%s", dir, name, fmt);
-  return fig_path;
+/* DIR/NAME.FMT into buf */
+static const char *figure(char *buf, size_t n, const char *dir, const char *name, const char *fmt) {
+  snprintf(buf, n, "%s/%s.%s", dir, name, fmt);
+  return buf;
 }
 
 /* one panel of several series from one run */
@@ -146,7 +146,7 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
       snprintf(acc_b, sizeof acc_b, "%s", name);
     }
   }
-  char c[8][160];
+  char c[8][160], path[1200];
   int rc = 0, made = 0;
   series s;
   /* Fig 5: speed, torque, pressures */
@@ -171,7 +171,7 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
     ddh_plot_panel p[3] = {panel("speed [rpm]", &s, lm, 0, 1, 0),
                            panel("torque [N m]", &s, lm, 1, 1, 0),
                            panel("pressure [MPa]", &s, lp, 2, 3, 0)};
-    rc |= ddh_plot_panels(figure(dir, "fig05-speed-torque-pressure", fmt),
+    rc |= ddh_plot_panels(figure(path, sizeof path, dir, "fig05-speed-torque-pressure", fmt),
                           "motor speed, torque and pressures (Fig. 5)", "time [s]", p, 3, 900,
                           720, &err) != DDH_OK;
     made += !rc;
@@ -190,7 +190,7 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
     snprintf(l[2], 96, "C: into the cap side (P1)");
     const char *lf[] = {l[0], l[1], l[2]};
     ddh_plot_panel p[1] = {panel("flow [L/min]", &s, lf, 0, 3, 0)};
-    rc |= ddh_plot_panels(figure(dir, "fig11-flows", fmt), "flows in lines A, B and C (Fig. 11)",
+    rc |= ddh_plot_panels(figure(path, sizeof path, dir, "fig11-flows", fmt), "flows in lines A, B and C (Fig. 11)",
                           "time [s]", p, 1, 900, 420, &err) != DDH_OK;
     made += !rc;
     series_free(&s);
@@ -212,7 +212,7 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
       p.line[0] = (ddh_plot_line){without.t, without.y[0], without.n, "accumulator A only", 0};
       p.line[1] = (ddh_plot_line){with.t, with.y[0], with.n, "accumulators A + B", 0};
       p.nlines = 2;
-      rc |= ddh_plot_panels(figure(dir, "fig12-accumulator-b", fmt),
+      rc |= ddh_plot_panels(figure(path, sizeof path, dir, "fig12-accumulator-b", fmt),
                             "rod side with accumulator A only and with A + B (Fig. 12)",
                             "time [s]", &p, 1, 900, 420, &err) != DDH_OK;
       made += !rc;
@@ -243,7 +243,7 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
       const char *lp[] = {l[0], l[1], l[2]};
       ddh_plot_panel p[2] = {panel("pressure [MPa]", &s, lp, 0, 2, 0),
                              panel("pressure [MPa]", &s, lp + 2, 2, 1, 0)};
-      rc |= ddh_plot_panels(figure(dir, "fig13-pressures", fmt),
+      rc |= ddh_plot_panels(figure(path, sizeof path, dir, "fig13-pressures", fmt),
                             "pressures with ideal pumps (Fig. 13)", "time [s]", p, 2, 900, 560,
                             &err) != DDH_OK;
       made += !rc;
@@ -271,7 +271,7 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
       p.line[k] = (ddh_plot_line){eta, dv[k], NE, lab[k], 0};
     }
     p.nlines = 4;
-    rc |= ddh_plot_panels(figure(dir, "fig08-leakage-cases", fmt),
+    rc |= ddh_plot_panels(figure(path, sizeof path, dir, "fig08-leakage-cases", fmt),
                           "leakage-line cases against the volumetric efficiency (Fig. 8)",
                           "volumetric efficiency [-]", &p, 1, 900, 480, &err) != DDH_OK;
     made += !rc;
@@ -288,7 +288,7 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
       ddh_sankey_band b[] = {{"electrical machine", ph->loss[DDH_LOSS_MACHINE]},
                              {"hydro-mechanical", hm},
                              {"stored", ph->other}};
-      rc |= ddh_plot_sankey(figure(dir, "fig14-sankey", fmt), "energy of the lift (Fig. 14)",
+      rc |= ddh_plot_sankey(figure(path, sizeof path, dir, "fig14-sankey", fmt), "energy of the lift (Fig. 14)",
                             "electrical input", ph->e_electrical, b, 3, "potential energy",
                             ph->e_pot, 900, 520, &err) != DDH_OK;
       made += !rc;

@@ -29,14 +29,16 @@ static int header(const char *path, char names[][128], int max) {
   if (!f) {
     return -1;
   }
-  static char line[1 << 16];
+  enum { LINE = 1 << 16 };
+  char *line = malloc(LINE);
   int n = 0;
-  if (fgets(line, sizeof line, f)) {
+  if (line && fgets(line, LINE, f)) {
     char *save = NULL;
     for (char *t = strtok_r(line, ",\r\n", &save); t && n < max; t = strtok_r(NULL, ",\r\n", &save)) {
       snprintf(names[n++], 128, "%s", t);
     }
   }
+  free(line);
   fclose(f);
   return n;
 }
@@ -83,10 +85,11 @@ static int resolve(const char *want, char names[][128], int n, char *col, char *
 /* read the time and the wanted columns of one file, in the wanted units */
 static int load(const char *path, const char *const *want, int nw, double **cols, int *nrows,
                 int optional, int *present) {
-  static char names[MAXC * 4][128];
-  int n = header(path, names, MAXC * 4);
+  char (*names)[128] = malloc(MAXC * 4 * sizeof *names);
+  int n = names ? header(path, names, MAXC * 4) : -1;
   if (n <= 0) {
     fprintf(stderr, "ddh plot: %s: cannot read its header\n", path);
+    free(names);
     return 1;
   }
   char colname[MAXC][128], from[MAXC][64], to[MAXC][64];
@@ -97,6 +100,7 @@ static int load(const char *path, const char *const *want, int nw, double **cols
   tu[0] = "";
   if (resolve("time_s", names, n, colname[0], from[0], to[0])) {
     fprintf(stderr, "ddh plot: %s has no time_s column\n", path);
+    free(names);
     return 1;
   }
   for (int i = 0; i < nw; i++) {
@@ -107,6 +111,7 @@ static int load(const char *path, const char *const *want, int nw, double **cols
       }
       fprintf(stderr, "ddh plot: %s: no column \"%s\" (nor one it can be converted from)\n", path,
               want[i]);
+      free(names);
       return 1;
     }
     cn[k] = colname[k];
@@ -114,6 +119,7 @@ static int load(const char *path, const char *const *want, int nw, double **cols
     tu[k] = to[k];
     idx[i] = k++;
   }
+  free(names);
   double *raw[MAXC + 1] = {0};
   ddh_error err = {0};
   if (ddh_csv_read(path, k, cn, fu, tu, raw, nrows, &err)) {
@@ -189,7 +195,7 @@ int cmd_plot(int argc, char **argv) {
   }
   ddh_plot_panel panels[MAXP];
   memset(panels, 0, sizeof panels);
-  static char ylab[MAXP][128];
+  char ylab[MAXP][128], mlab[MAXC][160];
   for (int i = 0; i < nw; i++) {
     ddh_plot_panel *pn = &panels[owner[i]];
     const char *u = strrchr(want[i], '_');
@@ -201,7 +207,6 @@ int cmd_plot(int argc, char **argv) {
       pn->line[pn->nlines++] = (ddh_plot_line){sim[0], sim[i + 1], ns, want[i], 0};
     }
     if (measured && present[i] && pn->nlines < DDH_PLOT_LINES) {
-      static char mlab[MAXC][160];
       snprintf(mlab[i], sizeof mlab[0], "%s (measured)", want[i]);
       pn->line[pn->nlines++] = (ddh_plot_line){mes[0], mes[i + 1], nm, mlab[i], 1};
     }
