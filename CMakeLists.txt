@@ -16,10 +16,15 @@ option(DDH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(DDH_WERROR "Treat warnings as errors" ON)
 option(DDH_TESTS "Build the tests" ON)
 option(DDH_MPI "Build ddh sweep with MPI, if an MPI is installed" ON)
+option(DDH_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes)
 if(DDH_WERROR)
   add_compile_options(-Werror)
+endif()
+if(DDH_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 if(DDH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -84,6 +89,12 @@ endif()
 
 add_executable(ddh-bench bench/bench_sim.c)
 target_link_libraries(ddh-bench PRIVATE ddh_static)
+
+if(DDH_FUZZ)
+  add_executable(fuzz_model tests/fuzz/fuzz_model.c)
+  target_link_libraries(fuzz_model PRIVATE ddh_static)
+  target_link_options(fuzz_model PRIVATE -fsanitize=fuzzer)
+endif()
 
 if(DDH_TESTS)
   enable_testing()

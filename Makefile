@@ -3,7 +3,7 @@ BUILD      ?= build
 TESTBUILD  ?= build-test
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all build demo test bench deps deps-test clean check-clang
+.PHONY: all build demo test bench deps deps-test clean check-clang fuzz
 
 all: build
 
@@ -35,6 +35,14 @@ check-clang: deps-test
 	CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Debug
 	cmake --build build-clang -j $(JOBS)
 
+# fuzz the model parser and compiler (libFuzzer); FUZZ_SECONDS to run longer
+FUZZ_SECONDS ?= 60
+fuzz: deps-test
+	CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DDDH_FUZZ=ON -DDDH_TESTS=OFF -DDDH_MPI=OFF
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_model
+	mkdir -p build-fuzz/corpus && cp models/*.yaml build-fuzz/corpus/
+	build-fuzz/fuzz_model -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 build-fuzz/corpus
+
 bench: build
 	$(BUILD)/ddh-bench models/prototype2.yaml
 	$(BUILD)/ddh-bench models/prototype1.yaml
@@ -43,4 +51,4 @@ bench: build
 	$(BUILD)/ddh sweep models/prototype2.yaml --vary payload.mass=100kg:200kg:100 --jobs 2 --out $(BUILD)/bench-sweep-2.csv
 
 clean:
-	rm -rf $(BUILD) $(TESTBUILD) build-clang
+	rm -rf $(BUILD) $(TESTBUILD) build-clang build-fuzz
