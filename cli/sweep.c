@@ -129,7 +129,12 @@ static void *worker(void *arg) {
   const char *sets[MAX_VARY];
   char row[16384];
   ddh_sweep_result *r = malloc(sizeof *r);
-  for (;;) {
+  if (!r) {
+    pthread_mutex_lock(&s->lock);
+    s->io_error = 1; /* out of memory: this worker stops, the sweep reports a failure */
+    pthread_mutex_unlock(&s->lock);
+  }
+  for (; r;) {
     pthread_mutex_lock(&s->lock);
     while (s->next < s->nruns && (s->done[s->next] || s->next % s->nranks != s->rank)) {
       s->next++;
@@ -146,15 +151,13 @@ static void *worker(void *arg) {
       sets[k] = setbuf[k];
       n += snprintf(row + n, sizeof row - (size_t)n, ",%.10g", v);
     }
-    if (!ok || !r) {
-      snprintf(r ? r->error : row, r ? sizeof r->error : 1, "%s", r ? err.msg : "");
-      if (r) {
-        r->ok = 0;
-      }
+    if (!ok) {
+      snprintf(r->error, sizeof r->error, "%s", err.msg);
+      r->ok = 0;
     } else {
       ddh_sweep_point(spec, sets, s->nv, r);
     }
-    if (r && r->ok) {
+    if (r->ok) {
       const ddh_energy *e = &r->energy;
       n += snprintf(row + n, sizeof row - (size_t)n, ",ok,%.10g,%.10g", r->final_position,
                     r->max_position);
@@ -166,7 +169,7 @@ static void *worker(void *arg) {
                     r->steps, r->wall_s);
     } else {
       char msg[1024];
-      snprintf(msg, sizeof msg, "%s", r ? r->error : "out of memory");
+      snprintf(msg, sizeof msg, "%s", r->error);
       clean_text(msg);
       n += snprintf(row + n, sizeof row - (size_t)n, ",failed");
       for (int i = 0; i < s->ncols - 3 - s->nv; i++) {
@@ -198,7 +201,7 @@ static void *worker(void *arg) {
       pthread_cond_signal(&s->more);
     }
     s->finished++;
-    s->failed += !(r && r->ok);
+    s->failed += !r->ok;
     progress(s);
     pthread_mutex_unlock(&s->lock);
   }
