@@ -109,7 +109,8 @@ ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, doub
                     m->path);
   }
   ddh_data *d = NULL;
-  ddh_status st = ddh_data_create(m, &d, err);
+  double *y = malloc((size_t)ddh_output_count(m) * sizeof(double));
+  ddh_status st = y ? ddh_data_create(m, &d, err) : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   if (!st) {
     st = ddh_reset(m, d, opts, err);
   }
@@ -133,12 +134,11 @@ ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, doub
     if (st) {
       break;
     }
-    double y[256];
-    if (ddh_output_count(m) <= 256 && ddh_outputs(m, d, y) == DDH_OK) {
-      cur.x = y[m->comp[cyl].y];
-    } else {
-      cur.x = prev.x;
+    if (ddh_outputs(m, d, y) != DDH_OK) {
+      st = ddh_fail(err, DDH_ERR_SOLVER, "%s: output evaluation failed at t = %g s", m->path, t1);
+      break;
     }
+    cur.x = y[m->comp[cyl].y];
     double dx = cur.x - prev.x;
     int ph = phase_of(dx, t1 - t0, vth);
     for (int q = 0; q < 2; q++) {
@@ -170,6 +170,7 @@ ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, doub
     efficiencies(&a->ph[q]);
   }
   ddh_data_free(d);
+  free(y);
   return st;
 }
 
