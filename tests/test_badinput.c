@@ -72,22 +72,9 @@ static const bad cases[] = {
 };
 #define NCASES ((int)(sizeof cases / sizeof cases[0]))
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  assert_non_null(f);
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
-  s[n] = 0;
-  fclose(f);
-  return s;
-}
-
 /* write the edited model to dir/case.yaml */
 static void write_case(const bad *b, const char *path) {
-  char *src = slurp(tu_model("prototype2"));
+  char *src = tu_slurp(tu_model("prototype2"));
   const char *at = b->find ? strstr(src, b->find) : NULL;
   if (b->find && !at) {
     fail_msg("%s: the edit does not apply: %s", b->what, b->find);

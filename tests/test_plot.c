@@ -231,15 +231,7 @@ static void test_report(void **state) {
   assert_int_equal(tu_sh(out, sizeof out, "%s report %s -o %s", DDH_EXE, tu_model("prototype2"),
                          html),
                    0);
-  FILE *f = fopen(html, "r");
-  assert_non_null(f);
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *doc = malloc((size_t)n + 1);
-  assert_int_equal(fread(doc, 1, (size_t)n, f), (size_t)n);
-  doc[n] = 0;
-  fclose(f);
+  char *doc = tu_slurp(html);
   int svgs = 0;
   for (const char *p = doc; (p = strstr(p, "<svg")); p++) {
     svgs++;

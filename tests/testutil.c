@@ -165,3 +165,19 @@ double tu_json_number(const char *json, const char *after, const char *key) {
   }
   return strncmp(q + strlen(k), "null", 4) == 0 ? NAN : atof(q + strlen(k));
 }
+
+char *tu_slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    fail_msg("cannot open %s", path);
+  }
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)n + 1);
+  assert_non_null(s);
+  assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
+  s[n] = 0;
+  fclose(f);
+  return s;
+}
