@@ -1,0 +1,408 @@
+/* drive.c - the drive's control program: one call per speed-loop sample.
+ *
+ * Position layer (every pos_divider samples):
+ *   profile -> x_ref, v_ref;   w_ff = (v_ref A1 [/ or *] eta_v + k dp)/D1 (see flow_ff)
+ *   w_pos = PI(x_ref - x_fb) + w_ff          (anti-windup: own clamp and tracking)
+ *   pQ: w = clamp(w_pos, w_lo, w_hi), the bounds from the pressure limiters
+ *       w_hi = kp (p_cap,lim - p_cap) + I,  w_lo = -(kp (p_rod,lim - p_rod) + I)
+ *   (I <= 0 integrates only beyond the limit). Both are continuous, so the change from
+ *   position to pressure control and back is a min/max selection without a jump; the
+ *   position PI tracks the applied speed meanwhile, so it does not wind up.
+ * Speed layer (every sample): w_ref slews towards w at most speed_slew, then
+ *   T = PI(w_ref - w) + J dw_ref/dt, within +-torque_max.
+ * Safety monitor (every sample): see ddhc_fault; a fault latches, the mode becomes SAFE:
+ * the position is latched, a fitted holding valve closes and the motor holds zero
+ * speed with holding torque (fitted brake engages); without a valve the position loop
+ * holds the latched position if it still has a trustworthy position, else zero speed.
+ * On power loss there is no torque: only a valve or brake can hold; both are commanded.
+ * Back-EMF speed for the encoder plausibility check: w_emf = (u - R i - L di/dt)/kt,
+ * through a 2 ms low-pass. */
+#include "ddhc_math.h"
+
+#define FAULT_BIT(f) (1u << (unsigned)(f))
+#define EMF_TAU R(0.002)
+
+void ddhc_drive_defaults(ddhc_drive_cfg *c) {
+  const ddhc_real d1 = R(11e-6) / DDHC_TWO_PI, a1 = R(2.8274334e-3); /* 11 cm3/rev, 60 mm */
+  *c = (ddhc_drive_cfg){0};
+  c->ts_speed = R(2.5e-4);
+  c->pos_divider = 4;
+  c->displacement = d1;
+  c->area = a1;
+  c->eta_v = R(1.0);
+  c->inertia = R(2.03e-3);
+  c->pos_kp = R(6000.0);
+  c->pos_ki = R(6000.0);
+  c->speed_max = R(314.159);
+  c->speed_slew = R(6000.0);
+  c->speed_kp = R(0.5);
+  c->speed_ki = R(10.0);
+  c->torque_max = R(13.0);
+  c->p_cap_limit = R(10e6);
+  c->p_rod_limit = R(10e6);
+  c->pq_kp = R(6e-4);
+  c->pq_ki = R(6e-3);
+  c->p_cap_home = R(0.15e6);
+  c->profile = (ddhc_profile_cfg){R(1e-3), R(0.06), R(0.5), R(10.0), R(0.005), R(0.395),
+                                  DDHC_SCURVE};
+  c->encoder = (ddhc_encoder_cfg){R(2.5e-4), R(4096.0), R(942.0)};
+  c->estimator = (ddhc_estimator_cfg){R(1e-3), d1, a1, R(0.0), R(0.0), R(0.0),
+                                      R(2.0), R(0.1), R(0.0)};
+  c->home_speed_ref = R(0.01);
+  c->feedback = 0;
+  c->drain_limit = R(0.3e6);
+  c->drain_time = R(5.0);
+  c->drain_limit_peak = R(1e6);
+  c->p_system_max = R(20e6);
+  c->p_low_min = R(0.03e6);
+  c->overtorque_time = R(1.0);
+  c->overspeed = R(366.5);
+  c->current_max = R(11.0);
+  c->kt = R(1.3);
+  c->resistance = R(8.85);
+  c->inductance = R(0.02625);
+  c->emf_tolerance = R(25.0);
+  c->emf_time = R(0.02);
+  c->stuck_time = R(0.2);
+  c->stuck_speed = R(20.0);
+  c->stroke_margin = R(0.004);
+  c->v_dc_min = R(400.0);
+  c->following_error = R(0.003);
+  c->has_holding_valve = 0;
+  c->has_brake = 0;
+}
+
+static int cfg_ok(const ddhc_drive_cfg *c) {
+  return ddhc_pos(c->ts_speed) && c->pos_divider >= 1 && c->pos_divider <= 100 &&
+         ddhc_pos(c->displacement) && ddhc_pos(c->area) && c->eta_v > R(0.0) &&
+         c->eta_v <= R(1.0) && ddhc_nonneg(c->inertia) && ddhc_nonneg(c->pos_kp) &&
+         ddhc_nonneg(c->pos_ki) && ddhc_pos(c->speed_max) && ddhc_pos(c->speed_slew) &&
+         ddhc_pos(c->speed_kp) && ddhc_nonneg(c->speed_ki) && ddhc_pos(c->torque_max) &&
+         ddhc_pos(c->p_cap_limit) && ddhc_pos(c->p_rod_limit) && ddhc_pos(c->pq_kp) &&
+         ddhc_nonneg(c->pq_ki) && ddhc_nonneg(c->p_cap_home) && ddhc_pos(c->home_speed_ref) &&
+         c->feedback >= 0 && c->feedback <= 2 && ddhc_pos(c->drain_limit) &&
+         ddhc_nonneg(c->drain_time) && c->drain_limit_peak >= c->drain_limit &&
+         ddhc_pos(c->p_system_max) && !ddhc_isnan(c->p_low_min) &&
+         ddhc_nonneg(c->overtorque_time) && ddhc_pos(c->overspeed) &&
+         ddhc_pos(c->current_max) && ddhc_pos(c->kt) && ddhc_nonneg(c->resistance) &&
+         ddhc_nonneg(c->inductance) && ddhc_pos(c->emf_tolerance) &&
+         ddhc_nonneg(c->emf_time) && ddhc_pos(c->stuck_time) && ddhc_pos(c->stuck_speed) &&
+         ddhc_nonneg(c->stroke_margin) && ddhc_nonneg(c->v_dc_min) &&
+         ddhc_pos(c->following_error);
+}
+
+ddhc_status ddhc_drive_init(ddhc_drive *d, const ddhc_drive_cfg *cfg) {
+  if (!d || !cfg) {
+    return DDHC_ERR_ARG;
+  }
+  if (!cfg_ok(cfg)) {
+    return DDHC_ERR_CONFIG;
+  }
+  d->cfg = *cfg;
+  ddhc_drive_cfg *c = &d->cfg;
+  const ddhc_real tsp = c->ts_speed * (ddhc_real)c->pos_divider;
+  c->profile.ts = tsp;
+  c->encoder.ts = c->ts_speed;
+  c->estimator.ts = tsp;
+  c->estimator.displacement = c->displacement;
+  c->estimator.area = c->area;
+  ddhc_pi_cfg pc = {tsp, c->pos_kp, c->pos_ki, -c->speed_max, c->speed_max, R(0.0)};
+  ddhc_pi_cfg sc = {c->ts_speed, c->speed_kp, c->speed_ki, -c->torque_max, c->torque_max,
+                    R(0.0)};
+  ddhc_status st = ddhc_profile_init(&d->prof, &c->profile);
+  if (!st) {
+    st = ddhc_encoder_init(&d->enc, &c->encoder);
+  }
+  if (!st) {
+    st = ddhc_estimator_init(&d->est, &c->estimator);
+  }
+  if (!st) {
+    st = ddhc_pi_init(&d->pos, &pc);
+  }
+  if (!st) {
+    st = ddhc_pi_init(&d->spd, &sc);
+  }
+  if (st) {
+    return st;
+  }
+  ddhc_drive_reset(d, c->estimator.x_home, 0u, R(0.0));
+  return DDHC_OK;
+}
+
+void ddhc_drive_reset(ddhc_drive *d, ddhc_real x0, uint32_t enc_count, ddhc_real torque0) {
+  ddhc_profile_reset(&d->prof, x0);
+  ddhc_encoder_reset(&d->enc, enc_count);
+  ddhc_estimator_reset(&d->est, x0, R(0.0));
+  ddhc_pi_reset(&d->pos, R(0.0));
+  ddhc_pi_reset(&d->spd, torque0);
+  d->pq_hi = d->pq_lo = d->pq_home = R(0.0);
+  d->tick = 0;
+  d->mode = DDHC_MODE_OFF;
+  d->w_pos = R(0.0);
+  d->x_hold = x0;
+  d->t_drain = d->t_torque = d->t_emf = d->t_stuck_cap = d->t_stuck_rod = R(0.0);
+  d->last_p_cap = d->last_p_rod = R(-1e30);
+  d->i_prev = R(0.0);
+  d->w_emf = R(0.0);
+  d->p_drain_f = R(0.0);
+  d->homing_done = 0;
+  d->outside_ok = 0;
+  d->out = (ddhc_drive_out){0};
+  d->out.x_ref = x0;
+  d->out.x_est = x0;
+  d->out.x_sensorless = x0;
+  d->out.valve_open = !d->cfg.has_holding_valve;
+  d->out.brake = d->cfg.has_brake;
+}
+
+/* pressure limiter: the speed bound [rad/s] for a margin e = limit - p [Pa] */
+static ddhc_real pq_bound(const ddhc_drive *d, ddhc_real *integ, ddhc_real e) {
+  const ddhc_drive_cfg *c = &d->cfg;
+  ddhc_real b = c->pq_kp * e + *integ;
+  *integ += c->ts_speed * (ddhc_real)c->pos_divider * c->pq_ki * e;
+  *integ = ddhc_clamp(*integ, R(-2.0) * c->speed_max, R(0.0));
+  return ddhc_clamp(b, -c->speed_max, c->speed_max);
+}
+
+/* motor speed that makes the cylinder move at v: the piston flow v A1 plus what P1's
+ * leakage model loses at the present pressure difference dp, then the residual
+ * volumetric efficiency eta_v (lifting: more speed; lowering: less) */
+static ddhc_real flow_ff(const ddhc_drive_cfg *c, ddhc_real v, ddhc_real dp) {
+  const ddhc_estimator_cfg *e = &c->estimator;
+  ddhc_real w = v * c->area / c->displacement;
+  w = v >= R(0.0) ? w / c->eta_v : w * c->eta_v;
+  w += e->leak * dp / c->displacement;
+  return w > R(0.0) ? w / (R(1.0) - e->leak_drag) : w;
+}
+
+static int encoder_bad(const ddhc_drive *d) {
+  return (d->out.faults & FAULT_BIT(DDHC_FAULT_ENCODER)) != 0u;
+}
+
+static void enter_safe(ddhc_drive *d) {
+  d->mode = DDHC_MODE_SAFE;
+  d->x_hold = d->out.x_est;
+  ddhc_profile_reset(&d->prof, d->x_hold);
+}
+
+static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_fb) {
+  const ddhc_drive_cfg *c = &d->cfg;
+  const ddhc_real tsp = c->ts_speed * (ddhc_real)c->pos_divider;
+  ddhc_real angle = encoder_bad(d) ? d->est.angle + w_fb * tsp : ddhc_encoder_angle(&d->enc);
+  int homing = d->mode == DDHC_MODE_HOMING;
+  int homed = ddhc_estimator_step(&d->est, angle, w_fb, in->p_cap - in->p_low, homing,
+                                  c->feedback == 2 ? in->wire : (ddhc_real)NAN);
+  ddhc_real x_fb = (c->feedback == 1 && !ddhc_isnan(in->wire)) ? in->wire : d->est.x;
+  d->out.x_sensorless = d->est.x;
+  d->out.x_est = x_fb;
+
+  /* mode requests */
+  if (d->mode != DDHC_MODE_SAFE) {
+    int req = in->cmd_mode;
+    if (req == DDHC_MODE_OFF || (req != DDHC_MODE_POSITION && req != DDHC_MODE_VELOCITY &&
+                                 req != DDHC_MODE_HOMING)) {
+      d->mode = DDHC_MODE_OFF;
+    } else if (req == DDHC_MODE_HOMING) {
+      if (homed) {
+        d->homing_done = 1;
+        d->outside_ok = 1; /* parked at the stop, outside the soft limits */
+        x_fb = d->est.x;
+        d->out.x_est = x_fb;
+        ddhc_profile_reset(&d->prof, x_fb);
+        ddhc_pi_reset(&d->pos, R(0.0));
+        d->mode = DDHC_MODE_POSITION;
+      } else if (!d->homing_done) {
+        d->mode = DDHC_MODE_HOMING;
+      }
+      if (d->homing_done) {
+        ddhc_profile_set_target(&d->prof, d->prof.target);
+      }
+    } else {
+      d->homing_done = 0;
+      if (d->mode == DDHC_MODE_OFF || d->mode == DDHC_MODE_HOMING) {
+        ddhc_profile_reset(&d->prof, x_fb);
+        ddhc_pi_reset(&d->pos, R(0.0));
+      }
+      d->mode = req;
+      if (req == DDHC_MODE_POSITION) {
+        ddhc_profile_set_target(&d->prof, in->cmd_position);
+      } else {
+        ddhc_profile_set_velocity(&d->prof, in->cmd_velocity);
+      }
+    }
+  }
+  if (d->mode == DDHC_MODE_OFF) {
+    d->w_pos = R(0.0);
+    ddhc_profile_reset(&d->prof, x_fb);
+    ddhc_pi_reset(&d->pos, R(0.0));
+    d->out.x_ref = x_fb;
+    d->out.v_ref = R(0.0);
+    return;
+  }
+  ddhc_real w;
+  if (d->mode == DDHC_MODE_HOMING) {
+    /* no trustworthy position yet: open-loop flow, the pQ bound stalls it at the stop */
+    d->out.x_ref = x_fb;
+    d->out.v_ref = -c->home_speed_ref;
+    w = flow_ff(c, -c->home_speed_ref, in->p_cap - in->p_low);
+  } else if (d->mode == DDHC_MODE_SAFE && c->has_holding_valve) {
+    d->out.x_ref = d->x_hold;
+    d->out.v_ref = R(0.0);
+    w = R(0.0);
+  } else if (d->mode == DDHC_MODE_SAFE && c->feedback != 1 && encoder_bad(d)) {
+    d->out.x_ref = d->x_hold;
+    d->out.v_ref = R(0.0);
+    w = R(0.0);
+  } else {
+    ddhc_profile_step(&d->prof);
+    d->out.x_ref = d->prof.x;
+    d->out.v_ref = d->prof.v;
+    w = ddhc_pi_step(&d->pos, d->prof.x - x_fb, flow_ff(c, d->prof.v, in->p_cap - in->p_low));
+  }
+  ddhc_real hi = pq_bound(d, &d->pq_hi, c->p_cap_limit - in->p_cap);
+  ddhc_real lo = -pq_bound(d, &d->pq_lo, c->p_rod_limit - in->p_rod);
+  if (d->mode == DDHC_MODE_HOMING) {
+    lo = ddhc_max(lo, -pq_bound(d, &d->pq_home, in->p_cap - c->p_cap_home));
+  } else {
+    d->pq_home = R(0.0);
+  }
+  if (hi < lo) {
+    hi = lo = R(0.5) * (hi + lo);
+  }
+  ddhc_real wl = ddhc_clamp(w, lo, hi);
+  d->out.mode = d->mode;
+  if (wl != w) {
+    if (d->mode == DDHC_MODE_POSITION || d->mode == DDHC_MODE_VELOCITY) {
+      ddhc_pi_track(&d->pos, wl);
+      d->out.mode = DDHC_MODE_PRESSURE;
+    }
+  }
+  d->w_pos = wl;
+}
+
+static void monitor(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_fb) {
+  const ddhc_drive_cfg *c = &d->cfg;
+  const ddhc_real ts = c->ts_speed;
+  uint32_t f = 0u;
+  if (in->p_drain > c->drain_limit_peak) {
+    f |= FAULT_BIT(DDHC_FAULT_DRAIN_PRESSURE_PEAK);
+  }
+  /* the continuous limit on a 10 ms average, so that transducer noise does not reset
+   * the timer */
+  d->p_drain_f += ts / (R(0.01) + ts) * (in->p_drain - d->p_drain_f);
+  d->t_drain = d->p_drain_f > c->drain_limit ? d->t_drain + ts : R(0.0);
+  if (d->t_drain > c->drain_time) {
+    f |= FAULT_BIT(DDHC_FAULT_DRAIN_PRESSURE);
+  }
+  if (in->p_cap > c->p_system_max || in->p_rod > c->p_system_max) {
+    f |= FAULT_BIT(DDHC_FAULT_OVERPRESSURE);
+  }
+  if (in->p_low < c->p_low_min || in->p_rod < c->p_low_min ||
+      (d->mode != DDHC_MODE_HOMING && in->p_cap < c->p_low_min)) {
+    f |= FAULT_BIT(DDHC_FAULT_CAVITATION);
+  }
+  d->t_torque = RFABS(d->spd.out) >= R(0.999) * c->torque_max ? d->t_torque + ts : R(0.0);
+  if (d->t_torque > c->overtorque_time) {
+    f |= FAULT_BIT(DDHC_FAULT_OVER_TORQUE);
+  }
+  if (RFABS(d->enc.speed) > c->overspeed || RFABS(d->w_emf) > c->overspeed) {
+    f |= FAULT_BIT(DDHC_FAULT_OVER_SPEED);
+  }
+  if (RFABS(in->current) > c->current_max) {
+    f |= FAULT_BIT(DDHC_FAULT_OVER_CURRENT);
+  }
+  d->t_emf = RFABS(d->enc.speed - d->w_emf) > c->emf_tolerance ? d->t_emf + ts : R(0.0);
+  if (d->t_emf > c->emf_time) {
+    f |= FAULT_BIT(DDHC_FAULT_ENCODER);
+  }
+  int moving = RFABS(w_fb) > c->stuck_speed;
+  d->t_stuck_cap = moving && in->p_cap == d->last_p_cap ? d->t_stuck_cap + ts : R(0.0);
+  d->t_stuck_rod = moving && in->p_rod == d->last_p_rod ? d->t_stuck_rod + ts : R(0.0);
+  d->last_p_cap = in->p_cap;
+  d->last_p_rod = in->p_rod;
+  if (d->t_stuck_cap > c->stuck_time || d->t_stuck_rod > c->stuck_time) {
+    f |= FAULT_BIT(DDHC_FAULT_PRESSURE_SENSOR);
+  }
+  if (d->out.x_est >= c->profile.x_min && d->out.x_est <= c->profile.x_max) {
+    d->outside_ok = 0; /* back inside after homing */
+  }
+  if (d->mode != DDHC_MODE_HOMING && d->mode != DDHC_MODE_OFF && !d->outside_ok &&
+      (d->out.x_est < c->profile.x_min - c->stroke_margin ||
+       d->out.x_est > c->profile.x_max + c->stroke_margin)) {
+    f |= FAULT_BIT(DDHC_FAULT_STROKE_LIMIT);
+  }
+  if ((d->mode == DDHC_MODE_POSITION || d->mode == DDHC_MODE_VELOCITY) &&
+      RFABS(d->out.x_ref - d->out.x_est) > c->following_error) {
+    f |= FAULT_BIT(DDHC_FAULT_FOLLOWING);
+  }
+  if (in->v_dc < c->v_dc_min) {
+    f |= FAULT_BIT(DDHC_FAULT_POWER_LOSS);
+  }
+  if (in->clear_faults && f == 0u) {
+    d->out.faults = 0u;
+    d->out.fault = DDHC_FAULT_NONE;
+    if (d->mode == DDHC_MODE_SAFE) {
+      d->mode = DDHC_MODE_OFF;
+    }
+    return;
+  }
+  uint32_t fresh = f & ~d->out.faults;
+  if (!fresh) {
+    return;
+  }
+  if (d->out.fault == DDHC_FAULT_NONE) {
+    int k = 1;
+    while (!(fresh & FAULT_BIT(k))) {
+      k++;
+    }
+    d->out.fault = k;
+  }
+  d->out.faults |= fresh;
+  if (d->mode != DDHC_MODE_SAFE) {
+    enter_safe(d);
+  }
+}
+
+void ddhc_drive_step(ddhc_drive *d, const ddhc_drive_in *in, ddhc_drive_out *out) {
+  const ddhc_drive_cfg *c = &d->cfg;
+  const ddhc_real ts = c->ts_speed;
+  ddhc_encoder_step(&d->enc, in->enc_count);
+  ddhc_real di = (in->current - d->i_prev) / ts;
+  d->i_prev = in->current;
+  ddhc_real w_raw = (in->voltage - c->resistance * in->current - c->inductance * di) / c->kt;
+  d->w_emf += ts / (EMF_TAU + ts) * (w_raw - d->w_emf);
+  ddhc_real w_fb = encoder_bad(d) ? d->w_emf : d->enc.speed;
+  if (d->tick == 0) {
+    position_layer(d, in, w_fb);
+  }
+  d->tick = (d->tick + 1) % c->pos_divider;
+  monitor(d, in, w_fb);
+  w_fb = encoder_bad(d) ? d->w_emf : d->enc.speed;
+  int powerless = (d->out.faults & FAULT_BIT(DDHC_FAULT_POWER_LOSS)) != 0u;
+  if (d->mode == DDHC_MODE_SAFE && (c->has_holding_valve || encoder_bad(d))) {
+    d->w_pos = R(0.0);
+  }
+  ddhc_real torque;
+  if (d->mode == DDHC_MODE_OFF || powerless) {
+    ddhc_pi_reset(&d->spd, R(0.0));
+    d->out.speed_ref = R(0.0);
+    torque = R(0.0);
+  } else {
+    ddhc_real dw = c->speed_slew * ts;
+    ddhc_real wref = d->out.speed_ref + ddhc_clamp(d->w_pos - d->out.speed_ref, -dw, dw);
+    ddhc_real ff = c->inertia * (wref - d->out.speed_ref) / ts;
+    d->out.speed_ref = wref;
+    torque = ddhc_pi_step(&d->spd, wref - w_fb, ff);
+  }
+  d->out.torque_ref = torque;
+  d->out.speed = w_fb;
+  int hold = d->mode == DDHC_MODE_SAFE || d->mode == DDHC_MODE_OFF;
+  d->out.valve_open = c->has_holding_valve ? !hold : 1;
+  d->out.brake = c->has_brake && hold;
+  if (d->mode == DDHC_MODE_SAFE || d->mode == DDHC_MODE_OFF) {
+    d->out.mode = d->mode;
+  }
+  if (out) {
+    *out = d->out;
+  }
+}
