@@ -4,7 +4,12 @@
  *   C = dV_oil/dp = V_gas / (n p_g) * sigmoid((p - p0)/d)
  * The softplus makes "empty" (p below precharge, V_oil = 0) smooth instead of a jump in C.
  * The gas stores E = (p_g V_gas - p0 V0)/(n - 1) (n = 1: p0 V0 ln(V0/V_gas)); the node
- * delivers p dV_oil, the difference (p - p_g) dV_oil is booked as a (tiny) loss. */
+ * delivers p dV_oil, the difference (p - p_g) dV_oil is booked as a (tiny) loss.
+ * Gas loss (a fault): from gas_loss_at the gas leaks out, p0(t) = p0 (1 - f (1 - e^(-s/tau))),
+ * s = t - gas_loss_at. At fixed node pressure the oil volume then grows by
+ * dV_oil/dp0 dp0/dt; that growth enters the node balance like a chamber's (so oil mass is
+ * conserved), and the energy that leaves with the gas, dE/dt - p_g dV_oil/dt at fixed p,
+ * is booked as a boundary flow. */
 #include "internal.h"
 
 #define S ddh_accumulator
@@ -18,12 +23,19 @@ static const ddh_param params[] = {
        "polytropic index: 1 isothermal (slow), 1.4 adiabatic (fast)"),
     PR(band, "empty_band", "", "", 2e-3, 0, 0.1, PF_LOX,
        "width of the smooth empty/filling transition, fraction of precharge"),
+    PR(gas_loss_at, "gas_loss_at", "s", "s", NAN, 0, 1e7, PF_OPT,
+       "the gas starts leaking out at this time (a fault); default: never"),
+    PR(gas_loss_fraction, "gas_loss_fraction", "", "", 0.9, 0, 1, PF_LOX | PF_HIX,
+       "share of the gas that is lost in the end"),
+    PR(gas_loss_time, "gas_loss_time", "s", "s", 0.2, 0, 1e4, PF_LOX,
+       "time constant of the gas leak"),
 };
 #undef PR
 
 static const ddh_equant quants[] = {
     {"gas_store", EQ_INFO, "net hydraulic work into the accumulator"},
     {"regularization", EQ_LOSS, "work of the smooth empty transition, (p - p_gas) dV_oil"},
+    {"gas_escape", EQ_BOUNDARY, "energy that left with escaping gas (gas-loss fault)"},
 };
 static const ddh_chan chans[] = {
     {"oil_volume", "m3", "oil volume in the accumulator"},
@@ -39,25 +51,44 @@ typedef struct gas {
   double pg, vg, voil, cap;
 } gas;
 
-static gas state_of(const S *a, double p) {
-  double d = a->band * a->precharge;
-  double z = (p - a->precharge) / d;
+/* the gas precharge at time t [Pa] and its rate [Pa/s] */
+static double precharge_at(const S *a, double t, double *rate) {
+  if (isnan(a->gas_loss_at) || t <= a->gas_loss_at) {
+    *rate = 0.0;
+    return a->precharge;
+  }
+  double e = exp(-(t - a->gas_loss_at) / a->gas_loss_time);
+  *rate = -a->precharge * a->gas_loss_fraction * e / a->gas_loss_time;
+  return a->precharge * (1.0 - a->gas_loss_fraction * (1.0 - e));
+}
+
+static gas state_at(const S *a, double p0, double p) {
+  double d = a->band * p0;
+  double z = (p - p0) / d;
   gas g;
-  g.pg = a->precharge + d * softplus(z);
-  g.vg = a->volume * pow(a->precharge / g.pg, 1.0 / a->index);
+  g.pg = p0 + d * softplus(z);
+  g.vg = a->volume * pow(p0 / g.pg, 1.0 / a->index);
   g.voil = a->volume - g.vg;
   g.cap = g.vg / (a->index * g.pg) * sigmoid(z);
   return g;
 }
 
+static double energy_of(const S *a, double p0, const gas *g) {
+  if (fabs(a->index - 1.0) < 1e-9) {
+    return p0 * a->volume * log(a->volume / g->vg);
+  }
+  return (g->pg * g->vg - p0 * a->volume) / (a->index - 1.0);
+}
+
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
                  ddh_work *w) {
   (void)m;
-  (void)t;
   (void)x;
   (void)dx;
   const S *a = &c->u.acc;
-  gas g = state_of(a, w->p[a->port]);
+  double rate, p0 = precharge_at(a, t, &rate);
+  double p = w->p[a->port];
+  gas g = state_at(a, p0, p);
   w->vsp[a->port] += g.voil;
   w->cacc[a->port] += g.cap;
   double *s = w->sc + c->s;
@@ -65,6 +96,18 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   s[1] = g.vg;
   s[2] = g.pg;
   s[3] = g.cap;
+  s[5] = 0.0; /* oil inflow at fixed p from the gas leak [m^3/s] */
+  s[6] = 0.0; /* energy leaving with the gas [W] */
+  if (rate != 0.0) {
+    /* derivatives along p0 at fixed p, by central differences */
+    double h = 1e-6 * p0;
+    gas gp = state_at(a, p0 + h, p), gm = state_at(a, p0 - h, p);
+    double dv = (gp.voil - gm.voil) / (2.0 * h);
+    double de = (energy_of(a, p0 + h, &gp) - energy_of(a, p0 - h, &gm)) / (2.0 * h);
+    s[5] = dv * rate;
+    s[6] = g.pg * s[5] - de * rate;
+    w->dvdt[a->port] += s[5];
+  }
 }
 
 static void post(const ddh_model *m, const ddh_comp *c, const double *x, ddh_work *w) {
@@ -72,11 +115,12 @@ static void post(const ddh_model *m, const ddh_comp *c, const double *x, ddh_wor
   (void)x;
   const S *a = &c->u.acc;
   double *s = w->sc + c->s;
-  double q = s[3] * w->pdot[a->port];
+  double q = s[3] * w->pdot[a->port] + s[5];
   double p = w->p[a->port];
   s[4] = q;
   w->qd[c->q] = p * q;
   w->qd[c->q + 1] = (p - s[2]) * q;
+  w->qd[c->q + 2] = s[6];
 }
 
 static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
@@ -94,11 +138,9 @@ static double stored(const ddh_model *m, const ddh_comp *c, const double *x, con
   (void)m;
   (void)x;
   const S *a = &c->u.acc;
-  gas g = state_of(a, w->p[a->port]);
-  if (fabs(a->index - 1.0) < 1e-9) {
-    return a->precharge * a->volume * log(a->volume / g.vg);
-  }
-  return (g.pg * g.vg - a->precharge * a->volume) / (a->index - 1.0);
+  double rate, p0 = precharge_at(a, w->t, &rate);
+  gas g = state_at(a, p0, w->p[a->port]);
+  return energy_of(a, p0, &g);
 }
 
 const ddh_ctype ddh_type_accumulator = {
@@ -106,8 +148,8 @@ const ddh_ctype ddh_type_accumulator = {
     .summary = "gas-charged diaphragm accumulator (polytropic, smooth when empty)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .order = 10,
-    .nq = 2, .q = quants,
+    .nq = 3, .q = quants,
     .ny = 4, .y = chans,
-    .nscratch = 5,
+    .nscratch = 7,
     .eval = eval, .post = post, .out = out, .stored = stored,
 };

@@ -92,6 +92,9 @@ typedef struct ddh_accumulator {
   double precharge; /* gas precharge pressure (absolute) [Pa] */
   double index;     /* polytropic index [-] */
   double band;      /* empty/filling regularization band, fraction of precharge [-] */
+  double gas_loss_at;   /* the gas starts to leak at this time [s], NaN: never */
+  double gas_loss_fraction; /* share of the gas lost in the end [-] */
+  double gas_loss_time; /* time constant of the leak [s] */
 } ddh_accumulator;
 
 /* Loads: a mass on the rod (mass.c) and a planar boom with a tip load (boom.c) */
@@ -135,8 +138,19 @@ typedef struct ddh_valve {
 typedef struct ddh_orifice {
   int a, b;
   double diameter, cd, p_trans; /* [m], [-], [Pa] */
+  double opens_at;              /* closed before this time (a rupture) [s], NaN: always open */
+  double opening_time;          /* it opens over this time [s] */
   double area;                  /* derived [m^2] */
 } ddh_orifice;
+
+/* Load-holding valve: a solenoid poppet commanded open/closed (holding_valve.c) */
+typedef struct ddh_holding_valve {
+  int a, b;               /* pump side, cylinder side */
+  double diameter, cd, p_trans; /* open flow area as a diameter [m], [-], [Pa] */
+  double response_time;   /* first-order time constant of the poppet [s] */
+  double leak;            /* closed area, fraction of the open one [-] */
+  double area;            /* derived [m^2] */
+} ddh_holding_valve;
 
 typedef struct ddh_hose {
   int a, b;

@@ -1,5 +1,7 @@
 /* orifice.c - fixed sharp-edged orifice between a and b:
- *   Q = Cd A sqrt(2/rho) dp / (dp^2 + p_t^2)^(1/4),  A = pi d^2 / 4. */
+ *   Q = Cd A s(t) sqrt(2/rho) dp / (dp^2 + p_t^2)^(1/4),  A = pi d^2 / 4.
+ * s = 1, unless opens_at is given (a hose rupture injected as a fault): then s = 0 before
+ * it and s = smoothstep((t - opens_at)/opening_time) after. */
 #include "internal.h"
 
 #define S ddh_orifice
@@ -11,6 +13,10 @@ static const ddh_param params[] = {
     PR(cd, "discharge_coefficient", "", "", 0.7, 0, 1, PF_LOX, "discharge coefficient"),
     PR(p_trans, "transition_pressure", "Pa", "kPa", 1e3, 0, 1e7, PF_LOX,
        "laminar-turbulent transition pressure difference"),
+    PR(opens_at, "opens_at", "s", "s", NAN, 0, 1e7, PF_OPT,
+       "closed until this time, then opens (a hose rupture fault); default: always open"),
+    PR(opening_time, "opening_time", "s", "ms", 0.01, 0, 10, PF_LOX,
+       "time it takes to open fully after opens_at"),
 };
 #undef PR
 
@@ -30,12 +36,12 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
                  ddh_work *w) {
   (void)m;
-  (void)t;
   (void)x;
   (void)dx;
   const S *o = &c->u.orifice;
   double dp = w->p[o->a] - w->p[o->b];
-  double q = ddh_orifice_law(o->cd * o->area, dp, 0.5 * (w->rho[o->a] + w->rho[o->b]), o->p_trans);
+  double open = isnan(o->opens_at) ? 1.0 : ddh_smoothstep((t - o->opens_at) / o->opening_time);
+  double q = ddh_orifice_law(o->cd * o->area * open, dp, 0.5 * (w->rho[o->a] + w->rho[o->b]), o->p_trans);
   ddh_twoport_book(c, w, o->a, o->b, q);
 }
 
