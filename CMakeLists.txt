@@ -53,23 +53,32 @@ set(DDH_SOURCES
   src/components/gearbox.c src/components/cylinder.c src/components/accumulator.c
   src/components/mass.c src/components/boom.c src/components/check_valve.c
   src/components/relief_valve.c src/components/orifice.c src/components/hose.c
-  src/components/tank.c
-  src/sim/rhs.c src/sim/solver.c
+  src/components/tank.c src/components/holding_valve.c
+  src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c
   src/io/csv.c src/io/json.c
   src/analysis/leakage.c src/analysis/energy.c src/analysis/sweep.c src/analysis/fit.c
   src/analysis/size.c src/plot/ticks.c src/plot/figure.c
   src/io/measured.c)
 
+# The drive's control program: freestanding C99, the same sources as `make ctrl-arm`
+# builds for the Cortex-M4F, linked into the library for software in the loop.
+set(DDHC_SOURCES ctrl/src/pi.c ctrl/src/profile.c ctrl/src/encoder.c ctrl/src/estimator.c
+  ctrl/src/fault.c ctrl/src/drive.c)
+add_library(ddhc OBJECT ${DDHC_SOURCES})
+set_target_properties(ddhc PROPERTIES C_STANDARD 99)
+target_compile_options(ddhc PRIVATE -ffreestanding -Wdouble-promotion)
+target_include_directories(ddhc PUBLIC ctrl/include)
+
 add_library(ddh_obj OBJECT ${DDH_SOURCES})
-target_include_directories(ddh_obj PUBLIC include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE})
+target_include_directories(ddh_obj PUBLIC include ctrl/include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE})
 target_link_libraries(ddh_obj PUBLIC PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO)
 
 set(DDH_LINK PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO ${UDUNITS_LIB} ${SUNDIALS_LIBS} ${CSV_LIB} Threads::Threads m)
-add_library(ddh_static STATIC $<TARGET_OBJECTS:ddh_obj>)
+add_library(ddh_static STATIC $<TARGET_OBJECTS:ddh_obj> $<TARGET_OBJECTS:ddhc>)
 set_target_properties(ddh_static PROPERTIES OUTPUT_NAME ddh)
-target_include_directories(ddh_static PUBLIC include)
+target_include_directories(ddh_static PUBLIC include ctrl/include)
 target_link_libraries(ddh_static PUBLIC ${DDH_LINK})
-add_library(ddh_shared SHARED $<TARGET_OBJECTS:ddh_obj>)
+add_library(ddh_shared SHARED $<TARGET_OBJECTS:ddh_obj> $<TARGET_OBJECTS:ddhc>)
 set_target_properties(ddh_shared PROPERTIES OUTPUT_NAME ddh VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(ddh_shared PUBLIC include)
 target_link_libraries(ddh_shared PRIVATE ${DDH_LINK})
@@ -89,6 +98,9 @@ endif()
 
 add_executable(ddh-bench bench/bench_sim.c)
 target_link_libraries(ddh-bench PRIVATE ddh_static)
+add_executable(ddh-bench-ctrl bench/bench_ctrl.c $<TARGET_OBJECTS:ddhc>)
+target_include_directories(ddh-bench-ctrl PRIVATE ctrl/include)
+target_link_libraries(ddh-bench-ctrl PRIVATE m)
 
 if(DDH_FUZZ)
   add_executable(fuzz_model tests/fuzz/fuzz_model.c)

@@ -3,7 +3,7 @@ BUILD      ?= build
 TESTBUILD  ?= build-test
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all build demo test bench deps deps-test clean check-clang fuzz
+.PHONY: all build demo test bench deps deps-test clean check-clang fuzz ctrl-arm
 
 all: build
 
@@ -30,6 +30,10 @@ test: deps-test build
 	cd $(TESTBUILD) && ctest --output-on-failure -j $(JOBS)
 	scripts/valgrind-check $(BUILD)/ddh
 
+# the drive's control program for an ARM Cortex-M4F: code and RAM size
+ctrl-arm: deps-test
+	scripts/ctrl-arm build-arm
+
 # the same sources must build warning-free with clang too (-Werror)
 check-clang: deps-test
 	CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Debug
@@ -46,6 +50,8 @@ fuzz: deps-test
 bench: build
 	$(BUILD)/ddh-bench models/prototype2.yaml
 	$(BUILD)/ddh-bench models/prototype1.yaml
+	$(BUILD)/ddh-bench models/prototype2-position.yaml 20
+	$(BUILD)/ddh-bench-ctrl
 	@rm -f $(BUILD)/bench-sweep-1.csv $(BUILD)/bench-sweep-2.csv
 	$(BUILD)/ddh sweep models/prototype2.yaml --vary payload.mass=100kg:200kg:100 --jobs 1 --out $(BUILD)/bench-sweep-1.csv
 	$(BUILD)/ddh sweep models/prototype2.yaml --vary payload.mass=100kg:200kg:100 --jobs 2 --out $(BUILD)/bench-sweep-2.csv

@@ -51,6 +51,18 @@ static int print_type(int t, bool md) {
       unit = "-";
     }
     const char *d = p.required ? "required" : def;
+    char word[32];
+    if (strcmp(p.kind, "choice") == 0) {
+      /* the words are the list in p.unit; the default is the one at index def */
+      const char *w = p.unit;
+      for (int k = 0; k < (int)p.def && strchr(w, '|'); k++) {
+        w = strchr(w, '|') + 1;
+      }
+      size_t len = strchr(w, '|') ? (size_t)(strchr(w, '|') - w) : strlen(w);
+      snprintf(word, sizeof word, "%.*s", (int)len, w);
+      d = word;
+      snprintf(range, sizeof range, "%s", p.unit);
+    }
     if (md) {
       printf("| `%s` | %s | %s | %s | %s | %s |\n", p.name, p.kind, unit, d, range, p.doc);
     } else {

@@ -60,6 +60,18 @@ static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, cons
     int len = (int)(strchr(name, '.') - name);
     printf("  %.*s: position %.4f .. %.4f m\n", len, name, r->pmin[i], r->pmax[i]);
   }
+  ddh_ctrl_status cs;
+  if (ddh_ctrl_status_get(m, d, &cs) == DDH_OK && cs.active) {
+    if (cs.fault) {
+      printf("  controller: FAULT %s at %.4g s (position then %.4f m), safe state held\n",
+             cs.fault_name, cs.t_detect, cs.x_detect);
+    } else {
+      printf("  controller: no fault\n");
+    }
+    if (cs.homings > 0) {
+      printf("  sensorless: %d homings, last drift %+.2f mm\n", cs.homings, 1e3 * cs.drift);
+    }
+  }
   printf("  %-14s %9s %9s %9s\n", "pressure", "min", "max", "final  [MPa, absolute]");
   for (int i = 0; i < ddh_model_node_count(m); i++) {
     double pmin, pmax, pfin, cav;

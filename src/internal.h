@@ -4,6 +4,7 @@
 #define DDH_INTERNAL_H
 
 #include "ddh/ddh.h"
+#include "ddhc.h"
 #include <math.h>
 #include <stdbool.h>
 #include <stddef.h>
@@ -56,7 +57,7 @@ typedef struct spec_block {
   int n, cap;
 } spec_block;
 
-enum { SEC_FLUID, SEC_ENV, SEC_SOLVER, SEC_SCENARIO, SEC_COUNT };
+enum { SEC_FLUID, SEC_ENV, SEC_SOLVER, SEC_SCENARIO, SEC_CONTROLLER, SEC_FAULTS, SEC_COUNT };
 
 struct ddh_spec {
   char *path;
@@ -73,7 +74,9 @@ struct ddh_spec {
 const spec_entry *ddh_spec_find(const spec_block *b, const char *key);
 
 /* ---------- parameter tables ---------- */
-enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE };
+/* P_CHOICE: one word of the '|'-separated list in `shown`, stored as its index (int);
+ * def is the default's index. P_COMP: any component, by name. */
+enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE, P_CHOICE, P_COMP };
 #define PF_REQ 1u    /* must be given */
 #define PF_OPT 2u    /* may stay unset (NaN): "not given" */
 #define PF_LOX 4u    /* lower bound excluded */
@@ -118,6 +121,8 @@ typedef struct ddh_solver_par {
   double rtol;     /* relative tolerance [-] */
   double max_step; /* [s], 0 = unlimited */
   double atol_pressure; /* absolute tolerance scale of pressures per unit rtol [Pa] */
+  int method;           /* 0 auto, 1 bdf (CVODE), 2 sdirk (fixed step) */
+  double fixed_step;    /* step of the fixed-step method [s] */
 } ddh_solver_par;
 
 typedef struct ddh_table {
@@ -131,6 +136,62 @@ typedef struct ddh_scenario {
   double duration;        /* [s] */
   double output_interval; /* [s] */
 } ddh_scenario;
+
+/* ---------- the drive's control program in the loop (src/sim/control.c) ---------- */
+/* Model-side settings of the controller coupling: which components and nodes it reads
+ * and drives, its rates, sensor models and the drive's tuning. SI. NaN: derived from the
+ * plant in ddh_ctrl_setup. */
+typedef struct ddh_ctrl_par {
+  int motor, pump, cylinder, valve;       /* components (-1: found / none) */
+  int cap, rod, low, drain;               /* sensor nodes (-1: found) */
+  double position_rate, speed_rate;       /* [1/s] */
+  double eta_v;                           /* feed-forward volumetric efficiency [-] */
+  double pos_kp, pos_ki;                  /* [rad/(s m)], [rad/(s^2 m)] */
+  double speed_max, speed_slew;           /* [rad/s], [rad/s^2] */
+  double speed_kp, speed_ki;              /* [N m s/rad], [N m/rad] */
+  double torque_max;                      /* [N m] */
+  double p_cap_limit, p_rod_limit;        /* gauge [Pa] */
+  double pq_kp, pq_ki;                    /* [rad/(s Pa)], [rad/(s^2 Pa)] */
+  double p_home;                          /* gauge [Pa] */
+  double v_home;                          /* [m/s] */
+  double v_max, a_max, j_max;             /* [m/s], [m/s^2], [m/s^3] */
+  double x_min, x_max;                    /* soft stroke limits [m] */
+  int profile;                            /* 0 s_curve, 1 trapezoid */
+  int feedback;                           /* 0 sensorless, 1 wire, 2 fused */
+  double cpr;                             /* encoder counts per revolution */
+  double observer_bw;                     /* [rad/s] */
+  double leak, leak_drag;                 /* [m^3/(s Pa)], [-] */
+  double home_speed, home_time;           /* [rad/s], [s] */
+  double fuse_gain;                       /* [1/s] */
+  double drain_limit, drain_time, drain_peak; /* gauge [Pa], [s], gauge [Pa] */
+  double p_max, p_min;                    /* gauge [Pa] */
+  double torque_time;                     /* [s] */
+  double overspeed, current_max;          /* [rad/s], [A] */
+  double emf_tol, emf_time;               /* [rad/s], [s] */
+  double stuck_time, stuck_speed;         /* [s], [rad/s] */
+  double stroke_margin;                   /* [m] */
+  double v_dc_min;                        /* [V] */
+  double following;                       /* [m] */
+  int wire;                               /* wire encoder fitted: 0 no, 1 yes */
+  double wire_res;                        /* [m] */
+  double p_res, p_noise;                  /* pressure transducers: resolution, RMS noise [Pa] */
+  double seed;                            /* noise seed */
+} ddh_ctrl_par;
+
+/* Sensor and supply faults injected into the loop (section faults:), times [s], NaN: none */
+typedef struct ddh_faults_par {
+  double encoder_dropout;
+  double pressure_stuck;
+  int stuck_sensor; /* 0 cap, 1 rod, 2 low, 3 drain */
+  double power_loss;
+} ddh_faults_par;
+
+extern const ddh_param ddh_controller_params[], ddh_faults_params[];
+extern const int ddh_controller_nparams, ddh_faults_nparams;
+/* Resolve the controller's components and nodes, derive what was not given, check it
+ * (compile.c calls it last). given: the model has a controller or faults section. */
+typedef struct ddh_model ddh_model;
+ddh_status ddh_ctrl_setup(ddh_model *m, bool given, ddh_error *err);
 
 /* ---------- nodes ---------- */
 typedef struct ddh_node {
@@ -156,6 +217,8 @@ typedef struct ddh_chan {
   const char *unit; /* column suffix unit, e.g. "m", "m3_s" */
   const char *doc;
 } ddh_chan;
+extern const ddh_chan ddh_ctrl_chans[]; /* the controller's output channels (control.c) */
+extern const int ddh_ctrl_nchans;
 
 enum { EQ_LOSS, EQ_STORE, EQ_SUPPLY, EQ_RETURN, EQ_BOUNDARY, EQ_INFO, EQ_MASS };
 typedef struct ddh_equant {
@@ -203,7 +266,8 @@ typedef struct ddh_ctype {
 
 extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
     ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve,
-    ddh_type_relief_valve, ddh_type_orifice, ddh_type_hose, ddh_type_tank;
+    ddh_type_relief_valve, ddh_type_orifice, ddh_type_hose, ddh_type_tank,
+    ddh_type_holding_valve;
 extern const ddh_ctype *const ddh_ctypes[];
 extern const int ddh_nctypes;
 const ddh_ctype *ddh_ctype_find(const char *name);
@@ -244,6 +308,7 @@ struct ddh_comp {
     ddh_orifice orifice;
     ddh_hose hose;
     ddh_tank tank;
+    ddh_holding_valve hvalve;
   } u;
 };
 
@@ -272,6 +337,15 @@ struct ddh_model {
   ddh_table *tables; /* scenario tables; owned */
   int nbreaks;
   double *breaks; /* every table breakpoint time, sorted, unique [s] */
+  /* the drive's control program in the loop, when the scenario gives position, velocity
+   * or homing commands */
+  bool has_ctrl;
+  ddh_ctrl_par ctrl;
+  ddh_faults_par faults;
+  int table_pos, table_vel, table_home; /* scenario tables, -1: none */
+  int yctrl;                            /* first controller output channel */
+  ddhc_drive_cfg dcfg;                  /* the drive program's configuration */
+  double ctrl_ts;                       /* its speed-loop sample time [s] */
 };
 
 /* ---------- the work area of one evaluation (part of ddh_data) ---------- */
@@ -292,6 +366,7 @@ struct ddh_work {
   double *sc;    /* per component scratch (flows, torques for outputs) */
   double *qd;    /* quadrature derivatives: loss powers [W] */
   double *in_speed, *in_torque; /* per component inputs, NaN = scenario */
+  double *in_cmd; /* per component command (valve opening 0..1), NaN = default */
 };
 
 /* mass/volume flow Q [m^3/s] from node a to node b, by the average port density */

@@ -14,7 +14,7 @@ function(ddh_test name)
 endfunction()
 
 foreach(t test_units test_components test_physics test_paper test_badinput test_cli test_alloc
-    test_leakage test_energy test_sweep test_fit test_size test_plot)
+    test_leakage test_energy test_sweep test_fit test_size test_plot test_ctrl test_control)
   ddh_test(${t})
 endforeach()
 # the MPI sweep test runs only where ddh was built with MPI

@@ -85,6 +85,22 @@ const char *ddh_energy_item_name(const ddh_model *m, int i);
 const char *ddh_energy_item_kind(const ddh_model *m, int i); /* "loss", "store", ... */
 double ddh_energy_item_value(const ddh_model *m, const ddh_data *d, int i);
 
+/* --- The drive's control program in the loop (when the scenario gives position,
+ * velocity or homing commands; see docs/controller.md) --- */
+typedef struct ddh_ctrl_status {
+  int active;             /* 1 if the model runs the controller */
+  int mode;               /* ddhc_mode now: 0 off, 1 position, 2 velocity, 3 pressure, 4 homing, 5 safe */
+  int fault;              /* first latched fault (ddhc_fault), 0 none */
+  const char *fault_name; /* its name, "none" */
+  unsigned faults;        /* every latched fault, bit (1 << fault) */
+  double t_detect;        /* when the first fault latched [s], NaN: none */
+  double x_detect;        /* the true cylinder position then [m], NaN: none */
+  int homings;            /* homings done by the sensorless estimator */
+  double drift;           /* its estimate minus the stop at the last homing [m] */
+  double x_sensorless;    /* its estimate now [m] */
+} ddh_ctrl_status;
+ddh_status ddh_ctrl_status_get(const ddh_model *m, const ddh_data *d, ddh_ctrl_status *s);
+
 /* --- Writers (write to a temporary file and rename: never a half-written file) --- */
 typedef struct ddh_csv ddh_csv;
 ddh_status ddh_csv_open(const ddh_model *m, const char *path, ddh_csv **out, ddh_error *err);

@@ -139,7 +139,21 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   kv(f, "initial", d->mass0, true);
   kv(f, "final", mass, true);
   kv(f, "relative_change", (mass - d->mass0) / d->mass0, false);
+  ddh_ctrl_status cs;
+  if (ddh_ctrl_status_get(m, d, &cs) == DDH_OK && cs.active) {
+    fputs("},\n  \"controller\": {", f);
+    kv(f, "mode", cs.mode, true);
+    kv(f, "fault", cs.fault, true);
+    fprintf(f, "\"fault_name\": \"%s\", ", cs.fault_name);
+    kv(f, "faults", cs.faults, true);
+    kv(f, "t_detect", cs.t_detect, true);
+    kv(f, "x_detect", cs.x_detect, true);
+    kv(f, "homings", cs.homings, true);
+    kv(f, "drift", cs.drift, true);
+    kv(f, "x_sensorless", cs.x_sensorless, false);
+  }
   fputs("},\n  \"solver\": {", f);
+  kv(f, "method", d->sdirk ? 2 : 1, true);
   kv(f, "rtol", d->rtol, true);
   kv(f, "steps", (double)s.steps, true);
   kv(f, "rhs_evals", (double)(s.rhs_evals + s.lin_rhs_evals), true);

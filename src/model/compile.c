@@ -14,6 +14,7 @@ const ddh_ctype *const ddh_ctypes[] = {
     &ddh_type_pmsm,         &ddh_type_pump,        &ddh_type_gearbox, &ddh_type_cylinder,
     &ddh_type_accumulator,  &ddh_type_mass,        &ddh_type_boom,    &ddh_type_check_valve,
     &ddh_type_relief_valve, &ddh_type_orifice,     &ddh_type_hose,    &ddh_type_tank,
+    &ddh_type_holding_valve,
 };
 const int ddh_nctypes = (int)(sizeof ddh_ctypes / sizeof ddh_ctypes[0]);
 
@@ -117,6 +118,24 @@ static void names_of(const spec_block *list, int n, char *buf, size_t len) {
   }
 }
 
+/* index of word in the '|'-separated list, -1 if absent */
+static int choice_index(const char *list, const char *word) {
+  size_t n = strlen(word);
+  int i = 0;
+  for (const char *p = list; *p; i++) {
+    const char *bar = strchr(p, '|');
+    size_t len = bar ? (size_t)(bar - p) : strlen(p);
+    if (len == n && strncmp(p, word, n) == 0) {
+      return i;
+    }
+    if (!bar) {
+      break;
+    }
+    p = bar + 1;
+  }
+  return -1;
+}
+
 /* Apply a block's entries to the record at base using the table; unset values get
  * their defaults; required ones must be present. skip: key handled by the caller. */
 static ddh_status apply(const ddh_spec *s, const spec_block *b, const ddh_param *tab, int n,
@@ -159,6 +178,13 @@ static ddh_status apply(const ddh_spec *s, const spec_block *b, const ddh_param 
     }
     if (p->kind == P_REAL) {
       st = parse_real(s->units, p, e, e->text, at, owner, (double *)((char *)base + p->off), err);
+    } else if (p->kind == P_CHOICE) {
+      int idx = choice_index(p->shown, e->text);
+      if (idx < 0) {
+        st = ddh_fail(err, DDH_ERR_RANGE, "%s: %s.%s: \"%s\" is not one of %s (%s)", at, owner,
+                      p->name, e->text, p->shown, p->doc);
+      }
+      *(int *)((char *)base + p->off) = idx;
     } else if (p->kind == P_NODE) {
       int idx = find_node(s, e->text);
       if (idx < 0) {
@@ -191,6 +217,8 @@ static ddh_status apply(const ddh_spec *s, const spec_block *b, const ddh_param 
                     p->name, p->doc, p->shown[0] ? ", in " : "", p->shown);
     } else if (p->kind == P_REAL) {
       *(double *)((char *)base + p->off) = p->def;
+    } else if (p->kind == P_CHOICE) {
+      *(int *)((char *)base + p->off) = (int)p->def;
     } else {
       *(int *)((char *)base + p->off) = -1;
     }
@@ -272,6 +300,7 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
       m->comp[i].u.pmsm.table_torque = -1;
     }
   }
+  m->table_pos = m->table_vel = m->table_home = -1;
   m->tables = calloc((size_t)b->n + 1, sizeof *m->tables);
   if (!m->tables) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
@@ -288,6 +317,21 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
       kind = 1;
       rest = e->key + 12;
     } else {
+      /* the controller's commands */
+      static const char *const ckeys[] = {"position", "velocity", "homing"};
+      for (int j = 0; j < 3; j++) {
+        if (strcmp(e->key, ckeys[j]) == 0) {
+          ddh_status st = read_table(s, e, &ddh_scenario_params[4 + j], &m->tables[m->ntables],
+                                     err);
+          m->ntables++;
+          if (st) {
+            return st;
+          }
+          int *slot = j == 0 ? &m->table_pos : (j == 1 ? &m->table_vel : &m->table_home);
+          *slot = m->ntables - 1;
+          m->has_ctrl = true;
+        }
+      }
       continue;
     }
     where(e, b, at, sizeof at);
@@ -323,8 +367,12 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
     }
     *slot = m->ntables - 1;
   }
-  /* breakpoints: every table time inside the run */
-  int nb = 0;
+  if (m->table_pos >= 0 && m->table_vel >= 0) {
+    return ddh_fail(err, DDH_ERR_KEY, "%s: scenario: give position or velocity commands, not both",
+                    s->path);
+  }
+  /* breakpoints: every table time inside the run, and the onsets of physical faults */
+  int nb = 2 * m->ncomps;
   for (int i = 0; i < m->ntables; i++) {
     nb += m->tables[i].n;
   }
@@ -338,6 +386,22 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
       if (t > 0 && t < m->scen.duration) {
         m->breaks[m->nbreaks++] = t;
       }
+    }
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    double t0 = NAN, t1 = NAN;
+    if (c->type == &ddh_type_orifice) {
+      t0 = c->u.orifice.opens_at;
+      t1 = t0 + c->u.orifice.opening_time;
+    } else if (c->type == &ddh_type_accumulator) {
+      t0 = c->u.acc.gas_loss_at;
+    }
+    if (t0 > 0 && t0 < m->scen.duration) {
+      m->breaks[m->nbreaks++] = t0;
+    }
+    if (t1 > 0 && t1 < m->scen.duration) {
+      m->breaks[m->nbreaks++] = t1;
     }
   }
   qsort(m->breaks, (size_t)m->nbreaks, sizeof(double), cmp_double);
@@ -412,6 +476,18 @@ static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
                       m->path, c->line, c->name, nc->p0, nr->p0);
     }
   }
+  /* an open holding valve joins its two nodes at rest: the unknown side takes the other's */
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    if (c->type == &ddh_type_holding_valve) {
+      ddh_node *a = &m->node[c->u.hvalve.a], *b = &m->node[c->u.hvalve.b];
+      if (isnan(a->p0) && !isnan(b->p0)) {
+        a->p0 = b->p0;
+      } else if (isnan(b->p0) && !isnan(a->p0)) {
+        b->p0 = a->p0;
+      }
+    }
+  }
   for (int i = 0; i < m->nnodes; i++) {
     if (isnan(m->node[i].p0)) {
       return ddh_fail(err, DDH_ERR_KEY,
@@ -465,6 +541,10 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     c->r = nr;
     nr += c->type->nroots;
   }
+  m->yctrl = ny;
+  if (m->has_ctrl) {
+    ny += ddh_ctrl_nchans;
+  }
   m->nx = nx;
   m->nq = nq;
   m->nyall = ny;
@@ -516,6 +596,15 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
       c->type->init(m, c, m->x0);
     }
   }
+  for (int j = 0; m->has_ctrl && j < ddh_ctrl_nchans; j++) {
+    snprintf(m->yname[m->yctrl + j], sizeof m->yname[0], "controller.%s_%s",
+             ddh_ctrl_chans[j].name, ddh_ctrl_chans[j].unit);
+    char *u = m->yunit[m->yctrl + j];
+    snprintf(u, sizeof m->yunit[0], "%s", ddh_ctrl_chans[j].unit);
+    for (char *q = u; *q; q++) {
+      *q = *q == '_' ? '/' : *q;
+    }
+  }
   return DDH_OK;
 }
 
@@ -543,6 +632,14 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
   if (!st) {
     st = apply(s, &s->sec[SEC_SOLVER], ddh_solver_params, ddh_solver_nparams, &m->solver,
                "solver", "solver section", NULL, err);
+  }
+  if (!st) {
+    st = apply(s, &s->sec[SEC_CONTROLLER], ddh_controller_params, ddh_controller_nparams,
+               &m->ctrl, "controller", "controller section", NULL, err);
+  }
+  if (!st) {
+    st = apply(s, &s->sec[SEC_FAULTS], ddh_faults_params, ddh_faults_nparams, &m->faults,
+               "faults", "faults section", NULL, err);
   }
   if (!st && !s->sec[SEC_SCENARIO].name) {
     st = ddh_fail(err, DDH_ERR_KEY, "%s: missing section \"scenario\" (duration and references)",
@@ -750,6 +847,10 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       }
     }
   }
+  if (!st) {
+    st = ddh_ctrl_setup(m, s->sec[SEC_CONTROLLER].name != NULL || s->sec[SEC_FAULTS].name != NULL,
+                        err);
+  }
   if (st) {
     ddh_model_free(m);
     return st;
@@ -834,6 +935,10 @@ const ddh_param *ddh_param_find(const ddh_model *m, const char *key, const void 
     tab = ddh_solver_params, n = ddh_solver_nparams, *base = &m->solver;
   } else if (strcmp(owner, "scenario") == 0) {
     tab = ddh_scenario_params, n = ddh_scenario_nparams, *base = &m->scen;
+  } else if (strcmp(owner, "controller") == 0) {
+    tab = ddh_controller_params, n = ddh_controller_nparams, *base = &m->ctrl;
+  } else if (strcmp(owner, "faults") == 0) {
+    tab = ddh_faults_params, n = ddh_faults_nparams, *base = &m->faults;
   } else {
     for (int i = 0; i < m->nnodes && !tab; i++) {
       if (strcmp(m->node[i].name, owner) == 0) {
@@ -888,6 +993,10 @@ static const section sections[] = {
      ddh_scenario_params, &ddh_scenario_nparams},
     {"node", "hydraulic node: a lumped volume with a pressure state (under nodes:)",
      ddh_node_params, &ddh_node_nparams},
+    {"controller", "the drive's control program in the loop (section controller:)",
+     ddh_controller_params, &ddh_controller_nparams},
+    {"faults", "sensor and supply faults injected into the loop (section faults:)",
+     ddh_faults_params, &ddh_faults_nparams},
 };
 #define NSECTIONS ((int)(sizeof sections / sizeof sections[0]))
 
@@ -947,7 +1056,8 @@ ddh_status ddh_type_param(int t, int i, ddh_param_info *info) {
   if (!info || !type_table(t, &p, &n, &name, &sum) || i < 0 || i >= n) {
     return DDH_ERR_ARG;
   }
-  static const char *const kinds[] = {"value", "node", "shaft", "load", "table"};
+  static const char *const kinds[] = {"value", "node", "shaft", "load", "table", "choice",
+                                      "component"};
   const ddh_param *q = &p[i];
   info->name = q->name;
   info->kind = kinds[q->kind];

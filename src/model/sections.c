@@ -18,6 +18,11 @@ const ddh_param ddh_solver_params[] = {
        "largest integrator step (0: unlimited); bounds the global error over long holds"),
     PR(ddh_solver_par, atol_pressure, "pressure_scale", "Pa", "kPa", 1e5, 1, 1e8, PF_LOX,
        "nominal pressure: absolute tolerance of pressures is rtol times this"),
+    {"method", P_CHOICE, offsetof(ddh_solver_par, method), "", "auto|bdf|sdirk", 0, 0, 0, 0,
+     "integrator: bdf (CVODE, variable step), sdirk (fixed-step implicit, real-time "
+     "style); auto: sdirk with the drive's controller in the loop, else bdf"},
+    PR(ddh_solver_par, fixed_step, "fixed_step", "s", "ms", 6.25e-5, 0, 1, PF_LOX,
+       "step of the sdirk method (with a controller: the largest that divides its sample)"),
 };
 const int ddh_solver_nparams = (int)(sizeof ddh_solver_params / sizeof ddh_solver_params[0]);
 
@@ -30,6 +35,12 @@ const ddh_param ddh_scenario_params[] = {
      "speed reference [[t, w], ...] of the only pmsm, or motor_speed.NAME for one of several"},
     {"motor_torque", P_TABLE, 0, "N.m", "Nm", NAN, -1e6, 1e6, 0,
      "torque reference [[t, T], ...] (torque mode, no speed loop); motor_torque.NAME likewise"},
+    {"position", P_TABLE, 0, "m", "mm", NAN, -10, 10, 0,
+     "cylinder position set-points [[t, x], ...] for the drive's control program"},
+    {"velocity", P_TABLE, 0, "m/s", "mm/s", NAN, -10, 10, 0,
+     "cylinder velocity set-points [[t, v], ...] for the drive's control program"},
+    {"homing", P_TABLE, 0, "", "", NAN, 0, 1, 0,
+     "homing request [[t, 0 or 1], ...]: 1 retracts slowly into the end stop and re-homes"},
 };
 const int ddh_scenario_nparams = (int)(sizeof ddh_scenario_params / sizeof ddh_scenario_params[0]);
 #undef PR

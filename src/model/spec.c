@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const sec_names[SEC_COUNT] = {"fluid", "environment", "solver", "scenario"};
+static const char *const sec_names[SEC_COUNT] = {"fluid", "environment", "solver", "scenario", "controller", "faults"};
 
 static char *dupn(const char *s, size_t n) {
   char *d = malloc(n + 1);

@@ -5,6 +5,8 @@
 
 #include "internal.h"
 
+#include <stdint.h>
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -42,6 +44,32 @@ struct ddh_data {
   double mass0; /* oil mass at reset [kg] */
   double t_last_stats;
   ddh_work w;
+  /* the drive's control program in the loop (control.c) */
+  ddhc_drive drive;
+  ddhc_drive_out dout;
+  long ctrl_k;          /* next controller sample is ctrl_k * m->ctrl_ts */
+  uint64_t rng;         /* sensor noise */
+  uint32_t enc_frozen;  /* last encoder count before a dropout */
+  double stuck[4];      /* last transducer readings (cap, rod, low, drain) [Pa] */
+  /* the fixed-step integrator (sdirk.c) */
+  bool sdirk;           /* this run uses it */
+  double h_fixed;       /* its step [s] */
+  double *sd_J, *sd_LU; /* Jacobian, LU factors of I - g h J [nx * nx] */
+  int *sd_piv;          /* pivots [nx] */
+  double *sd_tmp, *sd_g, *sd_y1, *sd_f1, *sd_y2, *sd_f2, *sd_base, *sd_xprev; /* [nx] */
+  double *sd_q1;        /* ledger powers at stage 1 [nq] */
+  double sd_gh;         /* g h the LU was made for */
+  bool sd_jac_ok;
+  long sd_jac_age;      /* steps since the Jacobian was made */
+  double sd_tprev;      /* start of the last step [s] */
+  double t_detect;      /* time the first fault latched [s], NaN: none */
+  double x_detect;      /* true position then [m] */
 };
+
+void ddh_ctrl_reset(const ddh_model *m, ddh_data *d);
+ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err);
+void ddh_sdirk_interp(const ddh_data *d, double ts, double *out);
+int ddh_ctrl_sample(const ddh_model *m, ddh_data *d, double t);
+void ddh_ctrl_outputs(const ddh_model *m, const ddh_data *d, double *y);
 
 #endif

@@ -85,7 +85,8 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   size_t nx = m->nx > 0 ? (size_t)m->nx : 1;
   size_t nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
   size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
-                    + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 2 * nc;  /* work */
+                    + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 3 * nc   /* work */
+                    + 2 * nx * nx + 9 * nx + nq;                          /* sdirk */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
@@ -129,11 +130,26 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(w->sc, (size_t)m->ns);
   TAKE(w->in_speed, nc);
   TAKE(w->in_torque, nc);
+  TAKE(w->in_cmd, nc);
+  TAKE(d->sd_J, nx * nx);
+  TAKE(d->sd_LU, nx * nx);
+  TAKE(d->sd_tmp, nx);
+  TAKE(d->sd_g, nx);
+  TAKE(d->sd_y1, nx);
+  TAKE(d->sd_f1, nx);
+  TAKE(d->sd_y2, nx);
+  TAKE(d->sd_f2, nx);
+  TAKE(d->sd_base, nx);
+  TAKE(d->sd_xprev, nx);
+  TAKE(d->sd_q1, nq);
+  d->sd_piv = (int *)p; /* nx ints fit in the nx doubles left at the end */
+  p += nx;
 #undef TAKE
   w->qd = d->qds;
   for (size_t i = 0; i < nc; i++) {
     w->in_speed[i] = NAN;
     w->in_torque[i] = NAN;
+    w->in_cmd[i] = NAN;
   }
   ddh_status st = DDH_OK;
   if (SUNContext_Create(NULL, &d->ctx)) {
@@ -196,10 +212,13 @@ ddh_status ddh_solver_stats_get(const ddh_data *d, ddh_solver_stats *s) {
   if (!d || !s) {
     return DDH_ERR_ARG;
   }
+  *s = d->acc;
+  if (d->sdirk) {
+    return DDH_OK;
+  }
   ddh_data tmp = *d;
   memset(&tmp.acc, 0, sizeof tmp.acc);
   add_counters(&tmp);
-  *s = d->acc;
   s->steps += tmp.acc.steps;
   s->rhs_evals += tmp.acc.rhs_evals;
   s->jac_evals += tmp.acc.jac_evals;
@@ -225,6 +244,9 @@ static ddh_status outputs_at(ddh_data *d, double t, const double *x, double *y) 
     if (c->type->out) {
       c->type->out(m, c, x, &d->w, y + c->y);
     }
+  }
+  if (m->has_ctrl) {
+    ddh_ctrl_outputs(m, d, y);
   }
   return DDH_OK;
 }
@@ -302,6 +324,14 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   if (ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx)) {
     return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model", m->path);
   }
+  if (m->has_ctrl) {
+    /* the drive program takes over the motor, holding the load it finds */
+    ddh_ctrl_reset(m, d);
+    if (ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx)) {
+      return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model",
+                      m->path);
+    }
+  }
   for (int i = 0; i < m->ncomps; i++) {
     d->e0[i] = stored_of(d, i);
   }
@@ -324,6 +354,15 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
     return ddh_fail(err, DDH_ERR_SOLVER, "cannot initialize CVODE: %s", d->cverr);
   }
   memset(&d->acc, 0, sizeof d->acc);
+  d->sdirk = m->solver.method == 2 || (m->solver.method == 0 && m->has_ctrl);
+  d->h_fixed = m->solver.fixed_step;
+  if (m->has_ctrl) {
+    double k = ceil(m->ctrl_ts / m->solver.fixed_step - 1e-9);
+    d->h_fixed = m->ctrl_ts / k;
+  }
+  d->sd_jac_ok = false;
+  d->sd_gh = NAN;
+  d->sd_tprev = 0.0;
   d->t = 0.0;
   d->next_k = 0;
   d->next_break = 0;
@@ -373,7 +412,9 @@ static ddh_status deliver(ddh_data *d, double t_upto, ddh_error *err) {
     if (ts > t_upto * (1 + 1e-12) + 1e-12 || ts > d->t_end * (1 + 1e-12)) {
       break;
     }
-    if (ts < d->t) {
+    if (ts < d->t && d->sdirk) {
+      ddh_sdirk_interp(d, ts, d->xs);
+    } else if (ts < d->t) {
       /* within the last step: CVODE's interpolating polynomial */
       if (CVodeGetDky(d->cv, ts, 0, d->ytmp) != CV_SUCCESS) {
         return ddh_fail(err, DDH_ERR_SOLVER, "interpolation failed at t = %g s: %s", ts,
@@ -404,14 +445,43 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
   /* a target within rounding of the current time (k * dt against a breakpoint) is reached */
   const double eps = 1e-12 * (fabs(t) > 1.0 ? fabs(t) : 1.0);
   while (!st && d->t < t - eps) {
+    double tstop = t;
+    if (m->has_ctrl) {
+      /* the controller samples on its grid; its outputs are held in between */
+      double tk = (double)d->ctrl_k * m->ctrl_ts;
+      if (tk <= d->t + eps) {
+        if (ddh_ctrl_sample(m, d, d->t)) {
+          return ddh_fail(err, DDH_ERR_SOLVER, "%s: controller sample failed at t = %g s",
+                          m->path, d->t);
+        }
+        tk = (double)d->ctrl_k * m->ctrl_ts;
+      }
+      tstop = tk < t ? tk : t;
+    }
     while (d->next_break < m->nbreaks && m->breaks[d->next_break] <= d->t) {
       d->next_break++;
     }
-    double tstop = t;
     bool at_break = false;
     if (d->next_break < m->nbreaks && m->breaks[d->next_break] <= tstop) {
       tstop = m->breaks[d->next_break];
       at_break = true;
+    }
+    if (d->sdirk) {
+      double t_prev = d->t;
+      double h = tstop - d->t < d->h_fixed * (1 + 1e-9) ? tstop - d->t : d->h_fixed;
+      st = ddh_sdirk_step(d, h, err);
+      if (st) {
+        return st;
+      }
+      if (fabs(d->t - tstop) < 1e-12 * (fabs(tstop) > 1 ? fabs(tstop) : 1)) {
+        d->t = tstop; /* land exactly on sample, break and output times */
+      }
+      track(d, t_prev, d->t);
+      st = deliver(d, d->t, err);
+      if (at_break && d->t >= tstop) {
+        d->next_break++;
+      }
+      continue;
     }
     CVodeSetStopTime(d->cv, tstop);
     double tret = d->t;
@@ -473,6 +543,10 @@ ddh_status ddh_set_input(const ddh_model *m, ddh_data *d, const char *key, doubl
     return DDH_ERR_KEY;
   }
   int ci = ddh_model_component_index(m, name);
+  if (ci >= 0 && m->comp[ci].type == &ddh_type_holding_valve && strcmp(k, "command") == 0) {
+    d->w.in_cmd[ci] = value;
+    return DDH_OK;
+  }
   if (ci < 0 || m->comp[ci].type != &ddh_type_pmsm) {
     return DDH_ERR_KEY;
   }

@@ -1,0 +1,240 @@
+/* sdirk.c - the fixed-step implicit integrator: two-stage, L-stable, stiffly accurate
+ * SDIRK of order 2 (Alexander 1977), gamma = 1 - 1/sqrt(2):
+ *   Y1 = x + h g f(t + g h, Y1)
+ *   x' = Y2 = x + h ((1 - g) F1 + g f(t + h, Y2)),   F1 = (Y1 - x)/(g h)
+ * Each stage is solved by a modified Newton iteration on (I - g h J) dY = -G(Y), with a
+ * finite-difference Jacobian J that is kept while the iteration converges and renewed
+ * when it does not; the LU factors (partial pivoting) are renewed when h or J change.
+ * A stage that does not converge, or a state outside the fluid model's domain, halves
+ * the step (up to 2^-12 of it) for this step only. The energy ledger is integrated with
+ * the method's own weights, so that it is consistent with the states.
+ * Why a fixed step: with the drive's controller in the loop the plant gets a new torque
+ * reference every sample (4 kHz), and a variable-order multistep method restarts its
+ * step-size history at each of those steps (about twenty steps a sample); a one-step
+ * method at the sample rate needs one. It is also what a real-time target runs. */
+#include "sim/data.h"
+
+#include <string.h>
+
+#define GAMMA 0.29289321881345247560 /* 1 - 1/sqrt(2) */
+#define NEWTON_MAX 7
+#define JAC_AGE_MAX 200 /* steps before the Jacobian is renewed even if it converges */
+
+static int rhs(ddh_data *d, double t, const double *x, double *f, double *q) {
+  d->w.qd = q ? q : d->qds;
+  int r = ddh_rhs_eval(d->m, &d->w, t, x, f);
+  d->w.qd = d->qds;
+  d->acc.rhs_evals++;
+  return r;
+}
+
+/* J = df/dx at (t, x) by forward differences; f0 = f(t, x) */
+static int jacobian(ddh_data *d, double t, const double *x, const double *f0) {
+  const int n = d->m->nx;
+  double *xp = d->sd_tmp, *fp = d->sd_g;
+  memcpy(xp, x, (size_t)n * sizeof *xp);
+  for (int j = 0; j < n; j++) {
+    double s = fabs(x[j]) > d->m->xnom[j] ? fabs(x[j]) : d->m->xnom[j];
+    double dx = 1.5e-8 * s;
+    xp[j] = x[j] + dx;
+    if (rhs(d, t, xp, fp, NULL)) {
+      return 1;
+    }
+    for (int i = 0; i < n; i++) {
+      d->sd_J[i * n + j] = (fp[i] - f0[i]) / dx;
+    }
+    xp[j] = x[j];
+  }
+  d->acc.jac_evals++;
+  d->sd_jac_age = 0;
+  return 0;
+}
+
+/* LU of M = I - gh J in place, partial pivoting; 1 if singular */
+static int factor(ddh_data *d, double gh) {
+  const int n = d->m->nx;
+  double *a = d->sd_LU;
+  for (int i = 0; i < n * n; i++) {
+    a[i] = -gh * d->sd_J[i];
+  }
+  for (int i = 0; i < n; i++) {
+    a[i * n + i] += 1.0;
+  }
+  for (int k = 0; k < n; k++) {
+    int p = k;
+    for (int i = k + 1; i < n; i++) {
+      if (fabs(a[i * n + k]) > fabs(a[p * n + k])) {
+        p = i;
+      }
+    }
+    d->sd_piv[k] = p;
+    if (a[p * n + k] == 0.0) {
+      return 1;
+    }
+    if (p != k) {
+      for (int j = 0; j < n; j++) {
+        double t = a[k * n + j];
+        a[k * n + j] = a[p * n + j];
+        a[p * n + j] = t;
+      }
+    }
+    double inv = 1.0 / a[k * n + k];
+    for (int i = k + 1; i < n; i++) {
+      double l = a[i * n + k] * inv;
+      a[i * n + k] = l;
+      for (int j = k + 1; j < n; j++) {
+        a[i * n + j] -= l * a[k * n + j];
+      }
+    }
+  }
+  d->sd_gh = gh;
+  return 0;
+}
+
+static void solve(ddh_data *d, double *b) {
+  const int n = d->m->nx;
+  const double *a = d->sd_LU;
+  for (int k = 0; k < n; k++) {
+    int p = d->sd_piv[k];
+    if (p != k) {
+      double t = b[k];
+      b[k] = b[p];
+      b[p] = t;
+    }
+    for (int i = k + 1; i < n; i++) {
+      b[i] -= a[i * n + k] * b[k];
+    }
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double s = b[i];
+    for (int j = i + 1; j < n; j++) {
+      s -= a[i * n + j] * b[j];
+    }
+    b[i] = s / a[i * n + i];
+  }
+}
+
+/* Solve Y = base + gh f(t, Y) from the guess in Y; f and q at the solution on return.
+ * 0: converged, 1: no convergence, 2: outside the domain. */
+static int stage(ddh_data *d, double t, double gh, const double *base, double *Y, double *f,
+                 double *q) {
+  const int n = d->m->nx;
+  double *g = d->sd_g;
+  double prev = 0.0;
+  for (int it = 0; it < NEWTON_MAX; it++) {
+    if (rhs(d, t, Y, f, q)) {
+      return 2;
+    }
+    for (int i = 0; i < n; i++) {
+      g[i] = base[i] + gh * f[i] - Y[i];
+    }
+    solve(d, g);
+    double nrm = 0.0;
+    for (int i = 0; i < n; i++) {
+      Y[i] += g[i];
+      double wt = d->rtol * fabs(Y[i]) + d->rtol * d->m->xnom[i];
+      double r = g[i] / wt;
+      nrm += r * r;
+    }
+    nrm = sqrt(nrm / (n > 0 ? n : 1));
+    if (!isfinite(nrm) || (it > 0 && nrm > 2.0 * prev && nrm > 1.0)) {
+      return 1;
+    }
+    if (nrm < 0.05) {
+      return rhs(d, t, Y, f, q) ? 2 : 0;
+    }
+    prev = nrm;
+  }
+  return 1;
+}
+
+/* one step of size h from (d->t, d->x): 0 ok, else failed (state untouched) */
+static int try_step(ddh_data *d, double h) {
+  const ddh_model *m = d->m;
+  const int n = m->nx, nq = m->nq;
+  double *x = d->x, *y1 = d->sd_y1, *f1 = d->sd_f1, *y2 = d->sd_y2, *f2 = d->sd_f2;
+  double *base = d->sd_base, *q1 = d->sd_q1, *q2 = d->qmid;
+  double gh = GAMMA * h;
+  if (gh != d->sd_gh && factor(d, gh)) {
+    return 1;
+  }
+  memcpy(y1, x, (size_t)n * sizeof *x);
+  int r = stage(d, d->t + gh, gh, x, y1, f1, q1);
+  if (r) {
+    return r;
+  }
+  for (int i = 0; i < n; i++) {
+    f1[i] = (y1[i] - x[i]) / gh; /* stiffly accurate: the stage's own derivative */
+    base[i] = x[i] + h * (1.0 - GAMMA) * f1[i];
+    y2[i] = y1[i] + h * (1.0 - GAMMA) * f1[i];
+  }
+  r = stage(d, d->t + h, gh, base, y2, f2, q2);
+  if (r) {
+    return r;
+  }
+  for (int i = 0; i < nq; i++) {
+    d->xq[i] += h * ((1.0 - GAMMA) * q1[i] + GAMMA * q2[i]);
+  }
+  memcpy(d->sd_xprev, x, (size_t)n * sizeof *x);
+  memcpy(x, y2, (size_t)n * sizeof *x);
+  d->sd_tprev = d->t;
+  d->t += h;
+  d->acc.steps++;
+  d->sd_jac_age++;
+  return 0;
+}
+
+ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
+  const ddh_model *m = d->m;
+  if (m->nx == 0) {
+    d->sd_tprev = d->t;
+    d->t += h;
+    d->acc.steps++;
+    return DDH_OK;
+  }
+  double done = 0.0;
+  double hs = h;
+  int halvings = 0;
+  while (done < h * (1.0 - 1e-12)) {
+    if (hs > h - done) {
+      hs = h - done;
+    }
+    if (!d->sd_jac_ok || d->sd_jac_age > JAC_AGE_MAX) {
+      if (rhs(d, d->t, d->x, d->sd_f2, NULL) || jacobian(d, d->t, d->x, d->sd_f2)) {
+        return ddh_fail(err, DDH_ERR_SOLVER, "%s: the state left the fluid model at t = %.6g s",
+                        m->path, d->t);
+      }
+      d->sd_jac_ok = true;
+      d->sd_gh = NAN;
+    }
+    int r = try_step(d, hs);
+    if (r == 0) {
+      done += hs;
+      continue;
+    }
+    d->acc.nonlin_fails++;
+    if (d->sd_jac_age > 0) {
+      d->sd_jac_ok = false; /* first renew the Jacobian at this step */
+      continue;
+    }
+    if (++halvings > 12) {
+      return ddh_fail(err, DDH_ERR_SOLVER,
+                      "%s: the fixed-step integrator did not converge at t = %.6g s (step %g s "
+                      "halved 12 times); lower solver.fixed_step",
+                      m->path, d->t, h);
+    }
+    hs *= 0.5;
+    d->acc.err_test_fails++;
+  }
+  return DDH_OK;
+}
+
+/* state at time ts within the last step, linear between its ends */
+void ddh_sdirk_interp(const ddh_data *d, double ts, double *out) {
+  const int n = d->m->nx;
+  double span = d->t - d->sd_tprev;
+  double f = span > 0 ? (ts - d->sd_tprev) / span : 1.0;
+  for (int i = 0; i < n; i++) {
+    out[i] = d->sd_xprev[i] + f * (d->x[i] - d->sd_xprev[i]);
+  }
+}
