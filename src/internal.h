@@ -72,6 +72,10 @@ struct ddh_spec {
   ddh_units *units;
 };
 const spec_entry *ddh_spec_find(const spec_block *b, const char *key);
+/* spec_core.c, shared with the YAML reader */
+extern const char *const ddh_spec_sec_names[SEC_COUNT];
+char *ddh_spec_dupn(const char *s, size_t n);
+spec_entry *ddh_spec_block_add(spec_block *b, const char *key, int line, const char *origin);
 
 /* ---------- parameter tables ---------- */
 /* P_CHOICE: one word of the '|'-separated list in `shown`, stored as its index (int);
@@ -283,6 +287,26 @@ void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho);
 
 #include "components/components.h"
 
+/* ---------- the variables of co-simulation (src/model/vars.c) ---------- */
+enum { DDH_VAR_TIME, DDH_VAR_INPUT, DDH_VAR_OUTPUT, DDH_VAR_ENERGY, DDH_VAR_PARAM };
+#define DDH_VAR_NENERGY 9
+typedef struct ddh_var {
+  char name[2 * DDH_NAME_MAX + 24]; /* "p1.displacement", "cylinder.position" */
+  char key[2 * DDH_NAME_MAX + 24];  /* inputs: the ddh_set_input key */
+  char unit[24];                    /* SI, UDUNITS syntax ("m3/s", "N.m", "" dimensionless) */
+  const char *doc;
+  int kind;
+  int index;          /* outputs: into the output vector; energy: the total (vars.c) */
+  double start;       /* inputs and parameters */
+  double lo, hi;      /* allowed range */
+  bool lo_open, hi_open;
+} ddh_var;
+/* The variable list of a model (value reference = position). Returns the count, or -1 if
+ * out of memory; *out is malloc'd. with_ctrl: the drive's controller takes the inputs. */
+int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out);
+typedef struct ddh_energy ddh_energy;
+double ddh_var_energy(const ddh_energy *e, int k);
+
 /* force a load (mass or boom) puts on its cylinder's rod at extension x [N] (compile.c) */
 double ddh_load_force(const ddh_model *m, int load, double x);
 
@@ -367,6 +391,7 @@ struct ddh_work {
   double *qd;    /* quadrature derivatives: loss powers [W] */
   double *in_speed, *in_torque; /* per component inputs, NaN = scenario */
   double *in_cmd; /* per component command (valve opening 0..1), NaN = default */
+  double *in_force, *in_mass; /* per mass: external force [N], mass [kg]; NaN = none */
 };
 
 /* mass/volume flow Q [m^3/s] from node a to node b, by the average port density */

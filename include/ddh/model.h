@@ -6,6 +6,8 @@
 #ifndef DDH_MODEL_H
 #define DDH_MODEL_H
 
+#include <stdio.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -23,6 +25,14 @@ void ddh_spec_free(ddh_spec *spec);
 /* Override one value: "payload.mass=200kg", "p1.drain=line_b", "scenario.duration=20 s",
  * "scenario.motor_speed=[[0 s,0 rpm],[1 s,500 rpm]]". Checked fully at compile time. */
 ddh_status ddh_spec_set(ddh_spec *spec, const char *assignment, ddh_error *err);
+
+/* The spec in its flat form, every value a bare SI number: "@node NAME" and
+ * "@component NAME" lines, then one NAME.KEY=VALUE line per entry (what an FMU carries:
+ * read without YAML or a unit database). Overrides already applied are included. */
+ddh_status ddh_spec_write_flat(const ddh_spec *spec, FILE *f, ddh_error *err);
+/* Read the flat form (ddh_spec_write_flat); `name` is used in messages. */
+ddh_status ddh_spec_load_flat(const char *text, const char *name, ddh_spec **out,
+                              ddh_error *err);
 
 /* Validate and compile. The spec may be freed afterwards. */
 ddh_status ddh_model_compile(const ddh_spec *spec, ddh_model **out, ddh_error *err);

@@ -101,6 +101,15 @@ typedef struct ddh_ctrl_status {
 } ddh_ctrl_status;
 ddh_status ddh_ctrl_status_get(const ddh_model *m, const ddh_data *d, ddh_ctrl_status *s);
 
+/* --- Snapshots of a running simulation (FMU states, rollback) ---
+ * The whole mutable state of a simulation as bytes, position-independent: restore it
+ * into the same ddh_data, or another one made for the same model and reset with the same
+ * options. The multistep integrator restarts at a restored time (as at a breakpoint). */
+size_t ddh_state_size(const ddh_model *m);
+ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size_t size);
+ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, size_t size,
+                             ddh_error *err);
+
 /* --- Writers (write to a temporary file and rename: never a half-written file) --- */
 typedef struct ddh_csv ddh_csv;
 ddh_status ddh_csv_open(const ddh_model *m, const char *path, ddh_csv **out, ddh_error *err);

@@ -1,5 +1,9 @@
 /* mass.c - a payload mass. On a cylinder's rod: M = m, F_load = m g sin(angle),
- * U = m g sin(angle) x. At a boom's tip: the boom accounts for it (boom.c). */
+ * U = m g sin(angle) x. At a boom's tip: the boom accounts for it (boom.c).
+ * Inputs (co-simulation, ddh_set_input): "NAME.force" an external force against
+ * extension [N], "NAME.mass" the payload mass now [kg]. The part that differs from the
+ * parameter, (m_in - m) g sin(angle) + F_ext, acts as an external force whose work on
+ * the rod is booked as the boundary item external_work; the inertia follows m_in. */
 #include "internal.h"
 
 #define S ddh_mass
@@ -10,6 +14,9 @@ static const ddh_param params[] = {
 };
 
 static const ddh_chan chans[] = {{"height", "m", "height gained above the start"}};
+static const ddh_equant quants[] = {
+    {"external_work", EQ_BOUNDARY, "work done against an external force or extra mass"},
+};
 
 static double height(const ddh_model *m, const ddh_comp *c, const double *x) {
   const S *p = &c->u.mass;
@@ -23,13 +30,21 @@ static double height(const ddh_model *m, const ddh_comp *c, const double *x) {
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
                  ddh_work *w) {
   (void)t;
-  (void)x;
   (void)dx;
   const S *p = &c->u.mass;
   int ci = (int)(c - m->comp);
-  w->lm[ci] = p->mass;
+  double g = m->env.gravity * sin(p->angle);
+  double extra = 0.0, fext = 0.0;
+  if (w->in_mass && p->cyl >= 0) { /* the inputs act on a rod-borne mass */
+    extra = isnan(w->in_mass[ci]) ? 0.0 : w->in_mass[ci] - p->mass;
+    fext = isnan(w->in_force[ci]) ? 0.0 : w->in_force[ci];
+  }
+  w->lm[ci] = p->mass + extra;
   w->ldm[ci] = 0.0;
-  w->lf[ci] = p->mass * m->env.gravity * sin(p->angle);
+  w->lf[ci] = p->mass * g + extra * g + fext;
+  if (w->qd && c->q >= 0 && p->cyl >= 0) {
+    w->qd[c->q] = (extra * g + fext) * x[m->comp[p->cyl].x + 1];
+  }
 }
 
 static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
@@ -48,6 +63,7 @@ const ddh_ctype ddh_type_mass = {
     .summary = "payload mass on a cylinder rod (inclined) or at a boom tip",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .order = 20,
+    .nq = 1, .q = quants,
     .ny = 1, .y = chans,
     .eval = eval, .out = out, .stored = stored,
 };

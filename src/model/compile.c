@@ -859,19 +859,6 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
   return DDH_OK;
 }
 
-ddh_status ddh_model_load(const char *path, const char *const *sets, int nsets, ddh_model **out,
-                          ddh_error *err) {
-  ddh_spec *s = NULL;
-  ddh_status st = ddh_spec_load(path, &s, err);
-  for (int i = 0; !st && i < nsets; i++) {
-    st = ddh_spec_set(s, sets[i], err);
-  }
-  if (!st) {
-    st = ddh_model_compile(s, out, err);
-  }
-  ddh_spec_free(s);
-  return st;
-}
 
 /* ---------- introspection ---------- */
 int ddh_model_node_count(const ddh_model *m) { return m->nnodes; }

@@ -8,70 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const sec_names[SEC_COUNT] = {"fluid", "environment", "solver", "scenario", "controller", "faults"};
 
-static char *dupn(const char *s, size_t n) {
-  char *d = malloc(n + 1);
-  if (d) {
-    memcpy(d, s, n);
-    d[n] = 0;
-  }
-  return d;
-}
 
-static void entry_free(spec_entry *e) {
-  free(e->key);
-  free(e->text);
-  for (int i = 0; i < 2 * e->nrows; i++) {
-    free(e->cells[i]);
-  }
-  free(e->cells);
-  memset(e, 0, sizeof *e);
-}
 
-static void block_free(spec_block *b) {
-  for (int i = 0; i < b->n; i++) {
-    entry_free(&b->e[i]);
-  }
-  free(b->e);
-  free(b->name);
-  memset(b, 0, sizeof *b);
-}
 
-void ddh_spec_free(ddh_spec *s) {
-  if (!s) {
-    return;
-  }
-  for (int i = 0; i < SEC_COUNT; i++) {
-    block_free(&s->sec[i]);
-  }
-  for (int i = 0; i < s->nnodes; i++) {
-    block_free(&s->nodes[i]);
-  }
-  for (int i = 0; i < s->ncomps; i++) {
-    block_free(&s->comps[i]);
-  }
-  free(s->nodes);
-  free(s->comps);
-  for (int i = 0; i < s->norigins; i++) {
-    free(s->origins[i]);
-  }
-  free(s->origins);
-  ddh_units_free(s->units);
-  free(s->name);
-  free(s->description);
-  free(s->path);
-  free(s);
-}
 
-const spec_entry *ddh_spec_find(const spec_block *b, const char *key) {
-  for (int i = 0; i < b->n; i++) {
-    if (strcmp(b->e[i].key, key) == 0) {
-      return &b->e[i];
-    }
-  }
-  return NULL;
-}
 
 static int node_line(struct fy_node *n) {
   struct fy_token *t = fy_node_get_scalar_token(n);
@@ -85,14 +26,14 @@ static int node_line(struct fy_node *n) {
 static char *scalar_dup(struct fy_node *n) {
   size_t len = 0;
   const char *s = fy_node_get_scalar(n, &len);
-  return s ? dupn(s, len) : NULL;
+  return s ? ddh_spec_dupn(s, len) : NULL;
 }
 
 /* A key's value: a scalar, or a sequence of [time, value] pairs. */
 static ddh_status read_value(struct fy_node *v, spec_entry *e, const char *origin,
                              ddh_error *err) {
   if (!v || fy_node_get_type(v) == FYNT_SCALAR) {
-    e->text = v ? scalar_dup(v) : dupn("", 0);
+    e->text = v ? scalar_dup(v) : ddh_spec_dupn("", 0);
     return e->text ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   if (fy_node_get_type(v) != FYNT_SEQUENCE) {
@@ -130,27 +71,6 @@ static ddh_status read_value(struct fy_node *v, spec_entry *e, const char *origi
   return DDH_OK;
 }
 
-static spec_entry *block_add(spec_block *b, const char *key, int line, const char *origin) {
-  if (b->n == b->cap) {
-    int cap = b->cap ? 2 * b->cap : 8;
-    spec_entry *e = realloc(b->e, (size_t)cap * sizeof *e);
-    if (!e) {
-      return NULL;
-    }
-    b->e = e;
-    b->cap = cap;
-  }
-  spec_entry *e = &b->e[b->n];
-  memset(e, 0, sizeof *e);
-  e->key = dupn(key, strlen(key));
-  if (!e->key) {
-    return NULL;
-  }
-  e->line = line;
-  e->origin = origin;
-  b->n++;
-  return e;
-}
 
 /* Fill block b from a YAML mapping. */
 static ddh_status read_block(struct fy_node *map, spec_block *b, const char *what,
@@ -175,7 +95,7 @@ static ddh_status read_block(struct fy_node *map, spec_block *b, const char *wha
       free(key);
       return s;
     }
-    spec_entry *e = block_add(b, key, line, origin);
+    spec_entry *e = ddh_spec_block_add(b, key, line, origin);
     free(key);
     if (!e) {
       return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
@@ -272,7 +192,7 @@ static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_
   if (!s) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
-  s->path = dupn(path, strlen(path));
+  s->path = ddh_spec_dupn(path, strlen(path));
   if (!s->path) {
     ddh_spec_free(s);
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
@@ -366,7 +286,7 @@ static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_
     }
     int sec = -1;
     for (int i = 0; i < SEC_COUNT; i++) {
-      if (strcmp(key, sec_names[i]) == 0) {
+      if (strcmp(key, ddh_spec_sec_names[i]) == 0) {
         sec = i;
       }
     }
@@ -374,7 +294,7 @@ static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_
       s->sec[sec].name = key;
       s->sec[sec].line = line;
       s->sec[sec].origin = s->path;
-      st = read_block(v, &s->sec[sec], sec_names[sec], s->path, err);
+      st = read_block(v, &s->sec[sec], ddh_spec_sec_names[sec], s->path, err);
     } else if (strcmp(key, "nodes") == 0) {
       st = read_list(v, &s->nodes, &s->nnodes, &s->capnodes, "node", s->path, line, err);
       free(key);
@@ -439,117 +359,19 @@ ddh_status ddh_spec_load_string(const char *text, const char *name, ddh_spec **o
 }
 
 /* "a.b=value": set key b of section/node/component a. The value may be a YAML table. */
-ddh_status ddh_spec_set(ddh_spec *s, const char *assign, ddh_error *err) {
-  if (!s || !assign) {
-    return ddh_fail(err, DDH_ERR_ARG, "ddh_spec_set: spec and assignment are required");
-  }
-  const char *eq = strchr(assign, '=');
-  const char *dot = strchr(assign, '.');
-  if (!eq || !dot || dot > eq || dot == assign || eq == dot + 1) {
-    return ddh_fail(err, DDH_ERR_ARG,
-                    "--set %s: expected NAME.KEY=VALUE, e.g. payload.mass=200kg", assign);
-  }
-  char **no = realloc(s->origins, (size_t)(s->norigins + 1) * sizeof *no);
-  if (!no) {
-    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-  }
-  s->origins = no;
-  size_t ol = strlen(assign) + 8;
-  char *origin = malloc(ol);
-  if (!origin) {
-    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-  }
-  snprintf(origin, ol, "--set %s", assign);
-  s->origins[s->norigins++] = origin;
 
-  char owner[DDH_NAME_MAX];
-  size_t on = (size_t)(dot - assign);
-  if (on >= sizeof owner) {
-    return ddh_fail(err, DDH_ERR_KEY, "%s: name too long", origin);
+/* load + overrides + compile (here, with the YAML reader, not in compile.c, so that the
+ * FMU binary's core has no YAML) */
+ddh_status ddh_model_load(const char *path, const char *const *sets, int nsets, ddh_model **out,
+                          ddh_error *err) {
+  ddh_spec *s = NULL;
+  ddh_status st = ddh_spec_load(path, &s, err);
+  for (int i = 0; !st && i < nsets; i++) {
+    st = ddh_spec_set(s, sets[i], err);
   }
-  memcpy(owner, assign, on);
-  owner[on] = 0;
-  char key[128];
-  size_t kn = (size_t)(eq - dot - 1);
-  if (kn >= sizeof key) {
-    return ddh_fail(err, DDH_ERR_KEY, "%s: key too long", origin);
+  if (!st) {
+    st = ddh_model_compile(s, out, err);
   }
-  memcpy(key, dot + 1, kn);
-  key[kn] = 0;
-  const char *value = eq + 1;
-
-  spec_block *b = NULL;
-  for (int i = 0; i < SEC_COUNT && !b; i++) {
-    if (strcmp(owner, sec_names[i]) == 0) {
-      b = &s->sec[i];
-      if (!b->name) {
-        b->name = dupn(owner, strlen(owner));
-        b->origin = origin;
-      }
-    }
-  }
-  for (int i = 0; i < s->nnodes && !b; i++) {
-    if (strcmp(owner, s->nodes[i].name) == 0) {
-      b = &s->nodes[i];
-    }
-  }
-  for (int i = 0; i < s->ncomps && !b; i++) {
-    if (strcmp(owner, s->comps[i].name) == 0) {
-      b = &s->comps[i];
-    }
-  }
-  if (!b) {
-    return ddh_fail(err, DDH_ERR_KEY,
-                    "%s: no node, component or section named \"%s\" in %s", origin, owner,
-                    s->path);
-  }
-  /* replace an existing entry, or add one */
-  spec_entry *e = NULL;
-  for (int i = 0; i < b->n; i++) {
-    if (strcmp(b->e[i].key, key) == 0) {
-      e = &b->e[i];
-      entry_free(e);
-      e->key = dupn(key, kn);
-      if (!e->key) {
-        return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-      }
-    }
-  }
-  if (!e) {
-    e = block_add(b, key, 0, origin);
-    if (!e) {
-      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-    }
-  }
-  e->line = 0;
-  e->origin = origin;
-  while (*value == ' ') {
-    value++;
-  }
-  if (*value != '[') {
-    e->text = dupn(value, strlen(value));
-    return e->text ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-  }
-  /* a table: parse it as YAML */
-  struct fy_diag_cfg dcfg;
-  fy_diag_cfg_default(&dcfg);
-  dcfg.fp = NULL;
-  dcfg.output_fn = quiet_output;
-  struct fy_diag *diag = fy_diag_create(&dcfg);
-  if (!diag) {
-    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-  }
-  struct fy_parse_cfg cfg = {.search_path = "", .flags = FYPCF_QUIET, .diag = diag};
-  struct fy_document *doc = fy_document_build_from_string(&cfg, value, FY_NT);
-  ddh_status st;
-  if (!doc || !fy_document_root(doc)) {
-    st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: the table is not valid YAML", origin);
-  } else {
-    st = read_value(fy_document_root(doc), e, origin, err);
-  }
-  if (doc) {
-    fy_document_destroy(doc);
-  }
-  fy_diag_unref(diag);
+  ddh_spec_free(s);
   return st;
 }

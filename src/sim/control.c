@@ -498,6 +498,12 @@ int ddh_ctrl_sample(const ddh_model *m, ddh_data *d, double t) {
   in.v_dc = powered ? (ddhc_real)mo->u.pmsm.dc_voltage : (ddhc_real)0;
   if (m->table_home >= 0 && ddh_table_eval(&m->tables[m->table_home], t) > 0.5) {
     in.cmd_mode = DDHC_MODE_HOMING;
+  } else if (!isnan(d->cmd_pos)) {
+    in.cmd_mode = DDHC_MODE_POSITION;
+    in.cmd_position = (ddhc_real)d->cmd_pos;
+  } else if (!isnan(d->cmd_vel)) {
+    in.cmd_mode = DDHC_MODE_VELOCITY;
+    in.cmd_velocity = (ddhc_real)d->cmd_vel;
   } else if (m->table_pos >= 0) {
     in.cmd_mode = DDHC_MODE_POSITION;
     in.cmd_position = (ddhc_real)ddh_table_eval(&m->tables[m->table_pos], t);

@@ -62,6 +62,7 @@ struct ddh_data {
   bool sd_jac_ok;
   long sd_jac_age;      /* steps since the Jacobian was made */
   double sd_tprev;      /* start of the last step [s] */
+  double cmd_pos, cmd_vel; /* controller commands set as inputs (NaN: the scenario's) */
   double t_detect;      /* time the first fault latched [s], NaN: none */
   double x_detect;      /* true position then [m] */
 };

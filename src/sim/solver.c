@@ -85,13 +85,15 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   size_t nx = m->nx > 0 ? (size_t)m->nx : 1;
   size_t nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
   size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
-                    + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 3 * nc   /* work */
+                    + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc   /* work */
                     + 2 * nx * nx + 9 * nx + nq;                          /* sdirk */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   d->m = m;
+  d->cmd_pos = NAN;
+  d->cmd_vel = NAN;
   double *p = (double *)(d + 1);
 #define TAKE(field, n) \
   do {                 \
@@ -131,6 +133,8 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(w->in_speed, nc);
   TAKE(w->in_torque, nc);
   TAKE(w->in_cmd, nc);
+  TAKE(w->in_force, nc);
+  TAKE(w->in_mass, nc);
   TAKE(d->sd_J, nx * nx);
   TAKE(d->sd_LU, nx * nx);
   TAKE(d->sd_tmp, nx);
@@ -150,6 +154,8 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
     w->in_speed[i] = NAN;
     w->in_torque[i] = NAN;
     w->in_cmd[i] = NAN;
+    w->in_force[i] = NAN;
+    w->in_mass[i] = NAN;
   }
   ddh_status st = DDH_OK;
   if (SUNContext_Create(NULL, &d->ctx)) {
@@ -542,10 +548,34 @@ ddh_status ddh_set_input(const ddh_model *m, ddh_data *d, const char *key, doubl
   if (!ddh_split_key(key, name, &k)) {
     return DDH_ERR_KEY;
   }
+  if (strcmp(name, "controller") == 0 && m->has_ctrl) {
+    if (strcmp(k, "position") == 0) {
+      d->cmd_pos = value;
+      return DDH_OK;
+    }
+    if (strcmp(k, "velocity") == 0) {
+      d->cmd_vel = value;
+      return DDH_OK;
+    }
+    return DDH_ERR_KEY;
+  }
   int ci = ddh_model_component_index(m, name);
   if (ci >= 0 && m->comp[ci].type == &ddh_type_holding_valve && strcmp(k, "command") == 0) {
     d->w.in_cmd[ci] = value;
     return DDH_OK;
+  }
+  if (ci >= 0 && m->comp[ci].type == &ddh_type_mass && m->comp[ci].u.mass.cyl >= 0) {
+    if (strcmp(k, "force") == 0) {
+      d->w.in_force[ci] = value;
+      return DDH_OK;
+    }
+    if (strcmp(k, "mass") == 0) {
+      if (!isnan(value) && !(value > 0.0)) {
+        return DDH_ERR_RANGE;
+      }
+      d->w.in_mass[ci] = value;
+      return DDH_OK;
+    }
   }
   if (ci < 0 || m->comp[ci].type != &ddh_type_pmsm) {
     return DDH_ERR_KEY;
@@ -656,4 +686,135 @@ const char *ddh_energy_item_kind(const ddh_model *m, int i) {
 }
 double ddh_energy_item_value(const ddh_model *m, const ddh_data *d, int i) {
   return i >= 0 && i < m->nq ? d->xq[i] : NAN;
+}
+
+/* ---------- snapshots ---------- */
+#define SNAP_MAGIC 0x64646873u /* "ddhs" */
+
+typedef struct snap_head {
+  unsigned magic;
+  unsigned nx, nq, nc, nn;
+  double t;
+  long next_k, ctrl_k;
+  int next_break;
+  bool ready;
+  uint64_t rng;
+  uint32_t enc_frozen;
+  double stuck[4], t_detect, x_detect, cmd_pos, cmd_vel, mass0, sd_tprev;
+  ddh_solver_stats acc;
+  ddhc_drive drive;
+  ddhc_drive_out dout;
+} snap_head;
+
+/* the arrays, in order, with their lengths */
+static int snap_arrays(const ddh_model *m, const ddh_data *d, double **a, size_t *n) {
+  size_t nx = (size_t)m->nx, nq = (size_t)m->nq, nc = (size_t)m->ncomps, nn = (size_t)m->nnodes;
+  double *arr[] = {d->x, d->xq, d->qprev, d->e0, d->pmin, d->pmax, d->cav, d->w.in_speed,
+                   d->w.in_torque, d->w.in_cmd, d->w.in_force, d->w.in_mass, d->sd_xprev};
+  size_t len[] = {nx, nq + 1, nq, nc, nn, nn, nn, nc, nc, nc, nc, nc, nx};
+  int k = (int)(sizeof len / sizeof len[0]);
+  for (int i = 0; i < k; i++) {
+    a[i] = arr[i];
+    n[i] = len[i];
+  }
+  return k;
+}
+
+size_t ddh_state_size(const ddh_model *m) {
+  size_t nx = (size_t)m->nx, nq = (size_t)m->nq, nc = (size_t)m->ncomps, nn = (size_t)m->nnodes;
+  return sizeof(snap_head) + sizeof(double) * (2 * nx + 2 * nq + 1 + 6 * nc + 3 * nn);
+}
+
+ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size_t size) {
+  if (!m || !d || !buf || d->m != m || size != ddh_state_size(m)) {
+    return DDH_ERR_ARG;
+  }
+  snap_head h;
+  memset(&h, 0, sizeof h);
+  h.magic = SNAP_MAGIC;
+  h.nx = (unsigned)m->nx;
+  h.nq = (unsigned)m->nq;
+  h.nc = (unsigned)m->ncomps;
+  h.nn = (unsigned)m->nnodes;
+  h.t = d->t;
+  h.next_k = d->next_k;
+  h.ctrl_k = d->ctrl_k;
+  h.next_break = d->next_break;
+  h.ready = d->ready;
+  h.rng = d->rng;
+  h.enc_frozen = d->enc_frozen;
+  memcpy(h.stuck, d->stuck, sizeof h.stuck);
+  h.t_detect = d->t_detect;
+  h.x_detect = d->x_detect;
+  h.cmd_pos = d->cmd_pos;
+  h.cmd_vel = d->cmd_vel;
+  h.mass0 = d->mass0;
+  h.sd_tprev = d->sd_tprev;
+  h.acc = d->acc;
+  h.drive = d->drive;
+  h.dout = d->dout;
+  unsigned char *p = buf;
+  memcpy(p, &h, sizeof h);
+  p += sizeof h;
+  double *a[16];
+  size_t n[16];
+  int k = snap_arrays(m, d, a, n);
+  for (int i = 0; i < k; i++) {
+    memcpy(p, a[i], n[i] * sizeof(double));
+    p += n[i] * sizeof(double);
+  }
+  return DDH_OK;
+}
+
+ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, size_t size,
+                             ddh_error *err) {
+  if (!m || !d || !buf || d->m != m) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_state_restore: the data were not made for this model");
+  }
+  snap_head h;
+  if (size != ddh_state_size(m)) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_state_restore: %zu bytes, this model's states have %zu",
+                    size, ddh_state_size(m));
+  }
+  memcpy(&h, buf, sizeof h);
+  if (h.magic != SNAP_MAGIC || h.nx != (unsigned)m->nx || h.nq != (unsigned)m->nq ||
+      h.nc != (unsigned)m->ncomps || h.nn != (unsigned)m->nnodes) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_state_restore: the state is not one of this model");
+  }
+  const unsigned char *p = (const unsigned char *)buf + sizeof h;
+  double *a[16];
+  size_t n[16];
+  int k = snap_arrays(m, d, a, n);
+  for (int i = 0; i < k; i++) {
+    memcpy(a[i], p, n[i] * sizeof(double));
+    p += n[i] * sizeof(double);
+  }
+  d->t = h.t;
+  d->next_k = h.next_k;
+  d->ctrl_k = h.ctrl_k;
+  d->next_break = h.next_break;
+  d->ready = h.ready;
+  d->rng = h.rng;
+  d->enc_frozen = h.enc_frozen;
+  memcpy(d->stuck, h.stuck, sizeof h.stuck);
+  d->t_detect = h.t_detect;
+  d->x_detect = h.x_detect;
+  d->cmd_pos = h.cmd_pos;
+  d->cmd_vel = h.cmd_vel;
+  d->mass0 = h.mass0;
+  d->sd_tprev = h.sd_tprev;
+  d->acc = h.acc;
+  d->drive = h.drive;
+  d->dout = h.dout;
+  d->sd_jac_ok = false;
+  d->sd_gh = NAN;
+  if (d->ready && !d->sdirk) {
+    /* the multistep history is not part of the state: restart at the restored time (the
+     * restart zeroes CVODE's counters; acc holds the counts up to the saved time) */
+    if (CVodeReInit(d->cv, d->t, d->y) || CVodeSetStopTime(d->cv, d->t_end)) {
+      return ddh_fail(err, DDH_ERR_SOLVER, "cannot restart CVODE at t = %g s: %s", d->t,
+                      d->cverr);
+    }
+  }
+  return DDH_OK;
 }

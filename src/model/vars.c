@@ -1,0 +1,237 @@
+/* vars.c - the variables a model offers to co-simulation (FMI), in a fixed order that is
+ * its value references: 0 time; the inputs; the outputs (every output channel, then the
+ * energy ledger's totals); the parameters (every real parameter of the fluid, environment,
+ * nodes, components and controller that has a value). Built from the compiled model and
+ * the parameter tables, so that the exporter's modelDescription.xml and the FMU's binary
+ * agree by construction. */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const energy_names[] = {"electrical_in", "regenerated", "shaft", "hydraulic",
+                                           "potential_change", "stored_change", "boundary",
+                                           "losses", "residual"};
+static const char *const energy_docs[] = {
+    "energy drawn from the DC bus",       "energy returned to the DC bus",
+    "net work of the motors on their shafts", "net hydraulic work on the pistons",
+    "change of the loads' potential energy", "change of all stored energy",
+    "energy that left through tanks",      "sum of all losses",
+    "ledger residual (in - out - stored)"};
+
+double ddh_var_energy(const ddh_energy *e, int k) {
+  const double v[] = {e->electrical_in,    e->regenerated,   e->shaft,
+                      e->hydraulic,        e->potential_change, e->stored_change,
+                      e->boundary,         e->losses,        e->residual};
+  return k >= 0 && k < DDH_VAR_NENERGY ? v[k] : NAN;
+}
+
+typedef struct builder {
+  ddh_var *v;
+  int n, cap;
+} builder;
+
+static ddh_var *add(builder *b) {
+  if (b->n == b->cap) {
+    int cap = b->cap ? 2 * b->cap : 128;
+    ddh_var *nv = realloc(b->v, (size_t)cap * sizeof *nv);
+    if (!nv) {
+      return NULL;
+    }
+    b->v = nv;
+    b->cap = cap;
+  }
+  ddh_var *v = &b->v[b->n++];
+  memset(v, 0, sizeof *v);
+  v->lo = -INFINITY;
+  v->hi = INFINITY;
+  v->index = -1;
+  return v;
+}
+
+/* a channel unit column suffix ("m3_s", "Nm") as a unit ("m3/s", "N.m") */
+static void chan_unit(const char *suffix, char *out, size_t n) {
+  snprintf(out, n, "%s", strcmp(suffix, "Nm") == 0 ? "N.m" : suffix);
+  for (char *q = out; *q; q++) {
+    *q = *q == '_' ? '/' : *q;
+  }
+}
+
+static int params_of(builder *b, const ddh_model *m, const char *owner, const ddh_param *tab,
+                     int n, const void *base) {
+  for (int i = 0; i < n; i++) {
+    const ddh_param *p = &tab[i];
+    if (p->kind != P_REAL) {
+      continue;
+    }
+    double v = *(const double *)((const char *)base + p->off);
+    if (!isfinite(v)) {
+      continue; /* optional and not given: nothing to offer */
+    }
+    ddh_var *x = add(b);
+    if (!x) {
+      return -1;
+    }
+    x->kind = DDH_VAR_PARAM;
+    snprintf(x->name, sizeof x->name, "%s.%s", owner, p->name);
+    snprintf(x->unit, sizeof x->unit, "%s", p->si);
+    x->doc = p->doc;
+    x->start = v;
+    x->lo = p->lo;
+    x->hi = p->hi;
+    x->lo_open = (p->flags & PF_LOX) != 0;
+    x->hi_open = (p->flags & PF_HIX) != 0;
+  }
+  (void)m;
+  return 0;
+}
+
+int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
+  builder b = {0};
+  *out = NULL;
+  ddh_var *v = add(&b);
+  if (!v) {
+    return -1;
+  }
+  v->kind = DDH_VAR_TIME;
+  snprintf(v->name, sizeof v->name, "time");
+  snprintf(v->unit, sizeof v->unit, "s");
+  v->doc = "simulation time";
+  /* inputs */
+  if (with_ctrl) {
+    const ddh_comp *cy = &m->comp[m->ctrl.cylinder];
+    v = add(&b);
+    if (!v) {
+      goto oom;
+    }
+    v->kind = DDH_VAR_INPUT;
+    snprintf(v->name, sizeof v->name, "controller.position");
+    snprintf(v->key, sizeof v->key, "controller.position");
+    snprintf(v->unit, sizeof v->unit, "m");
+    v->doc = "cylinder position set-point of the drive (until set: the scenario's)";
+    v->start = m->table_pos >= 0 ? ddh_table_eval(&m->tables[m->table_pos], 0.0) : cy->u.cylinder.x0;
+    v->lo = 0;
+    v->hi = cy->u.cylinder.stroke;
+  } else {
+    for (int i = 0; i < m->ncomps; i++) {
+      const ddh_comp *c = &m->comp[i];
+      if (c->type != &ddh_type_pmsm) {
+        continue;
+      }
+      v = add(&b);
+      if (!v) {
+        goto oom;
+      }
+      v->kind = DDH_VAR_INPUT;
+      snprintf(v->name, sizeof v->name, "%s.speed_input", c->name);
+      snprintf(v->key, sizeof v->key, "%s.speed_ref", c->name);
+      snprintf(v->unit, sizeof v->unit, "rad/s");
+      v->doc = "motor speed reference (until set: the scenario's)";
+      v->start = c->u.pmsm.table_speed >= 0
+                     ? ddh_table_eval(&m->tables[c->u.pmsm.table_speed], 0.0)
+                     : 0.0;
+      v->lo = -c->u.pmsm.speed_max;
+      v->hi = c->u.pmsm.speed_max;
+    }
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    if (c->type != &ddh_type_mass || c->u.mass.cyl < 0) {
+      continue;
+    }
+    for (int k = 0; k < 2; k++) {
+      v = add(&b);
+      if (!v) {
+        goto oom;
+      }
+      v->kind = DDH_VAR_INPUT;
+      snprintf(v->name, sizeof v->name, "%s.%s", c->name, k ? "mass_in" : "force_in");
+      snprintf(v->key, sizeof v->key, "%s.%s", c->name, k ? "mass" : "force");
+      snprintf(v->unit, sizeof v->unit, "%s", k ? "kg" : "N");
+      v->doc = k ? "payload mass now (until set: the parameter)"
+                 : "external force on the payload, against extension";
+      v->start = k ? c->u.mass.mass : 0.0;
+      v->lo = k ? 0.0 : -1e9;
+      v->hi = k ? 1e7 : 1e9;
+      v->lo_open = k;
+    }
+  }
+  /* outputs: the channels */
+  for (int i = 0; i < m->nnodes; i++) {
+    for (int k = 0; k < 2; k++) {
+      v = add(&b);
+      if (!v) {
+        goto oom;
+      }
+      v->kind = DDH_VAR_OUTPUT;
+      snprintf(v->name, sizeof v->name, "%s.%s", m->node[i].name, k ? "oil_mass" : "p");
+      snprintf(v->unit, sizeof v->unit, "%s", k ? "kg" : "Pa");
+      v->doc = k ? "oil mass in the node with its chambers and accumulators"
+                 : "absolute pressure";
+      v->index = k ? m->nnodes + i : i;
+    }
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    for (int j = 0; j < c->type->ny; j++) {
+      v = add(&b);
+      if (!v) {
+        goto oom;
+      }
+      v->kind = DDH_VAR_OUTPUT;
+      snprintf(v->name, sizeof v->name, "%s.%s", c->name, c->type->y[j].name);
+      chan_unit(c->type->y[j].unit, v->unit, sizeof v->unit);
+      v->doc = c->type->y[j].doc;
+      v->index = c->y + j;
+    }
+  }
+  for (int j = 0; m->has_ctrl && j < ddh_ctrl_nchans; j++) {
+    v = add(&b);
+    if (!v) {
+      goto oom;
+    }
+    v->kind = DDH_VAR_OUTPUT;
+    snprintf(v->name, sizeof v->name, "controller.%s", ddh_ctrl_chans[j].name);
+    chan_unit(ddh_ctrl_chans[j].unit, v->unit, sizeof v->unit);
+    v->doc = ddh_ctrl_chans[j].doc;
+    v->index = m->yctrl + j;
+  }
+  for (int k = 0; k < DDH_VAR_NENERGY; k++) {
+    v = add(&b);
+    if (!v) {
+      goto oom;
+    }
+    v->kind = DDH_VAR_ENERGY;
+    snprintf(v->name, sizeof v->name, "energy.%s", energy_names[k]);
+    snprintf(v->unit, sizeof v->unit, "J");
+    v->doc = energy_docs[k];
+    v->index = k;
+  }
+  /* parameters */
+  if (params_of(&b, m, "fluid", ddh_fluid_params, ddh_fluid_nparams, &m->fluid) ||
+      params_of(&b, m, "environment", ddh_env_params, ddh_env_nparams, &m->env)) {
+    goto oom;
+  }
+  for (int i = 0; i < m->nnodes; i++) {
+    if (params_of(&b, m, m->node[i].name, ddh_node_params, ddh_node_nparams, &m->node[i])) {
+      goto oom;
+    }
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    if (params_of(&b, m, c->name, c->type->par, c->type->npar, &c->u)) {
+      goto oom;
+    }
+  }
+  if (m->has_ctrl &&
+      params_of(&b, m, "controller", ddh_controller_params, ddh_controller_nparams, &m->ctrl)) {
+    goto oom;
+  }
+  *out = b.v;
+  return b.n;
+oom:
+  free(b.v);
+  return -1;
+}
