@@ -38,6 +38,7 @@ find_path(UDUNITS_INCLUDE udunits2.h PATH_SUFFIXES udunits2 REQUIRED)
 find_library(UDUNITS_LIB udunits2 REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(ZIP REQUIRED IMPORTED_TARGET libzip)
 find_path(CSV_INCLUDE csv.h REQUIRED)
 find_library(CSV_LIB csv REQUIRED)
 find_path(SUNDIALS_INCLUDE cvode/cvode.h REQUIRED)
@@ -46,19 +47,23 @@ foreach(lib sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_
   list(APPEND SUNDIALS_LIBS ${${lib}_LIB})
 endforeach()
 
-set(DDH_SOURCES
+# the simulator core: what the FMU binary carries too
+set(DDH_CORE_SOURCES
   src/util/error.c src/util/num.c
-  src/model/spec.c src/model/units.c src/model/compile.c src/model/sections.c
+  src/model/spec_core.c src/model/compile.c src/model/sections.c
+  src/model/export.c src/model/vars.c
   src/components/fluid.c src/components/node.c src/components/pmsm.c src/components/pump.c
   src/components/gearbox.c src/components/cylinder.c src/components/accumulator.c
   src/components/mass.c src/components/boom.c src/components/check_valve.c
   src/components/relief_valve.c src/components/orifice.c src/components/hose.c
   src/components/tank.c src/components/holding_valve.c
-  src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c
+  src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c)
+set(DDH_SOURCES ${DDH_CORE_SOURCES}
+  src/model/spec.c src/model/units.c
   src/io/csv.c src/io/json.c
   src/analysis/leakage.c src/analysis/energy.c src/analysis/sweep.c src/analysis/fit.c
   src/analysis/size.c src/plot/ticks.c src/plot/figure.c
-  src/io/measured.c)
+  src/io/measured.c src/io/fmu_export.c)
 
 # The drive's control program: freestanding C99, the same sources as `make ctrl-arm`
 # builds for the Cortex-M4F, linked into the library for software in the loop.
@@ -71,9 +76,12 @@ target_include_directories(ddhc PUBLIC ctrl/include)
 
 add_library(ddh_obj OBJECT ${DDH_SOURCES})
 target_include_directories(ddh_obj PUBLIC include ctrl/include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE})
-target_link_libraries(ddh_obj PUBLIC PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO)
+target_link_libraries(ddh_obj PUBLIC PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO PkgConfig::ZIP)
+# ddh fmu packages the FMU binary built here
+set_source_files_properties(src/io/fmu_export.c PROPERTIES
+  COMPILE_DEFINITIONS DDH_FMU_BINARY="$<TARGET_FILE:ddh_fmu>")
 
-set(DDH_LINK PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO ${UDUNITS_LIB} ${SUNDIALS_LIBS} ${CSV_LIB} Threads::Threads m)
+set(DDH_LINK PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO PkgConfig::ZIP ${UDUNITS_LIB} ${SUNDIALS_LIBS} ${CSV_LIB} Threads::Threads m)
 add_library(ddh_static STATIC $<TARGET_OBJECTS:ddh_obj> $<TARGET_OBJECTS:ddhc>)
 set_target_properties(ddh_static PROPERTIES OUTPUT_NAME ddh)
 target_include_directories(ddh_static PUBLIC include ctrl/include)
@@ -83,8 +91,27 @@ set_target_properties(ddh_shared PROPERTIES OUTPUT_NAME ddh VERSION ${PROJECT_VE
 target_include_directories(ddh_shared PUBLIC include)
 target_link_libraries(ddh_shared PRIVATE ${DDH_LINK})
 
+# The FMU binary (docs/fmu.md): the core, SI-only units, the FMI 3.0 and 2.0 entry points.
+# libfyaml and SUNDIALS are linked statically (Debian's archives are position-independent)
+# and hidden, so that the FMU needs nothing beyond libc and libm on the importer's machine.
+foreach(lib fyaml sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense)
+  find_library(${lib}_STATIC lib${lib}.a REQUIRED)
+  list(APPEND FMU_STATIC_LIBS ${${lib}_STATIC})
+endforeach()
+add_library(ddh_fmu SHARED ${DDH_CORE_SOURCES} src/model/units_si.c fmu/instance.c fmu/fmi3.c
+  fmu/fmi2.c $<TARGET_OBJECTS:ddhc>)
+set_target_properties(ddh_fmu PROPERTIES OUTPUT_NAME ddh-fmu C_VISIBILITY_PRESET hidden)
+target_include_directories(ddh_fmu PRIVATE include ctrl/include src fmu ${SUNDIALS_INCLUDE})
+target_include_directories(ddh_fmu PRIVATE $<TARGET_PROPERTY:PkgConfig::FYAML,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(ddh_fmu PRIVATE ${FMU_STATIC_LIBS} m)
+target_link_options(ddh_fmu PRIVATE -Wl,--exclude-libs,ALL -Wl,-z,defs
+  -Wl,--version-script=${PROJECT_SOURCE_DIR}/fmu/exports.map)
+set_target_properties(ddh_fmu PROPERTIES LINK_DEPENDS ${PROJECT_SOURCE_DIR}/fmu/exports.map)
+
 add_executable(ddh cli/main.c cli/common.c cli/simulate.c cli/check.c cli/params.c cli/leakage.c
-  cli/energy.c cli/sweep.c cli/fit.c cli/size.c cli/plot.c cli/figures.c cli/report.c)
+  cli/energy.c cli/sweep.c cli/fit.c cli/size.c cli/plot.c cli/figures.c cli/report.c
+  cli/fmu.c)
+add_dependencies(ddh ddh_fmu)
 target_link_libraries(ddh PRIVATE ddh_static Threads::Threads)
 target_compile_definitions(ddh PRIVATE DDH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 if(DDH_MPI)

@@ -14,7 +14,7 @@ function(ddh_test name)
 endfunction()
 
 foreach(t test_units test_components test_physics test_paper test_badinput test_cli test_alloc
-    test_leakage test_energy test_sweep test_fit test_size test_plot test_ctrl test_control)
+    test_leakage test_energy test_sweep test_fit test_size test_plot test_ctrl test_control test_fmu)
   ddh_test(${t})
 endforeach()
 # the MPI sweep test runs only where ddh was built with MPI
@@ -23,3 +23,10 @@ if(DDH_MPIEXEC)
 endif()
 # count libddh's allocations while a run advances
 target_link_options(test_alloc PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+# the FMU harness: unzips with libzip, parses modelDescription.xml with expat, dlopens
+find_library(EXPAT_LIB expat REQUIRED)
+target_link_libraries(test_fmu PRIVATE ${EXPAT_LIB} ${CMAKE_DL_LIBS})
+add_dependencies(test_fmu ddh_fmu)
+if(DDH_SANITIZE)
+  target_compile_definitions(test_fmu PRIVATE DDH_SANITIZED=1)
+endif()

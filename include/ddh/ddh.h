@@ -57,5 +57,6 @@ const char *ddh_version(void);
 #include "ddh/sim.h"
 #include "ddh/analysis.h"
 #include "ddh/plot.h"
+#include "ddh/fmu.h"
 
 #endif
