@@ -75,6 +75,18 @@ static void position_cycle(void **state) {
          "residual %.2g of input; drain (line A) peak %.4f MPa gauge, %.2f s above 0.3 MPa\n",
          1e3 * rms, 1e3 * emax, e.regenerated, e.electrical_in, e.residual / e.electrical_in,
          pa * 1e-6, above);
+  /* under the paper's assumptions (ideal pumps) the Case I leakage line stays below its
+   * continuous limit; with realistic leakage the closed circuit's oil drifts into line A */
+  tu_run ideal;
+  const char *isets[] = {"p1.volumetric_efficiency=1", "p2.volumetric_efficiency=1", NULL};
+  ddh_run_opts io = {.every = 1e-2};
+  tu_simulate(&ideal, "prototype2-position", isets, &io, cols);
+  double pa_ideal = tu_max(&ideal, PA, 0, 14) - 101325;
+  printf("# cycle with ideal pumps (the paper's assumption): drain peak %.4f MPa gauge, no "
+         "fault: %d\n", pa_ideal * 1e-6, status_of(&ideal).fault == 0);
+  assert_true(pa_ideal < 0.3e6);
+  assert_int_equal(status_of(&ideal).fault, 0);
+  tu_free(&ideal);
   assert_true(rms <= 2e-3);
   assert_true(e.regenerated > 0);
   assert_true(fabs(e.residual) < 5e-3 * e.electrical_in);
@@ -119,8 +131,9 @@ static void sensorless_ten_cycles(void **state) {
     double t = k * T + 10.39;
     double err = tu_at(&r, XSL, t) - tu_at(&r, X, t);
     double homed = tu_at(&r, XSL, k * T + 12.95) - tu_at(&r, X, k * T + 12.95);
-    printf("#   cycle %d: estimate - true before homing %+.3f mm, after %+.3f mm\n", k + 1,
-           1e3 * err, 1e3 * homed);
+    printf("#   cycle %d: estimate - true before homing %+.3f mm, after %+.3f mm; line A "
+           "%.4f MPa gauge\n",
+           k + 1, 1e3 * err, 1e3 * homed, 1e-6 * (tu_at(&r, PA, t) - 101325));
     worst = fmax(worst, fabs(err));
     worst_raw = fmax(worst_raw, fabs(homed));
   }
