@@ -183,8 +183,47 @@ static void faults(void **state) {
   one_fault("accumulator B gas loss", "prototype2-position", "acc_b.gas_loss_at=3s", 3.0, 4, 1.0);
 }
 
+/* settings the controller refuses: each with a message naming the key and the reason */
+static void bad_settings(void **state) {
+  (void)state;
+  static const struct {
+    const char *set[3];
+    const char *expect;
+  } cases[] = {
+      {{"controller.feedback=wire", "controller.wire_encoder=no"}, "needs a wire encoder"},
+      {{"controller.speed_rate=3500Hz"}, "must be 1 to 100 times position_rate"},
+      {{"faults.stuck_sensor=tank"}, "is not one of cap|rod|low|drain"},
+      {{"controller.profile=bezier"}, "is not one of s_curve|trapezoid"},
+      {{"scenario.motor_speed=[[0 s, 0 rpm], [1 s, 10 rpm]]"}, "has a speed or torque table"},
+      {{"controller.max_jerk=0.1m/s3"}, "longer than the S-curve filter"},
+      {{"controller.holding_valve=p1"}, "is a pump, not a holding_valve"},
+      {{"controller.stroke_max=500mm"}, "must lie in [0, 0.4 m]"},
+      {{"controller.max_velocity=-1m/s"}, "max_velocity"},
+      {{"controller.speed_observer_bandwidth=1000Hz"}, "too high for speed_rate"},
+      {{"scenario.velocity=[[0 s, 0 m/s]]"}, "position or velocity commands, not both"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    int n = 0;
+    while (n < 3 && cases[i].set[n]) {
+      n++;
+    }
+    ddh_error err = {0};
+    ddh_model *m = NULL;
+    ddh_status st = ddh_model_load(tu_model("prototype2-position"), cases[i].set, n, &m, &err);
+    if (st == DDH_OK) {
+      fail_msg("%s was accepted", cases[i].set[0]);
+    }
+    assert_null(m);
+    if (!strstr(err.msg, cases[i].expect)) {
+      fail_msg("%s: message \"%s\" lacks \"%s\"", cases[i].set[0], err.msg, cases[i].expect);
+    }
+    print_message("%-45s -> %s\n", cases[i].set[0], err.msg);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(bad_settings),
       cmocka_unit_test(position_step),
       cmocka_unit_test(position_cycle),
       cmocka_unit_test(sensorless_ten_cycles),
