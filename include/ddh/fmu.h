@@ -23,7 +23,8 @@ typedef struct ddh_fmu_opts {
  * file, then renamed). The model identifier is out_path's base name made a C name. */
 ddh_status ddh_fmu_export(const char *model_path, const char *const *sets, int nsets,
                           const char *out_path, const ddh_fmu_opts *opts, ddh_error *err);
-/* The variables the FMU of a compiled model offers, as a Markdown table. */
+/* The variables the FMU of a compiled model offers, as a Markdown table (with the
+ * controller's inputs if with_controller or if the model runs the controller). */
 ddh_status ddh_fmu_variables_markdown(const ddh_model *m, bool with_controller, FILE *f);
 /* modelDescription.xml of a compiled model (what ddh_fmu_export writes). */
 ddh_status ddh_fmu_model_description(const ddh_model *m, const char *identifier,

@@ -306,6 +306,7 @@ ddh_status ddh_fmu_model_description(const ddh_model *m, const char *identifier,
 }
 
 ddh_status ddh_fmu_variables_markdown(const ddh_model *m, bool with_ctrl, FILE *f) {
+  with_ctrl = with_ctrl || m->has_ctrl; /* such a model is exported with its controller */
   ddh_var *v = NULL;
   int n = ddh_vars_build(m, with_ctrl, &v);
   if (n < 0) {
