@@ -221,8 +221,37 @@ static void bad_settings(void **state) {
   }
 }
 
+/* the fixed-step integrator against CVODE on the speed-controlled prototype2 cycle */
+static void sdirk_matches_cvode(void **state) {
+  (void)state;
+  const char *pc[] = {"cylinder.position_m", "line_a.p_Pa", "line_b.p_Pa", "line_c.p_Pa", NULL};
+  const char *sets[] = {"solver.method=sdirk", NULL};
+  tu_run a, b;
+  ddh_run_opts o = {.every = 1e-3};
+  tu_simulate(&a, "prototype2", NULL, &o, pc);
+  tu_simulate(&b, "prototype2", sets, &o, pc);
+  double ex = fabs(b.y[0][b.n - 1] - a.y[0][a.n - 1]) / a.y[0][a.n - 1], ep = 0;
+  for (int k = 1; k <= 3; k++) {
+    ep = fmax(ep, fabs(tu_max(&b, k, 0, 14) - tu_max(&a, k, 0, 14)) / tu_max(&a, k, 0, 14));
+  }
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(b.m, b.d, &e), DDH_OK);
+  double m0 = ddh_oil_mass(b.m, b.d);
+  ddh_reset(b.m, b.d, NULL, NULL);
+  double drift = fabs(m0 - ddh_oil_mass(b.m, b.d)) / m0;
+  printf("# SDIRK (62.5 us) vs CVODE on prototype2: final position %.1e, peak pressures %.1e "
+         "relative; its energy residual %.1e of the input, oil mass drift %.1e\n",
+         ex, ep, fabs(e.residual) / e.electrical_in, drift);
+  assert_true(ex < 1e-5 && ep < 1e-4);
+  assert_true(fabs(e.residual) < 1e-6 * e.electrical_in);
+  assert_true(drift < 1e-10); /* one-step methods keep linear invariants */
+  tu_free(&a);
+  tu_free(&b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(sdirk_matches_cvode),
       cmocka_unit_test(bad_settings),
       cmocka_unit_test(position_step),
       cmocka_unit_test(position_cycle),

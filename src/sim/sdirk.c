@@ -186,7 +186,13 @@ static int try_step(ddh_data *d, double h) {
 
 ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
   const ddh_model *m = d->m;
-  if (m->nx == 0) {
+  if (m->nx == 0) { /* every node held by a tank: only the ledger moves (trapezoid) */
+    if (rhs(d, d->t, d->x, d->sd_f2, d->sd_q1) || rhs(d, d->t + h, d->x, d->sd_f2, d->qmid)) {
+      return ddh_fail(err, DDH_ERR_SOLVER, "%s: evaluation failed at t = %.6g s", m->path, d->t);
+    }
+    for (int i = 0; i < m->nq; i++) {
+      d->xq[i] += 0.5 * h * (d->sd_q1[i] + d->qmid[i]);
+    }
     d->sd_tprev = d->t;
     d->t += h;
     d->acc.steps++;
