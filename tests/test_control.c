@@ -249,8 +249,46 @@ static void sdirk_matches_cvode(void **state) {
   tu_free(&b);
 }
 
+/* pQ: a cap-pressure limit just above what 200 kg needs governs the lift, bumpless */
+static void pq_limit(void **state) {
+  (void)state;
+  const char *sets[] = {"payload.mass=200kg", "controller.cap_pressure_limit=1.35MPa", NULL};
+  const char *pc[] = {"line_c.p_Pa", "controller.mode_1", "controller.speed_ref_rad_s",
+                      "cylinder.position_m", "controller.fault_1", NULL};
+  tu_run r;
+  ddh_run_opts o = {.every = 1e-3};
+  tu_simulate(&r, "prototype2-position", sets, &o, pc);
+  double pmax = 0, psum = 0, jump = 0;
+  int n3 = 0, nlift = 0;
+  for (int i = 0; i < r.n; i++) {
+    double pg = r.y[0][i] - 101325;
+    if (r.t[i] > 1.0 && r.t[i] < 7.0) {
+      pmax = fmax(pmax, pg);
+      psum += pg;
+      nlift++;
+    }
+    n3 += r.y[1][i] == 3;
+    if (i > 0) {
+      jump = fmax(jump, fabs(r.y[2][i] - r.y[2][i - 1]));
+    }
+  }
+  double fin = tu_at(&r, 3, 14.0);
+  printf("# pQ at 1.35 MPa with 200 kg: %.2f s pressure-limited, cap pressure while lifting "
+         "%.3f MPa mean, %.3f MPa peak; largest speed-reference change %.2f rad/s per ms; "
+         "back at %.2f mm\n",
+         n3 * 1e-3, 1e-6 * psum / nlift, 1e-6 * pmax, jump, 1e3 * fin);
+  assert_true(n3 > 500);
+  assert_true(psum / nlift <= 1.35e6);
+  assert_true(pmax <= 1.45e6);
+  assert_true(jump <= 6.0 * 1.0001); /* never more than the slew limit: no jump */
+  assert_true(tu_max(&r, 4, 0, 14) == 0);
+  assert_near(fin, 0.02, 0.5e-3);
+  tu_free(&r);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(pq_limit),
       cmocka_unit_test(sdirk_matches_cvode),
       cmocka_unit_test(bad_settings),
       cmocka_unit_test(position_step),

@@ -313,7 +313,8 @@ static void drive_pq_bumpless(void **state) {
   ddhc_drive_cfg cfg;
   ddhc_drive_defaults(&cfg);
   cfg.p_cap_limit = 2e6f;
-  cfg.following_error = 1.0f; /* the synthetic shaft does not turn */
+  cfg.following_error = 1.0f; /* the synthetic shaft does not turn: */
+  cfg.overtorque_time = 100.0f; /* neither check applies */
   ddhc_drive d;
   assert_int_equal(ddhc_drive_init(&d, &cfg), DDHC_OK);
   ddhc_drive_reset(&d, 0.02f, 0u, 1.0f);

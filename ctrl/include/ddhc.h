@@ -93,6 +93,9 @@ typedef struct ddhc_profile {
 ddhc_status ddhc_profile_init(ddhc_profile *p, const ddhc_profile_cfg *cfg);
 /* Start at rest at position x0 [m]. */
 void ddhc_profile_reset(ddhc_profile *p, ddhc_real x0);
+/* Continue from position x [m] moving at v [m/s] (the target and mode are kept): the
+ * profile resumes from where the axis is, e.g. after a pressure limit held it back. */
+void ddhc_profile_restart(ddhc_profile *p, ddhc_real x, ddhc_real v);
 void ddhc_profile_set_target(ddhc_profile *p, ddhc_real x);  /* position mode */
 void ddhc_profile_set_velocity(ddhc_profile *p, ddhc_real v); /* velocity mode */
 void ddhc_profile_step(ddhc_profile *p);
@@ -287,6 +290,7 @@ typedef struct ddhc_drive {
   ddhc_real last_p_cap, last_p_rod;
   ddhc_real i_prev, w_emf;   /* last current [A], filtered back-EMF speed [rad/s] */
   ddhc_real p_drain_f;       /* leakage-line pressure, 10 ms average [Pa] */
+  ddhc_real t_pq;            /* time since a pressure limit last governed [s] (max 1) */
   int homing_done;
   int outside_ok;       /* homed at the stop: soft limits not checked until back inside */
 } ddhc_drive;

@@ -5,9 +5,11 @@
  *   w_pos = PI(x_ref - x_fb) + w_ff          (anti-windup: own clamp and tracking)
  *   pQ: w = clamp(w_pos, w_lo, w_hi), the bounds from the pressure limiters
  *       w_hi = kp (p_cap,lim - p_cap) + I,  w_lo = -(kp (p_rod,lim - p_rod) + I)
- *   (I <= 0 integrates only beyond the limit). Both are continuous, so the change from
- *   position to pressure control and back is a min/max selection without a jump; the
- *   position PI tracks the applied speed meanwhile, so it does not wind up.
+ *   where each I tracks the applied speed while its limiter does not govern and
+ *   integrates ki e while it does (override control): a bound meets the applied speed
+ *   exactly at its limit, so the change from position to pressure control and back is a
+ *   min/max selection without a jump; the position PI tracks the applied speed meanwhile,
+ *   so it does not wind up.
  * Speed layer (every sample): w_ref slews towards w at most speed_slew, then
  *   T = PI(w_ref - w) + J dw_ref/dt, within +-torque_max.
  * Safety monitor (every sample): see ddhc_fault; a fault latches, the mode becomes SAFE:
@@ -40,8 +42,8 @@ void ddhc_drive_defaults(ddhc_drive_cfg *c) {
   c->torque_max = R(13.0);
   c->p_cap_limit = R(10e6);
   c->p_rod_limit = R(10e6);
-  c->pq_kp = R(6e-4);
-  c->pq_ki = R(6e-3);
+  c->pq_kp = R(2e-5);
+  c->pq_ki = R(4e-4);
   c->p_cap_home = R(0.15e6);
   c->profile = (ddhc_profile_cfg){R(1e-3), R(0.06), R(0.5), R(10.0), R(0.005), R(0.395),
                                   DDHC_SCURVE};
@@ -145,6 +147,7 @@ void ddhc_drive_reset(ddhc_drive *d, ddhc_real x0, uint32_t enc_count, ddhc_real
   d->i_prev = R(0.0);
   d->w_emf = R(0.0);
   d->p_drain_f = R(0.0);
+  d->t_pq = R(1.0);
   d->homing_done = 0;
   d->outside_ok = 0;
   d->out = (ddhc_drive_out){0};
@@ -155,18 +158,39 @@ void ddhc_drive_reset(ddhc_drive *d, ddhc_real x0, uint32_t enc_count, ddhc_real
   d->out.brake = d->cfg.has_brake;
 }
 
-/* pressure limiter: the speed bound [rad/s] for a margin e = limit - p [Pa] */
-static ddhc_real pq_bound(const ddhc_drive *d, ddhc_real *integ, ddhc_real e) {
+/* pressure limiter (override with integrator tracking): its speed bound [rad/s] for a
+ * margin e [Pa] is kp e + I. While it does not govern, I follows the applied speed, so
+ * its bound stays the applied speed plus kp e: above it while e > 0, equal at the limit,
+ * and it takes over there without a jump; while it governs, I integrates ki e. */
+static ddhc_real pq_bound(const ddhc_drive *d, ddhc_real integ, ddhc_real e) {
   const ddhc_drive_cfg *c = &d->cfg;
-  ddhc_real b = c->pq_kp * e + *integ;
-  *integ += c->ts_speed * (ddhc_real)c->pos_divider * c->pq_ki * e;
+  return ddhc_clamp(c->pq_kp * e + integ, -c->speed_max, c->speed_max);
+}
+
+static void pq_update(const ddhc_drive *d, ddhc_real *integ, ddhc_real e, int governs,
+                      ddhc_real applied) {
+  const ddhc_drive_cfg *c = &d->cfg;
+  if (governs) {
+    *integ += c->ts_speed * (ddhc_real)c->pos_divider * c->pq_ki * e;
+  } else {
+    *integ = applied;
+  }
+  *integ = ddhc_clamp(*integ, R(-2.0) * c->speed_max, R(2.0) * c->speed_max);
+}
+
+/* homing's limiter: a band below the retracting speed (kh = 6e-4 rad/s per Pa), so that
+ * the motion slows before the cap pressure reaches homing_pressure, plus an integral that
+ * acts only beyond it; at the stop the chamber is stiff and an override would undershoot
+ * into cavitation before it could stop the motor */
+#define HOME_KP R(6e-4)
+static ddhc_real home_bound(const ddhc_drive *d, ddhc_real *integ, ddhc_real e) {
+  const ddhc_drive_cfg *c = &d->cfg;
+  ddhc_real b = HOME_KP * e + *integ;
+  *integ += c->ts_speed * (ddhc_real)c->pos_divider * R(10.0) * HOME_KP * e;
   *integ = ddhc_clamp(*integ, R(-2.0) * c->speed_max, R(0.0));
   return ddhc_clamp(b, -c->speed_max, c->speed_max);
 }
 
-/* motor speed that makes the cylinder move at v: the piston flow v A1 plus what P1's
- * leakage model loses at the present pressure difference dp, then the residual
- * volumetric efficiency eta_v (lifting: more speed; lowering: less) */
 static ddhc_real flow_ff(const ddhc_drive_cfg *c, ddhc_real v, ddhc_real dp) {
   const ddhc_estimator_cfg *e = &c->estimator;
   ddhc_real w = v * c->area / c->displacement;
@@ -259,21 +283,34 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
     d->out.v_ref = d->prof.v;
     w = ddhc_pi_step(&d->pos, d->prof.x - x_fb, flow_ff(c, d->prof.v, in->p_cap - in->p_low));
   }
-  ddhc_real hi = pq_bound(d, &d->pq_hi, c->p_cap_limit - in->p_cap);
-  ddhc_real lo = -pq_bound(d, &d->pq_lo, c->p_rod_limit - in->p_rod);
-  if (d->mode == DDHC_MODE_HOMING) {
-    lo = ddhc_max(lo, -pq_bound(d, &d->pq_home, in->p_cap - c->p_cap_home));
-  } else {
+  const ddhc_real e_hi = c->p_cap_limit - in->p_cap, e_lo = c->p_rod_limit - in->p_rod;
+  const ddhc_real e_home = in->p_cap - c->p_cap_home;
+  const int homing_now = d->mode == DDHC_MODE_HOMING;
+  ddhc_real hi = pq_bound(d, d->pq_hi, e_hi);
+  ddhc_real lo_rod = -pq_bound(d, d->pq_lo, e_lo);
+  ddhc_real lo_home = homing_now ? -home_bound(d, &d->pq_home, e_home) : -c->speed_max;
+  if (!homing_now) {
     d->pq_home = R(0.0);
   }
+  ddhc_real lo = ddhc_max(lo_rod, lo_home);
+  /* a limiter may slow or stop the motion that raises its pressure, never speed up the
+   * opposite one (that would overrun the target, e.g. when braking a lowering load) */
+  hi = ddhc_max(hi, ddhc_min(w, R(0.0)));
+  lo = ddhc_min(lo, ddhc_max(w, R(0.0)));
   if (hi < lo) {
     hi = lo = R(0.5) * (hi + lo);
   }
   ddhc_real wl = ddhc_clamp(w, lo, hi);
+  pq_update(d, &d->pq_hi, e_hi, wl == hi && hi < w, wl);
+  pq_update(d, &d->pq_lo, e_lo, wl == lo_rod && lo_rod > w, -wl);
+
   d->out.mode = d->mode;
   if (wl != w) {
     if (d->mode == DDHC_MODE_POSITION || d->mode == DDHC_MODE_VELOCITY) {
+      /* a pressure limit governs: the position PI and the profile follow the axis, so that
+       * position control resumes from where it is when the limit lets go */
       ddhc_pi_track(&d->pos, wl);
+      ddhc_profile_restart(&d->prof, x_fb, wl * c->displacement / c->area);
       d->out.mode = DDHC_MODE_PRESSURE;
     }
   }
@@ -297,8 +334,9 @@ static void monitor(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_fb) {
   if (in->p_cap > c->p_system_max || in->p_rod > c->p_system_max) {
     f |= FAULT_BIT(DDHC_FAULT_OVERPRESSURE);
   }
+  /* the cap side is meant to unload while homing into the stop and while parked there */
   if (in->p_low < c->p_low_min || in->p_rod < c->p_low_min ||
-      (d->mode != DDHC_MODE_HOMING && in->p_cap < c->p_low_min)) {
+      (d->mode != DDHC_MODE_HOMING && !d->outside_ok && in->p_cap < c->p_low_min)) {
     f |= FAULT_BIT(DDHC_FAULT_CAVITATION);
   }
   d->t_torque = RFABS(d->spd.out) >= R(0.999) * c->torque_max ? d->t_torque + ts : R(0.0);
@@ -331,7 +369,10 @@ static void monitor(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_fb) {
        d->out.x_est > c->profile.x_max + c->stroke_margin)) {
     f |= FAULT_BIT(DDHC_FAULT_STROKE_LIMIT);
   }
-  if ((d->mode == DDHC_MODE_POSITION || d->mode == DDHC_MODE_VELOCITY) &&
+  /* (not while a pressure limit governs, nor for 0.5 s after: the axis is then meant to
+   * lag its reference) */
+  d->t_pq = d->out.mode == DDHC_MODE_PRESSURE ? R(0.0) : ddhc_min(d->t_pq + ts, R(1.0));
+  if ((d->mode == DDHC_MODE_POSITION || d->mode == DDHC_MODE_VELOCITY) && d->t_pq > R(0.5) &&
       RFABS(d->out.x_ref - d->out.x_est) > c->following_error) {
     f |= FAULT_BIT(DDHC_FAULT_FOLLOWING);
   }

@@ -52,6 +52,19 @@ void ddhc_profile_reset(ddhc_profile *p, ddhc_real x0) {
   p->head = 0;
 }
 
+void ddhc_profile_restart(ddhc_profile *p, ddhc_real x, ddhc_real v) {
+  v = ddhc_clamp(v, -p->cfg.v_max, p->cfg.v_max);
+  p->xt = x;
+  p->x = x;
+  p->vt = v;
+  p->v = v;
+  p->a = R(0.0);
+  for (int i = 0; i < DDHC_PROFILE_TAPS; i++) {
+    p->vbuf[i] = v;
+  }
+  p->vsum = v * (ddhc_real)p->ntaps;
+}
+
 void ddhc_profile_set_target(ddhc_profile *p, ddhc_real x) {
   p->target = ddhc_clamp(x, p->cfg.x_min, p->cfg.x_max);
   p->velocity_mode = 0;
