@@ -69,6 +69,13 @@ static const bad cases[] = {
     {"set: unknown key", NULL, NULL, "payload.weight=5kg", "unknown key \"weight\"", 0},
     {"set: unit mismatch", NULL, NULL, "acc_b.precharge=0.4 kg", "cannot be converted", 0},
     {"set: rtol", NULL, NULL, "solver.rtol=2", "out of range", 0},
+    {"set: table cut short", NULL, NULL, "scenario.motor_speed=[[0 s, 0 rpm], [1 s",
+     "row 2 of the table must be a pair", 0},
+    {"set: text after table", NULL, NULL, "scenario.motor_speed=[[0 s, 0 rpm]] x",
+     "text after the table", 0},
+    {"set: empty table", NULL, NULL, "scenario.motor_speed=[]", "must be a pair", 0},
+    {"set: table row of three", NULL, NULL, "scenario.motor_speed=[[0 s, 0 rpm, 1]]",
+     "must be a pair", 0},
 };
 #define NCASES ((int)(sizeof cases / sizeof cases[0]))
 
