@@ -135,12 +135,20 @@ static ddh_status read_table(const char *v, spec_entry *e, const char *origin, d
         c1--;
       }
       if (c1 == c0 || *p != (k == 0 ? ',' : ']')) {
+        if (k == 1) { /* the row's first cell is not counted yet */
+          free(e->cells[2 * e->nrows]);
+          e->cells[2 * e->nrows] = NULL;
+        }
         return ddh_fail(err, DDH_ERR_SYNTAX,
                         "%s: row %d of the table must be a pair [time, value]", origin,
                         e->nrows + 1);
       }
       e->cells[2 * e->nrows + k] = ddh_spec_dupn(c0, (size_t)(c1 - c0));
       if (!e->cells[2 * e->nrows + k]) {
+        if (k == 1) {
+          free(e->cells[2 * e->nrows]);
+          e->cells[2 * e->nrows] = NULL;
+        }
         return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
       }
       if (k == 1) {
