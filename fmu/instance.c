@@ -485,6 +485,33 @@ int fmu_set_real(fmu *f, const unsigned *vr, size_t n, const double *v) {
 }
 
 /* ---------- FMU states ---------- */
+static void state_delete(fmu_state *s) {
+  if (s) {
+    s->magic = 0;
+    free(s->snap);
+    free(s->pval);
+    free(s->pset);
+    free(s);
+  }
+}
+
+/* a state of `size` snapshot bytes for f's variables; NULL (logged) if out of memory */
+static fmu_state *state_new(fmu *f, size_t size, const char *function) {
+  fmu_state *s = calloc(1, sizeof *s);
+  if (s) {
+    s->snap = malloc(size);
+    s->pval = calloc((size_t)f->nvars + 1, sizeof *s->pval);
+    s->pset = calloc((size_t)f->nvars + 1, 1);
+  }
+  if (!s || !s->snap || !s->pval || !s->pset) {
+    state_delete(s);
+    fmu_log(f, FMU_ERROR, CAT_ERROR, "%s: out of memory", function);
+    return NULL;
+  }
+  s->magic = STATE_MAGIC;
+  s->size = size;
+  return s;
+}
 int fmu_get_state(fmu *f, fmu_state **out) {
   if (!fmu_in(f, (1u << ST_INIT) | (1u << ST_STEP) | (1u << ST_TERMINATED), "getFMUState")) {
     return FMU_ERROR;
@@ -499,25 +526,8 @@ int fmu_get_state(fmu *f, fmu_state **out) {
     fmu_log(f, FMU_ERROR, CAT_ERROR, "getFMUState: the state to overwrite is not one of this FMU");
     return FMU_ERROR;
   }
-  if (!s) {
-    s = calloc(1, sizeof *s);
-    if (s) {
-      s->snap = malloc(size);
-      s->pval = calloc((size_t)f->nvars + 1, sizeof *s->pval);
-      s->pset = calloc((size_t)f->nvars + 1, 1);
-    }
-    if (!s || !s->snap || !s->pval || !s->pset) {
-      if (s) {
-        free(s->snap);
-        free(s->pval);
-        free(s->pset);
-      }
-      free(s);
-      fmu_log(f, FMU_ERROR, CAT_ERROR, "getFMUState: out of memory");
-      return FMU_ERROR;
-    }
-    s->magic = STATE_MAGIC;
-    s->size = size;
+  if (!s && !(s = state_new(f, size, "getFMUState"))) {
+    return FMU_ERROR;
   }
   ddh_state_save(f->m, f->d, s->snap, size);
   memcpy(s->pval, f->pval, (size_t)f->nvars * sizeof *f->pval);
@@ -570,11 +580,7 @@ int fmu_free_state(fmu *f, fmu_state **s) {
       fmu_log(f, FMU_ERROR, CAT_ERROR, "freeFMUState: not a state of this FMU");
       return FMU_ERROR;
     }
-    (*s)->magic = 0;
-    free((*s)->snap);
-    free((*s)->pval);
-    free((*s)->pset);
-    free(*s);
+    state_delete(*s);
     *s = NULL;
   }
   return FMU_OK;
@@ -637,20 +643,8 @@ int fmu_deserialize(fmu *f, const unsigned char *buf, size_t n, fmu_state **out)
     fmu_log(f, FMU_ERROR, CAT_ERROR, "deserializeFMUState: not a state of this FMU");
     return FMU_ERROR;
   }
-  fmu_state *s = calloc(1, sizeof *s);
-  if (s) {
-    s->snap = malloc(size);
-    s->pval = calloc((size_t)f->nvars + 1, sizeof *s->pval);
-    s->pset = calloc((size_t)f->nvars + 1, 1);
-  }
-  if (!s || !s->snap || !s->pval || !s->pset) {
-    if (s) {
-      free(s->snap);
-      free(s->pval);
-      free(s->pset);
-    }
-    free(s);
-    fmu_log(f, FMU_ERROR, CAT_ERROR, "deserializeFMUState: out of memory");
+  fmu_state *s = state_new(f, size, "deserializeFMUState");
+  if (!s) {
     return FMU_ERROR;
   }
   const unsigned char *p = buf + sizeof h;
@@ -659,8 +653,6 @@ int fmu_deserialize(fmu *f, const unsigned char *buf, size_t n, fmu_state **out)
   memcpy(s->pval, p, (size_t)f->nvars * sizeof(double));
   p += (size_t)f->nvars * sizeof(double);
   memcpy(s->pset, p, (size_t)f->nvars);
-  s->magic = STATE_MAGIC;
-  s->size = size;
   s->t = h.t;
   s->state = h.state;
   if (*out) {

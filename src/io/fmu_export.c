@@ -223,54 +223,32 @@ ddh_status ddh_fmu_model_description(const ddh_model *m, const char *identifier,
   fputs(" stepSize=\"0.001\"/>\n  <ModelVariables>\n", f);
   for (int i = 0; i < n; i++) {
     const ddh_var *x = &v[i];
-    const char *variability = x->kind == DDH_VAR_PARAM ? "fixed" : "continuous";
-    if (fmi == 3) {
-      fputs("    <Float64 name=\"", f);
-      xml_text(f, x->name);
-      fprintf(f, "\" valueReference=\"%d\" causality=\"%s\" variability=\"%s\"", i,
-              causality(x->kind), variability);
-      if (x->kind == DDH_VAR_OUTPUT || x->kind == DDH_VAR_ENERGY) {
-        fputs(" initial=\"calculated\"", f);
-      }
-      fputs(" description=\"", f);
-      xml_text(f, x->doc);
-      fputc('"', f);
-      if (declared(x->unit)) {
-        fputs(" unit=\"", f);
-        xml_text(f, x->unit);
-        fputc('"', f);
-      }
-      if (x->kind == DDH_VAR_PARAM || x->kind == DDH_VAR_INPUT) {
-        attr_num(f, "start", x->start);
-        attr_num(f, "min", x->lo);
-        attr_num(f, "max", x->hi);
-      }
-      fputs("/>\n", f);
-    } else {
-      fputs("    <ScalarVariable name=\"", f);
-      xml_text(f, x->name);
-      fprintf(f, "\" valueReference=\"%d\" causality=\"%s\" variability=\"%s\"", i,
-              causality(x->kind), variability);
-      if (x->kind == DDH_VAR_PARAM) {
-        fputs(" initial=\"exact\"", f);
-      } else if (x->kind == DDH_VAR_OUTPUT || x->kind == DDH_VAR_ENERGY) {
-        fputs(" initial=\"calculated\"", f);
-      }
-      fputs(" description=\"", f);
-      xml_text(f, x->doc);
-      fputs("\"><Real", f);
-      if (declared(x->unit)) {
-        fputs(" unit=\"", f);
-        xml_text(f, x->unit);
-        fputc('"', f);
-      }
-      if (x->kind == DDH_VAR_PARAM || x->kind == DDH_VAR_INPUT) {
-        attr_num(f, "start", x->start);
-        attr_num(f, "min", x->lo);
-        attr_num(f, "max", x->hi);
-      }
-      fputs("/></ScalarVariable>\n", f);
+    bool out = x->kind == DDH_VAR_OUTPUT || x->kind == DDH_VAR_ENERGY;
+    bool valued = x->kind == DDH_VAR_PARAM || x->kind == DDH_VAR_INPUT;
+    /* FMI 3: <Float64 name .../>; FMI 2: <ScalarVariable name ...><Real .../></ScalarVariable> */
+    fputs(fmi == 3 ? "    <Float64 name=\"" : "    <ScalarVariable name=\"", f);
+    xml_text(f, x->name);
+    fprintf(f, "\" valueReference=\"%d\" causality=\"%s\" variability=\"%s\"", i,
+            causality(x->kind), x->kind == DDH_VAR_PARAM ? "fixed" : "continuous");
+    if (out) {
+      fputs(" initial=\"calculated\"", f);
+    } else if (fmi == 2 && x->kind == DDH_VAR_PARAM) {
+      fputs(" initial=\"exact\"", f);
     }
+    fputs(" description=\"", f);
+    xml_text(f, x->doc);
+    fputs(fmi == 3 ? "\"" : "\"><Real", f);
+    if (declared(x->unit)) {
+      fputs(" unit=\"", f);
+      xml_text(f, x->unit);
+      fputc('"', f);
+    }
+    if (valued) {
+      attr_num(f, "start", x->start);
+      attr_num(f, "min", x->lo);
+      attr_num(f, "max", x->hi);
+    }
+    fputs(fmi == 3 ? "/>\n" : "/></ScalarVariable>\n", f);
   }
   fputs("  </ModelVariables>\n  <ModelStructure>\n", f);
   if (fmi == 3) {
