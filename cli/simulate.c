@@ -71,6 +71,9 @@ static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, cons
     if (cs.homings > 0) {
       printf("  sensorless: %d homings, last drift %+.2f mm\n", cs.homings, 1e3 * cs.drift);
     }
+    if (cs.balances > 0) {
+      printf("  balancing: %d times (line A back to the balance_to pressure)\n", cs.balances);
+    }
   }
   printf("  %-14s %9s %9s %9s\n", "pressure", "min", "max", "final  [MPa, absolute]");
   for (int i = 0; i < ddh_model_node_count(m); i++) {

@@ -2,9 +2,12 @@
 # "the program for the electric drive controls both the electrical and hydraulic sides").
 # The plant is prototype2.yaml's, plus a load-holding valve at the cylinder's cap port
 # (node cap), which the drive closes in its safe state: a valveless DDH pump does not
-# hold a load by itself. The drive program is ctrl/ (docs/controller.md), run at 1 kHz
-# (position) and 4 kHz (speed) with modelled sensors. Scenario: lift 20 -> 300 mm and
-# lower again, like the paper's cycle.
+# hold a load by itself, and a normally closed balance valve across P1 (bv), with which
+# the drive pumps the oil that leakage moves into line A (the Case I leakage line) back
+# to line B after a homing, so line A stays below the pumps' 0.3 MPa limit cycle after
+# cycle. The drive program is ctrl/ (docs/controller.md), run at 1 kHz (position) and
+# 4 kHz (speed) with modelled sensors. Scenario: lift 20 -> 300 mm and lower again, like
+# the paper's cycle (add scenario.homing to home and balance).
 #
 # prototype2.yaml is the seed paper's second DDH prototype (its Figure 6): a closed,
 # tankless circuit. One IndraDyn T MST130A torque motor (Table 1) turns two Bosch Rexroth
@@ -91,6 +94,13 @@ components:
     b: cap
     diameter: 8 mm
     response_time: 20 ms
+  bv:                                 # balance valve across P1 (solenoid poppet, normally
+    type: holding_valve               # closed): opened by the drive at the retracted stop
+    a: line_c                         # to pump leaked-in oil from line A back to line B
+    b: line_a
+    diameter: 6 mm
+    response_time: 20 ms
+    default_command: 0
   acc_a:                              # Parker AD100B20T9A1, Table 4
     type: accumulator
     port: line_a
@@ -108,6 +118,8 @@ components:
     mass: 150 kg
 
 controller:
+  balance_valve: bv                   # balance after each homing (docs/controller.md)
+  balance_speed: 1000 rpm
   feedback: wire                      # the prototype's wire encoder; sensorless is also run
   max_velocity: 60 mm/s               # about the paper's 1000 rpm
   max_acceleration: 0.5 m/s2

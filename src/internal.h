@@ -147,6 +147,9 @@ typedef struct ddh_scenario {
  * plant in ddh_ctrl_setup. */
 typedef struct ddh_ctrl_par {
   int motor, pump, cylinder, valve;       /* components (-1: found / none) */
+  int bvalve;                             /* balance valve (-1: none) */
+  double bal_start, bal_target;           /* gauge [Pa] */
+  double bal_speed, bal_time;             /* [rad/s], [s] */
   int cap, rod, low, drain;               /* sensor nodes (-1: found) */
   double position_rate, speed_rate;       /* [1/s] */
   double eta_v;                           /* feed-forward volumetric efficiency [-] */

@@ -95,42 +95,55 @@ static void position_cycle(void **state) {
   tu_free(&r);
 }
 
+/* A duty cycle of n lift/lower cycles of T = 14 s from t_start: lift 20 -> 300 mm at
+ * +0.2 s (4.8 s), hold, lower at +5.5 s (4.7 s), home from +10.4 s to +13.9 s (2 s
+ * into the stop, then the balancing, if the low side needs it). home_first: a homing
+ * from 0 to t_start, as at switch-on. */
+#define DUTY_T 14.0
+static void duty_cycle(char *pos, size_t npos, char *home, size_t nhome, char *dur, size_t ndur,
+                       int n, double t_start, int home_first) {
+  size_t np = 0, nh = 0;
+  np += (size_t)snprintf(pos + np, npos - np, "scenario.position=[[0 s, 20 mm]");
+  nh += (size_t)snprintf(home + nh, nhome - nh, "scenario.homing=[[0 s, %d]", home_first);
+  if (home_first) {
+    nh += (size_t)snprintf(home + nh, nhome - nh, ", [%g s, 1], [%g s, 0]", t_start - 0.001,
+                           t_start);
+  }
+  for (int k = 0; k < n; k++) {
+    double t0 = t_start + k * DUTY_T;
+    np += (size_t)snprintf(pos + np, npos - np,
+                           ", [%g s, 20 mm], [%g s, 300 mm], [%g s, 300 mm], [%g s, 20 mm]",
+                           t0 + 0.2, t0 + 0.201, t0 + 5.5, t0 + 5.501);
+    nh += (size_t)snprintf(home + nh, nhome - nh, ", [%g s, 0], [%g s, 1], [%g s, 1], [%g s, 0]",
+                           t0 + 10.4, t0 + 10.401, t0 + 13.9, t0 + 13.901);
+  }
+  snprintf(pos + np, npos - np, "]");
+  snprintf(home + nh, nhome - nh, "]");
+  snprintf(dur, ndur, "scenario.duration=%gs", t_start + n * DUTY_T);
+}
+
 /* 2. sensorless: ten lift/lower cycles at volumetric efficiency 0.9, homing each cycle */
 static void sensorless_ten_cycles(void **state) {
   (void)state;
-  char pos[4096], home[2048];
-  size_t np = 0, nh = 0;
-  np += (size_t)snprintf(pos + np, sizeof pos - np, "scenario.position=[[0 s, 20 mm]");
-  nh += (size_t)snprintf(home + nh, sizeof home - nh, "scenario.homing=[[0 s, 0]");
-  const double T = 13.0; /* lift 4.8 s, hold, lower 4.7 s, home 2 s */
-  for (int k = 0; k < 10; k++) {
-    double t0 = k * T;
-    np += (size_t)snprintf(pos + np, sizeof pos - np,
-                           ", [%g s, 20 mm], [%g s, 300 mm], [%g s, 300 mm], [%g s, 20 mm]",
-                           t0 + 0.2, t0 + 0.201, t0 + 5.5, t0 + 5.501);
-    nh += (size_t)snprintf(home + nh, sizeof home - nh,
-                           ", [%g s, 0], [%g s, 1], [%g s, 1], [%g s, 0]", t0 + 10.4,
-                           t0 + 10.401, t0 + 12.9, t0 + 12.901);
-  }
-  snprintf(pos + np, sizeof pos - np, "]");
-  snprintf(home + nh, sizeof home - nh, "]");
-  const char *sets[] = {pos, home, "scenario.duration=130s", "controller.feedback=sensorless",
-                        "p1.volumetric_efficiency=0.9", "p2.volumetric_efficiency=0.9",
-                        /* the closed circuit's oil drifts into line A with every cycle
-                         * (reported by position_cycle): do not stop the test for it */
-                        "controller.drain_limit_time=1000s", NULL};
+  char pos[4096], home[4096], dur[64];
+  const double T = DUTY_T;
+  duty_cycle(pos, sizeof pos, home, sizeof home, dur, sizeof dur, 10, 0.0, 0);
+  const char *sets[] = {pos, home, dur, "controller.feedback=sensorless",
+                        "p1.volumetric_efficiency=0.9", "p2.volumetric_efficiency=0.9", NULL};
   tu_run r;
   ddh_run_opts o = {.every = 1e-3};
   tu_simulate(&r, "prototype2-position", sets, &o, cols);
   ddh_ctrl_status s = status_of(&r);
-  printf("# sensorless, 10 cycles at eta_v 0.9: %d homings, fault: %s (at %.3f s)\n",
-         s.homings, s.fault_name, s.t_detect);
+  printf("# sensorless, 10 cycles at eta_v 0.9: %d homings, %d balancings, fault: %s (at "
+         "%.3f s), line A peak %.4f MPa gauge\n",
+         s.homings, s.balances, s.fault_name, s.t_detect,
+         1e-6 * (tu_max(&r, PA, 0, 10 * T) - 101325));
   double worst = 0, worst_raw = 0;
   for (int k = 0; k < 10; k++) {
     /* just before homing: the estimate against the truth (the drift homing removes) */
     double t = k * T + 10.39;
     double err = tu_at(&r, XSL, t) - tu_at(&r, X, t);
-    double homed = tu_at(&r, XSL, k * T + 12.95) - tu_at(&r, X, k * T + 12.95);
+    double homed = tu_at(&r, XSL, k * T + 13.95) - tu_at(&r, X, k * T + 13.95);
     printf("#   cycle %d: estimate - true before homing %+.3f mm, after %+.3f mm; line A "
            "%.4f MPa gauge\n",
            k + 1, 1e3 * err, 1e3 * homed, 1e-6 * (tu_at(&r, PA, t) - 101325));
@@ -144,6 +157,59 @@ static void sensorless_ten_cycles(void **state) {
   assert_int_equal(s.fault, 0);
   assert_true(worst <= 2e-3);
   assert_true(worst_raw <= 0.5e-3);
+  tu_free(&r);
+}
+
+/* 2b. Case I in normal operation: the leakage-line limit. The closed circuit's leakage
+ * (catalogue eta_v 0.95) moves oil into line A, the leakage line, with every cycle;
+ * balancing after each homing moves it back, so that line A stays below its continuous
+ * 0.3 MPa limit cycle after cycle. Without balancing it climbs until the monitor trips. */
+static void case1_drain_limit(void **state) {
+  (void)state;
+  char pos[4096], home[4096], dur[64];
+  const double t_start = 3.0;
+  duty_cycle(pos, sizeof pos, home, sizeof home, dur, sizeof dur, 10, t_start, 1);
+  const char *sets[] = {pos, home, dur, NULL};
+  tu_run r;
+  ddh_run_opts o = {.every = 1e-2};
+  tu_simulate(&r, "prototype2-position", sets, &o, cols);
+  ddh_ctrl_status s = status_of(&r);
+  double tend = t_start + 10 * DUTY_T, peak = tu_max(&r, PA, 0, tend) - 101325;
+  double lo = INFINITY, hi = -INFINITY, xerr = 0;
+  for (int k = 0; k < 10; k++) {
+    double t0 = t_start + k * DUTY_T;
+    double pk = tu_max(&r, PA, t0, t0 + DUTY_T) - 101325, p0 = tu_at(&r, PA, t0 + 0.19) - 101325;
+    xerr = fmax(xerr, fabs(tu_at(&r, X, t0 + 5.4) - 0.30));
+    if (k >= 2) {
+      lo = fmin(lo, p0);
+      hi = fmax(hi, p0);
+    }
+    printf("#   Case I cycle %d: line A %.4f MPa gauge at the start, peak %.4f MPa\n", k + 1,
+           1e-6 * p0, 1e-6 * pk);
+  }
+  printf("# Case I, 10 cycles at eta_v 0.95 with balancing: line A peak %.4f MPa gauge "
+         "(limit 0.3), start-of-cycle band %.4f..%.4f MPa (cycles 3-10), %d balancings, "
+         "fault: %s, worst lift error %.3f mm\n",
+         1e-6 * peak, 1e-6 * lo, 1e-6 * hi, s.balances, s.fault_name, 1e3 * xerr);
+  assert_true(peak < 0.3e6);
+  assert_int_equal(s.fault, 0);
+  assert_true(s.balances >= 5);
+  assert_true(hi - lo < 0.04e6); /* bounded: no drift from cycle to cycle */
+  assert_true(xerr < 1e-3);
+  tu_free(&r);
+
+  /* the same without balancing: line A climbs each cycle and the monitor trips */
+  duty_cycle(pos, sizeof pos, home, sizeof home, dur, sizeof dur, 4, t_start, 1);
+  const char *nsets[] = {pos, home, dur, "controller.balance_above=100MPa",
+                         "controller.balance_to=100MPa", NULL};
+  tu_simulate(&r, "prototype2-position", nsets, &o, cols);
+  s = status_of(&r);
+  printf("# Case I without balancing: line A %.4f -> %.4f MPa gauge at the start of cycles 1 "
+         "and 4; fault %s at %.1f s\n",
+         1e-6 * (tu_at(&r, PA, t_start + 0.19) - 101325),
+         1e-6 * (tu_at(&r, PA, t_start + 3 * DUTY_T + 0.19) - 101325), s.fault_name, s.t_detect);
+  assert_int_equal(s.fault, 1); /* drain_pressure */
+  assert_int_equal(s.balances, 0);
   tu_free(&r);
 }
 
@@ -196,11 +262,17 @@ static void bad_settings(void **state) {
       {{"controller.profile=bezier"}, "is not one of s_curve|trapezoid"},
       {{"scenario.motor_speed=[[0 s, 0 rpm], [1 s, 10 rpm]]"}, "has a speed or torque table"},
       {{"controller.max_jerk=0.1m/s3"}, "longer than the S-curve filter"},
-      {{"controller.holding_valve=p1"}, "is a pump, not a holding_valve"},
+      {{"controller.holding_valve=p1"}, "has type pump, not holding_valve"},
       {{"controller.stroke_max=500mm"}, "must lie in [0, 0.4 m]"},
       {{"controller.max_velocity=-1m/s"}, "max_velocity"},
       {{"controller.speed_observer_bandwidth=1000Hz"}, "too high for speed_rate"},
       {{"scenario.velocity=[[0 s, 0 m/s]]"}, "position or velocity commands, not both"},
+      {{"controller.balance_valve=acc_a"}, "has type accumulator, not holding_valve"},
+      {{"bv.b=line_b"},
+       "must join the cap line \"line_c\" and the low line \"line_a\""},
+      {{"bv.default_command=1"}, "a balance valve must be normally closed"},
+      {{"controller.balance_to=0.28MPa"}, "balance_to (280000 Pa) must be <= balance_above"},
+      {{"controller.balance_speed=5000rpm"}, "above the speed limit"},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     int n = 0;
@@ -294,6 +366,7 @@ int main(void) {
       cmocka_unit_test(position_step),
       cmocka_unit_test(position_cycle),
       cmocka_unit_test(sensorless_ten_cycles),
+      cmocka_unit_test(case1_drain_limit),
       cmocka_unit_test(faults),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

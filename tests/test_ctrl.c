@@ -340,6 +340,107 @@ static void drive_pq_bumpless(void **state) {
   assert_true(jump <= cfg.speed_slew * cfg.ts_speed * 1.0001f);
 }
 
+/* Balancing: a synthetic axis whose shaft follows the speed reference; the cylinder (x =
+ * theta D1/A1) sits on its stop at 0, where the shaft stalls unless the balance valve
+ * bypasses P1; while it is open, P2 lowers the low-side pressure by 2 kPa per radian. */
+typedef struct synth_axis {
+  double theta, p_low;
+  int balancing_seen, valve_before_mode, x_moved;
+  double w_min;
+} synth_axis;
+
+static void synth_run(ddhc_drive *d, synth_axis *a, ddhc_drive_in *in, int n) {
+  const double ts = d->cfg.ts_speed, g = d->cfg.displacement / d->cfg.area;
+  ddhc_drive_out out;
+  for (int k = 0; k < n; k++) {
+    double x = a->theta * g;
+    int open = d->out.balance_open;
+    double w = d->out.speed_ref;
+    if (x <= 0.0 && w < 0.0 && !open) {
+      w = 0.0; /* stalled against the stop */
+    }
+    a->theta += w * ts;
+    if (open && w < 0.0) {
+      a->p_low += 2e3 * w * ts;
+    }
+    double noise = (k & 1) ? 1000.0 : -1000.0;
+    in->enc_count = (uint32_t)(int64_t)floor(a->theta * 4096.0 / 6.283185307179586);
+    in->voltage = (float)(1.3 * w);
+    in->p_low = (float)(a->p_low + noise);
+    in->p_cap = open ? in->p_low : (float)(x > 0.0 ? 1.0e6 + noise : 0.15e6 + noise);
+    in->p_rod = (float)(0.8e6 - noise);
+    ddhc_drive_step(d, in, &out);
+    if (out.mode == DDHC_MODE_BALANCE) {
+      a->balancing_seen = 1;
+      a->w_min = fmin(a->w_min, out.speed_ref);
+      a->x_moved |= fabsf(out.x_sensorless - d->cfg.estimator.x_home) > 1e-6f;
+    }
+    if (out.balance_open && out.mode != DDHC_MODE_BALANCE) {
+      a->valve_before_mode = 1; /* the valve open outside balancing: never */
+    }
+  }
+}
+
+static void drive_balancing(void **state) {
+  (void)state;
+  ddhc_drive_cfg cfg;
+  ddhc_drive_defaults(&cfg);
+  cfg.has_holding_valve = 1;
+  cfg.has_balance_valve = 1;
+  cfg.following_error = 1.0f; /* the synthetic axis does not model the load */
+  ddhc_drive d;
+  assert_int_equal(ddhc_drive_init(&d, &cfg), DDHC_OK);
+  synth_axis a = {0.005 * cfg.area / cfg.displacement, 0.30e6, 0, 0, 0, 0.0};
+  ddhc_drive_reset(&d, 0.005f, (uint32_t)floor(a.theta * 4096.0 / 6.283185307179586), 1.0f);
+  ddhc_drive_in in = idle_in();
+  in.cmd_mode = DDHC_MODE_HOMING;
+  synth_run(&d, &a, &in, 4 * 4000); /* 4 s: homing, then balancing down to 0.24 MPa */
+  assert_int_equal(d.est.homed, 1);
+  assert_true(a.balancing_seen);
+  assert_int_equal(d.balances, 1);
+  assert_int_equal(d.mode, DDHC_MODE_POSITION);
+  assert_int_equal(d.out.balance_open, 0);
+  assert_int_equal(a.valve_before_mode, 0);
+  assert_int_equal(a.x_moved, 0); /* the estimate held while the shaft turned */
+  assert_true(a.w_min >= -cfg.balance_speed * 1.0001f && a.w_min < -0.5f * cfg.balance_speed);
+  assert_between(a.p_low, 0.235e6, cfg.balance_target);
+  assert_int_equal(d.out.fault, 0);
+  /* the next homing finds the low side below balance_start: no balancing */
+  in.cmd_mode = DDHC_MODE_POSITION;
+  in.cmd_position = 0.02f;
+  synth_run(&d, &a, &in, 4000);
+  a.balancing_seen = 0;
+  in.cmd_mode = DDHC_MODE_HOMING;
+  synth_run(&d, &a, &in, 4 * 4000);
+  assert_int_equal(d.est.homed, 2);
+  assert_int_equal(a.balancing_seen, 0);
+  assert_int_equal(d.balances, 1);
+  /* a move requested while balancing cuts it short: the shaft stops, the valve closes,
+   * then the move */
+  a.p_low = 0.40e6;
+  in.cmd_mode = DDHC_MODE_POSITION;
+  synth_run(&d, &a, &in, 4000);
+  in.cmd_mode = DDHC_MODE_HOMING;
+  a.balancing_seen = 0;
+  int k = 0;
+  while (!a.balancing_seen && k++ < 5 * 4000) {
+    synth_run(&d, &a, &in, 1);
+  }
+  assert_true(a.balancing_seen);
+  synth_run(&d, &a, &in, 400); /* 0.1 s of balancing */
+  assert_int_equal(d.out.balance_open, 1);
+  in.cmd_mode = DDHC_MODE_POSITION;
+  synth_run(&d, &a, &in, 4000);
+  assert_int_equal(d.balances, 2);
+  assert_int_equal(d.out.balance_open, 0);
+  assert_int_equal(a.valve_before_mode, 0);
+  assert_true(a.p_low > cfg.balance_target); /* not done */
+  assert_true(d.out.x_sensorless > 0.01f);   /* and the move went on */
+  /* settings */
+  cfg.balance_target = 0.3e6f; /* above balance_start */
+  assert_int_equal(ddhc_drive_init(&d, &cfg), DDHC_ERR_CONFIG);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(pi_step_response),
@@ -352,6 +453,7 @@ int main(void) {
       cmocka_unit_test(estimator_leakage_and_homing),
       cmocka_unit_test(drive_faults),
       cmocka_unit_test(drive_pq_bumpless),
+      cmocka_unit_test(drive_balancing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -158,6 +158,9 @@ void ddhc_estimator_reset(ddhc_estimator *s, ddhc_real x0, ddhc_real angle0);
  * position [m] or NAN when there is none. Returns 1 on the sample the stop is confirmed. */
 int ddhc_estimator_step(ddhc_estimator *s, ddhc_real angle, ddhc_real speed, ddhc_real dp,
                         int homing, ddhc_real wire);
+/* The shaft turns while the cylinder is known to stand still (balancing at the stop):
+ * take the new angle as the reference without moving the estimate. */
+void ddhc_estimator_anchor(ddhc_estimator *s, ddhc_real angle);
 
 /* ------------------------------------------------------------------ faults */
 typedef enum ddhc_fault {
@@ -188,7 +191,9 @@ typedef enum ddhc_mode {
   DDHC_MODE_VELOCITY = 2, /* velocity control of the cylinder */
   DDHC_MODE_PRESSURE = 3, /* a pressure limit governs (pQ), position loop tracking */
   DDHC_MODE_HOMING = 4,   /* slow retraction into the end stop, then re-home */
-  DDHC_MODE_SAFE = 5      /* latched fault: hold the load */
+  DDHC_MODE_SAFE = 5,     /* latched fault: hold the load */
+  DDHC_MODE_BALANCE = 6   /* homed at the stop: the balance valve bypasses P1 and P2
+                             moves oil from the low line back to the rod line */
 } ddhc_mode;
 
 typedef struct ddhc_drive_cfg {
@@ -243,6 +248,15 @@ typedef struct ddhc_drive_cfg {
   ddhc_real following_error;    /* largest position error of the position loop [m] */
   int has_holding_valve;        /* a load-holding valve that closes in the safe state */
   int has_brake;                /* a motor brake that engages in the safe state */
+  /* balancing the closed circuit: leakage moves oil into the low line (Case I: the
+   * leakage line) with every cycle. After a homing, with the load on the stop, a normally
+   * closed balance valve across P1 opens and the shaft turns in the lowering direction,
+   * so that P1 circulates and P2 pumps low line -> rod line, until p_low is back down. */
+  int has_balance_valve;        /* a balance valve is fitted */
+  ddhc_real balance_start;      /* balance after homing when p_low is above this [Pa] */
+  ddhc_real balance_target;     /* until p_low is down to this [Pa], <= balance_start */
+  ddhc_real balance_speed;      /* shaft speed while balancing [rad/s], > 0 */
+  ddhc_real balance_time;       /* longest balancing [s], > 0 */
 } ddhc_drive_cfg;
 
 /* Sensor readings and commands, one sample */
@@ -267,6 +281,7 @@ typedef struct ddhc_drive_out {
   ddhc_real x_sensorless; /* sensorless estimate [m] */
   ddhc_real speed;      /* observed shaft speed [rad/s] */
   int valve_open;       /* load-holding valve command */
+  int balance_open;     /* balance valve command (1 open) */
   int brake;            /* 1: brake engaged */
   int mode;             /* ddhc_mode */
   int fault;            /* first latched fault (ddhc_fault) */
@@ -290,6 +305,10 @@ typedef struct ddhc_drive {
   ddhc_real last_p_cap, last_p_rod;
   ddhc_real i_prev, w_emf;   /* last current [A], filtered back-EMF speed [rad/s] */
   ddhc_real p_drain_f;       /* leakage-line pressure, 10 ms average [Pa] */
+  ddhc_real p_low_f;         /* low-side pressure, 10 ms average [Pa] */
+  ddhc_real t_balance;       /* time balancing so far [s] */
+  int balances;              /* balancings done */
+  int balance_phase;         /* balancing: 0 pumping, 1 stopping the shaft, 2 valve closing */
   ddhc_real t_pq;            /* time since a pressure limit last governed [s] (max 1) */
   int homing_done;
   int outside_ok;       /* homed at the stop: soft limits not checked until back inside */

@@ -17,6 +17,12 @@
  * speed with holding torque (fitted brake engages); without a valve the position loop
  * holds the latched position if it still has a trustworthy position, else zero speed.
  * On power loss there is no torque: only a valve or brake can hold; both are commanded.
+ * Balancing (a fitted balance valve, see ddhc_drive_cfg): on the homing that confirms
+ * the stop, if p_low (10 ms average) > balance_start, the valve opens and the shaft turns
+ * at -balance_speed (homing's cap-pressure limiter still bounds it, so a valve that fails
+ * to open stalls the motor instead of cavitating the cap) until p_low <= balance_target,
+ * balance_time passes or another mode is requested; then the shaft stops, the valve
+ * closes and 0.1 s later the stop is held in position mode; the estimate is held meanwhile.
  * Back-EMF speed for the encoder plausibility check: w_emf = (u - R i - L di/dt)/kt,
  * through a 2 ms low-pass. */
 #include "ddhc_math.h"
@@ -72,6 +78,11 @@ void ddhc_drive_defaults(ddhc_drive_cfg *c) {
   c->following_error = R(0.003);
   c->has_holding_valve = 0;
   c->has_brake = 0;
+  c->has_balance_valve = 0;
+  c->balance_start = R(0.27e6);
+  c->balance_target = R(0.24e6);
+  c->balance_speed = R(52.36);
+  c->balance_time = R(5.0);
 }
 
 static int cfg_ok(const ddhc_drive_cfg *c) {
@@ -90,7 +101,9 @@ static int cfg_ok(const ddhc_drive_cfg *c) {
          ddhc_nonneg(c->inductance) && ddhc_pos(c->emf_tolerance) &&
          ddhc_nonneg(c->emf_time) && ddhc_pos(c->stuck_time) && ddhc_pos(c->stuck_speed) &&
          ddhc_nonneg(c->stroke_margin) && ddhc_nonneg(c->v_dc_min) &&
-         ddhc_pos(c->following_error);
+         ddhc_pos(c->following_error) && ddhc_nonneg(c->balance_target) &&
+         c->balance_start >= c->balance_target && ddhc_pos(c->balance_speed) &&
+         c->balance_speed <= c->speed_max && ddhc_pos(c->balance_time);
 }
 
 ddhc_status ddhc_drive_init(ddhc_drive *d, const ddhc_drive_cfg *cfg) {
@@ -147,6 +160,10 @@ void ddhc_drive_reset(ddhc_drive *d, ddhc_real x0, uint32_t enc_count, ddhc_real
   d->i_prev = R(0.0);
   d->w_emf = R(0.0);
   d->p_drain_f = R(0.0);
+  d->p_low_f = R(-1e30); /* set by the first sample */
+  d->t_balance = R(0.0);
+  d->balances = 0;
+  d->balance_phase = 0;
   d->t_pq = R(1.0);
   d->homing_done = 0;
   d->outside_ok = 0;
@@ -183,6 +200,7 @@ static void pq_update(const ddhc_drive *d, ddhc_real *integ, ddhc_real e, int go
  * acts only beyond it; at the stop the chamber is stiff and an override would undershoot
  * into cavitation before it could stop the motor */
 #define HOME_KP R(6e-4)
+#define BALANCE_SETTLE R(0.1) /* [s]: five poppet time constants */
 static ddhc_real home_bound(const ddhc_drive *d, ddhc_real *integ, ddhc_real e) {
   const ddhc_drive_cfg *c = &d->cfg;
   ddhc_real b = HOME_KP * e + *integ;
@@ -213,15 +231,37 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
   const ddhc_drive_cfg *c = &d->cfg;
   const ddhc_real tsp = c->ts_speed * (ddhc_real)c->pos_divider;
   ddhc_real angle = encoder_bad(d) ? d->est.angle + w_fb * tsp : ddhc_encoder_angle(&d->enc);
-  int homing = d->mode == DDHC_MODE_HOMING;
-  int homed = ddhc_estimator_step(&d->est, angle, w_fb, in->p_cap - in->p_low, homing,
-                                  c->feedback == 2 ? in->wire : (ddhc_real)NAN);
+  int homing = d->mode == DDHC_MODE_HOMING, homed = 0;
+  if (d->mode == DDHC_MODE_BALANCE) {
+    ddhc_estimator_anchor(&d->est, angle); /* the shaft turns, the cylinder sits on the stop */
+  } else {
+    homed = ddhc_estimator_step(&d->est, angle, w_fb, in->p_cap - in->p_low, homing,
+                                c->feedback == 2 ? in->wire : (ddhc_real)NAN);
+  }
   ddhc_real x_fb = (c->feedback == 1 && !ddhc_isnan(in->wire)) ? in->wire : d->est.x;
   d->out.x_sensorless = d->est.x;
   d->out.x_est = x_fb;
 
+  /* balancing ends (when done, or when another mode is requested): the shaft stops with
+   * the valve still open, the valve closes, and BALANCE_SETTLE later the stop is held as
+   * after a homing (a move that began while the poppet closes would push oil through it) */
+  if (d->mode == DDHC_MODE_BALANCE) {
+    if (d->balance_phase == 0 &&
+        (in->cmd_mode != DDHC_MODE_HOMING || d->p_low_f <= c->balance_target ||
+         d->t_balance >= c->balance_time)) {
+      d->balance_phase = 1;
+    }
+    if (d->balance_phase == 1 && RFABS(w_fb) < c->estimator.home_speed) {
+      d->balance_phase = 2;
+      d->t_balance = R(0.0);
+    }
+    if (d->balance_phase == 2 && d->t_balance >= BALANCE_SETTLE) {
+      d->mode = DDHC_MODE_POSITION;
+      d->balances++;
+    }
+  }
   /* mode requests */
-  if (d->mode != DDHC_MODE_SAFE) {
+  if (d->mode != DDHC_MODE_SAFE && d->mode != DDHC_MODE_BALANCE) {
     int req = in->cmd_mode;
     if (req == DDHC_MODE_OFF || (req != DDHC_MODE_POSITION && req != DDHC_MODE_VELOCITY &&
                                  req != DDHC_MODE_HOMING)) {
@@ -235,6 +275,12 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
         ddhc_profile_reset(&d->prof, x_fb);
         ddhc_pi_reset(&d->pos, R(0.0));
         d->mode = DDHC_MODE_POSITION;
+        if (c->has_balance_valve && d->p_low_f > c->balance_start) {
+          d->mode = DDHC_MODE_BALANCE;
+          d->t_balance = R(0.0);
+          d->balance_phase = 0;
+          d->pq_home = R(0.0);
+        }
       } else if (!d->homing_done) {
         d->mode = DDHC_MODE_HOMING;
       }
@@ -269,6 +315,11 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
     d->out.x_ref = x_fb;
     d->out.v_ref = -c->home_speed_ref;
     w = flow_ff(c, -c->home_speed_ref, in->p_cap - in->p_low);
+  } else if (d->mode == DDHC_MODE_BALANCE) {
+    d->out.x_ref = x_fb;
+    d->out.v_ref = R(0.0);
+    w = d->balance_phase ? R(0.0) : -c->balance_speed;
+    d->t_balance += tsp;
   } else if (d->mode == DDHC_MODE_SAFE && c->has_holding_valve) {
     d->out.x_ref = d->x_hold;
     d->out.v_ref = R(0.0);
@@ -285,7 +336,7 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
   }
   const ddhc_real e_hi = c->p_cap_limit - in->p_cap, e_lo = c->p_rod_limit - in->p_rod;
   const ddhc_real e_home = in->p_cap - c->p_cap_home;
-  const int homing_now = d->mode == DDHC_MODE_HOMING;
+  const int homing_now = d->mode == DDHC_MODE_HOMING || d->mode == DDHC_MODE_BALANCE;
   ddhc_real hi = pq_bound(d, d->pq_hi, e_hi);
   ddhc_real lo_rod = -pq_bound(d, d->pq_lo, e_lo);
   ddhc_real lo_home = homing_now ? -home_bound(d, &d->pq_home, e_home) : -c->speed_max;
@@ -413,6 +464,8 @@ void ddhc_drive_step(ddhc_drive *d, const ddhc_drive_in *in, ddhc_drive_out *out
   ddhc_real w_raw = (in->voltage - c->resistance * in->current - c->inductance * di) / c->kt;
   d->w_emf += ts / (EMF_TAU + ts) * (w_raw - d->w_emf);
   ddhc_real w_fb = encoder_bad(d) ? d->w_emf : d->enc.speed;
+  d->p_low_f = d->p_low_f < R(-1e29) ? in->p_low
+                                      : d->p_low_f + ts / (R(0.01) + ts) * (in->p_low - d->p_low_f);
   if (d->tick == 0) {
     position_layer(d, in, w_fb);
   }
@@ -440,6 +493,8 @@ void ddhc_drive_step(ddhc_drive *d, const ddhc_drive_in *in, ddhc_drive_out *out
   int hold = d->mode == DDHC_MODE_SAFE || d->mode == DDHC_MODE_OFF;
   d->out.valve_open = c->has_holding_valve ? !hold : 1;
   d->out.brake = c->has_brake && hold;
+  d->out.balance_open =
+      c->has_balance_valve && d->mode == DDHC_MODE_BALANCE && d->balance_phase < 2;
   if (d->mode == DDHC_MODE_SAFE || d->mode == DDHC_MODE_OFF) {
     d->out.mode = d->mode;
   }

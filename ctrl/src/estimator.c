@@ -35,6 +35,10 @@ void ddhc_estimator_reset(ddhc_estimator *s, ddhc_real x0, ddhc_real angle0) {
   s->homed = 0;
 }
 
+void ddhc_estimator_anchor(ddhc_estimator *s, ddhc_real angle) {
+  s->angle = angle;
+}
+
 int ddhc_estimator_step(ddhc_estimator *s, ddhc_real angle, ddhc_real speed, ddhc_real dp,
                         int homing, ddhc_real wire) {
   const ddhc_estimator_cfg *c = &s->cfg;

@@ -89,7 +89,8 @@ double ddh_energy_item_value(const ddh_model *m, const ddh_data *d, int i);
  * velocity or homing commands; see docs/controller.md) --- */
 typedef struct ddh_ctrl_status {
   int active;             /* 1 if the model runs the controller */
-  int mode;               /* ddhc_mode now: 0 off, 1 position, 2 velocity, 3 pressure, 4 homing, 5 safe */
+  int mode;               /* ddhc_mode now: 0 off, 1 position, 2 velocity, 3 pressure,
+                             4 homing, 5 safe, 6 balancing */
   int fault;              /* first latched fault (ddhc_fault), 0 none */
   const char *fault_name; /* its name, "none" */
   unsigned faults;        /* every latched fault, bit (1 << fault) */
@@ -98,6 +99,7 @@ typedef struct ddh_ctrl_status {
   int homings;            /* homings done by the sensorless estimator */
   double drift;           /* its estimate minus the stop at the last homing [m] */
   double x_sensorless;    /* its estimate now [m] */
+  int balances;           /* balancings of the closed circuit done (balance_valve) */
 } ddh_ctrl_status;
 ddh_status ddh_ctrl_status_get(const ddh_model *m, const ddh_data *d, ddh_ctrl_status *s);
 

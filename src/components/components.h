@@ -149,6 +149,7 @@ typedef struct ddh_holding_valve {
   double diameter, cd, p_trans; /* open flow area as a diameter [m], [-], [Pa] */
   double response_time;   /* first-order time constant of the poppet [s] */
   double leak;            /* closed area, fraction of the open one [-] */
+  double cmd0;            /* command while nothing commands it, 0 closed .. 1 open [-] */
   double area;            /* derived [m^2] */
 } ddh_holding_valve;
 

@@ -1,9 +1,10 @@
 /* holding_valve.c - load-holding valve at the cylinder port: a solenoid poppet, open
  * when energized, closed by its spring (so it holds the load when the drive loses power).
- *   tau ds/dt = u - s,     u: command 0 (closed) .. 1 (open), default open
+ *   tau ds/dt = u - s,     u: command 0 (closed) .. 1 (open), default default_command
  *   A(s) = A (leak + (1 - leak) smoothstep(s)),  Q = Cd A(s) sqrt(2/rho) dp/(dp^2+p_t^2)^(1/4)
  * The drive's control program commands it (closed in its safe state); ddh_set_input
- * "NAME.command" sets it from outside. */
+ * "NAME.command" sets it from outside. The same poppet across the cap-side pump, normally
+ * closed (default_command 0), is the drive's balance valve (docs/controller.md). */
 #include "internal.h"
 
 #define S ddh_holding_valve
@@ -20,6 +21,8 @@ static const ddh_param params[] = {
        "time constant of the poppet's opening and closing"),
     PR(leak, "closed_leakage", "", "", 1e-6, 0, 1, PF_HIX,
        "flow area when closed, as a fraction of the open area (a poppet seat: tiny)"),
+    PR(cmd0, "default_command", "", "", 1.0, 0, 1, 0,
+       "command while no controller or input commands it: 1 open, 0 closed"),
 };
 #undef PR
 
@@ -40,7 +43,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
 
 static void init(const ddh_model *m, const ddh_comp *c, double *x) {
   (void)m;
-  x[c->x] = 1.0;
+  x[c->x] = c->u.hvalve.cmd0;
 }
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
@@ -48,7 +51,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   (void)t;
   const S *v = &c->u.hvalve;
   double u = w->in_cmd[c - m->comp];
-  u = isnan(u) ? 1.0 : (u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u));
+  u = isnan(u) ? v->cmd0 : (u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u));
   double s = x[c->x];
   dx[c->x] = (u - s) / v->response_time;
   double open = v->leak + (1.0 - v->leak) * ddh_smoothstep(s);

@@ -150,7 +150,8 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
     kv(f, "x_detect", cs.x_detect, true);
     kv(f, "homings", cs.homings, true);
     kv(f, "drift", cs.drift, true);
-    kv(f, "x_sensorless", cs.x_sensorless, false);
+    kv(f, "x_sensorless", cs.x_sensorless, true);
+    kv(f, "balances", cs.balances, false);
   }
   fputs("},\n  \"solver\": {", f);
   kv(f, "method", d->sdirk ? 2 : 1, true);

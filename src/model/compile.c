@@ -479,7 +479,7 @@ static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
   /* an open holding valve joins its two nodes at rest: the unknown side takes the other's */
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];
-    if (c->type == &ddh_type_holding_valve) {
+    if (c->type == &ddh_type_holding_valve && c->u.hvalve.cmd0 >= 0.5) {
       ddh_node *a = &m->node[c->u.hvalve.a], *b = &m->node[c->u.hvalve.b];
       if (isnan(a->p0) && !isnan(b->p0)) {
         a->p0 = b->p0;

@@ -23,7 +23,11 @@ const ddh_param ddh_controller_params[] = {
     {"cylinder", P_COMP, offsetof(S, cylinder), "", "", NAN, 0, 0, PF_OPT | PF_PORTOPT,
      "the cylinder it positions (default: the only one)"},
     {"holding_valve", P_COMP, offsetof(S, valve), "", "", NAN, 0, 0, PF_OPT | PF_PORTOPT,
-     "load-holding valve it closes in the safe state (default: the only one, if any)"},
+     "load-holding valve it closes in the safe state (default: the only one, if any, "
+     "besides the balance valve)"},
+    {"balance_valve", P_COMP, offsetof(S, bvalve), "", "", NAN, 0, 0, PF_OPT | PF_PORTOPT,
+     "normally closed holding_valve across the cap-side pump (cap line to low line) that "
+     "balancing opens at the stop (default: none)"},
     {"cap_sensor", P_NODE, offsetof(S, cap), "", "", NAN, 0, 0, PF_OPT | PF_PORTOPT,
      "node of the cap-side pressure transducer (default: the pump's cap line)"},
     {"rod_sensor", P_NODE, offsetof(S, rod), "", "", NAN, 0, 0, PF_OPT | PF_PORTOPT,
@@ -88,6 +92,14 @@ const ddh_param ddh_controller_params[] = {
        "fused feedback: weight of the wire encoder per second"),
     PR(drain_limit, "drain_limit", "Pa", "MPa", NAN, 0, 1e8, OPT | PF_LOX,
        "leakage-line limit, continuous, gauge (default: P1's drain_limit)"),
+    PR(bal_start, "balance_above", "Pa", "MPa", NAN, 0, 1e8, OPT | PF_LOX,
+       "balance after a homing when the low side is above this, gauge (default: 0.9 "
+       "drain_limit)"),
+    PR(bal_target, "balance_to", "Pa", "MPa", NAN, 0, 1e8, OPT,
+       "balance until the low side is down to this, gauge (default: 0.8 drain_limit)"),
+    PR(bal_speed, "balance_speed", "rad/s", "rpm", 52.35987755982988, 0, 1e4, PF_LOX,
+       "shaft speed while balancing"),
+    PR(bal_time, "balance_time", "s", "s", 5.0, 0, 1e4, PF_LOX, "longest balancing"),
     PR(drain_time, "drain_limit_time", "s", "s", 5.0, 0, 1e4, 0,
        "how long the continuous leakage-line limit may be exceeded"),
     PR(drain_peak, "drain_limit_short", "Pa", "MPa", NAN, 0, 1e8, OPT | PF_LOX,
@@ -150,10 +162,12 @@ const ddh_chan ddh_ctrl_chans[] = {
     {"x_sensorless", "m", "sensorless position estimate"},
     {"speed_ref", "rad_s", "speed-loop reference"},
     {"torque_ref", "Nm", "torque reference to the converter"},
-    {"mode", "1", "mode: 0 off, 1 position, 2 velocity, 3 pressure-limited, 4 homing, 5 safe"},
+    {"mode", "1", "mode: 0 off, 1 position, 2 velocity, 3 pressure-limited, 4 homing, 5 safe, "
+     "6 balancing"},
     {"fault", "1", "first latched fault (0 none; see docs/controller.md)"},
     {"valve", "1", "holding-valve command (1 open)"},
     {"drift", "m", "sensorless drift found at the last homing"},
+    {"balance_valve", "1", "balance-valve command (1 open)"},
 };
 const int ddh_ctrl_nchans = (int)(sizeof ddh_ctrl_chans / sizeof ddh_ctrl_chans[0]);
 
@@ -161,7 +175,7 @@ static int only_of(const ddh_model *m, const ddh_ctype *t, int *count) {
   int idx = -1;
   *count = 0;
   for (int i = 0; i < m->ncomps; i++) {
-    if (m->comp[i].type == t) {
+    if (m->comp[i].type == t && i != m->ctrl.bvalve) {
       idx = i;
       (*count)++;
     }
@@ -173,7 +187,7 @@ static ddh_status pick(ddh_model *m, int *slot, const ddh_ctype *t, const char *
                        bool required, ddh_error *err) {
   if (*slot >= 0) {
     if (m->comp[*slot].type != t) {
-      return ddh_fail(err, DDH_ERR_NETLIST, "%s: controller.%s: \"%s\" is a %s, not a %s",
+      return ddh_fail(err, DDH_ERR_NETLIST, "%s: controller.%s: \"%s\" has type %s, not %s",
                       m->path, key, m->comp[*slot].name, m->comp[*slot].type->name, t->name);
     }
     return DDH_OK;
@@ -196,6 +210,11 @@ ddh_status ddh_ctrl_setup(ddh_model *m, bool given, ddh_error *err) {
     return DDH_OK;
   }
   ddh_ctrl_par *c = &m->ctrl;
+  if (c->bvalve >= 0 && m->comp[c->bvalve].type != &ddh_type_holding_valve) {
+    return ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s: controller.balance_valve: \"%s\" has type %s, not holding_valve", m->path,
+                    m->comp[c->bvalve].name, m->comp[c->bvalve].type->name);
+  }
   ddh_status st = pick(m, &c->motor, &ddh_type_pmsm, "motor", true, err);
   st = st ? st : pick(m, &c->cylinder, &ddh_type_cylinder, "cylinder", true, err);
   st = st ? st : pick(m, &c->valve, &ddh_type_holding_valve, "holding_valve", false, err);
@@ -232,7 +251,7 @@ ddh_status ddh_ctrl_setup(ddh_model *m, bool given, ddh_error *err) {
                       m->path, n, m->node[capline].name);
     }
   } else if (m->comp[c->pump].type != &ddh_type_pump) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s: controller.pump: \"%s\" is a %s, not a pump",
+    return ddh_fail(err, DDH_ERR_NETLIST, "%s: controller.pump: \"%s\" has type %s, not pump",
                     m->path, m->comp[c->pump].name, m->comp[c->pump].type->name);
   }
   const ddh_pump *p1 = &m->comp[c->pump].u.pump;
@@ -295,6 +314,40 @@ ddh_status ddh_ctrl_setup(ddh_model *m, bool given, ddh_error *err) {
   }
   if (isnan(c->drain_peak)) {
     c->drain_peak = p1->drain_limit_short;
+  }
+  if (isnan(c->bal_start)) {
+    c->bal_start = 0.9 * c->drain_limit;
+  }
+  if (isnan(c->bal_target)) {
+    c->bal_target = 0.8 * c->drain_limit;
+  }
+  if (c->bvalve >= 0) {
+    const ddh_comp *bv = &m->comp[c->bvalve];
+    const ddh_holding_valve *v = &bv->u.hvalve;
+    if (!((v->a == capline && v->b == p1->a) || (v->b == capline && v->a == p1->a))) {
+      return ddh_fail(err, DDH_ERR_NETLIST,
+                      "%s: controller.balance_valve: \"%s\" must join the cap line \"%s\" and "
+                      "the low line \"%s\" of pump \"%s\" (it bypasses that pump)",
+                      m->path, bv->name, m->node[capline].name, m->node[p1->a].name,
+                      m->comp[c->pump].name);
+    }
+    if (v->cmd0 >= 0.5) {
+      return ddh_fail(err, DDH_ERR_RANGE,
+                      "%s:%d: %s: default_command %g: a balance valve must be normally closed "
+                      "(default_command: 0), or the load falls without the drive",
+                      m->path, bv->line, bv->name, v->cmd0);
+    }
+    if (c->bal_target > c->bal_start) {
+      return ddh_fail(err, DDH_ERR_RANGE,
+                      "%s: controller: balance_to (%g Pa) must be <= balance_above (%g Pa)",
+                      m->path, c->bal_target, c->bal_start);
+    }
+    if (c->bal_speed > c->speed_max) {
+      return ddh_fail(err, DDH_ERR_RANGE,
+                      "%s: controller.balance_speed %.6g rpm is above the speed limit %.6g rpm "
+                      "(max_speed)",
+                      m->path, c->bal_speed * 30.0 / DDH_PI, c->speed_max * 30.0 / DDH_PI);
+    }
   }
   if (isnan(c->p_max)) {
     c->p_max = p1->max_pressure;
@@ -399,6 +452,11 @@ ddh_status ddh_ctrl_setup(ddh_model *m, bool given, ddh_error *err) {
   d->following_error = (ddhc_real)c->following;
   d->has_holding_valve = c->valve >= 0;
   d->has_brake = 0;
+  d->has_balance_valve = c->bvalve >= 0;
+  d->balance_start = (ddhc_real)c->bal_start;
+  d->balance_target = (ddhc_real)c->bal_target;
+  d->balance_speed = (ddhc_real)c->bal_speed;
+  d->balance_time = (ddhc_real)c->bal_time;
   ddhc_drive probe;
   if (ddhc_drive_init(&probe, d) != DDHC_OK) {
     return ddh_fail(err, DDH_ERR_RANGE,
@@ -455,6 +513,9 @@ void ddh_ctrl_reset(const ddh_model *m, ddh_data *d) {
   d->w.in_torque[c->motor] = torque0;
   if (c->valve >= 0) {
     d->w.in_cmd[c->valve] = 1.0;
+  }
+  if (c->bvalve >= 0) {
+    d->w.in_cmd[c->bvalve] = 0.0;
   }
   memset(&d->dout, 0, sizeof d->dout);
   d->dout = d->drive.out;
@@ -524,6 +585,9 @@ int ddh_ctrl_sample(const ddh_model *m, ddh_data *d, double t) {
   if (c->valve >= 0) {
     d->w.in_cmd[c->valve] = powered && d->dout.valve_open ? 1.0 : 0.0;
   }
+  if (c->bvalve >= 0) {
+    d->w.in_cmd[c->bvalve] = powered && d->dout.balance_open ? 1.0 : 0.0;
+  }
   d->ctrl_k++;
   return 0;
 }
@@ -541,6 +605,7 @@ void ddh_ctrl_outputs(const ddh_model *m, const ddh_data *d, double *y) {
   q[7] = o->fault;
   q[8] = o->valve_open;
   q[9] = d->drive.est.drift;
+  q[10] = o->balance_open;
 }
 
 ddh_status ddh_ctrl_status_get(const ddh_model *m, const ddh_data *d, ddh_ctrl_status *s) {
@@ -567,5 +632,6 @@ ddh_status ddh_ctrl_status_get(const ddh_model *m, const ddh_data *d, ddh_ctrl_s
   s->homings = d->drive.est.homed;
   s->drift = d->drive.est.drift;
   s->x_sensorless = o->x_sensorless;
+  s->balances = d->drive.balances;
   return DDH_OK;
 }
