@@ -69,10 +69,12 @@ static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, cons
       printf("  controller: no fault\n");
     }
     if (cs.homings > 0) {
-      printf("  sensorless: %d homings, last drift %+.2f mm\n", cs.homings, 1e3 * cs.drift);
+      printf("  sensorless: %d homing%s, last drift %+.2f mm\n", cs.homings,
+             cs.homings == 1 ? "" : "s", 1e3 * cs.drift);
     }
     if (cs.balances > 0) {
-      printf("  balancing: %d times (line A back to the balance_to pressure)\n", cs.balances);
+      printf("  balancing: %d run%s (low side back down to balance_to)\n", cs.balances,
+             cs.balances == 1 ? "" : "s");
     }
   }
   printf("  %-14s %9s %9s %9s\n", "pressure", "min", "max", "final  [MPa, absolute]");

@@ -97,7 +97,7 @@ const ddh_param ddh_controller_params[] = {
        "drain_limit)"),
     PR(bal_target, "balance_to", "Pa", "MPa", NAN, 0, 1e8, OPT,
        "balance until the low side is down to this, gauge (default: 0.8 drain_limit)"),
-    PR(bal_speed, "balance_speed", "rad/s", "rpm", 52.35987755982988, 0, 1e4, PF_LOX,
+    PR(bal_speed, "balance_speed", "rad/s", "rpm", 52.35987755982988, 0, 1e4, PF_LOX | PF_ANGLE,
        "shaft speed while balancing"),
     PR(bal_time, "balance_time", "s", "s", 5.0, 0, 1e4, PF_LOX, "longest balancing"),
     PR(drain_time, "drain_limit_time", "s", "s", 5.0, 0, 1e4, 0,
