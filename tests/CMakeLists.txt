@@ -8,15 +8,28 @@ function(ddh_test name)
   target_link_libraries(${name} PRIVATE ddh_static ${CMOCKA_LIB})
   target_compile_definitions(${name} PRIVATE DDH_MODELS="${DDH_MODELS}"
     DDH_EXE="$<TARGET_FILE:ddh>")
-  add_test(NAME ${name} COMMAND ${name})
+  if(NOT "${ARGV1}" STREQUAL "NOTEST")
+    ddh_add_test(${name} ${name})
+  endif()
+endfunction()
+
+# one CTest entry running executable exe with extra arguments
+function(ddh_add_test name exe)
+  add_test(NAME ${name} COMMAND ${exe} ${ARGN})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT
     "CMOCKA_MESSAGE_OUTPUT=stdout;LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
 endfunction()
 
 foreach(t test_units test_components test_physics test_paper test_badinput test_cli test_alloc
-    test_leakage test_energy test_sweep test_fit test_size test_plot test_ctrl test_control test_fmu)
+    test_leakage test_energy test_sweep test_fit test_size test_plot test_ctrl test_fmu)
   ddh_test(${t})
 endforeach()
+# test_control's two long duty-cycle tests run as their own CTest entries, in parallel
+# with the rest (run the executable without arguments for all of it)
+ddh_test(test_control NOTEST)
+ddh_add_test(test_control test_control --skip sensorless_ten_cycles --skip case1_drain_limit)
+ddh_add_test(test_control_sensorless test_control --only sensorless_ten_cycles)
+ddh_add_test(test_control_case1 test_control --only case1_drain_limit)
 # the MPI sweep test runs only where ddh was built with MPI
 if(DDH_MPIEXEC)
   target_compile_definitions(test_sweep PRIVATE DDH_MPIEXEC="${DDH_MPIEXEC}")

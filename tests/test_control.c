@@ -358,8 +358,9 @@ static void pq_limit(void **state) {
   tu_free(&r);
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
+/* arguments: --only NAME or --skip NAME (repeatable) select tests by name; none: all */
+int main(int argc, char **argv) {
+  static const struct CMUnitTest all[] = {
       cmocka_unit_test(pq_limit),
       cmocka_unit_test(sdirk_matches_cvode),
       cmocka_unit_test(bad_settings),
@@ -369,5 +370,26 @@ int main(void) {
       cmocka_unit_test(case1_drain_limit),
       cmocka_unit_test(faults),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  enum { NT = sizeof all / sizeof all[0] };
+  struct CMUnitTest tests[NT];
+  int only = 0, n = 0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    only |= strcmp(argv[i], "--only") == 0;
+  }
+  for (int k = 0; k < NT; k++) {
+    int take = !only;
+    for (int i = 1; i + 1 < argc; i += 2) {
+      if (strcmp(argv[i + 1], all[k].name) == 0) {
+        take = strcmp(argv[i], "--only") == 0 ? 1 : (strcmp(argv[i], "--skip") == 0 ? 0 : take);
+      }
+    }
+    if (take) {
+      tests[n++] = all[k];
+    }
+  }
+  if (n == 0 || argc % 2 == 0) {
+    fprintf(stderr, "test_control: no test selected (--only NAME / --skip NAME)\n");
+    return 1;
+  }
+  return _cmocka_run_group_tests("test_control", tests, (size_t)n, NULL, NULL);
 }
