@@ -187,10 +187,14 @@ static void case1_drain_limit(void **state) {
     printf("#   Case I cycle %d: line A %.4f MPa gauge at the start, peak %.4f MPa\n", k + 1,
            1e-6 * p0, 1e-6 * pk);
   }
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(r.m, r.d, &e), DDH_OK);
   printf("# Case I, 10 cycles at eta_v 0.95 with balancing: line A peak %.4f MPa gauge "
          "(limit 0.3), start-of-cycle band %.4f..%.4f MPa (cycles 3-10), %d balancings, "
-         "fault: %s, worst lift error %.3f mm\n",
-         1e-6 * peak, 1e-6 * lo, 1e-6 * hi, s.balances, s.fault_name, 1e3 * xerr);
+         "fault: %s, worst lift error %.3f mm; %.1f J in per cycle, residual %.2g of input\n",
+         1e-6 * peak, 1e-6 * lo, 1e-6 * hi, s.balances, s.fault_name, 1e3 * xerr,
+         e.electrical_in / 10, e.residual / e.electrical_in);
+  assert_true(fabs(e.residual) < 5e-3 * e.electrical_in);
   assert_true(peak < 0.3e6);
   assert_int_equal(s.fault, 0);
   assert_true(s.balances >= 5);

@@ -19,7 +19,7 @@
  * On power loss there is no torque: only a valve or brake can hold; both are commanded.
  * Balancing (a fitted balance valve, see ddhc_drive_cfg): on the homing that confirms
  * the stop, if p_low (10 ms average) > balance_start, the valve opens and the shaft turns
- * at -balance_speed (homing's cap-pressure limiter still bounds it, so a valve that fails
+ * at -balance_speed (a cap-pressure limiter like homing's bounds it, so a valve that fails
  * to open stalls the motor instead of cavitating the cap) until p_low <= balance_target,
  * balance_time passes or another mode is requested; then the shaft stops, the valve
  * closes and 0.1 s later the stop is held in position mode; the estimate is held meanwhile.
@@ -200,11 +200,15 @@ static void pq_update(const ddhc_drive *d, ddhc_real *integ, ddhc_real e, int go
  * acts only beyond it; at the stop the chamber is stiff and an override would undershoot
  * into cavitation before it could stop the motor */
 #define HOME_KP R(6e-4)
+/* balancing's guard, the same limiter on p_cap - p_low/2 with a steeper band: with the
+ * valve open p_cap follows p_low and the bound stays well above balance_speed; should the
+ * valve not open, P1 empties the stiff cap line and the bound stops the shaft first */
+#define BALANCE_KP R(2.4e-3)
 #define BALANCE_SETTLE R(0.1) /* [s]: five poppet time constants */
-static ddhc_real home_bound(const ddhc_drive *d, ddhc_real *integ, ddhc_real e) {
+static ddhc_real home_bound(const ddhc_drive *d, ddhc_real *integ, ddhc_real e, ddhc_real k) {
   const ddhc_drive_cfg *c = &d->cfg;
-  ddhc_real b = HOME_KP * e + *integ;
-  *integ += c->ts_speed * (ddhc_real)c->pos_divider * R(10.0) * HOME_KP * e;
+  ddhc_real b = k * e + *integ;
+  *integ += c->ts_speed * (ddhc_real)c->pos_divider * R(10.0) * k * e;
   *integ = ddhc_clamp(*integ, R(-2.0) * c->speed_max, R(0.0));
   return ddhc_clamp(b, -c->speed_max, c->speed_max);
 }
@@ -335,11 +339,15 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
     w = ddhc_pi_step(&d->pos, d->prof.x - x_fb, flow_ff(c, d->prof.v, in->p_cap - in->p_low));
   }
   const ddhc_real e_hi = c->p_cap_limit - in->p_cap, e_lo = c->p_rod_limit - in->p_rod;
-  const ddhc_real e_home = in->p_cap - c->p_cap_home;
   const int homing_now = d->mode == DDHC_MODE_HOMING || d->mode == DDHC_MODE_BALANCE;
   ddhc_real hi = pq_bound(d, d->pq_hi, e_hi);
   ddhc_real lo_rod = -pq_bound(d, d->pq_lo, e_lo);
-  ddhc_real lo_home = homing_now ? -home_bound(d, &d->pq_home, e_home) : -c->speed_max;
+  ddhc_real lo_home = -c->speed_max;
+  if (d->mode == DDHC_MODE_HOMING) {
+    lo_home = -home_bound(d, &d->pq_home, in->p_cap - c->p_cap_home, HOME_KP);
+  } else if (d->mode == DDHC_MODE_BALANCE) {
+    lo_home = -home_bound(d, &d->pq_home, in->p_cap - R(0.5) * in->p_low, BALANCE_KP);
+  }
   if (!homing_now) {
     d->pq_home = R(0.0);
   }
