@@ -175,10 +175,11 @@ static void case1_drain_limit(void **state) {
   tu_simulate(&r, "prototype2-position", sets, &o, cols);
   ddh_ctrl_status s = status_of(&r);
   double tend = t_start + 10 * DUTY_T, peak = tu_max(&r, PA, 0, tend) - 101325;
-  double lo = INFINITY, hi = -INFINITY, xerr = 0;
+  double lo = INFINITY, hi = -INFINITY, xerr = 0, start[10];
   for (int k = 0; k < 10; k++) {
     double t0 = t_start + k * DUTY_T;
     double pk = tu_max(&r, PA, t0, t0 + DUTY_T) - 101325, p0 = tu_at(&r, PA, t0 + 0.19) - 101325;
+    start[k] = p0;
     xerr = fmax(xerr, fabs(tu_at(&r, X, t0 + 5.4) - 0.30));
     if (k >= 2) {
       lo = fmin(lo, p0);
@@ -198,7 +199,9 @@ static void case1_drain_limit(void **state) {
   assert_true(peak < 0.3e6);
   assert_int_equal(s.fault, 0);
   assert_true(s.balances >= 5);
-  assert_true(hi - lo < 0.04e6); /* bounded: no drift from cycle to cycle */
+  assert_true(hi - lo < 0.04e6);
+  /* no drift: balancing every second cycle repeats the pair of cycles */
+  assert_true(fabs(start[8] - start[2]) < 2e3 && fabs(start[9] - start[3]) < 2e3);
   assert_true(xerr < 1e-3);
   tu_free(&r);
 
@@ -214,6 +217,43 @@ static void case1_drain_limit(void **state) {
          1e-6 * (tu_at(&r, PA, t_start + 3 * DUTY_T + 0.19) - 101325), s.fault_name, s.t_detect);
   assert_int_equal(s.fault, 1); /* drain_pressure */
   assert_int_equal(s.balances, 0);
+  tu_free(&r);
+}
+
+/* 2c. a balance valve that does not open (here: a 0.05 mm bore): the guard keeps the
+ * shaft from emptying the stiff cap line (no cavitation), the load stays on its stop, and
+ * since line A stays high the monitor reports the leakage-line limit */
+static void balance_valve_stuck(void **state) {
+  (void)state;
+  static const char *const bcols[] = {"line_c.p_Pa", "cylinder.position_m", "motor.speed_rad_s",
+                                      "controller.mode_1", "line_a.p_Pa", NULL};
+  const char *sets[] = {"scenario.duration=20.5s", "bv.diameter=0.05mm",
+                        "scenario.homing=[[0 s, 0], [12.5 s, 0], [12.501 s, 1]]", NULL};
+  tu_run r;
+  ddh_run_opts o = {.every = 1e-3};
+  tu_simulate(&r, "prototype2-position", sets, &o, bcols);
+  ddh_ctrl_status s = status_of(&r);
+  double t0 = NAN, t1 = NAN, pc = INFINITY, xmax = -INFINITY, wmax = 0;
+  for (int i = 0; i < r.n; i++) {
+    if (r.y[3][i] == 6) {
+      t0 = isnan(t0) ? r.t[i] : t0;
+      t1 = r.t[i];
+      pc = fmin(pc, r.y[0][i] - 101325);
+      xmax = fmax(xmax, r.y[1][i]);
+      wmax = fmax(wmax, fabs(r.y[2][i]));
+    }
+  }
+  double pa = tu_at(&r, 4, 20.4) - 101325;
+  printf("# balance valve stuck closed: balancing %.2f .. %.2f s, cap line >= %.4f MPa gauge, "
+         "shaft <= %.2f rad/s, cylinder <= %.3f mm; line A stays %.4f MPa; fault: %s at %.2f s\n",
+         t0, t1, 1e-6 * pc, wmax, 1e3 * xmax, 1e-6 * pa, s.fault_name, s.t_detect);
+  assert_int_equal(s.fault, 1); /* drain_pressure: line A above 0.3 MPa for 5 s */
+  assert_int_equal(s.faults & (1u << 4), 0u); /* no cavitation */
+  assert_int_equal(s.balances, 0);
+  assert_true(pc > 0.1e6);
+  assert_true(wmax < 10.0);
+  assert_true(xmax < 0.1e-3);
+  assert_true(pa > 0.3e6);
   tu_free(&r);
 }
 
@@ -372,6 +412,7 @@ int main(int argc, char **argv) {
       cmocka_unit_test(position_cycle),
       cmocka_unit_test(sensorless_ten_cycles),
       cmocka_unit_test(case1_drain_limit),
+      cmocka_unit_test(balance_valve_stuck),
       cmocka_unit_test(faults),
   };
   enum { NT = sizeof all / sizeof all[0] };
