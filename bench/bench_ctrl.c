@@ -2,6 +2,7 @@
  * (ddhc_drive_step: encoder, speed loop, safety monitor and, every 4th call, the position
  * layer), as a median over repeated batches. Prints figures; never fails on time. */
 #define _POSIX_C_SOURCE 200809L
+#include "bench_util.h"
 #include "ddhc.h"
 
 #include <math.h>
@@ -9,17 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
 
 int main(void) {
   ddhc_drive_cfg cfg;
@@ -40,7 +30,7 @@ int main(void) {
   float sink = 0.0f;
   for (int r = 0; r < REPS; r++) {
     ddhc_drive_reset(&d, 0.02f, 0u, 1.0f);
-    double a = now_s();
+    double a = bench_now_s();
     for (int k = 0; k < BATCH; k++) {
       /* a moving set-point and a shaft that follows it: every branch of a normal step */
       in.cmd_position = 0.02f + 0.28f * (float)((k / 8000) & 1);
@@ -54,13 +44,14 @@ int main(void) {
       ddhc_drive_step(&d, &in, &out);
       sink += out.torque_ref;
     }
-    t[r] = (now_s() - a) / BATCH;
+    t[r] = (bench_now_s() - a) / BATCH;
   }
-  qsort(t, REPS, sizeof t[0], cmp);
+  double q[4];
+  bench_quartiles(t, REPS, q);
   printf("ddhc_drive_step (host, %s): median %.1f ns per step (quartiles %.1f .. %.1f ns), "
          "%zu bytes per axis; at 4 kHz %.3f %% of one core%s\n",
-         sizeof(ddhc_real) == 4 ? "float" : "double", 1e9 * t[REPS / 2], 1e9 * t[REPS / 4],
-         1e9 * t[3 * REPS / 4], sizeof d, 100.0 * 4000.0 * t[REPS / 2],
+         sizeof(ddhc_real) == 4 ? "float" : "double", 1e9 * q[1], 1e9 * q[0],
+         1e9 * q[2], sizeof d, 100.0 * 4000.0 * q[1],
          sink == 12345.0f ? " " : "");
   return 0;
 }

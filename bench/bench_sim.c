@@ -2,23 +2,13 @@
  * median with quartiles; solver work per run; memory. Benchmarks print figures; they
  * never pass or fail on time. */
 #define _POSIX_C_SOURCE 200809L
+#include "bench_util.h"
 #include "ddh/ddh.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/resource.h>
 #include <time.h>
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
 
 int main(int argc, char **argv) {
   const char *path = argc > 1 ? argv[1] : "models/prototype2.yaml";
@@ -28,13 +18,13 @@ int main(int argc, char **argv) {
     runs = 5;
   }
   ddh_error err = {0};
-  double t0 = now_s();
+  double t0 = bench_now_s();
   ddh_model *m = NULL;
   if (ddh_model_load(path, NULL, 0, &m, &err)) {
     fprintf(stderr, "bench: %s\n", err.msg);
     return 1;
   }
-  double t_load = now_s() - t0;
+  double t_load = bench_now_s() - t0;
   ddh_data *d = NULL;
   if (ddh_data_create(m, &d, &err)) {
     fprintf(stderr, "bench: %s\n", err.msg);
@@ -44,26 +34,27 @@ int main(int argc, char **argv) {
   double *t = malloc((size_t)runs * sizeof *t);
   ddh_solver_stats s = {0};
   for (int i = 0; i < runs + 3; i++) {
-    double a = now_s();
+    double a = bench_now_s();
     if (ddh_simulate(m, d, &o, NULL, NULL, &err)) {
       fprintf(stderr, "bench: %s\n", err.msg);
       return 1;
     }
-    double b = now_s() - a;
+    double b = bench_now_s() - a;
     if (i >= 3) { /* the first runs warm the caches */
       t[i - 3] = b;
     }
   }
   ddh_solver_stats_get(d, &s);
-  qsort(t, (size_t)runs, sizeof *t, cmp);
-  double med = t[runs / 2], q1 = t[runs / 4], q3 = t[(3 * runs) / 4];
+  double q[4];
+  bench_quartiles(t, runs, q);
+  double med = q[1], q1 = q[0], q3 = q[2];
   double dur = ddh_model_duration(m);
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   printf("ddh bench: %s, %.4g s scenario, rtol %.0e, %d runs\n", path, dur, rtol, runs);
   printf("  model load+compile  %.2f ms\n", 1e3 * t_load);
   printf("  wall per run        median %.3f ms  (q1 %.3f, q3 %.3f, min %.3f)\n", 1e3 * med,
-         1e3 * q1, 1e3 * q3, 1e3 * t[0]);
+         1e3 * q1, 1e3 * q3, 1e3 * q[3]);
   printf("  real-time factor    %.0fx (median)\n", dur / med);
   printf("  per run             %ld steps, %ld RHS evaluations (+%ld for Jacobians), %ld "
          "Jacobians\n",
