@@ -599,7 +599,7 @@ static void states(void **state) {
   assert_int_equal(SYM(&p, fmi3GetFloat64)(in, &pos, 1, &x3, 1), fmi3OK);
   printf("# FMU state at 3 s, 1 s on: %.9f m; restored: %.9f m; deserialized: %.9f m "
          "(%zu bytes)\n", x1, x2, x3, n);
-  /* the multistep method restarts at a restored state: equal within the tolerance */
+  /* the Jacobian is renewed at a restored state: equal within the tolerance */
   assert_near(x2, x1, 1e-6);
   assert_true(x3 == x2);
   assert_int_equal(SYM(&p, fmi3FreeFMUState)(in, &st), fmi3OK);

@@ -45,7 +45,9 @@ static const ddh_chan chans[] = {
 };
 
 static double softplus(double z) { return z > 30 ? z : log1p(exp(z)); }
-static double sigmoid(double z) { return 1.0 / (1.0 + exp(-z)); }
+/* 1 / (1 + e^-z) rounds to exactly 1 beyond z = 37: skip the exp there (the usual case,
+ * oil well above the precharge) */
+static double sigmoid(double z) { return z > 37.0 ? 1.0 : 1.0 / (1.0 + exp(-z)); }
 
 typedef struct gas {
   double pg, vg, voil, cap;

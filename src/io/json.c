@@ -154,7 +154,7 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
     kv(f, "balances", cs.balances, false);
   }
   fputs("},\n  \"solver\": {", f);
-  kv(f, "method", d->sdirk ? 2 : 1, true);
+  kv(f, "method", s.method, true);
   kv(f, "rtol", d->rtol, true);
   kv(f, "steps", (double)s.steps, true);
   kv(f, "rhs_evals", (double)(s.rhs_evals + s.lin_rhs_evals), true);

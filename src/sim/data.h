@@ -54,22 +54,45 @@ struct ddh_data {
   /* the fixed-step integrator (sdirk.c) */
   bool sdirk;           /* this run uses it */
   double h_fixed;       /* its step [s] */
-  double *sd_J, *sd_LU; /* Jacobian, LU factors of I - g h J [nx * nx] */
-  int *sd_piv;          /* pivots [nx] */
+  double *sd_J, *sd_LU, *sd_Mi; /* Jacobian, elimination scratch, (I - g h J)^-1 [nx * nx] */
+  double *sd_sol;       /* solve scratch [nx] */
   double *sd_tmp, *sd_g, *sd_y1, *sd_f1, *sd_y2, *sd_f2, *sd_base, *sd_xprev; /* [nx] */
   double *sd_q1;        /* ledger powers at stage 1 [nq] */
   double sd_gh;         /* g h the LU was made for */
   bool sd_jac_ok;
   long sd_jac_age;      /* steps since the Jacobian was made */
   double sd_tprev;      /* start of the last step [s] */
+  /* the variable-step integrator (esdirk.c); shares sd_J, sd_Mi and scratch */
+  bool esdirk;          /* this run uses it */
+  bool es_prev;         /* sd_xprev, es_f0 hold a step that ended at (t, x) */
+  bool es_fsal;         /* es_K row 0 and es_Q row 0 hold f and the ledger at (t, x) */
+  double *es_K;         /* stage derivatives [6 nx] */
+  double *es_Q;         /* ledger powers at the stages [6 nq] */
+  double *es_f0;        /* derivative at the start of the last step [nx] */
+  double *es_y;         /* the stage being solved, then the new state [nx] */
+  double *es_ewt;       /* error weights of the step [nx] */
+  double *es_g0, *es_g1, *es_ga; /* root functions: at t, at the step's end, scratch [nr] */
+  double es_h;          /* next step [s], 0: choose one */
+  double es_eprev;      /* error norm of the last accepted step */
+  double es_rate;       /* Newton convergence-rate estimate */
   double cmd_pos, cmd_vel; /* controller commands set as inputs (NaN: the scenario's) */
   double t_detect;      /* time the first fault latched [s], NaN: none */
   double x_detect;      /* true position then [m] */
 };
 
 void ddh_ctrl_reset(const ddh_model *m, ddh_data *d);
+/* newton.c: shared by the one-step implicit integrators */
+int ddh_nw_rhs(ddh_data *d, double t, const double *x, double *f, double *q);
+int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0);
+int ddh_nw_invert(int n, double gh, const double *J, double *a, double *inv);
+int ddh_nw_factor(ddh_data *d, double gh);
+void ddh_nw_solve(const ddh_data *d, double *b);
 ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err);
 void ddh_sdirk_interp(const ddh_data *d, double ts, double *out);
+ddh_status ddh_esdirk_step(ddh_data *d, double tstop, ddh_error *err);
+void ddh_esdirk_interp(const ddh_data *d, double ts, double *out);
+void ddh_esdirk_tableau(const double **c, const double **a, const double **b,
+                        const double **bhat, int *stages);
 int ddh_ctrl_sample(const ddh_model *m, ddh_data *d, double t);
 void ddh_ctrl_outputs(const ddh_model *m, const ddh_data *d, double *y);
 

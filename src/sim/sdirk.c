@@ -4,7 +4,7 @@
  *   x' = Y2 = x + h ((1 - g) F1 + g f(t + h, Y2)),   F1 = (Y1 - x)/(g h)
  * Each stage is solved by a modified Newton iteration on (I - g h J) dY = -G(Y), with a
  * finite-difference Jacobian J that is kept while the iteration converges and renewed
- * when it does not; the LU factors (partial pivoting) are renewed when h or J change.
+ * when it does not; the inverse of I - g h J (newton.c) is renewed when h or J change.
  * A stage that does not converge, or a state outside the fluid model's domain, halves
  * the step (up to 2^-12 of it) for this step only. The energy ledger is integrated with
  * the method's own weights, so that it is consistent with the states.
@@ -20,100 +20,6 @@
 #define NEWTON_MAX 7
 #define JAC_AGE_MAX 200 /* steps before the Jacobian is renewed even if it converges */
 
-static int rhs(ddh_data *d, double t, const double *x, double *f, double *q) {
-  d->w.qd = q ? q : d->qds;
-  int r = ddh_rhs_eval(d->m, &d->w, t, x, f);
-  d->w.qd = d->qds;
-  d->acc.rhs_evals++;
-  return r;
-}
-
-/* J = df/dx at (t, x) by forward differences; f0 = f(t, x) */
-static int jacobian(ddh_data *d, double t, const double *x, const double *f0) {
-  const int n = d->m->nx;
-  double *xp = d->sd_tmp, *fp = d->sd_g;
-  memcpy(xp, x, (size_t)n * sizeof *xp);
-  for (int j = 0; j < n; j++) {
-    double s = fabs(x[j]) > d->m->xnom[j] ? fabs(x[j]) : d->m->xnom[j];
-    double dx = 1.5e-8 * s;
-    xp[j] = x[j] + dx;
-    if (rhs(d, t, xp, fp, NULL)) {
-      return 1;
-    }
-    for (int i = 0; i < n; i++) {
-      d->sd_J[i * n + j] = (fp[i] - f0[i]) / dx;
-    }
-    xp[j] = x[j];
-  }
-  d->acc.jac_evals++;
-  d->sd_jac_age = 0;
-  return 0;
-}
-
-/* LU of M = I - gh J in place, partial pivoting; 1 if singular */
-static int factor(ddh_data *d, double gh) {
-  const int n = d->m->nx;
-  double *a = d->sd_LU;
-  for (int i = 0; i < n * n; i++) {
-    a[i] = -gh * d->sd_J[i];
-  }
-  for (int i = 0; i < n; i++) {
-    a[i * n + i] += 1.0;
-  }
-  for (int k = 0; k < n; k++) {
-    int p = k;
-    for (int i = k + 1; i < n; i++) {
-      if (fabs(a[i * n + k]) > fabs(a[p * n + k])) {
-        p = i;
-      }
-    }
-    d->sd_piv[k] = p;
-    if (a[p * n + k] == 0.0) {
-      return 1;
-    }
-    if (p != k) {
-      for (int j = 0; j < n; j++) {
-        double t = a[k * n + j];
-        a[k * n + j] = a[p * n + j];
-        a[p * n + j] = t;
-      }
-    }
-    double inv = 1.0 / a[k * n + k];
-    for (int i = k + 1; i < n; i++) {
-      double l = a[i * n + k] * inv;
-      a[i * n + k] = l;
-      for (int j = k + 1; j < n; j++) {
-        a[i * n + j] -= l * a[k * n + j];
-      }
-    }
-  }
-  d->sd_gh = gh;
-  return 0;
-}
-
-static void solve(ddh_data *d, double *b) {
-  const int n = d->m->nx;
-  const double *a = d->sd_LU;
-  for (int k = 0; k < n; k++) {
-    int p = d->sd_piv[k];
-    if (p != k) {
-      double t = b[k];
-      b[k] = b[p];
-      b[p] = t;
-    }
-    for (int i = k + 1; i < n; i++) {
-      b[i] -= a[i * n + k] * b[k];
-    }
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    double s = b[i];
-    for (int j = i + 1; j < n; j++) {
-      s -= a[i * n + j] * b[j];
-    }
-    b[i] = s / a[i * n + i];
-  }
-}
-
 /* Solve Y = base + gh f(t, Y) from the guess in Y; f and q at the solution on return.
  * 0: converged, 1: no convergence, 2: outside the domain. */
 static int stage(ddh_data *d, double t, double gh, const double *base, double *Y, double *f,
@@ -122,13 +28,13 @@ static int stage(ddh_data *d, double t, double gh, const double *base, double *Y
   double *g = d->sd_g;
   double prev = 0.0;
   for (int it = 0; it < NEWTON_MAX; it++) {
-    if (rhs(d, t, Y, f, q)) {
+    if (ddh_nw_rhs(d, t, Y, f, q)) {
       return 2;
     }
     for (int i = 0; i < n; i++) {
       g[i] = base[i] + gh * f[i] - Y[i];
     }
-    solve(d, g);
+    ddh_nw_solve(d, g);
     double nrm = 0.0;
     for (int i = 0; i < n; i++) {
       Y[i] += g[i];
@@ -141,7 +47,7 @@ static int stage(ddh_data *d, double t, double gh, const double *base, double *Y
       return 1;
     }
     if (nrm < 0.05) {
-      return rhs(d, t, Y, f, q) ? 2 : 0;
+      return ddh_nw_rhs(d, t, Y, f, q) ? 2 : 0;
     }
     prev = nrm;
   }
@@ -155,7 +61,7 @@ static int try_step(ddh_data *d, double h) {
   double *x = d->x, *y1 = d->sd_y1, *f1 = d->sd_f1, *y2 = d->sd_y2, *f2 = d->sd_f2;
   double *base = d->sd_base, *q1 = d->sd_q1, *q2 = d->qmid;
   double gh = GAMMA * h;
-  if (gh != d->sd_gh && factor(d, gh)) {
+  if (gh != d->sd_gh && ddh_nw_factor(d, gh)) {
     return 1;
   }
   memcpy(y1, x, (size_t)n * sizeof *x);
@@ -187,7 +93,7 @@ static int try_step(ddh_data *d, double h) {
 ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
   const ddh_model *m = d->m;
   if (m->nx == 0) { /* every node held by a tank: only the ledger moves (trapezoid) */
-    if (rhs(d, d->t, d->x, d->sd_f2, d->sd_q1) || rhs(d, d->t + h, d->x, d->sd_f2, d->qmid)) {
+    if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, d->sd_q1) || ddh_nw_rhs(d, d->t + h, d->x, d->sd_f2, d->qmid)) {
       return ddh_fail(err, DDH_ERR_SOLVER, "%s: evaluation failed at t = %.6g s", m->path, d->t);
     }
     for (int i = 0; i < m->nq; i++) {
@@ -206,7 +112,7 @@ ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
       hs = h - done;
     }
     if (!d->sd_jac_ok || d->sd_jac_age > JAC_AGE_MAX) {
-      if (rhs(d, d->t, d->x, d->sd_f2, NULL) || jacobian(d, d->t, d->x, d->sd_f2)) {
+      if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, NULL) || ddh_nw_jacobian(d, d->t, d->x, d->sd_f2)) {
         return ddh_fail(err, DDH_ERR_SOLVER, "%s: the state left the fluid model at t = %.6g s",
                         m->path, d->t);
       }

@@ -1,9 +1,11 @@
-/* solver.c - the simulation data and the CVODE driver: BDF with a dense direct linear
- * solver and difference-quotient Jacobian, BDF stability-limit detection, vector absolute
- * tolerances from the nominal
- * magnitude of each state, stop times at every scenario breakpoint (then re-initialized,
- * as the reference has a kink there), root functions for the end stops. The energy ledger
- * is integrated alongside with Simpson's rule over every accepted internal step, the
+/* solver.c - the simulation data, the run loop over the three integrators (esdirk.c,
+ * the default; sdirk.c with a controller in the loop; CVODE here), outputs, statistics
+ * and snapshots. Every integrator stops at each scenario breakpoint, controller sample and
+ * the end. The CVODE driver: BDF with a dense direct linear solver and difference-quotient
+ * Jacobian, BDF stability-limit detection, vector absolute tolerances from the nominal
+ * magnitude of each state, re-initialization at every breakpoint (the reference has a
+ * kink there), root functions for the end stops. With CVODE the energy ledger is
+ * integrated alongside with Simpson's rule over every accepted internal step, the
  * midpoint state taken from CVODE's interpolating polynomial: 4th order like the states,
  * at a fraction of the cost of CVODES quadratures (which predict and correct every
  * ledger item at every step). */
@@ -86,7 +88,8 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   size_t nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
   size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
                     + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc   /* work */
-                    + 2 * nx * nx + 9 * nx + nq;                          /* sdirk */
+                    + 3 * nx * nx + 9 * nx + nq                           /* sdirk */
+                    + 9 * nx + 6 * nq + 3 * (size_t)m->nr;                /* esdirk */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
@@ -137,6 +140,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(w->in_mass, nc);
   TAKE(d->sd_J, nx * nx);
   TAKE(d->sd_LU, nx * nx);
+  TAKE(d->sd_Mi, nx * nx);
   TAKE(d->sd_tmp, nx);
   TAKE(d->sd_g, nx);
   TAKE(d->sd_y1, nx);
@@ -146,8 +150,15 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(d->sd_base, nx);
   TAKE(d->sd_xprev, nx);
   TAKE(d->sd_q1, nq);
-  d->sd_piv = (int *)p; /* nx ints fit in the nx doubles left at the end */
-  p += nx;
+  TAKE(d->es_K, 6 * nx);
+  TAKE(d->es_Q, 6 * nq);
+  TAKE(d->es_f0, nx);
+  TAKE(d->es_y, nx);
+  TAKE(d->es_ewt, nx);
+  TAKE(d->es_g0, (size_t)m->nr);
+  TAKE(d->es_g1, (size_t)m->nr);
+  TAKE(d->es_ga, (size_t)m->nr);
+  TAKE(d->sd_sol, nx);
 #undef TAKE
   w->qd = d->qds;
   for (size_t i = 0; i < nc; i++) {
@@ -219,7 +230,8 @@ ddh_status ddh_solver_stats_get(const ddh_data *d, ddh_solver_stats *s) {
     return DDH_ERR_ARG;
   }
   *s = d->acc;
-  if (d->sdirk) {
+  s->method = d->esdirk ? DDH_METHOD_ESDIRK : (d->sdirk ? DDH_METHOD_SDIRK : DDH_METHOD_BDF);
+  if (d->sdirk || d->esdirk) {
     return DDH_OK;
   }
   ddh_data tmp = *d;
@@ -366,6 +378,12 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
     double k = ceil(m->ctrl_ts / m->solver.fixed_step - 1e-9);
     d->h_fixed = m->ctrl_ts / k;
   }
+  d->esdirk = m->solver.method == 3 || (m->solver.method == 0 && !m->has_ctrl);
+  d->es_fsal = false;
+  d->es_prev = false;
+  d->es_h = 0.0;
+  d->es_eprev = 1e-4;
+  d->es_rate = 1.0;
   d->sd_jac_ok = false;
   d->sd_gh = NAN;
   d->sd_tprev = 0.0;
@@ -420,6 +438,8 @@ static ddh_status deliver(ddh_data *d, double t_upto, ddh_error *err) {
     }
     if (ts < d->t && d->sdirk) {
       ddh_sdirk_interp(d, ts, d->xs);
+    } else if (ts < d->t && d->esdirk) {
+      ddh_esdirk_interp(d, ts, d->xs);
     } else if (ts < d->t) {
       /* within the last step: CVODE's interpolating polynomial */
       if (CVodeGetDky(d->cv, ts, 0, d->ytmp) != CV_SUCCESS) {
@@ -448,6 +468,7 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
     t = d->t_end;
   }
   ddh_status st = deliver(d, d->t, err);
+  d->es_fsal = false; /* the caller may have changed inputs since the last call */
   /* a target within rounding of the current time (k * dt against a breakpoint) is reached */
   const double eps = 1e-12 * (fabs(t) > 1.0 ? fabs(t) : 1.0);
   while (!st && d->t < t - eps) {
@@ -460,6 +481,7 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
           return ddh_fail(err, DDH_ERR_SOLVER, "%s: controller sample failed at t = %g s",
                           m->path, d->t);
         }
+        d->es_fsal = false; /* a new torque reference */
         tk = (double)d->ctrl_k * m->ctrl_ts;
       }
       tstop = tk < t ? tk : t;
@@ -471,6 +493,20 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
     if (d->next_break < m->nbreaks && m->breaks[d->next_break] <= tstop) {
       tstop = m->breaks[d->next_break];
       at_break = true;
+    }
+    if (d->esdirk) {
+      double t_prev = d->t;
+      st = ddh_esdirk_step(d, tstop, err);
+      if (st) {
+        return st;
+      }
+      track(d, t_prev, d->t);
+      st = deliver(d, d->t, err);
+      if (at_break && d->t >= tstop) {
+        d->next_break++;
+        d->es_fsal = false; /* the inputs may jump here: f from the right */
+      }
+      continue;
     }
     if (d->sdirk) {
       double t_prev = d->t;
@@ -700,7 +736,7 @@ typedef struct snap_head {
   bool ready;
   uint64_t rng;
   uint32_t enc_frozen;
-  double stuck[4], t_detect, x_detect, cmd_pos, cmd_vel, mass0, sd_tprev;
+  double stuck[4], t_detect, x_detect, cmd_pos, cmd_vel, mass0, sd_tprev, es_h, es_eprev;
   ddh_solver_stats acc;
   ddhc_drive drive;
   ddhc_drive_out dout;
@@ -750,6 +786,8 @@ ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size
   h.cmd_vel = d->cmd_vel;
   h.mass0 = d->mass0;
   h.sd_tprev = d->sd_tprev;
+  h.es_h = d->es_h;
+  h.es_eprev = d->es_eprev;
   h.acc = d->acc;
   h.drive = d->drive;
   h.dout = d->dout;
@@ -803,12 +841,16 @@ ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, s
   d->cmd_vel = h.cmd_vel;
   d->mass0 = h.mass0;
   d->sd_tprev = h.sd_tprev;
+  d->es_h = h.es_h;
+  d->es_eprev = h.es_eprev;
   d->acc = h.acc;
   d->drive = h.drive;
   d->dout = h.dout;
   d->sd_jac_ok = false;
   d->sd_gh = NAN;
-  if (d->ready && !d->sdirk) {
+  d->es_fsal = false;
+  d->es_prev = false;
+  if (d->ready && !d->sdirk && !d->esdirk) {
     /* the multistep history is not part of the state: restart at the restored time (the
      * restart zeroes CVODE's counters; acc holds the counts up to the saved time) */
     if (CVodeReInit(d->cv, d->t, d->y) || CVodeSetStopTime(d->cv, d->t_end)) {

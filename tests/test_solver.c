@@ -1,0 +1,284 @@
+/* test_solver.c - the integrators: the ESDIRK tableau's order and stability conditions,
+ * the Newton matrix inverse, an exactly integrable motion with an end-stop event, the
+ * methods against each other, and tolerance proportionality. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include "sim/data.h"
+
+#include <complex.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Butcher's order conditions, up to order 4, for weights w over the tableau (c, A) */
+static void order_conditions(const double *c, const double *A, const double *w, int s,
+                             int order, double tol) {
+  double t1 = 0, t2 = 0, t3 = 0, t31 = 0, t4 = 0, t41 = 0, t42 = 0, t43 = 0;
+  for (int i = 0; i < s; i++) {
+    double ac = 0, ac2 = 0, aac = 0;
+    for (int j = 0; j < s; j++) {
+      ac += A[i * s + j] * c[j];
+      ac2 += A[i * s + j] * c[j] * c[j];
+      double a2 = 0;
+      for (int k = 0; k < s; k++) {
+        a2 += A[j * s + k] * c[k];
+      }
+      aac += A[i * s + j] * a2;
+    }
+    t1 += w[i];
+    t2 += w[i] * c[i];
+    t3 += w[i] * c[i] * c[i];
+    t31 += w[i] * ac;
+    t4 += w[i] * c[i] * c[i] * c[i];
+    t41 += w[i] * c[i] * ac;
+    t42 += w[i] * ac2;
+    t43 += w[i] * aac;
+  }
+  assert_near(t1, 1.0, tol);
+  assert_near(t2, 1.0 / 2, tol);
+  assert_near(t3, 1.0 / 3, tol);
+  assert_near(t31, 1.0 / 6, tol);
+  if (order >= 4) {
+    assert_near(t4, 1.0 / 4, tol);
+    assert_near(t41, 1.0 / 8, tol);
+    assert_near(t42, 1.0 / 12, tol);
+    assert_near(t43, 1.0 / 24, tol);
+  } else {
+    /* the embedded solution is of order 3 only: some 4th-order condition must fail */
+    double miss = fabs(t4 - 0.25) + fabs(t41 - 0.125) + fabs(t42 - 1.0 / 12) + fabs(t43 - 1.0 / 24);
+    assert_true(miss > 1e-4);
+  }
+}
+
+/* stability function R(z) = 1 + z b^T (I - z A)^-1 1 (forward substitution: A is lower
+ * triangular) */
+static double complex stability(const double *A, const double *b, int s, double complex z) {
+  double complex u[8], r = 0;
+  for (int i = 0; i < s; i++) {
+    double complex acc = 1;
+    for (int j = 0; j < i; j++) {
+      acc += z * A[i * s + j] * u[j];
+    }
+    u[i] = acc / (1 - z * A[i * s + i]);
+    r += b[i] * u[i];
+  }
+  return 1 + z * r;
+}
+
+static void test_esdirk_tableau(void **state) {
+  (void)state;
+  const double *c, *A, *b, *bh;
+  int s;
+  ddh_esdirk_tableau(&c, &A, &b, &bh, &s);
+  assert_int_equal(s, 6);
+  for (int i = 0; i < s; i++) {
+    double row = 0;
+    for (int j = 0; j < s; j++) {
+      row += A[i * s + j];
+      if (j > i) {
+        assert_true(A[i * s + j] == 0.0); /* diagonally implicit */
+      }
+    }
+    assert_near(row, c[i], 1e-15); /* row sums are the stage times */
+    assert_true(A[i * s + i] == (i == 0 ? 0.0 : 0.25)); /* explicit first, one gamma */
+    assert_true(A[(s - 1) * s + i] == b[i]);            /* stiffly accurate */
+  }
+  order_conditions(c, A, b, s, 4, 1e-14);
+  order_conditions(c, A, bh, s, 3, 1e-14);
+  /* L-stable: |R| <= 1 on the imaginary axis, R -> 0 at infinity */
+  double worst = 0;
+  for (double y = 1e-3; y < 1e6; y *= 1.05) {
+    double a = cabs(stability(A, b, s, I * y));
+    worst = a > worst ? a : worst;
+  }
+  print_message("ESDIRK4(3)6L[2]SA: max |R(iy)| %.15f, |R(-1e8)| %.3g\n", worst,
+                cabs(stability(A, b, s, -1e8)));
+  assert_true(worst <= 1.0 + 1e-12);
+  assert_true(cabs(stability(A, b, s, -1e8)) < 1e-6);
+  /* accuracy: R(z) matches exp(z) to 4th order */
+  double complex z = 0.01 + 0.02 * I;
+  assert_true(cabs(stability(A, b, s, z) - cexp(z)) < 1e-10 * 5);
+}
+
+/* (I - gh J)^-1 with pivoting, against its definition */
+static void test_newton_inverse(void **state) {
+  (void)state;
+  enum { N = 10 };
+  double J[N * N], a[N * N], v[N * N];
+  unsigned rng = 12345;
+  for (int i = 0; i < N * N; i++) {
+    rng = rng * 1103515245u + 12345u;
+    J[i] = ((double)(rng >> 8) / 16777216.0 - 0.5) * 4.0;
+  }
+  /* M[0][0] = 0: the elimination must pivot */
+  J[0] = 1.0;
+  const double gh = 1.0;
+  assert_int_equal(ddh_nw_invert(N, gh, J, a, v), 0);
+  double worst = 0;
+  for (int i = 0; i < N; i++) {
+    for (int j = 0; j < N; j++) {
+      double s = 0;
+      for (int k = 0; k < N; k++) {
+        double mik = (i == k ? 1.0 : 0.0) - gh * J[i * N + k];
+        s += mik * v[k * N + j];
+      }
+      double e = fabs(s - (i == j ? 1.0 : 0.0));
+      worst = e > worst ? e : worst;
+    }
+  }
+  print_message("M M^-1 - I: max %.3g\n", worst);
+  assert_true(worst < 1e-12);
+  /* a singular M is reported, not inverted */
+  double Z[4] = {1, 0, 0, 1}; /* I - 1 * I = 0 */
+  assert_int_equal(ddh_nw_invert(2, 1.0, Z, a, v), 1);
+}
+
+/* A frictionless piston between two tanks accelerates uniformly, x = x0 + a t^2 / 2, which
+ * a 4th-order method integrates exactly; then it hits the end of the stroke, an event. */
+#define FREE_PISTON                                                                        \
+  "nodes: {nc: {}, nr: {}}\ncomponents:\n"                                                 \
+  "  tc: {type: tank, port: nc, pressure: 2 MPa}\n"                                        \
+  "  tr: {type: tank, port: nr, pressure: 0.5 MPa}\n"                                      \
+  "  c: {type: cylinder, piston_diameter: 60 mm, rod_diameter: 30 mm, stroke: 400 mm,"     \
+  " initial_position: 100 mm, cap: nc, rod: nr, load: w, friction_coulomb: 0,"             \
+  " friction_static: 0, friction_viscous: 0}\n"                                            \
+  "  w: {type: mass, mass: 150 kg}\n"                                                      \
+  "scenario: {duration: 0.5 s}\n"
+
+static void free_piston(const char *method, double *x_at, double *t_hit, long *events,
+                        double *x_end) {
+  ddh_error err = {0};
+  ddh_spec *s = NULL;
+  ddh_model *m = NULL;
+  ddh_data *d = NULL;
+  char set[64];
+  snprintf(set, sizeof set, "solver.method=%s", method);
+  if (ddh_spec_load_string(FREE_PISTON, "piston", &s, &err) || ddh_spec_set(s, set, &err) ||
+      ddh_model_compile(s, &m, &err) || ddh_data_create(m, &d, &err) ||
+      ddh_reset(m, d, NULL, &err)) {
+    fail_msg("%s", err.msg);
+  }
+  ddh_spec_free(s);
+  double y[64];
+  assert_true(ddh_output_count(m) <= 64);
+  int ix = ddh_output_index(m, "cylinder.position_m") >= 0
+               ? ddh_output_index(m, "cylinder.position_m")
+               : ddh_output_index(m, "c.position_m");
+  assert_true(ix >= 0);
+  *t_hit = NAN;
+  double t = 0, xprev = 0.1;
+  for (int k = 1; k <= 500; k++) {
+    t = 1e-3 * k;
+    assert_int_equal(ddh_advance(m, d, t, &err), DDH_OK);
+    ddh_outputs(m, d, y);
+    if (k == 100) {
+      *x_at = y[ix]; /* at 0.1 s */
+    }
+    if (isnan(*t_hit) && y[ix] >= 0.4) {
+      *t_hit = t - 1e-3 * (y[ix] - 0.4) / (y[ix] - xprev);
+    }
+    xprev = y[ix];
+  }
+  *x_end = y[ix];
+  ddh_solver_stats st;
+  ddh_solver_stats_get(d, &st);
+  *events = st.events;
+  ddh_data_free(d);
+  ddh_model_free(m);
+}
+
+static void test_events_exact_motion(void **state) {
+  (void)state;
+  /* the acceleration from the forces the cylinder reports at the start */
+  ddh_error err = {0};
+  ddh_spec *s = NULL;
+  ddh_model *m = NULL;
+  ddh_data *d = NULL;
+  if (ddh_spec_load_string(FREE_PISTON, "piston", &s, &err) || ddh_model_compile(s, &m, &err) ||
+      ddh_data_create(m, &d, &err) || ddh_reset(m, d, NULL, &err)) {
+    fail_msg("%s", err.msg);
+  }
+  ddh_spec_free(s);
+  double y[64];
+  ddh_outputs(m, d, y);
+  double fh = y[ddh_output_index(m, "c.force_N")];
+  double mass = 150.0;
+  double pm;
+  if (ddh_model_param(m, "c.piston_mass", &pm) == DDH_OK) {
+    mass += pm;
+  }
+  ddh_data_free(d);
+  ddh_model_free(m);
+  double acc = (fh - 150.0 * 9.81) / mass;
+  double x01 = 0.1 + 0.5 * acc * 0.01, t_stop = sqrt(2 * 0.3 / acc);
+  const char *methods[] = {"esdirk", "bdf"};
+  double x_end[2];
+  for (int k = 0; k < 2; k++) {
+    double x_at = NAN, t_hit = NAN;
+    long ev = 0;
+    free_piston(methods[k], &x_at, &t_hit, &ev, &x_end[k]);
+    print_message("%s: x(0.1 s) %.12f m (exact %.12f), stroke end at %.6f s (exact %.6f), "
+                  "%ld events, x(0.5 s) %.9f m\n",
+                  methods[k], x_at, x01, t_hit, t_stop, ev, x_end[k]);
+    if (k == 0) {
+      assert_near(x_at, x01, 1e-10); /* the 4th-order method is exact on a quadratic */
+    } else {
+      assert_near(x_at, x01, 1e-6);
+    }
+    assert_near(t_hit, t_stop, 1e-4);
+    assert_true(ev >= 1);
+  }
+  /* on the stop, pressed against it: the two methods agree */
+  assert_near(x_end[0], x_end[1], 1e-6);
+}
+
+/* prototype2's cycle with each variable-step method at a tight tolerance: the same */
+static void cycle(const char *method, double rtol, double out[4]) {
+  char set[64];
+  snprintf(set, sizeof set, "solver.method=%s", method);
+  const char *sets[] = {set, NULL};
+  tu_run r;
+  ddh_run_opts o = {.rtol = rtol};
+  tu_simulate(&r, "prototype2", sets, &o, NULL);
+  for (int n = 0; n < 3; n++) {
+    ddh_node_stats(r.m, r.d, n, NULL, &out[n], NULL, NULL);
+  }
+  double y[64];
+  assert_true(ddh_output_count(r.m) <= 64);
+  ddh_outputs(r.m, r.d, y);
+  out[3] = y[ddh_output_index(r.m, "cylinder.position_m")];
+  tu_free(&r);
+}
+
+static void test_methods_agree(void **state) {
+  (void)state;
+  double e[4], b[4];
+  cycle("esdirk", 1e-9, e);
+  cycle("bdf", 1e-9, b);
+  for (int i = 0; i < 4; i++) {
+    print_message("quantity %d: esdirk %.10g, bdf %.10g\n", i, e[i], b[i]);
+    assert_near(e[i], b[i], 2e-7 * fabs(b[i]));
+  }
+}
+
+/* the error shrinks in proportion to the tolerance */
+static void test_tolerance_proportional(void **state) {
+  (void)state;
+  double ref[4], a[4], c[4];
+  cycle("esdirk", 1e-11, ref);
+  cycle("esdirk", 1e-6, a);
+  cycle("esdirk", 1e-8, c);
+  double ea = fabs(a[3] - ref[3]) / ref[3], ec = fabs(c[3] - ref[3]) / ref[3];
+  print_message("final position error: rtol 1e-6 %.3g, rtol 1e-8 %.3g\n", ea, ec);
+  assert_true(ea < 1e-4);
+  assert_true(ec < ea / 20);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_esdirk_tableau),        cmocka_unit_test(test_newton_inverse),
+      cmocka_unit_test(test_events_exact_motion),   cmocka_unit_test(test_methods_agree),
+      cmocka_unit_test(test_tolerance_proportional),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
