@@ -261,17 +261,25 @@ static void test_methods_agree(void **state) {
   }
 }
 
-/* the error shrinks in proportion to the tolerance */
+/* the error shrinks with the tolerance: three decades of rtol, at least two of error (the
+ * global error of one quantity is not strictly proportional: it accumulates with signs
+ * over the cycle, 1e-9..5e-8 m here) */
 static void test_tolerance_proportional(void **state) {
   (void)state;
   double ref[4], a[4], c[4];
   cycle("esdirk", 1e-11, ref);
   cycle("esdirk", 1e-6, a);
-  cycle("esdirk", 1e-8, c);
-  double ea = fabs(a[3] - ref[3]) / ref[3], ec = fabs(c[3] - ref[3]) / ref[3];
-  print_message("final position error: rtol 1e-6 %.3g, rtol 1e-8 %.3g\n", ea, ec);
+  cycle("esdirk", 1e-9, c);
+  double ea = 0, ec = 0;
+  for (int i = 0; i < 4; i++) {
+    double u = fabs(a[i] - ref[i]) / fabs(ref[i]), v = fabs(c[i] - ref[i]) / fabs(ref[i]);
+    ea = u > ea ? u : ea;
+    ec = v > ec ? v : ec;
+  }
+  print_message("largest relative error (peak pressures, final position): rtol 1e-6 %.3g, "
+                "rtol 1e-9 %.3g\n", ea, ec);
   assert_true(ea < 1e-4);
-  assert_true(ec < ea / 20);
+  assert_true(ec < ea / 100);
 }
 
 int main(void) {

@@ -30,7 +30,7 @@
 #define NEWTON_MAX 6
 #define NEWTON_KAPPA 0.1 /* Newton error allowed, in units of the local tolerance */
 #define RATE_DOWN 0.3    /* memory of the convergence-rate estimate */
-#define JAC_AGE_MAX 50   /* steps before the Jacobian is renewed even if it converges */
+#define JAC_AGE_MAX 30   /* steps before the Jacobian is renewed even if it converges */
 #define TRIES_MAX 60     /* attempts at one step */
 #define H_MIN_REL 1e-13  /* smallest step, relative to |t| + 1 s */
 
