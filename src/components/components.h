@@ -101,6 +101,7 @@ typedef struct ddh_accumulator {
 typedef struct ddh_mass {
   double mass;  /* [kg] */
   double angle; /* inclination of the cylinder axis above horizontal [rad] */
+  double sin_angle; /* derived */
   int cyl;      /* derived: the cylinder carrying it, or -1 */
   int boom;     /* derived: the boom carrying it at its tip, or -1 */
 } ddh_mass;

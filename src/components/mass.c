@@ -24,7 +24,14 @@ static double height(const ddh_model *m, const ddh_comp *c, const double *x) {
     return 0.0;
   }
   const ddh_comp *cy = &m->comp[p->cyl];
-  return (x[cy->x] - cy->u.cylinder.x0) * sin(p->angle);
+  return (x[cy->x] - cy->u.cylinder.x0) * p->sin_angle;
+}
+
+static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
+  (void)m;
+  (void)err;
+  c->u.mass.sin_angle = sin(c->u.mass.angle);
+  return DDH_OK;
 }
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
@@ -33,7 +40,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   (void)dx;
   const S *p = &c->u.mass;
   int ci = (int)(c - m->comp);
-  double g = m->env.gravity * sin(p->angle);
+  double g = m->env.gravity * p->sin_angle;
   double extra = 0.0, fext = 0.0;
   if (w->in_mass && p->cyl >= 0) { /* the inputs act on a rod-borne mass */
     extra = isnan(w->in_mass[ci]) ? 0.0 : w->in_mass[ci] - p->mass;
@@ -65,5 +72,5 @@ const ddh_ctype ddh_type_mass = {
     .order = 20,
     .nq = 1, .q = quants,
     .ny = 1, .y = chans,
-    .eval = eval, .out = out, .stored = stored,
+    .setup = setup, .eval = eval, .out = out, .stored = stored,
 };
