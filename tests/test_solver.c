@@ -104,7 +104,8 @@ static void test_esdirk_tableau(void **state) {
 static void test_newton_inverse(void **state) {
   (void)state;
   enum { N = 10 };
-  double J[N * N], a[N * N], v[N * N];
+  double J[N * N], v[N * N];
+  int piv[N];
   unsigned rng = 12345;
   for (int i = 0; i < N * N; i++) {
     rng = rng * 1103515245u + 12345u;
@@ -113,7 +114,7 @@ static void test_newton_inverse(void **state) {
   /* M[0][0] = 0: the elimination must pivot */
   J[0] = 1.0;
   const double gh = 1.0;
-  assert_int_equal(ddh_nw_invert(N, gh, J, a, v), 0);
+  assert_int_equal(ddh_nw_invert(N, gh, J, v, piv), 0);
   double worst = 0;
   for (int i = 0; i < N; i++) {
     for (int j = 0; j < N; j++) {
@@ -130,7 +131,7 @@ static void test_newton_inverse(void **state) {
   assert_true(worst < 1e-12);
   /* a singular M is reported, not inverted */
   double Z[4] = {1, 0, 0, 1}; /* I - 1 * I = 0 */
-  assert_int_equal(ddh_nw_invert(2, 1.0, Z, a, v), 1);
+  assert_int_equal(ddh_nw_invert(2, 1.0, Z, v, piv), 1);
 }
 
 /* A frictionless piston between two tanks accelerates uniformly, x = x0 + a t^2 / 2, which

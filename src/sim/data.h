@@ -54,8 +54,9 @@ struct ddh_data {
   /* the fixed-step integrator (sdirk.c) */
   bool sdirk;           /* this run uses it */
   double h_fixed;       /* its step [s] */
-  double *sd_J, *sd_LU, *sd_Mi; /* Jacobian, elimination scratch, (I - g h J)^-1 [nx * nx] */
+  double *sd_J, *sd_Mi; /* Jacobian, (I - g h J)^-1 [nx * nx] */
   double *sd_sol;       /* solve scratch [nx] */
+  int *sd_piv;          /* the inversion's row swaps [nx] */
   double *sd_tmp, *sd_g, *sd_y1, *sd_f1, *sd_y2, *sd_f2, *sd_base, *sd_xprev; /* [nx] */
   double *sd_q1;        /* ledger powers at stage 1 [nq] */
   double sd_gh;         /* g h the LU was made for */
@@ -84,7 +85,7 @@ void ddh_ctrl_reset(const ddh_model *m, ddh_data *d);
 /* newton.c: shared by the one-step implicit integrators */
 int ddh_nw_rhs(ddh_data *d, double t, const double *x, double *f, double *q);
 int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0);
-int ddh_nw_invert(int n, double gh, const double *J, double *a, double *inv);
+int ddh_nw_invert(int n, double gh, const double *J, double *inv, int *piv);
 int ddh_nw_factor(ddh_data *d, double gh);
 void ddh_nw_solve(const ddh_data *d, double *b);
 ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err);

@@ -161,19 +161,26 @@ static int attempt(ddh_data *d, double h, double *enrm) {
   const double *x = d->x;
   double *base = d->sd_base, *Y = d->es_y;
   for (int i = 1; i < NS; i++) {
-    for (int k = 0; k < n; k++) {
-      double s = 0.0;
-      for (int j = 0; j < i; j++) {
-        s += A[i][j] * d->es_K[j * n + k];
+    /* base = x + h sum_j a_ij K_j, as updates along contiguous rows of K */
+    memcpy(base, x, (size_t)n * sizeof *base);
+    for (int j = 0; j < i; j++) {
+      const double cj = h * A[i][j], *Kj = d->es_K + (size_t)j * (size_t)n;
+      if (cj != 0.0) {
+        for (int k = 0; k < n; k++) {
+          base[k] += cj * Kj[k];
+        }
       }
-      base[k] = x[k] + h * s;
-      /* predictor without a previous step: this stage's derivative like the last one's */
-      Y[k] = base[k] + gh * d->es_K[(i - 1) * n + k];
     }
     if (d->es_prev) {
-      /* the last step's interpolant, extrapolated to this stage's time */
+      /* predictor: the last step's interpolant, extrapolated to this stage's time */
       double hp = d->t - d->sd_tprev;
       hermite(n, hp, 1.0 + C[i] * h / hp, d->sd_xprev, d->es_f0, d->x, d->es_K, Y);
+    } else {
+      /* without a previous step: this stage's derivative like the last one's */
+      const double *Kp = d->es_K + (size_t)(i - 1) * (size_t)n;
+      for (int k = 0; k < n; k++) {
+        Y[k] = base[k] + gh * Kp[k];
+      }
     }
     int r = stage(d, i, d->t + C[i] * h, gh, base, Y);
     if (r) {
@@ -181,12 +188,14 @@ static int attempt(ddh_data *d, double h, double *enrm) {
     }
   }
   double *e = d->sd_y1;
-  for (int k = 0; k < n; k++) {
-    double s = 0.0;
-    for (int j = 0; j < NS; j++) {
-      s += (B[j] - BHAT[j]) * d->es_K[j * n + k];
+  memset(e, 0, (size_t)n * sizeof *e);
+  for (int j = 0; j < NS; j++) {
+    const double cj = h * (B[j] - BHAT[j]), *Kj = d->es_K + (size_t)j * (size_t)n;
+    if (cj != 0.0) {
+      for (int k = 0; k < n; k++) {
+        e[k] += cj * Kj[k];
+      }
     }
-    e[k] = h * s;
   }
   *enrm = wrms(d, e, x, Y);
   return isfinite(*enrm) ? 0 : 1;

@@ -40,65 +40,66 @@ int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0) {
   return 0;
 }
 
-/* inv = (I - gh J)^-1 of the n x n matrix J (both by rows) by Gauss-Jordan elimination
- * with partial pivoting, a[n * n] its scratch; 1 if singular (or not finite). The
- * explicit inverse (about 2 n^3 flops, once a step) makes each Newton solve a
- * matrix-vector product of independent rows: on these small systems that is faster than
- * two triangular solves (measured on prototype2, 10 states: 8 % less time per cycle
- * than LU factors by columns with axpy substitutions). The iteration matrix only sets how
- * fast Newton converges, not what it converges to. */
-int ddh_nw_invert(int n, double gh, const double *restrict J, double *restrict a,
-                  double *restrict v) {
+/* v = (I - gh J)^-1 of the n x n matrix J (both by rows) by Gauss-Jordan elimination in
+ * place, with partial pivoting; piv[n] records the row swaps, which the end undoes as
+ * column swaps in reverse order ((P M)^-1 P = M^-1). 1 if singular (or not finite).
+ * The explicit inverse (n^3 flops, once a step) makes each Newton solve a matrix-vector
+ * product of independent rows: on these small systems that is faster than two triangular
+ * solves with their chains of dependent sums (prototype2, 10 states: 8 % less time per
+ * cycle than LU factors by columns with axpy substitutions). The iteration matrix only
+ * sets how fast Newton converges, not what it converges to. */
+int ddh_nw_invert(int n, double gh, const double *restrict J, double *restrict v,
+                  int *restrict piv) {
   for (int i = 0; i < n * n; i++) {
-    a[i] = -gh * J[i];
-    v[i] = 0.0;
+    v[i] = -gh * J[i];
   }
   for (int i = 0; i < n; i++) {
-    a[i * n + i] += 1.0;
-    v[i * n + i] = 1.0;
+    v[i * n + i] += 1.0;
   }
   for (int k = 0; k < n; k++) {
     int p = k;
     for (int i = k + 1; i < n; i++) {
-      if (fabs(a[i * n + k]) > fabs(a[p * n + k])) {
+      if (fabs(v[i * n + k]) > fabs(v[p * n + k])) {
         p = i;
       }
     }
-    if (!(fabs(a[p * n + k]) > 0.0) || !isfinite(a[p * n + k])) {
+    piv[k] = p;
+    if (!(fabs(v[p * n + k]) > 0.0) || !isfinite(v[p * n + k])) {
       return 1;
     }
+    double *vk = v + (size_t)k * (size_t)n;
     if (p != k) {
+      double *vp = v + (size_t)p * (size_t)n;
       for (int j = 0; j < n; j++) {
-        double t = a[k * n + j];
-        a[k * n + j] = a[p * n + j];
-        a[p * n + j] = t;
-        t = v[k * n + j];
-        v[k * n + j] = v[p * n + j];
-        v[p * n + j] = t;
+        double t = vk[j];
+        vk[j] = vp[j];
+        vp[j] = t;
       }
     }
-    double *ak = a + (size_t)k * (size_t)n, *vk = v + (size_t)k * (size_t)n;
-    double inv = 1.0 / ak[k];
-    ak[k] = 1.0;
-    for (int j = k + 1; j < n; j++) {
-      ak[j] *= inv;
-    }
+    double inv = 1.0 / vk[k];
+    vk[k] = 1.0;
     for (int j = 0; j < n; j++) {
       vk[j] *= inv;
     }
     for (int i = 0; i < n; i++) {
-      double f = a[i * n + k];
+      double *vi = v + (size_t)i * (size_t)n;
+      double f = vi[k];
       if (i == k || f == 0.0) {
         continue;
       }
-      /* columns left of k are unit columns already: only k + 1.. change in a */
-      double *ai = a + (size_t)i * (size_t)n, *vi = v + (size_t)i * (size_t)n;
-      ai[k] = 0.0;
-      for (int j = k + 1; j < n; j++) {
-        ai[j] -= f * ak[j];
-      }
+      vi[k] = 0.0;
       for (int j = 0; j < n; j++) {
         vi[j] -= f * vk[j];
+      }
+    }
+  }
+  for (int k = n - 1; k >= 0; k--) {
+    int p = piv[k];
+    if (p != k) {
+      for (int i = 0; i < n; i++) {
+        double t = v[i * n + k];
+        v[i * n + k] = v[i * n + p];
+        v[i * n + p] = t;
       }
     }
   }
@@ -107,7 +108,7 @@ int ddh_nw_invert(int n, double gh, const double *restrict J, double *restrict a
 
 /* sd_Mi = (I - gh J)^-1 for the Jacobian in sd_J; 1 if singular */
 int ddh_nw_factor(ddh_data *d, double gh) {
-  if (ddh_nw_invert(d->m->nx, gh, d->sd_J, d->sd_LU, d->sd_Mi)) {
+  if (ddh_nw_invert(d->m->nx, gh, d->sd_J, d->sd_Mi, d->sd_piv)) {
     d->sd_gh = NAN;
     return 1;
   }

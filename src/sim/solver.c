@@ -88,7 +88,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   size_t nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
   size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
                     + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc   /* work */
-                    + 3 * nx * nx + 9 * nx + nq                           /* sdirk */
+                    + 2 * nx * nx + 10 * nx + nq                           /* sdirk */
                     + 9 * nx + 6 * nq + 3 * (size_t)m->nr;                /* esdirk */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
@@ -139,7 +139,6 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(w->in_force, nc);
   TAKE(w->in_mass, nc);
   TAKE(d->sd_J, nx * nx);
-  TAKE(d->sd_LU, nx * nx);
   TAKE(d->sd_Mi, nx * nx);
   TAKE(d->sd_tmp, nx);
   TAKE(d->sd_g, nx);
@@ -159,6 +158,8 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(d->es_g1, (size_t)m->nr);
   TAKE(d->es_ga, (size_t)m->nr);
   TAKE(d->sd_sol, nx);
+  d->sd_piv = (int *)p; /* nx ints fit in nx doubles */
+  p += nx;
 #undef TAKE
   w->qd = d->qds;
   for (size_t i = 0; i < nc; i++) {
