@@ -59,7 +59,7 @@ struct ddh_data {
   int *sd_piv;          /* the inversion's row swaps [nx] */
   double *sd_tmp, *sd_g, *sd_y1, *sd_f1, *sd_y2, *sd_f2, *sd_base, *sd_xprev; /* [nx] */
   double *sd_q1;        /* ledger powers at stage 1 [nq] */
-  double sd_gh;         /* g h the LU was made for */
+  double sd_gh;         /* g h the inverse was made for */
   bool sd_jac_ok;
   long sd_jac_age;      /* steps since the Jacobian was made */
   double sd_tprev;      /* start of the last step [s] */

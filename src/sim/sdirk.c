@@ -93,7 +93,8 @@ static int try_step(ddh_data *d, double h) {
 ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
   const ddh_model *m = d->m;
   if (m->nx == 0) { /* every node held by a tank: only the ledger moves (trapezoid) */
-    if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, d->sd_q1) || ddh_nw_rhs(d, d->t + h, d->x, d->sd_f2, d->qmid)) {
+    if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, d->sd_q1) ||
+        ddh_nw_rhs(d, d->t + h, d->x, d->sd_f2, d->qmid)) {
       return ddh_fail(err, DDH_ERR_SOLVER, "%s: evaluation failed at t = %.6g s", m->path, d->t);
     }
     for (int i = 0; i < m->nq; i++) {
@@ -112,7 +113,8 @@ ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
       hs = h - done;
     }
     if (!d->sd_jac_ok || d->sd_jac_age > JAC_AGE_MAX) {
-      if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, NULL) || ddh_nw_jacobian(d, d->t, d->x, d->sd_f2)) {
+      if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, NULL) ||
+          ddh_nw_jacobian(d, d->t, d->x, d->sd_f2)) {
         return ddh_fail(err, DDH_ERR_SOLVER, "%s: the state left the fluid model at t = %.6g s",
                         m->path, d->t);
       }
