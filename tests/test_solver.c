@@ -283,11 +283,47 @@ static void test_tolerance_proportional(void **state) {
   assert_true(ec < ea / 100);
 }
 
+/* a circuit without states (every node held by a tank): only the ledger moves, the same
+ * with each method, the loss in the orifice equal to what the tanks carry */
+static void test_no_states(void **state) {
+  (void)state;
+  const char *yaml = "nodes: {na: {}, nb: {}}\ncomponents:\n"
+                     "  ta: {type: tank, port: na, pressure: 2 MPa}\n"
+                     "  tb: {type: tank, port: nb, pressure: 1 MPa}\n"
+                     "  o: {type: orifice, a: na, b: nb, diameter: 1 mm}\n"
+                     "scenario: {duration: 2 s}\n";
+  const char *methods[] = {"solver.method=esdirk", "solver.method=bdf", "solver.method=sdirk"};
+  double loss[3];
+  for (int k = 0; k < 3; k++) {
+    ddh_error err = {0};
+    ddh_spec *s = NULL;
+    ddh_model *m = NULL;
+    ddh_data *d = NULL;
+    if (ddh_spec_load_string(yaml, "no-states", &s, &err) || ddh_spec_set(s, methods[k], &err) ||
+        ddh_model_compile(s, &m, &err) || ddh_data_create(m, &d, &err) ||
+        ddh_simulate(m, d, NULL, NULL, NULL, &err)) {
+      fail_msg("%s", err.msg);
+    }
+    ddh_spec_free(s);
+    ddh_energy e;
+    assert_int_equal(ddh_energy_get(m, d, &e), DDH_OK);
+    loss[k] = e.losses;
+    print_message("%s: throttling loss %.9g J, boundary %.9g J\n", methods[k], e.losses,
+                  e.boundary);
+    assert_true(e.losses > 1.0);
+    assert_near(e.losses, -e.boundary, 1e-9 * e.losses);
+    ddh_data_free(d);
+    ddh_model_free(m);
+  }
+  assert_near(loss[0], loss[1], 1e-9 * loss[1]);
+  assert_near(loss[0], loss[2], 1e-9 * loss[2]);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_esdirk_tableau),        cmocka_unit_test(test_newton_inverse),
       cmocka_unit_test(test_events_exact_motion),   cmocka_unit_test(test_methods_agree),
-      cmocka_unit_test(test_tolerance_proportional),
+      cmocka_unit_test(test_tolerance_proportional), cmocka_unit_test(test_no_states),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
