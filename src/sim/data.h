@@ -84,6 +84,8 @@ struct ddh_data {
 void ddh_ctrl_reset(const ddh_model *m, ddh_data *d);
 /* newton.c: shared by the one-step implicit integrators */
 int ddh_nw_rhs(ddh_data *d, double t, const double *x, double *f, double *q);
+int ddh_nw_correct(ddh_data *d, double t, double gh, const double *base, double *Y, double *f,
+                   double *q);
 int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0);
 int ddh_nw_invert(int n, double gh, const double *J, double *inv, int *piv);
 int ddh_nw_factor(ddh_data *d, double gh);

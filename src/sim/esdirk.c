@@ -117,21 +117,13 @@ static int fsal_refresh(ddh_data *d) {
  * 0 converged, 1 no convergence, 2 a state outside the fluid model's domain. */
 static int stage(ddh_data *d, int i, double t, double gh, const double *base, double *Y) {
   const int n = d->m->nx;
-  double *g = d->sd_g, *f = d->sd_tmp;
   double *Ki = d->es_K + (size_t)i * (size_t)n, *Qi = d->es_Q + (size_t)i * (size_t)d->m->nq;
   double prev = 0.0;
   for (int it = 0; it < NEWTON_MAX; it++) {
-    if (ddh_nw_rhs(d, t, Y, f, Qi)) {
+    if (ddh_nw_correct(d, t, gh, base, Y, d->sd_tmp, Qi)) {
       return 2;
     }
-    for (int k = 0; k < n; k++) {
-      g[k] = base[k] + gh * f[k] - Y[k];
-    }
-    ddh_nw_solve(d, g);
-    for (int k = 0; k < n; k++) {
-      Y[k] += g[k];
-    }
-    double del = wnorm(d, g);
+    double del = wnorm(d, d->sd_g);
     if (!isfinite(del)) {
       return 1;
     }

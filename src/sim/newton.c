@@ -14,6 +14,27 @@ int ddh_nw_rhs(ddh_data *d, double t, const double *x, double *f, double *q) {
   return r;
 }
 
+/* One simplified-Newton correction of the stage equation Y = base + gh f(t, Y): f (and
+ * the ledger powers q, if not NULL) at Y, then Y += M^-1 (base + gh f - Y). The
+ * correction stays in sd_g for the caller's convergence test. 1 if Y is outside the
+ * fluid model's domain. */
+int ddh_nw_correct(ddh_data *d, double t, double gh, const double *base, double *Y, double *f,
+                   double *q) {
+  const int n = d->m->nx;
+  double *g = d->sd_g;
+  if (ddh_nw_rhs(d, t, Y, f, q)) {
+    return 1;
+  }
+  for (int k = 0; k < n; k++) {
+    g[k] = base[k] + gh * f[k] - Y[k];
+  }
+  ddh_nw_solve(d, g);
+  for (int k = 0; k < n; k++) {
+    Y[k] += g[k];
+  }
+  return 0;
+}
+
 /* J = df/dx at (t, x) by forward differences, f0 = f(t, x); each column's increment is
  * 1.5e-8 of the larger of |x_j| and its nominal magnitude. Uses sd_tmp and sd_g. */
 int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0) {

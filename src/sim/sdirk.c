@@ -28,16 +28,11 @@ static int stage(ddh_data *d, double t, double gh, const double *base, double *Y
   double *g = d->sd_g;
   double prev = 0.0;
   for (int it = 0; it < NEWTON_MAX; it++) {
-    if (ddh_nw_rhs(d, t, Y, f, q)) {
+    if (ddh_nw_correct(d, t, gh, base, Y, f, q)) {
       return 2;
     }
-    for (int i = 0; i < n; i++) {
-      g[i] = base[i] + gh * f[i] - Y[i];
-    }
-    ddh_nw_solve(d, g);
     double nrm = 0.0;
     for (int i = 0; i < n; i++) {
-      Y[i] += g[i];
       double wt = d->rtol * fabs(Y[i]) + d->rtol * d->m->xnom[i];
       double r = g[i] / wt;
       nrm += r * r;
