@@ -4,20 +4,23 @@
 
 #include "ddhc.h"
 
-#include <math.h>
-
 /* -ffreestanding turns off the compiler's knowledge of <math.h>; the builtins give the
- * FPU instructions (vsqrt, vabs on the Cortex-M4F) instead of library calls. */
+ * FPU instructions (vsqrt, vabs on the Cortex-M4F) instead of library calls. With GCC and
+ * clang no libc header is needed at all: a freestanding toolchain (gcc-arm-none-eabi
+ * without newlib) has none. */
 #if defined(__GNUC__)
 #define DDHC_SQRTF __builtin_sqrtf
 #define DDHC_FABSF __builtin_fabsf
 #define DDHC_SQRT __builtin_sqrt
 #define DDHC_FABS __builtin_fabs
+#define DDHC_NAN __builtin_nanf("")
 #else
+#include <math.h>
 #define DDHC_SQRTF sqrtf
 #define DDHC_FABSF fabsf
 #define DDHC_SQRT sqrt
 #define DDHC_FABS fabs
+#define DDHC_NAN NAN
 #endif
 #ifdef DDHC_DOUBLE
 #define R(x) (x)

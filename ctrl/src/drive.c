@@ -240,7 +240,7 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
     ddhc_estimator_anchor(&d->est, angle); /* the shaft turns, the cylinder sits on the stop */
   } else {
     homed = ddhc_estimator_step(&d->est, angle, w_fb, in->p_cap - in->p_low, homing,
-                                c->feedback == 2 ? in->wire : (ddhc_real)NAN);
+                                c->feedback == 2 ? in->wire : (ddhc_real)DDHC_NAN);
   }
   ddhc_real x_fb = (c->feedback == 1 && !ddhc_isnan(in->wire)) ? in->wire : d->est.x;
   d->out.x_sensorless = d->est.x;
