@@ -35,6 +35,9 @@ ddh_add_test(test_control_case1 test_control --only case1_drain_limit)
 if(DDH_MPIEXEC)
   target_compile_definitions(test_sweep PRIVATE DDH_MPIEXEC="${DDH_MPIEXEC}")
 endif()
+# golden runs: every shipped model against tests/golden/ (test_golden --update rewrites them)
+ddh_test(test_golden)
+target_compile_definitions(test_golden PRIVATE DDH_GOLDEN="${PROJECT_SOURCE_DIR}/tests/golden")
 # count libddh's allocations while a run advances
 target_link_options(test_alloc PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 # the FMU harness: unzips with libzip, parses modelDescription.xml with expat, dlopens
