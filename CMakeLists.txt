@@ -60,7 +60,7 @@ set(DDH_CORE_SOURCES
   src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c
   src/sim/newton.c src/sim/esdirk.c)
 set(DDH_SOURCES ${DDH_CORE_SOURCES}
-  src/model/spec.c src/model/units.c
+  src/model/spec.c src/model/compose.c src/model/units.c
   src/io/csv.c src/io/json.c
   src/analysis/leakage.c src/analysis/energy.c src/analysis/sweep.c src/analysis/fit.c
   src/analysis/size.c src/plot/ticks.c src/plot/figure.c

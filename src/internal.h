@@ -76,6 +76,13 @@ const spec_entry *ddh_spec_find(const spec_block *b, const char *key);
 extern const char *const ddh_spec_sec_names[SEC_COUNT];
 char *ddh_spec_dupn(const char *s, size_t n);
 spec_entry *ddh_spec_block_add(spec_block *b, const char *key, int line, const char *origin);
+/* ddh_spec_set with the entry's origin (a file's path) and line; where NULL: "--set ..." */
+ddh_status ddh_spec_set_at(ddh_spec *s, const char *assign, const char *where, int line,
+                           ddh_error *err);
+/* compose.c: put sub-model sub into s as instance inst, its names prefixed by prefix */
+ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *sub,
+                                const char *prefix, ddh_error *err);
+#define DDH_INSTANCE_DEPTH 8 /* sub-models of sub-models, at most */
 
 /* ---------- parameter tables ---------- */
 /* P_CHOICE: one word of the '|'-separated list in `shown`, stored as its index (int);

@@ -5,14 +5,13 @@
 #include "internal.h"
 
 #include <libfyaml.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-
-
-
-
-
+/* YAML anchors and aliases are resolved (with merge keys, <<: *base); an alias may not
+ * expand the document past this many nodes (a "billion laughs" file is refused). */
+#define DDH_YAML_MAX_NODES 1000000L
 
 static int node_line(struct fy_node *n) {
   struct fy_token *t = fy_node_get_scalar_token(n);
@@ -186,7 +185,162 @@ static void quiet_output(struct fy_diag *diag, void *user, const char *buf, size
   }
 }
 
-static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_error *err) {
+/* the number of nodes under n with aliases expanded, counting stops past limit */
+static long expanded_size(struct fy_node *n, long limit, int depth) {
+  if (!n || depth > 64) {
+    return limit + 1;
+  }
+  if (fy_node_is_alias(n)) {
+    return expanded_size(fy_node_resolve_alias(n), limit, depth + 1);
+  }
+  long count = 1;
+  void *it = NULL;
+  if (fy_node_get_type(n) == FYNT_SEQUENCE) {
+    struct fy_node *c;
+    while (count <= limit && (c = fy_node_sequence_iterate(n, &it)) != NULL) {
+      count += expanded_size(c, limit - count, depth + 1);
+    }
+  } else if (fy_node_get_type(n) == FYNT_MAPPING) {
+    struct fy_node_pair *pr;
+    while (count <= limit && (pr = fy_node_mapping_iterate(n, &it)) != NULL) {
+      count += expanded_size(fy_node_pair_key(pr), limit - count, depth + 1);
+      count += expanded_size(fy_node_pair_value(pr), limit - count, depth + 1);
+    }
+  }
+  return count;
+}
+
+/* instances.NAME: {model: FILE, prefix: P, set: {owner.key: value, ...}}: load FILE
+ * (relative to the model's folder), apply the overrides, put it into s */
+static ddh_status build(const char *text, const char *path, int depth, ddh_spec **out,
+                        ddh_error *err);
+static ddh_status read_instance(ddh_spec *s, struct fy_node *k, struct fy_node *v, int depth,
+                                ddh_error *err) {
+  char *inst = scalar_dup(k);
+  int line = node_line(k);
+  ddh_status st = DDH_OK;
+  char *model = NULL, *prefix = NULL;
+  struct fy_node *set = NULL;
+  ddh_spec *sub = NULL;
+  char path[4096];
+  if (!inst) {
+    return ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: instance names are plain names", s->path,
+                    line);
+  }
+  if (!v || fy_node_get_type(v) != FYNT_MAPPING) {
+    st = ddh_fail(err, DDH_ERR_SYNTAX,
+                  "%s:%d: instances.%s must be a mapping {model: FILE, prefix: P, set: {...}}",
+                  s->path, line, inst);
+    goto out;
+  }
+  void *it = NULL;
+  struct fy_node_pair *pr;
+  while (!st && (pr = fy_node_mapping_iterate(v, &it)) != NULL) {
+    char *key = scalar_dup(fy_node_pair_key(pr));
+    struct fy_node *val = fy_node_pair_value(pr);
+    int kl = node_line(fy_node_pair_key(pr));
+    bool scalar = val && fy_node_get_type(val) == FYNT_SCALAR;
+    if (key && strcmp(key, "model") == 0 && scalar) {
+      model = scalar_dup(val);
+    } else if (key && strcmp(key, "prefix") == 0 && scalar) {
+      prefix = scalar_dup(val);
+    } else if (key && strcmp(key, "set") == 0 && val && fy_node_get_type(val) == FYNT_MAPPING) {
+      set = val;
+    } else {
+      st = ddh_fail(err, DDH_ERR_KEY,
+                    "%s:%d: instances.%s.%s: expected model: FILE, prefix: NAME_ or set: "
+                    "{owner.key: value, ...}",
+                    s->path, kl, inst, key ? key : "?");
+    }
+    free(key);
+  }
+  if (!st && (!model || !model[0])) {
+    st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: instances.%s: model: FILE is required", s->path,
+                  line, inst);
+  }
+  if (st) {
+    goto out;
+  }
+  if (depth >= DDH_INSTANCE_DEPTH) {
+    st = ddh_fail(err, DDH_ERR_NETLIST,
+                  "%s:%d: instances.%s: sub-models nested more than %d deep (does %s include "
+                  "itself?)",
+                  s->path, line, inst, DDH_INSTANCE_DEPTH, model);
+    goto out;
+  }
+  const char *slash = strrchr(s->path, '/');
+  if (model[0] == '/' || !slash) {
+    snprintf(path, sizeof path, "%s", model);
+  } else {
+    snprintf(path, sizeof path, "%.*s/%s", (int)(slash - s->path), s->path, model);
+  }
+  st = build(NULL, path, depth + 1, &sub, err);
+  if (st) {
+    /* say which instance, unless the message is about this model already (a cycle) */
+    size_t pl = strlen(s->path);
+    if (err && !(strncmp(err->msg, s->path, pl) == 0 && err->msg[pl] == ':')) {
+      char why[sizeof err->msg];
+      snprintf(why, sizeof why, "%s", err->msg);
+      st = ddh_fail(err, st, "%s:%d: instances.%s: %s", s->path, line, inst, why);
+    }
+    goto out;
+  }
+  /* the instance's overrides, as --set assignments on the sub-model */
+  it = NULL;
+  while (!st && set && (pr = fy_node_mapping_iterate(set, &it)) != NULL) {
+    spec_entry tmp = {0};
+    char *key = scalar_dup(fy_node_pair_key(pr));
+    tmp.key = key;
+    tmp.line = node_line(fy_node_pair_key(pr));
+    st = key ? read_value(fy_node_pair_value(pr), &tmp, s->path, err)
+             : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    size_t n = (key ? strlen(key) : 0) + 8 + (tmp.text ? strlen(tmp.text) : 0);
+    for (int i = 0; i < 2 * tmp.nrows; i++) {
+      n += strlen(tmp.cells[i]) + 6;
+    }
+    char *assign = st ? NULL : malloc(n);
+    if (!st && !assign) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    if (assign) {
+      size_t at = (size_t)snprintf(assign, n, "%s=%s", key, tmp.text ? tmp.text : "[");
+      for (int i = 0; !tmp.text && i < tmp.nrows; i++) {
+        at += (size_t)snprintf(assign + at, n - at, "%s[%s, %s]", i ? ", " : "",
+                               tmp.cells[2 * i], tmp.cells[2 * i + 1]);
+      }
+      if (!tmp.text) {
+        snprintf(assign + at, n - at, "]");
+      }
+      /* the entry keeps this file's line (its origin is a copy of the path: the model's own
+       * settings are those whose origin is s->path itself) */
+      st = ddh_spec_set_at(sub, assign, s->path, tmp.line, err);
+    }
+    free(assign);
+    free(tmp.text);
+    for (int i = 0; i < 2 * tmp.nrows; i++) {
+      free(tmp.cells[i]);
+    }
+    free(tmp.cells);
+    free(key);
+  }
+  if (!st) {
+    char pfx[DDH_NAME_MAX];
+    snprintf(pfx, sizeof pfx, "%s", prefix ? prefix : inst);
+    if (!prefix && strlen(pfx) + 1 < sizeof pfx) {
+      strcat(pfx, "_");
+    }
+    st = ddh_spec_instantiate(s, inst, sub, pfx, err);
+  }
+out:
+  ddh_spec_free(sub);
+  free(model);
+  free(prefix);
+  free(inst);
+  return st;
+}
+
+static ddh_status build(const char *text, const char *path, int depth, ddh_spec **out,
+                        ddh_error *err) {
   *out = NULL;
   ddh_spec *s = calloc(1, sizeof *s);
   if (!s) {
@@ -263,6 +417,20 @@ static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_
     return st;
   }
   struct fy_node *root = fy_document_root(doc);
+  if (root && expanded_size(root, DDH_YAML_MAX_NODES, 0) > DDH_YAML_MAX_NODES) {
+    st = ddh_fail(err, DDH_ERR_SYNTAX,
+                  "%s: its YAML aliases expand to more than %ld nodes (nested aliases of "
+                  "aliases?)",
+                  path, DDH_YAML_MAX_NODES);
+    goto done;
+  }
+  if (root && fy_document_resolve(doc) != 0) {
+    st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: YAML anchors and aliases could not be resolved%s%s",
+                  path, dt.msg[0] ? ": " : "", dt.msg);
+    goto done;
+  }
+  root = fy_document_root(doc);
+  struct fy_node *instances = NULL;
   if (!root || fy_node_get_type(root) != FYNT_MAPPING) {
     st = ddh_fail(err, DDH_ERR_SYNTAX,
                   "%s:1: a model file is a mapping with nodes:, components: and scenario:", path);
@@ -301,6 +469,16 @@ static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_
     } else if (strcmp(key, "components") == 0) {
       st = read_list(v, &s->comps, &s->ncomps, &s->capcomps, "component", s->path, line, err);
       free(key);
+    } else if (strcmp(key, "templates") == 0 || strncmp(key, "x-", 2) == 0) {
+      free(key); /* holders of YAML anchors, for aliases elsewhere: not read themselves */
+    } else if (strcmp(key, "instances") == 0) {
+      free(key);
+      if (fy_node_get_type(v) != FYNT_MAPPING) {
+        st = ddh_fail(err, DDH_ERR_SYNTAX,
+                      "%s:%d: instances must be a mapping of name: {model: FILE, ...}", path,
+                      line);
+      }
+      instances = v;
     } else if (strcmp(key, "name") == 0 || strcmp(key, "description") == 0) {
       char **slot = key[0] == 'n' ? &s->name : &s->description;
       free(key);
@@ -313,10 +491,19 @@ static ddh_status build(const char *text, const char *path, ddh_spec **out, ddh_
     } else {
       st = ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: unknown top-level key \"%s\" (allowed: name, description, fluid, "
-                    "environment, solver, nodes, components, scenario)",
+                    "environment, solver, nodes, components, instances, scenario; templates or "
+                    "x-NAME for YAML anchors)",
                     path, line, key);
       free(key);
     }
+    if (st) {
+      goto done;
+    }
+  }
+  /* the sub-models, after the model's own settings (which win over theirs) */
+  it = NULL;
+  while (instances && (pair = fy_node_mapping_iterate(instances, &it)) != NULL) {
+    st = read_instance(s, fy_node_pair_key(pair), fy_node_pair_value(pair), depth, err);
     if (st) {
       goto done;
     }
@@ -347,7 +534,7 @@ ddh_status ddh_spec_load(const char *path, ddh_spec **out, ddh_error *err) {
   if (!path || !out) {
     return ddh_fail(err, DDH_ERR_ARG, "ddh_spec_load: path and out are required");
   }
-  return build(NULL, path, out, err);
+  return build(NULL, path, 0, out, err);
 }
 
 ddh_status ddh_spec_load_string(const char *text, const char *name, ddh_spec **out,
@@ -355,7 +542,7 @@ ddh_status ddh_spec_load_string(const char *text, const char *name, ddh_spec **o
   if (!text || !out) {
     return ddh_fail(err, DDH_ERR_ARG, "ddh_spec_load_string: text and out are required");
   }
-  return build(text, name ? name : "<string>", out, err);
+  return build(text, name ? name : "<string>", 0, out, err);
 }
 
 /* "a.b=value": set key b of section/node/component a. The value may be a YAML table. */

@@ -176,6 +176,11 @@ static ddh_status read_table(const char *v, spec_entry *e, const char *origin, d
 }
 
 ddh_status ddh_spec_set(ddh_spec *s, const char *assign, ddh_error *err) {
+  return ddh_spec_set_at(s, assign, NULL, 0, err);
+}
+
+ddh_status ddh_spec_set_at(ddh_spec *s, const char *assign, const char *where, int line,
+                           ddh_error *err) {
   if (!s || !assign) {
     return ddh_fail(err, DDH_ERR_ARG, "ddh_spec_set: spec and assignment are required");
   }
@@ -190,12 +195,12 @@ ddh_status ddh_spec_set(ddh_spec *s, const char *assign, ddh_error *err) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   s->origins = no;
-  size_t ol = strlen(assign) + 8;
+  size_t ol = strlen(where ? where : assign) + 8;
   char *origin = malloc(ol);
   if (!origin) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
-  snprintf(origin, ol, "--set %s", assign);
+  snprintf(origin, ol, where ? "%s" : "--set %s", where ? where : assign);
   s->origins[s->norigins++] = origin;
 
   char owner[DDH_NAME_MAX];
@@ -257,7 +262,7 @@ ddh_status ddh_spec_set(ddh_spec *s, const char *assign, ddh_error *err) {
       return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     }
   }
-  e->line = 0;
+  e->line = line;
   e->origin = origin;
   while (*value == ' ') {
     value++;

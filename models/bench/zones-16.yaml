@@ -1,0 +1,21 @@
+# 16 independent prototype2 units (models/prototype2.yaml) made by composition: the
+# benchmark of how the solver's cost grows with the machine (make bench).
+name: zones-16
+description: 16 independent prototype2 units, open loop
+instances:
+  z1: {model: ../prototype2.yaml}
+  z2: {model: ../prototype2.yaml}
+  z3: {model: ../prototype2.yaml}
+  z4: {model: ../prototype2.yaml}
+  z5: {model: ../prototype2.yaml}
+  z6: {model: ../prototype2.yaml}
+  z7: {model: ../prototype2.yaml}
+  z8: {model: ../prototype2.yaml}
+  z9: {model: ../prototype2.yaml}
+  z10: {model: ../prototype2.yaml}
+  z11: {model: ../prototype2.yaml}
+  z12: {model: ../prototype2.yaml}
+  z13: {model: ../prototype2.yaml}
+  z14: {model: ../prototype2.yaml}
+  z15: {model: ../prototype2.yaml}
+  z16: {model: ../prototype2.yaml}

@@ -1,0 +1,7 @@
+# 2 independent prototype2 units (models/prototype2.yaml) made by composition: the
+# benchmark of how the solver's cost grows with the machine (make bench).
+name: zones-2
+description: 2 independent prototype2 units, open loop
+instances:
+  z1: {model: ../prototype2.yaml}
+  z2: {model: ../prototype2.yaml}

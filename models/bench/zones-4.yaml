@@ -1,0 +1,9 @@
+# 4 independent prototype2 units (models/prototype2.yaml) made by composition: the
+# benchmark of how the solver's cost grows with the machine (make bench).
+name: zones-4
+description: 4 independent prototype2 units, open loop
+instances:
+  z1: {model: ../prototype2.yaml}
+  z2: {model: ../prototype2.yaml}
+  z3: {model: ../prototype2.yaml}
+  z4: {model: ../prototype2.yaml}

@@ -1,0 +1,279 @@
+/* compose.c - model composition: `instances:` put a sub-model (a DDH unit's own model file)
+ * into a model several times, each under a name prefix and with its own overrides, so that
+ * a machine reuses one unit definition. Works on parsed specs only (no YAML, no physics):
+ * the sub-model's nodes and components are copied with prefixed names and prefixed port
+ * references (the component's parameter table says which keys are ports), its scenario
+ * tables are renamed to the prefixed motors, and its fluid, environment, solver and
+ * scenario settings are adopted where the model gives none (instances must agree). */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* a copy of origin o owned by s (origins outlive the sub-spec they came from) */
+static const char *own_origin(ddh_spec *s, const char *o) {
+  for (int i = 0; i < s->norigins; i++) {
+    if (strcmp(s->origins[i], o) == 0) {
+      return s->origins[i];
+    }
+  }
+  char **no = realloc(s->origins, (size_t)(s->norigins + 1) * sizeof *no);
+  if (!no) {
+    return NULL;
+  }
+  s->origins = no;
+  char *c = ddh_spec_dupn(o, strlen(o));
+  if (!c) {
+    return NULL;
+  }
+  s->origins[s->norigins++] = c;
+  return c;
+}
+
+/* copy entry src into block b under key (NULL: src's key), with the value prefixed */
+static ddh_status copy_entry(ddh_spec *s, spec_block *b, const spec_entry *src, const char *key,
+                             const char *prefix, ddh_error *err) {
+  const char *origin = own_origin(s, src->origin ? src->origin : "");
+  spec_entry *e = origin ? ddh_spec_block_add(b, key ? key : src->key, src->line, origin) : NULL;
+  if (!e) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  if (src->text) {
+    size_t n = strlen(prefix) + strlen(src->text) + 1;
+    e->text = malloc(n);
+    if (!e->text) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    snprintf(e->text, n, "%s%s", prefix, src->text);
+    return DDH_OK;
+  }
+  e->cells = calloc((size_t)(2 * (src->nrows > 0 ? src->nrows : 1)), sizeof(char *));
+  if (!e->cells) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  e->nrows = src->nrows; /* the cells are NULL until copied: safe to free half-done */
+  for (int i = 0; i < 2 * src->nrows; i++) {
+    e->cells[i] = ddh_spec_dupn(src->cells[i], strlen(src->cells[i]));
+    if (!e->cells[i]) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+  }
+  return DDH_OK;
+}
+
+static bool same_value(const spec_entry *a, const spec_entry *b) {
+  if (!a->text != !b->text) {
+    return false;
+  }
+  if (a->text) {
+    return strcmp(a->text, b->text) == 0;
+  }
+  if (a->nrows != b->nrows) {
+    return false;
+  }
+  for (int i = 0; i < 2 * a->nrows; i++) {
+    if (strcmp(a->cells[i], b->cells[i]) != 0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+static bool name_taken(const ddh_spec *s, const char *name) {
+  for (int i = 0; i < s->nnodes; i++) {
+    if (strcmp(s->nodes[i].name, name) == 0) {
+      return true;
+    }
+  }
+  for (int i = 0; i < s->ncomps; i++) {
+    if (strcmp(s->comps[i].name, name) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+/* a new named block prefix+src->name in list */
+static ddh_status add_block(ddh_spec *s, spec_block **list, int *n, int *cap,
+                            const spec_block *src, const char *prefix, const char *inst,
+                            spec_block **out, ddh_error *err) {
+  char name[2 * DDH_NAME_MAX];
+  snprintf(name, sizeof name, "%s%s", prefix, src->name);
+  if (strlen(name) >= DDH_NAME_MAX) {
+    return ddh_fail(err, DDH_ERR_KEY,
+                    "%s: instances.%s: the prefixed name \"%s\" is longer than %d characters",
+                    s->path, inst, name, DDH_NAME_MAX - 1);
+  }
+  if (name_taken(s, name)) {
+    return ddh_fail(err, DDH_ERR_KEY,
+                    "%s: instances.%s: \"%s\" is already a node or component of the model",
+                    s->path, inst, name);
+  }
+  if (*n == *cap) {
+    int nc = *cap ? 2 * *cap : 8;
+    spec_block *nb = realloc(*list, (size_t)nc * sizeof *nb);
+    if (!nb) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    *list = nb;
+    *cap = nc;
+  }
+  spec_block *b = &(*list)[*n];
+  memset(b, 0, sizeof *b);
+  b->name = ddh_spec_dupn(name, strlen(name));
+  b->origin = own_origin(s, src->origin ? src->origin : "");
+  if (!b->name || !b->origin) {
+    free(b->name);
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  b->line = src->line;
+  (*n)++;
+  *out = b;
+  return DDH_OK;
+}
+
+/* Is key of a component of this type a reference to a node or component (a port)? */
+static bool is_port(const spec_block *comp, const char *key) {
+  const spec_entry *t = ddh_spec_find(comp, "type");
+  const ddh_ctype *ct = t && t->text ? ddh_ctype_find(t->text) : NULL;
+  if (!ct) {
+    return false;
+  }
+  for (int i = 0; i < ct->npar; i++) {
+    const ddh_param *p = &ct->par[i];
+    if (strcmp(p->name, key) == 0) {
+      return p->kind == P_NODE || p->kind == P_SHAFT || p->kind == P_LOAD || p->kind == P_COMP;
+    }
+  }
+  return false;
+}
+
+/* the sub-model's scenario entry e into the model: motor tables renamed to the prefixed
+ * motor, settings adopted or checked */
+static ddh_status merge_scenario(ddh_spec *s, const ddh_spec *sub, const spec_entry *e,
+                                 const char *prefix, const char *inst, bool *done,
+                                 ddh_error *err) {
+  *done = true;
+  spec_block *b = &s->sec[SEC_SCENARIO];
+  const char *stem = NULL;
+  if (strncmp(e->key, "motor_speed", 11) == 0) {
+    stem = "motor_speed";
+  } else if (strncmp(e->key, "motor_torque", 12) == 0) {
+    stem = "motor_torque";
+  }
+  if (stem) {
+    const char *rest = e->key + strlen(stem);
+    const char *motor = NULL;
+    if (rest[0] == '.') {
+      motor = rest + 1;
+    } else if (rest[0] == '\0') {
+      int nm = 0;
+      for (int i = 0; i < sub->ncomps; i++) {
+        const spec_entry *t = ddh_spec_find(&sub->comps[i], "type");
+        if (t && t->text && strcmp(t->text, "pmsm") == 0) {
+          motor = sub->comps[i].name;
+          nm++;
+        }
+      }
+      if (nm != 1) {
+        return ddh_fail(err, DDH_ERR_KEY,
+                        "%s:%d: scenario.%s: %s has %d pmsm motors; name one as %s.NAME",
+                        e->origin, e->line, e->key, sub->path, nm, stem);
+      }
+    }
+    if (motor) {
+      char key[3 * DDH_NAME_MAX];
+      snprintf(key, sizeof key, "%s.%s%s", stem, prefix, motor);
+      if (ddh_spec_find(b, key)) {
+        return DDH_OK; /* the model's own table for this motor wins */
+      }
+      return copy_entry(s, b, e, key, "", err);
+    }
+  }
+  if (strcmp(e->key, "position") == 0 || strcmp(e->key, "velocity") == 0 ||
+      strcmp(e->key, "homing") == 0) {
+    return ddh_fail(err, DDH_ERR_KEY,
+                    "%s:%d: scenario.%s: instances.%s: a sub-model with the drive's control "
+                    "program is not supported yet (one controller per model); give its unit "
+                    "motor_speed or motor_torque tables",
+                    e->origin, e->line, e->key, inst);
+  }
+  *done = false; /* a plain setting: the caller merges it */
+  return DDH_OK;
+}
+
+/* adopt a setting of the sub-model's section, or check that it agrees */
+static ddh_status merge_setting(ddh_spec *s, spec_block *b, const spec_entry *e,
+                                const char *sec, const char *inst, ddh_error *err) {
+  const spec_entry *have = ddh_spec_find(b, e->key);
+  if (!have) {
+    return copy_entry(s, b, e, NULL, "", err);
+  }
+  if (have->origin == s->path) {
+    return DDH_OK; /* the model's own setting (read from its file) wins */
+  }
+  if (!same_value(have, e)) {
+    return ddh_fail(err, DDH_ERR_KEY,
+                    "%s:%d: instances.%s: %s.%s = %s differs from %s:%d (%s); give it in %s "
+                    "itself to choose",
+                    e->origin, e->line, inst, sec, e->key, e->text ? e->text : "(a table)",
+                    have->origin, have->line, have->text ? have->text : "(a table)", s->path);
+  }
+  return DDH_OK;
+}
+
+ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *sub,
+                                const char *prefix, ddh_error *err) {
+  if (sub->sec[SEC_CONTROLLER].name || sub->sec[SEC_FAULTS].name) {
+    return ddh_fail(err, DDH_ERR_KEY,
+                    "%s: instances.%s: %s has a %s section; a sub-model with the drive's "
+                    "control program is not supported yet (one controller per model)",
+                    s->path, inst, sub->path,
+                    sub->sec[SEC_CONTROLLER].name ? "controller" : "faults");
+  }
+  ddh_status st = DDH_OK;
+  for (int i = 0; !st && i < sub->nnodes; i++) {
+    spec_block *b;
+    st = add_block(s, &s->nodes, &s->nnodes, &s->capnodes, &sub->nodes[i], prefix, inst, &b,
+                   err);
+    for (int k = 0; !st && k < sub->nodes[i].n; k++) {
+      st = copy_entry(s, b, &sub->nodes[i].e[k], NULL, "", err);
+    }
+  }
+  for (int i = 0; !st && i < sub->ncomps; i++) {
+    const spec_block *src = &sub->comps[i];
+    spec_block *b;
+    st = add_block(s, &s->comps, &s->ncomps, &s->capcomps, src, prefix, inst, &b, err);
+    for (int k = 0; !st && k < src->n; k++) {
+      const spec_entry *e = &src->e[k];
+      st = copy_entry(s, b, e, NULL, e->text && is_port(src, e->key) ? prefix : "", err);
+    }
+  }
+  for (int sec = 0; !st && sec < SEC_COUNT; sec++) {
+    const spec_block *sb = &sub->sec[sec];
+    if (!sb->name) {
+      continue;
+    }
+    spec_block *b = &s->sec[sec];
+    if (!b->name) {
+      b->name = ddh_spec_dupn(ddh_spec_sec_names[sec], strlen(ddh_spec_sec_names[sec]));
+      b->origin = own_origin(s, sb->origin ? sb->origin : "");
+      b->line = sb->line;
+      if (!b->name || !b->origin) {
+        return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      }
+    }
+    for (int k = 0; !st && k < sb->n; k++) {
+      bool done = false;
+      if (sec == SEC_SCENARIO) {
+        st = merge_scenario(s, sub, &sb->e[k], prefix, inst, &done, err);
+      }
+      if (!st && !done) {
+        st = merge_setting(s, b, &sb->e[k], ddh_spec_sec_names[sec], inst, err);
+      }
+    }
+  }
+  return st;
+}
