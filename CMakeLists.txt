@@ -51,7 +51,7 @@ endforeach()
 set(DDH_CORE_SOURCES
   src/util/error.c src/util/num.c
   src/model/spec_core.c src/model/compile.c src/model/sections.c
-  src/model/export.c src/model/vars.c
+  src/model/export.c src/model/vars.c src/model/sparsity.c
   src/components/fluid.c src/components/node.c src/components/pmsm.c src/components/pump.c
   src/components/gearbox.c src/components/cylinder.c src/components/accumulator.c
   src/components/mass.c src/components/boom.c src/components/check_valve.c

@@ -7,10 +7,80 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
+/* the median wall time of `runs` runs of a model [s]; its stats in s */
+static int median_run(const char *path, int runs, double rtol, double *med, double *t_load,
+                      ddh_solver_stats *s, ddh_structure *js) {
+  ddh_error err = {0};
+  double t0 = bench_now_s();
+  ddh_model *m = NULL;
+  if (ddh_model_load(path, NULL, 0, &m, &err)) {
+    fprintf(stderr, "bench: %s\n", err.msg);
+    return 1;
+  }
+  *t_load = bench_now_s() - t0;
+  *js = ddh_model_structure(m);
+  ddh_data *d = NULL;
+  if (ddh_data_create(m, &d, &err)) {
+    fprintf(stderr, "bench: %s\n", err.msg);
+    return 1;
+  }
+  ddh_run_opts o = {.rtol = rtol};
+  double *t = malloc((size_t)runs * sizeof *t);
+  for (int i = 0; i < runs + 2; i++) {
+    double a = bench_now_s();
+    if (ddh_simulate(m, d, &o, NULL, NULL, &err)) {
+      fprintf(stderr, "bench: %s\n", err.msg);
+      return 1;
+    }
+    if (i >= 2) {
+      t[i - 2] = bench_now_s() - a;
+    }
+  }
+  ddh_solver_stats_get(d, s);
+  double q[4];
+  bench_quartiles(t, runs, q);
+  *med = q[1];
+  free(t);
+  ddh_data_free(d);
+  ddh_model_free(m);
+  return 0;
+}
+
+/* --zones PATTERN: how the cost grows with the number of independent units */
+static int zones(const char *pattern, double rtol) {
+  static const int ns[] = {1, 2, 4, 8, 16};
+  double t1 = 0;
+  printf("ddh bench: cost against the number of zones (%s), rtol %.0e\n", pattern, rtol);
+  printf("  %5s %6s %6s %6s %7s %9s %10s %10s\n", "zones", "states", "groups", "blocks",
+         "steps", "RHS evals", "median ms", "/ (N t1)");
+  for (size_t k = 0; k < sizeof ns / sizeof ns[0]; k++) {
+    char path[512];
+    snprintf(path, sizeof path, pattern, ns[k]);
+    double med, tl;
+    ddh_solver_stats s;
+    ddh_structure js;
+    int runs = ns[k] <= 4 ? 60 : 20;
+    if (median_run(path, runs, rtol, &med, &tl, &s, &js)) {
+      return 1;
+    }
+    if (k == 0) {
+      t1 = med;
+    }
+    printf("  %5d %6d %6d %6d %7ld %9ld %10.3f %10.2f\n", ns[k], js.states, js.groups,
+           js.blocks, s.steps, s.rhs_evals + s.lin_rhs_evals, 1e3 * med,
+           med / (ns[k] * t1));
+  }
+  return 0;
+}
+
 int main(int argc, char **argv) {
+  if (argc > 2 && strcmp(argv[1], "--zones") == 0) {
+    return zones(argv[2], argc > 3 ? atof(argv[3]) : 1e-6);
+  }
   const char *path = argc > 1 ? argv[1] : "models/prototype2.yaml";
   int runs = argc > 2 ? atoi(argv[2]) : 200;
   double rtol = argc > 3 ? atof(argv[3]) : 1e-6;
@@ -56,6 +126,10 @@ int main(int argc, char **argv) {
   printf("  wall per run        median %.3f ms  (q1 %.3f, q3 %.3f, min %.3f)\n", 1e3 * med,
          1e3 * q1, 1e3 * q3, 1e3 * q[3]);
   printf("  real-time factor    %.0fx (median)\n", dur / med);
+  ddh_structure js = ddh_model_structure(m);
+  printf("  structure           %d states, %d Jacobian entries, %d column groups, %d blocks "
+         "(largest %d)\n",
+         js.states, js.entries, js.groups, js.blocks, js.largest_block);
   printf("  per run             %ld steps, %ld RHS evaluations (+%ld for Jacobians), %ld "
          "Jacobians\n",
          s.steps, s.rhs_evals, s.lin_rhs_evals, s.jac_evals);

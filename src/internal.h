@@ -346,6 +346,25 @@ struct ddh_comp {
   } u;
 };
 
+/* The structure of the Jacobian df/dx (sparsity.c): a symmetric superset of its pattern,
+ * by compressed columns; column groups for finite differences; and the blocks (connected
+ * parts of the circuit), each factored on its own. */
+typedef struct ddh_jstruct {
+  int nnz;
+  int *colptr;   /* column j's rows are rowidx[colptr[j] .. colptr[j+1]) [nx + 1] */
+  int *rowidx;   /* [nnz] */
+  int ngroups;   /* column groups: columns of one group share no row */
+  int *group;    /* group of each column [nx] */
+  int nblocks, maxblock;
+  int *block_of; /* block of each state [nx] */
+  int *pos;      /* its place within the block [nx] */
+  int *bstate;   /* the states of block b: bstate[bstart[b] .. bstart[b+1]) [nx] */
+  int *bstart;   /* [nblocks + 1] */
+  int *boff;     /* offset of block b's dense b x b matrix in a packed array [nblocks + 1] */
+} ddh_jstruct;
+ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err);
+void ddh_jstruct_free(ddh_jstruct *js);
+
 struct ddh_model {
   char path[512];
   char name[128];
@@ -371,6 +390,7 @@ struct ddh_model {
   ddh_table *tables; /* scenario tables; owned */
   int nbreaks;
   double *breaks; /* every table breakpoint time, sorted, unique [s] */
+  ddh_jstruct jac; /* the Jacobian's structure */
   /* the drive's control program in the loop, when the scenario gives position, velocity
    * or homing commands */
   bool has_ctrl;

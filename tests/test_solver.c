@@ -319,11 +319,84 @@ static void test_no_states(void **state) {
   assert_near(loss[0], loss[2], 1e-9 * loss[2]);
 }
 
+
+/* The Jacobian's pattern from the netlist (sparsity.c) holds every entry that dense finite
+ * differences find, on every shipped model at rest, lifting and lowering; its column groups
+ * share no row; every entry lies within one block. */
+static void check_pattern(const char *name) {
+  ddh_model *m = tu_load(name, NULL);
+  const ddh_jstruct *js = &m->jac;
+  const int n = m->nx;
+  unsigned char *in = calloc((size_t)n * (size_t)n, 1);
+  double *x = malloc((size_t)n * sizeof *x), *f0 = malloc((size_t)n * sizeof *f0);
+  double *f1 = malloc((size_t)n * sizeof *f1);
+  assert_true(in && x && f0 && f1);
+  for (int j = 0; j < n; j++) {
+    for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
+      int i = js->rowidx[z];
+      in[(size_t)i * (size_t)n + (size_t)j] = 1;
+      assert_int_equal(js->block_of[i], js->block_of[j]);
+      for (int k = 0; k < j; k++) { /* a column of the same group may not share row i */
+        if (js->group[k] == js->group[j]) {
+          assert_false(in[(size_t)i * (size_t)n + (size_t)k]);
+        }
+      }
+    }
+  }
+  ddh_data *d = NULL;
+  ddh_error err;
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  ddh_run_opts o = {0};
+  assert_int_equal(ddh_reset(m, d, &o, &err), DDH_OK);
+  const double times[] = {0.0, 3.0, 9.0};
+  int outside = 0;
+  for (int k = 0; k < 3; k++) {
+    if (times[k] > 0 && times[k] < ddh_model_duration(m)) {
+      assert_int_equal(ddh_advance(m, d, times[k], &err), DDH_OK);
+    }
+    memcpy(x, d->x, (size_t)n * sizeof *x);
+    assert_int_equal(ddh_rhs_eval(m, &d->w, d->t, x, f0), 0);
+    for (int j = 0; j < n; j++) {
+      double h = 1e-6 * fmax(fabs(x[j]), m->xnom[j]), xj = x[j];
+      x[j] = xj + h;
+      assert_int_equal(ddh_rhs_eval(m, &d->w, d->t, x, f1), 0);
+      x[j] = xj;
+      for (int i = 0; i < n; i++) {
+        if (f1[i] != f0[i] && !in[(size_t)i * (size_t)n + (size_t)j]) {
+          print_message("%s: d f[%d] / d x[%d] = %g is outside the pattern\n", name, i, j,
+                        (f1[i] - f0[i]) / h);
+          outside++;
+        }
+      }
+    }
+  }
+  print_message("%-24s %3d states, %4d of %5d entries, %2d groups, %2d blocks (largest %d)\n",
+                name, n, js->nnz, n * n, js->ngroups, js->nblocks, js->maxblock);
+  assert_int_equal(outside, 0);
+  ddh_data_free(d);
+  ddh_model_free(m);
+  free(in);
+  free(x);
+  free(f0);
+  free(f1);
+}
+
+static void test_jacobian_pattern(void **state) {
+  (void)state;
+  const char *models[] = {"prototype2", "prototype1", "prototype1-fig14", "prototype2-acc-a-only",
+                          "prototype2-case-4", "prototype2-position", "prototype2-hose-rupture",
+                          "bench/zones-4"};
+  for (size_t i = 0; i < sizeof models / sizeof *models; i++) {
+    check_pattern(models[i]);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_esdirk_tableau),        cmocka_unit_test(test_newton_inverse),
       cmocka_unit_test(test_events_exact_motion),   cmocka_unit_test(test_methods_agree),
       cmocka_unit_test(test_tolerance_proportional), cmocka_unit_test(test_no_states),
+      cmocka_unit_test(test_jacobian_pattern),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -61,6 +61,12 @@ double ddh_model_duration(const ddh_model *m); /* scenario duration [s] */
 const char *ddh_model_name(const ddh_model *m);        /* the file's name: ("" if none) */
 const char *ddh_model_description(const ddh_model *m); /* its description: ("" if none) */
 int ddh_model_state_count(const ddh_model *m);
+/* The structure of the Jacobian the integrators use (docs/numerics.md): entries of its
+ * pattern, finite-difference column groups, independent blocks, the largest block. */
+typedef struct ddh_structure {
+  int states, entries, groups, blocks, largest_block;
+} ddh_structure;
+ddh_structure ddh_model_structure(const ddh_model *m);
 
 /* --- The parameter tables (the same ones the parser uses) --- */
 /* Component and section types: "fluid", "environment", "solver", "scenario", "node",

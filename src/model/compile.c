@@ -246,6 +246,7 @@ void ddh_model_free(ddh_model *m) {
   free(m->yunit);
   free(m->qname);
   free(m->qkind);
+  ddh_jstruct_free(&m->jac);
   free(m);
 }
 
@@ -838,6 +839,9 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     st = layout(m, err);
   }
   if (!st) {
+    st = ddh_model_sparsity(m, err);
+  }
+  if (!st) {
     st = initial_pressures(m, err);
   }
   if (!st) {
@@ -903,6 +907,9 @@ double ddh_model_duration(const ddh_model *m) { return m->scen.duration; }
 const char *ddh_model_name(const ddh_model *m) { return m->name; }
 const char *ddh_model_description(const ddh_model *m) { return m->description; }
 int ddh_model_state_count(const ddh_model *m) { return m->nx; }
+ddh_structure ddh_model_structure(const ddh_model *m) {
+  return (ddh_structure){m->nx, m->jac.nnz, m->jac.ngroups, m->jac.nblocks, m->jac.maxblock};
+}
 
 /* the parameter table and record that "owner.key" refers to */
 const ddh_param *ddh_param_find(const ddh_model *m, const char *key, const void **base) {

@@ -54,7 +54,8 @@ struct ddh_data {
   /* the fixed-step integrator (sdirk.c) */
   bool sdirk;           /* this run uses it */
   double h_fixed;       /* its step [s] */
-  double *sd_J, *sd_Mi; /* Jacobian, (I - g h J)^-1 [nx * nx] */
+  double *sd_J;         /* Jacobian on the model's pattern, by columns [jac.nnz] */
+  double *sd_Mi;        /* (I - g h J)^-1, block by block, dense [jac.boff[nblocks]] */
   double *sd_sol;       /* solve scratch [nx] */
   int *sd_piv;          /* the inversion's row swaps [nx] */
   double *sd_tmp, *sd_g, *sd_y1, *sd_f1, *sd_y2, *sd_f2, *sd_base, *sd_xprev; /* [nx] */

@@ -35,50 +35,60 @@ int ddh_nw_correct(ddh_data *d, double t, double gh, const double *base, double 
   return 0;
 }
 
-/* J = df/dx at (t, x) by forward differences, f0 = f(t, x); each column's increment is
- * 1.5e-8 of the larger of |x_j| and its nominal magnitude. Uses sd_tmp and sd_g. */
+/* J = df/dx at (t, x) by forward differences, f0 = f(t, x), on the model's pattern: the
+ * columns of one group share no row, so one evaluation perturbs them all (a machine of N
+ * independent zones costs one zone's evaluations). Each column's increment is 1.5e-8 of
+ * the larger of |x_j| and its nominal magnitude. Values by columns in sd_J [nnz]. Uses
+ * sd_tmp and sd_g. */
 int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0) {
-  const int n = d->m->nx;
-  double *xp = d->sd_tmp, *fp = d->sd_g;
+  const ddh_model *m = d->m;
+  const ddh_jstruct *js = &m->jac;
+  const int n = m->nx;
+  double *xp = d->sd_tmp, *fp = d->sd_g, *dxs = d->sd_sol;
   memcpy(xp, x, (size_t)n * sizeof *xp);
   for (int j = 0; j < n; j++) {
-    double s = fabs(x[j]) > d->m->xnom[j] ? fabs(x[j]) : d->m->xnom[j];
-    double dx = 1.5e-8 * s;
-    xp[j] = x[j] + dx;
+    double s = fabs(x[j]) > m->xnom[j] ? fabs(x[j]) : m->xnom[j];
+    dxs[j] = 1.5e-8 * s;
+  }
+  for (int g = 0; g < js->ngroups; g++) {
+    for (int j = 0; j < n; j++) {
+      if (js->group[j] == g) {
+        xp[j] = x[j] + dxs[j];
+      }
+    }
     d->w.qd = d->qds;
-    int r = ddh_rhs_eval(d->m, &d->w, t, xp, fp);
+    int r = ddh_rhs_eval(m, &d->w, t, xp, fp);
     d->acc.lin_rhs_evals++;
     if (r) {
       return 1;
     }
-    for (int i = 0; i < n; i++) {
-      d->sd_J[i * n + j] = (fp[i] - f0[i]) / dx;
+    for (int j = 0; j < n; j++) {
+      if (js->group[j] != g) {
+        continue;
+      }
+      for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
+        int i = js->rowidx[z];
+        d->sd_J[z] = (fp[i] - f0[i]) / dxs[j];
+      }
+      xp[j] = x[j];
     }
-    xp[j] = x[j];
   }
   d->acc.jac_evals++;
   d->sd_jac_age = 0;
   return 0;
 }
 
-/* v = (I - gh J)^-1 of the n x n matrix J (both by rows) by Gauss-Jordan elimination in
+/* v = M^-1 of the n x n matrix M (by rows, overwritten) by Gauss-Jordan elimination in
  * place, with partial pivoting; piv[n] records the row swaps, which the end undoes as
  * column swaps in reverse order ((P M)^-1 P = M^-1). 1 if singular (or not finite).
  * The explicit inverse (n^3 flops, once a step) makes each Newton solve a matrix-vector
  * product of independent rows: on these small systems that is faster than two triangular
  * solves with their chains of dependent sums (prototype2, 10 states: 8 % less time per
- * cycle than LU factors by columns with axpy substitutions). The iteration matrix only
+ * cycle than LU factors by columns with axpy substitutions). It is made per block of the
+ * circuit, so its cost grows with the zones, not their cube. The iteration matrix only
  * sets how fast Newton converges, not what it converges to. */
-int ddh_nw_invert(int n, double gh, const double *restrict J, double *restrict v,
-                  int *restrict piv) {
-  for (int i = 0; i < n * n; i++) {
-    v[i] = -gh * J[i];
-  }
-  for (int i = 0; i < n; i++) {
-    v[i * n + i] += 1.0;
-  }
-  for (int k = 0; k < n; k++) {
-    int p = k;
+static int invert_in_place(int n, double *restrict v, int *restrict piv) {
+  for (int k = 0; k < n; k++) {    int p = k;
     for (int i = k + 1; i < n; i++) {
       if (fabs(v[i * n + k]) > fabs(v[p * n + k])) {
         p = i;
@@ -127,28 +137,75 @@ int ddh_nw_invert(int n, double gh, const double *restrict J, double *restrict v
   return 0;
 }
 
-/* sd_Mi = (I - gh J)^-1 for the Jacobian in sd_J; 1 if singular */
+/* v = (I - gh J)^-1 of a dense n x n J (both by rows); 1 if singular */
+int ddh_nw_invert(int n, double gh, const double *restrict J, double *restrict v,
+                  int *restrict piv) {
+  for (int i = 0; i < n * n; i++) {
+    v[i] = -gh * J[i];
+  }
+  for (int i = 0; i < n; i++) {
+    v[i * n + i] += 1.0;
+  }
+  return invert_in_place(n, v, piv);
+}
+
+/* sd_Mi = (I - gh J)^-1 for the Jacobian in sd_J, block by block (each block's inverse
+ * dense by rows at boff[b]); 1 if singular */
 int ddh_nw_factor(ddh_data *d, double gh) {
-  if (ddh_nw_invert(d->m->nx, gh, d->sd_J, d->sd_Mi, d->sd_piv)) {
-    d->sd_gh = NAN;
-    return 1;
+  const ddh_jstruct *js = &d->m->jac;
+  for (int b = 0; b < js->nblocks; b++) {
+    const int n0 = js->bstart[b], nb = js->bstart[b + 1] - n0;
+    double *v = d->sd_Mi + js->boff[b];
+    memset(v, 0, (size_t)nb * (size_t)nb * sizeof *v);
+    for (int k = 0; k < nb; k++) {
+      int j = js->bstate[n0 + k];
+      for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
+        v[js->pos[js->rowidx[z]] * nb + k] = -gh * d->sd_J[z];
+      }
+      v[k * nb + k] += 1.0;
+    }
+    if (invert_in_place(nb, v, d->sd_piv + n0)) {
+      d->sd_gh = NAN;
+      return 1;
+    }
   }
   d->sd_gh = gh;
   return 0;
 }
 
-/* b <- M^-1 b (sd_sol is its scratch) */
+/* b <- M^-1 b, block by block (sd_sol is its scratch) */
 void ddh_nw_solve(const ddh_data *d, double *restrict b) {
-  const int n = d->m->nx;
-  const double *restrict v = d->sd_Mi;
+  const ddh_jstruct *js = &d->m->jac;
   double *restrict y = d->sd_sol;
-  for (int i = 0; i < n; i++) {
-    const double *row = v + (size_t)i * (size_t)n;
-    double s = 0.0;
-    for (int j = 0; j < n; j++) {
-      s += row[j] * b[j];
+  if (js->nblocks == 1) { /* one connected circuit: states in their own order */
+    const int n = d->m->nx;
+    const double *restrict v = d->sd_Mi;
+    for (int i = 0; i < n; i++) {
+      const double *row = v + (size_t)i * (size_t)n;
+      double s = 0.0;
+      for (int j = 0; j < n; j++) {
+        s += row[j] * b[j];
+      }
+      y[i] = s;
     }
-    y[i] = s;
+    memcpy(b, y, (size_t)n * sizeof *b);
+    return;
   }
-  memcpy(b, y, (size_t)n * sizeof *b);
+  for (int bl = 0; bl < js->nblocks; bl++) {
+    const int n0 = js->bstart[bl], nb = js->bstart[bl + 1] - n0;
+    const int *restrict st = js->bstate + n0;
+    const double *restrict v = d->sd_Mi + js->boff[bl];
+    double *restrict yb = y + n0;
+    for (int i = 0; i < nb; i++) {
+      const double *row = v + (size_t)i * (size_t)nb;
+      double s = 0.0;
+      for (int k = 0; k < nb; k++) {
+        s += row[k] * b[st[k]];
+      }
+      yb[i] = s;
+    }
+  }
+  for (int i = 0; i < d->m->nx; i++) {
+    b[js->bstate[i]] = y[i];
+  }
 }

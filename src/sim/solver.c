@@ -86,9 +86,12 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   /* a circuit whose nodes are all held by tanks has no states: integrate one inert state */
   size_t nx = m->nx > 0 ? (size_t)m->nx : 1;
   size_t nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
+  /* the Jacobian by the model's pattern, the Newton inverse per block of the circuit */
+  size_t njac = (size_t)m->jac.nnz + 1;
+  size_t ninv = (m->jac.boff ? (size_t)m->jac.boff[m->jac.nblocks] : 0) + 1;
   size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
                     + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc   /* work */
-                    + 2 * nx * nx + 10 * nx + nq                           /* sdirk */
+                    + njac + ninv + 10 * nx + nq                           /* sdirk */
                     + 9 * nx + 6 * nq + 3 * (size_t)m->nr;                /* esdirk */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
@@ -138,8 +141,8 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(w->in_cmd, nc);
   TAKE(w->in_force, nc);
   TAKE(w->in_mass, nc);
-  TAKE(d->sd_J, nx * nx);
-  TAKE(d->sd_Mi, nx * nx);
+  TAKE(d->sd_J, njac);
+  TAKE(d->sd_Mi, ninv);
   TAKE(d->sd_tmp, nx);
   TAKE(d->sd_g, nx);
   TAKE(d->sd_y1, nx);
