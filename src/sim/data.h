@@ -62,6 +62,8 @@ struct ddh_data {
   double *sd_q1;        /* ledger powers at stage 1 [nq] */
   double sd_gh;         /* g h the inverse was made for */
   bool sd_jac_ok;
+  bool sd_fprev_ok;     /* sd_fp holds the derivative at the end of the last step */
+  double *sd_fp;        /* [nx] */
   long sd_jac_age;      /* steps since the Jacobian was made */
   double sd_tprev;      /* start of the last step [s] */
   /* the variable-step integrator (esdirk.c); shares sd_J, sd_Mi and scratch */

@@ -42,7 +42,9 @@ static int stage(ddh_data *d, double t, double gh, const double *base, double *Y
       return 1;
     }
     if (nrm < 0.05) {
-      return ddh_nw_rhs(d, t, Y, f, q) ? 2 : 0;
+      /* converged: f and q are those at Y before this last correction, which is below a
+       * twentieth of the tolerance (the stage's derivative is taken from Y itself) */
+      return 0;
     }
     prev = nrm;
   }
@@ -59,7 +61,10 @@ static int try_step(ddh_data *d, double h) {
   if (gh != d->sd_gh && ddh_nw_factor(d, gh)) {
     return 1;
   }
-  memcpy(y1, x, (size_t)n * sizeof *x);
+  /* predictor: along the derivative at the end of the last step (f2 holds it) */
+  for (int i = 0; i < n; i++) {
+    y1[i] = d->sd_fprev_ok ? x[i] + gh * d->sd_fp[i] : x[i];
+  }
   int r = stage(d, d->t + gh, gh, x, y1, f1, q1);
   if (r) {
     return r;
@@ -73,6 +78,11 @@ static int try_step(ddh_data *d, double h) {
   if (r) {
     return r;
   }
+  for (int i = 0; i < n; i++) {
+    d->sd_fp[i] = (y2[i] - base[i]) / gh; /* the derivative at the new state: the next
+                                             predictor */
+  }
+  d->sd_fprev_ok = true;
   for (int i = 0; i < nq; i++) {
     d->xq[i] += h * ((1.0 - GAMMA) * q1[i] + GAMMA * q2[i]);
   }
@@ -108,11 +118,12 @@ ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
       hs = h - done;
     }
     if (!d->sd_jac_ok || d->sd_jac_age > JAC_AGE_MAX) {
-      if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, NULL) ||
-          ddh_nw_jacobian(d, d->t, d->x, d->sd_f2)) {
+      if (ddh_nw_rhs(d, d->t, d->x, d->sd_fp, NULL) ||
+          ddh_nw_jacobian(d, d->t, d->x, d->sd_fp)) {
         return ddh_fail(err, DDH_ERR_SOLVER, "%s: the state left the fluid model at t = %.6g s",
                         m->path, d->t);
       }
+      d->sd_fprev_ok = true;
       d->sd_jac_ok = true;
       d->sd_gh = NAN;
     }

@@ -91,7 +91,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   size_t ninv = (m->jac.boff ? (size_t)m->jac.boff[m->jac.nblocks] : 0) + 1;
   size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
                     + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc   /* work */
-                    + njac + ninv + 10 * nx + nq                           /* sdirk */
+                    + njac + ninv + 11 * nx + nq                           /* sdirk */
                     + 9 * nx + 6 * nq + 3 * (size_t)m->nr;                /* esdirk */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
@@ -149,6 +149,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(d->sd_f1, nx);
   TAKE(d->sd_y2, nx);
   TAKE(d->sd_f2, nx);
+  TAKE(d->sd_fp, nx);
   TAKE(d->sd_base, nx);
   TAKE(d->sd_xprev, nx);
   TAKE(d->sd_q1, nq);
@@ -389,6 +390,7 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   d->es_eprev = 1e-4;
   d->es_rate = 1.0;
   d->sd_jac_ok = false;
+  d->sd_fprev_ok = false;
   d->sd_gh = NAN;
   d->sd_tprev = 0.0;
   d->t = 0.0;
@@ -514,7 +516,12 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
     }
     if (d->sdirk) {
       double t_prev = d->t;
-      double h = tstop - d->t < d->h_fixed * (1 + 1e-9) ? tstop - d->t : d->h_fixed;
+      /* the step that reaches a sample is h_fixed itself, not h_fixed give or take a
+       * rounding (which would make the Newton matrix anew at every sample) */
+      double rest = tstop - d->t;
+      double h = fabs(rest - d->h_fixed) <= 1e-9 * d->h_fixed ? d->h_fixed
+                 : rest < d->h_fixed                          ? rest
+                                                              : d->h_fixed;
       st = ddh_sdirk_step(d, h, err);
       if (st) {
         return st;
@@ -851,6 +858,7 @@ ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, s
   d->drive = h.drive;
   d->dout = h.dout;
   d->sd_jac_ok = false;
+  d->sd_fprev_ok = false;
   d->sd_gh = NAN;
   d->es_fsal = false;
   d->es_prev = false;
