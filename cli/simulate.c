@@ -80,11 +80,26 @@ static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, cons
     }
   }
   printf("  %-14s %9s %9s %9s\n", "pressure", "min", "max", "final  [MPa, absolute]");
+  int ndc = 0;
   for (int i = 0; i < ddh_model_node_count(m); i++) {
     double pmin, pmax, pfin, cav;
     ddh_node_stats(m, d, i, &pmin, &pmax, &pfin, &cav);
+    if (strcmp(ddh_model_node_domain(m, i), "dc") == 0) {
+      ndc++;
+      continue;
+    }
     printf("  %-14s %9.4f %9.4f %9.4f%s\n", ddh_model_node_name(m, i), pmin * 1e-6, pmax * 1e-6,
            pfin * 1e-6, cav > 0 ? "  (cavitating)" : "");
+  }
+  if (ndc > 0) {
+    printf("  %-14s %9s %9s %9s\n", "DC bus", "min", "max", "final  [V]");
+  }
+  for (int i = 0; ndc > 0 && i < ddh_model_node_count(m); i++) {
+    double vmin, vmax, vfin, cav;
+    ddh_node_stats(m, d, i, &vmin, &vmax, &vfin, &cav);
+    if (strcmp(ddh_model_node_domain(m, i), "dc") == 0) {
+      printf("  %-14s %9.2f %9.2f %9.2f\n", ddh_model_node_name(m, i), vmin, vmax, vfin);
+    }
   }
   ddh_energy e;
   if (ddh_energy_get(m, d, &e) == DDH_OK) {

@@ -79,9 +79,11 @@ spec_entry *ddh_spec_block_add(spec_block *b, const char *key, int line, const c
 /* ddh_spec_set with the entry's origin (a file's path) and line; where NULL: "--set ..." */
 ddh_status ddh_spec_set_at(ddh_spec *s, const char *assign, const char *where, int line,
                            ddh_error *err);
-/* compose.c: put sub-model sub into s as instance inst, its names prefixed by prefix */
+/* compose.c: put sub-model sub into s as instance inst, its names prefixed by prefix;
+ * connect[2 k] ("comp.port") is wired to the model's own connect[2 k + 1], unprefixed */
 ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *sub,
-                                const char *prefix, ddh_error *err);
+                                const char *prefix, char *const *connect, int nconnect,
+                                ddh_error *err);
 #define DDH_INSTANCE_DEPTH 8 /* sub-models of sub-models, at most */
 
 /* ---------- parameter tables ---------- */
@@ -94,6 +96,7 @@ enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE, P_CHOICE, P_COMP };
 #define PF_HIX 8u    /* upper bound excluded */
 #define PF_ANGLE 16u /* value involves an angle: the unit must name one (rev, rad, rpm) */
 #define PF_PORTOPT 32u
+#define PF_DC 64u    /* a port on an electrical DC node (ports without it are hydraulic) */
 
 typedef struct ddh_param {
   const char *name;
@@ -208,9 +211,15 @@ typedef struct ddh_model ddh_model;
 ddh_status ddh_ctrl_setup(ddh_model *m, bool given, ddh_error *err);
 
 /* ---------- nodes ---------- */
+/* Node domains: a hydraulic node's state is its pressure (mass balance), a DC node's its
+ * voltage (charge balance on its capacitance). */
+enum { DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_DC };
 typedef struct ddh_node {
   char name[DDH_NAME_MAX];
   int line;
+  int domain;          /* DDH_DOMAIN_* */
+  double capacitance;  /* DC node: bus capacitance [F] */
+  double v0;           /* DC node: initial voltage [V] */
   double volume;       /* fixed line volume [m^3] */
   double p0;           /* initial absolute pressure [Pa], NaN: from equilibrium */
   double wall_modulus; /* effective bulk modulus of the hose walls [Pa], NaN: rigid */
@@ -239,7 +248,9 @@ typedef struct ddh_equant {
   const char *name;
   int kind;
   const char *doc;
+  int group; /* a loss's group in the energy audit, DDH_LG(DDH_LOSS_...); 0: not a loss */
 } ddh_equant;
+#define DDH_LG(g) ((g) + 1)
 
 typedef struct ddh_ctype {
   const char *name, *summary;
@@ -276,12 +287,15 @@ typedef struct ddh_ctype {
   void (*settle)(const ddh_model *m, const ddh_comp *c, double *x, const ddh_work *w);
   /* root functions (event locations) */
   void (*roots)(const ddh_model *m, const ddh_comp *c, const double *x, double *g);
+  /* this instance's ledger kinds, where they depend on its connections (kind[nq], filled
+   * from q[] before the call) */
+  void (*kinds)(const ddh_model *m, const ddh_comp *c, int *kind);
 } ddh_ctype;
 
 extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
     ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve,
     ddh_type_relief_valve, ddh_type_orifice, ddh_type_hose, ddh_type_tank,
-    ddh_type_holding_valve;
+    ddh_type_holding_valve, ddh_type_dc_source;
 extern const ddh_ctype *const ddh_ctypes[];
 extern const int ddh_nctypes;
 const ddh_ctype *ddh_ctype_find(const char *name);
@@ -343,6 +357,7 @@ struct ddh_comp {
     ddh_hose hose;
     ddh_tank tank;
     ddh_holding_valve hvalve;
+    ddh_dc_source dcsrc;
   } u;
 };
 
@@ -405,7 +420,8 @@ struct ddh_model {
 /* ---------- the work area of one evaluation (part of ddh_data) ---------- */
 struct ddh_work {
   double t;
-  double *p, *rho, *drho; /* per node: pressure [Pa], density, d(rho)/dp */
+  double *p, *rho, *drho; /* per node: pressure [Pa] (DC node: voltage [V]), density, drho/dp */
+  double *idc;   /* per node: net current into a DC node [A] */
   double *mdot;  /* per node: net mass inflow [kg/s] */
   double *qvol;  /* per node: net volumetric inflow as the components see it [m^3/s] */
   double *dvdt;  /* per node: rate of growth of chamber volumes [m^3/s] */

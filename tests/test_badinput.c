@@ -182,9 +182,97 @@ static void test_cli_errors(void **state) {
   assert_non_null(strstr(msg, "cannot create"));
 }
 
+
+/* Domains: a port names a node of its own domain, and a node has the keys of its domain.
+ * Each case makes two edits of prototype2.yaml; the message names the file, the line of
+ * the component or node, and the expected domain. */
+typedef struct bad_domain {
+  const char *what;
+  const char *find[2], *replace[2];
+  const char *expect;
+  int line;
+} bad_domain;
+
+static void test_domains(void **state) {
+  (void)state;
+  static const char *const line_c = "  line_c: {volume: 0.1 L}";
+  static const char *const motor = "    dc_voltage: 560 V\n";
+  static const bad_domain dcases[] = {
+      {"pump port on a dc node",
+       {line_c, NULL},
+       {"  line_c: {domain: dc, capacitance: 1 mF, initial_voltage: 560 V}", NULL},
+       "\"line_c\" is a dc node; the b port of a pump takes a hydraulic node", 36},
+      {"motor on a hydraulic node",
+       {motor, NULL},
+       {"    dc_voltage: 560 V\n    bus: line_a\n", NULL},
+       "\"line_a\" is a hydraulic node; the bus port of a pmsm takes a dc node", 25},
+      {"dc node with a volume",
+       {line_c, motor},
+       {"  line_c: {volume: 0.1 L}\n  bus: {domain: dc, volume: 1 L, capacitance: 1 mF, "
+        "initial_voltage: 560 V}",
+        "    dc_voltage: 560 V\n    bus: bus\n"},
+       "\"volume\" is a key of hydraulic nodes; a dc node has capacitance and initial_voltage",
+       23},
+      {"dc node without capacitance",
+       {line_c, motor},
+       {"  line_c: {volume: 0.1 L}\n  bus: {domain: dc, initial_voltage: 560 V}",
+        "    dc_voltage: 560 V\n    bus: bus\n"},
+       "missing key \"capacitance\" (a dc node, in mF)", 23},
+      {"hydraulic node with a capacitance",
+       {line_c, NULL},
+       {"  line_c: {volume: 0.1 L, capacitance: 1 mF}", NULL},
+       "\"capacitance\" is a key of dc nodes", 22},
+      {"unknown domain",
+       {line_c, NULL},
+       {"  line_c: {volume: 0.1 L, domain: thermal}", NULL},
+       "\"thermal\" is not one of hydraulic|dc", 22},
+  };
+  char dir[] = "/tmp/ddh-bad-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  for (size_t i = 0; i < sizeof dcases / sizeof dcases[0]; i++) {
+    const bad_domain *b = &dcases[i];
+    char *src = tu_slurp(tu_model("prototype2"));
+    for (int k = 0; k < 2 && b->find[k]; k++) {
+      char *at = strstr(src, b->find[k]);
+      if (!at) {
+        fail_msg("%s: the edit does not apply: %s", b->what, b->find[k]);
+      }
+      size_t head = (size_t)(at - src), fl = strlen(b->find[k]), rl = strlen(b->replace[k]);
+      char *next = malloc(strlen(src) - fl + rl + 1);
+      assert_non_null(next);
+      memcpy(next, src, head);
+      memcpy(next + head, b->replace[k], rl);
+      strcpy(next + head + rl, at + fl);
+      free(src);
+      src = next;
+    }
+    char path[256];
+    snprintf(path, sizeof path, "%s/domain%zu.yaml", dir, i);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(src, f);
+    fclose(f);
+    free(src);
+    ddh_error err = {0};
+    ddh_model *m = NULL;
+    if (ddh_model_load(path, NULL, 0, &m, &err) == DDH_OK) {
+      fail_msg("%s was accepted", b->what);
+    }
+    char tag[300];
+    snprintf(tag, sizeof tag, "%s:%d:", path, b->line);
+    if (!strstr(err.msg, b->expect) || !strstr(err.msg, tag)) {
+      fail_msg("%s: message \"%s\" lacks \"%s\" or \"%s\"", b->what, err.msg, tag, b->expect);
+    }
+    print_message("%s: %s\n", b->what, err.msg);
+    remove(path);
+  }
+  rmdir(dir);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_library_errors),
+      cmocka_unit_test(test_domains),
       cmocka_unit_test(test_cli_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

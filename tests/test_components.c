@@ -281,8 +281,63 @@ static void test_table(void **state) {
   assert_near(ddh_table_eval(&tb, 9), -10, 0);
 }
 
+
+/* DC domain: a source behind its resistance and a motor's converter on one bus node, at a
+ * chosen bus voltage: i = (V0 - V)/R, the converter's current P_dc / V, the node's net
+ * current the difference; the motor's DC power is a transfer (info), the source's a supply;
+ * every loss has a group in the energy audit */
+static void test_dc_bus(void **state) {
+  (void)state;
+  rig r = rig_make("nodes:\n"
+                   "  bus: {domain: dc, capacitance: 1 mF, initial_voltage: 550 V}\n"
+                   "components:\n"
+                   "  m: {type: pmsm, torque_constant: 1 Nm/A, resistance: 1 ohm, inductance: "
+                   "1 mH, inertia: 0.01 kg.m2, max_torque: 100 Nm, max_speed: 10000 rpm, bus: "
+                   "bus}\n"
+                   "  src: {type: dc_source, port: bus, voltage: 560 V, resistance: 0.5 ohm}\n"
+                   "scenario: {duration: 1 s}\n");
+  const ddh_model *m = r.m;
+  /* put the motor where its DC power is known: current 2 A, speed 100 rad/s */
+  rig_state(&r, "m", 0, 100.0);
+  rig_state(&r, "m", 2, 2.0);
+  double i_src = rig_out(&r, "src.current_A");
+  assert_near(i_src, (560.0 - 550.0) / 0.5, 1e-12);
+  assert_near(rig_out(&r, "src.power_W"), 560.0 * 20.0, 1e-9);
+  double pdc = rig_out(&r, "m.dc_power_W");
+  assert_near(rig_out(&r, "bus.current_A"), 20.0 - pdc / 550.0, 1e-9);
+  assert_near(rig_out(&r, "bus.voltage_V"), 550.0, 0);
+  /* ledger kinds: on a bus the motor's DC power is no supply */
+  for (int i = 0; i < ddh_energy_item_count(m); i++) {
+    const char *n = ddh_energy_item_name(m, i), *k = ddh_energy_item_kind(m, i);
+    if (!strcmp(n, "m.electrical_in") || !strcmp(n, "m.regenerated")) {
+      assert_string_equal(k, "info");
+    } else if (!strcmp(n, "src.supplied")) {
+      assert_string_equal(k, "supply");
+    } else if (!strcmp(n, "src.absorbed")) {
+      assert_string_equal(k, "return");
+    } else if (!strcmp(n, "bus.capacitor")) {
+      assert_string_equal(k, "store");
+    }
+  }
+  print_message("source 20 A into a 550-V bus; motor P_dc %.2f W draws %.4f A\n", pdc,
+                pdc / 550.0);
+  rig_free(&r);
+  /* every loss item of every type names its group; no other item has one */
+  for (int t = 0; t < ddh_nctypes; t++) {
+    const ddh_ctype *ct = ddh_ctypes[t];
+    for (int k = 0; k < ct->nq; k++) {
+      if (ct->q[k].kind == EQ_LOSS) {
+        assert_true(ct->q[k].group >= 1 && ct->q[k].group <= DDH_LOSS_GROUPS);
+      } else {
+        assert_int_equal(ct->q[k].group, 0);
+      }
+    }
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_dc_bus),
       cmocka_unit_test(test_pump_laminar),   cmocka_unit_test(test_pump_drag_leakage),
       cmocka_unit_test(test_pump_datasheet), cmocka_unit_test(test_gearbox),
       cmocka_unit_test(test_cylinder),       cmocka_unit_test(test_boom_kinematics),

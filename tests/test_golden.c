@@ -1,11 +1,13 @@
 /* test_golden.c - golden runs: every shipped model (every models/NAME.yaml) against its reference
  * output in tests/golden/, which guards refactors of the core. A reference holds a few
- * channels every 10 ms (node pressures, cylinder positions, motor speed, torque and current)
+ * channels every 10 ms (node pressures and bus voltages, cylinder positions, motor speed,
+ * torque and current)
  * and the run's scalars (final positions, node pressure extremes, every ledger item, the oil
  * mass). Traces are compared under a weighted RMS norm, as SUNDIALS' example outputs and
  * Reference-FMUs' reference results are; the scalars under the issue's bounds.
  *   test_golden              compare every shipped model with its reference
- *   test_golden --update     rewrite the references (after a change of the physics) */
+ *   test_golden --update [NAME...]   rewrite the references (all, or those named) after a
+ *                                    change that is meant to change results */
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
 
@@ -24,6 +26,20 @@
 #define TR_ATOL 1e-5
 
 static bool g_update;
+static int g_nnames;
+static char **g_names; /* --update NAME...: only these */
+
+static bool updating(const char *name) {
+  if (!g_update) {
+    return false;
+  }
+  for (int i = 0; i < g_nnames; i++) {
+    if (!strcmp(g_names[i], name)) {
+      return true;
+    }
+  }
+  return g_nnames == 0;
+}
 
 static bool starts(const char *s, const char *p) { return !strncmp(s, p, strlen(p)); }
 static bool ends(const char *s, const char *e) {
@@ -47,6 +63,11 @@ static bool keep_channel(const ddh_model *m, const char *name) {
   }
   memcpy(owner, name, n);
   owner[n] = '\0';
+  for (int i = 0; i < ddh_model_node_count(m); i++) { /* a DC bus's voltage */
+    if (!strcmp(ddh_model_node_name(m, i), owner)) {
+      return !strcmp(ddh_model_node_domain(m, i), "dc") && !strcmp(dot, ".voltage_V");
+    }
+  }
   int c = ddh_model_component_index(m, owner);
   return c >= 0 && !strcmp(ddh_model_component_type(m, c), "pmsm") &&
          (!strcmp(dot, ".speed_rad_s") || !strcmp(dot, ".torque_Nm") ||
@@ -130,8 +151,9 @@ static void run_model(run *r, const char *name, const char *const *sets) {
     double lo, hi, fin, cav;
     assert_int_equal(ddh_node_stats(r->m, d, i, &lo, &hi, &fin, &cav), DDH_OK);
     const char *nn = ddh_model_node_name(r->m, i);
-    add_scalar(r, nn, ".p_min_Pa", lo);
-    add_scalar(r, nn, ".p_max_Pa", hi);
+    bool dc = !strcmp(ddh_model_node_domain(r->m, i), "dc");
+    add_scalar(r, nn, dc ? ".v_min_V" : ".p_min_Pa", lo);
+    add_scalar(r, nn, dc ? ".v_max_V" : ".p_max_Pa", hi);
   }
   ddh_energy e;
   assert_int_equal(ddh_energy_get(r->m, d, &e), DDH_OK);
@@ -312,7 +334,7 @@ static void test_model(void **state) {
   const char *name = *state;
   run r;
   run_model(&r, name, NULL);
-  if (g_update) {
+  if (updating(name)) {
     write_golden(&r, name);
     free_run(&r);
     return;
@@ -355,6 +377,9 @@ int main(int argc, char **argv) {
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--update")) {
       g_update = true;
+      g_names = argv + i + 1;
+      g_nnames = argc - i - 1;
+      break;
     }
   }
   struct dirent **list;

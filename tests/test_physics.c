@@ -144,11 +144,78 @@ static void test_model_shared(void **state) {
   ddh_model_free(m);
 }
 
+
+/* value of the ledger item `name` */
+static double item(const ddh_model *m, const ddh_data *d, const char *name) {
+  for (int i = 0; i < ddh_energy_item_count(m); i++) {
+    if (strcmp(ddh_energy_item_name(m, i), name) == 0) {
+      return ddh_energy_item_value(m, d, i);
+    }
+  }
+  fail_msg("no ledger item %s", name);
+  return NAN;
+}
+
+/* Two motors on one DC bus fed by an ideal source through a resistance
+ * (models/two-zones-bus.yaml: one zone lowers while the other lifts). The bus's own power
+ * balance closes in the ledger: what the source delivers, less its resistance loss and the
+ * capacitor's charge, is what the two converters draw; and one motor's regenerated power
+ * feeds the other instead of returning to the source. */
+static void test_dc_bus_two_motors(void **state) {
+  (void)state;
+  const char *cols[] = {"bus.voltage_V", "z1_motor.dc_power_W", "z2_motor.dc_power_W",
+                        "supply.power_W", NULL};
+  tu_run r;
+  ddh_run_opts o = {.rtol = 1e-8};
+  tu_simulate(&r, "two-zones-bus", NULL, &o, cols);
+  const ddh_model *m = r.m;
+  double supplied = item(m, r.d, "supply.supplied"), absorbed = item(m, r.d, "supply.absorbed");
+  double lossR = item(m, r.d, "supply.resistance"), cap = item(m, r.d, "bus.capacitor");
+  double in1 = item(m, r.d, "z1_motor.electrical_in"), re1 = item(m, r.d, "z1_motor.regenerated");
+  double in2 = item(m, r.d, "z2_motor.electrical_in"), re2 = item(m, r.d, "z2_motor.regenerated");
+  double moved = supplied + absorbed + in1 + re1 + in2 + re2;
+  double bus_residual = (supplied - absorbed - lossR - cap) - (in1 - re1 + in2 - re2);
+  print_message("bus: source %.3f J out, %.3f J back, R loss %.4f J, capacitor %+.5f J; motors "
+                "draw %.3f J and regenerate %.3f J; residual %.3g J (%.2g of %.1f J moved)\n",
+                supplied, absorbed, lossR, cap, in1 + in2, re1 + re2, bus_residual,
+                bus_residual / moved, moved);
+  assert_true(fabs(bus_residual) <= 1e-6 * moved);
+  /* and the capacitor's item is its charge: C (V^2 - V0^2) / 2 */
+  double v0 = r.y[0][0], v1 = r.y[0][r.n - 1];
+  assert_near(cap, 0.5 * 2e-3 * (v1 * v1 - v0 * v0), 1e-6 * moved);
+  /* the whole model's ledger closes too */
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
+  assert_true(fabs(e.residual) <= 1e-5 * e.electrical_in);
+  assert_near(e.electrical_in, supplied, 1e-9 * supplied);
+  /* regeneration feeds the other zone: while zone 2 regenerates in its first lowering
+   * (1.5 - 5 s), zone 1 motors and the source delivers only the difference */
+  double fed = 0, drawn = 0, from_source = 0;
+  for (int i = 1; i < r.n; i++) {
+    if (r.t[i] < 1.5 || r.t[i] > 5.0) {
+      continue;
+    }
+    double dt = r.t[i] - r.t[i - 1];
+    fed += -r.y[2][i] * dt;
+    drawn += r.y[1][i] * dt;
+    from_source += r.y[3][i] * dt;
+  }
+  print_message("1.5-5 s: zone 2 regenerates %.1f J, zone 1 draws %.1f J, the source gives "
+                "%.1f J; the bus stays within %.2f..%.2f V\n",
+                fed, drawn, from_source, tu_min(&r, 0, 0, 14), tu_max(&r, 0, 0, 14));
+  assert_true(fed > 50.0);
+  assert_true(from_source < drawn - 0.9 * fed);
+  /* over the cycle the source takes back little of what the motors regenerate */
+  assert_true(absorbed < 0.25 * (re1 + re2));
+  tu_free(&r);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_energy_balance), cmocka_unit_test(test_oil_mass),
       cmocka_unit_test(test_statics_ideal),  cmocka_unit_test(test_convergence),
       cmocka_unit_test(test_regeneration),   cmocka_unit_test(test_model_shared),
+      cmocka_unit_test(test_dc_bus_two_motors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -45,6 +45,8 @@ ddh_status ddh_model_load(const char *path, const char *const *sets, int nsets,
 /* --- Introspection of a compiled model --- */
 int ddh_model_node_count(const ddh_model *m);
 const char *ddh_model_node_name(const ddh_model *m, int i);
+/* "hydraulic" (the state is a pressure [Pa]) or "dc" (a voltage [V]); NULL if no node i */
+const char *ddh_model_node_domain(const ddh_model *m, int i);
 int ddh_model_component_count(const ddh_model *m);
 const char *ddh_model_component_name(const ddh_model *m, int i);
 const char *ddh_model_component_type(const ddh_model *m, int i);

@@ -12,31 +12,11 @@
 const char *const ddh_phase_name[DDH_PHASES] = {"lift", "lower", "hold", "total"};
 const char *const ddh_loss_group_name[DDH_LOSS_GROUPS] = {
     "electrical_machine", "converter",  "pump_volumetric", "pump_hydromechanical",
-    "cylinder_friction",  "throttling", "relief",          "accumulator"};
+    "cylinder_friction",  "throttling", "relief",          "accumulator",
+    "electrical_supply"};
 
-/* which loss group a ledger item belongs to, or -1 */
-static int loss_group(const ddh_comp *c, const char *quantity) {
-  const ddh_ctype *t = c->type;
-  if (t == &ddh_type_pmsm) {
-    return strcmp(quantity, "converter") == 0 ? DDH_LOSS_CONVERTER : DDH_LOSS_MACHINE;
-  }
-  if (t == &ddh_type_pump) {
-    return strcmp(quantity, "leakage") == 0 ? DDH_LOSS_PUMP_VOL : DDH_LOSS_PUMP_HM;
-  }
-  if (t == &ddh_type_gearbox) {
-    return DDH_LOSS_PUMP_HM;
-  }
-  if (t == &ddh_type_cylinder) {
-    return DDH_LOSS_CYLINDER;
-  }
-  if (t == &ddh_type_relief_valve) {
-    return DDH_LOSS_RELIEF;
-  }
-  if (t == &ddh_type_accumulator) {
-    return DDH_LOSS_ACCUMULATOR;
-  }
-  return DDH_LOSS_THROTTLING;
-}
+/* which loss group a ledger item belongs to: its component type says (DDH_LG) */
+static int loss_group(const ddh_comp *c, int item) { return c->type->q[item].group - 1; }
 
 static void efficiencies(ddh_audit_phase *p) {
   double in = isnan(p->e_electrical) ? p->e_mech : p->e_electrical;
@@ -81,7 +61,7 @@ static ddh_status take(const ddh_model *m, ddh_data *d, int cyl, snap *s) {
       double v = ddh_energy_item_value(m, d, c->q + j);
       const char *qn = c->type->q[j].name;
       if (c->type->q[j].kind == EQ_LOSS) {
-        s->loss[loss_group(c, qn)] += v;
+        s->loss[loss_group(c, j)] += v;
       } else if (c->type == &ddh_type_pmsm && strcmp(qn, "electromagnetic") == 0) {
         s->mech += v;
       } else if (c->type == &ddh_type_pmsm && strcmp(qn, "terminal") == 0) {

@@ -33,9 +33,9 @@ static const ddh_param params[] = {
 #undef PR
 
 static const ddh_equant quants[] = {
-    {"gas_store", EQ_INFO, "net hydraulic work into the accumulator"},
-    {"regularization", EQ_LOSS, "work of the smooth empty transition, (p - p_gas) dV_oil"},
-    {"gas_escape", EQ_BOUNDARY, "energy that left with escaping gas (gas-loss fault)"},
+    {"gas_store", EQ_INFO, "net hydraulic work into the accumulator", 0},
+    {"regularization", EQ_LOSS, "work of the smooth empty transition, (p - p_gas) dV_oil", DDH_LG(DDH_LOSS_ACCUMULATOR)},
+    {"gas_escape", EQ_BOUNDARY, "energy that left with escaping gas (gas-loss fault)", 0},
 };
 static const ddh_chan chans[] = {
     {"oil_volume", "m3", "oil volume in the accumulator"},

@@ -20,7 +20,8 @@ typedef struct ddh_pmsm {
   double iron_hysteresis;  /* hysteresis iron loss as a torque [N m] */
   double iron_eddy;        /* eddy-current iron loss as a torque per speed [N m s/rad] */
   double speed_smoothing;  /* regularization speed of sign(omega) [rad/s] */
-  double dc_voltage;       /* DC-bus voltage [V] */
+  double dc_voltage;       /* DC-bus voltage without a bus node [V] */
+  int bus;                 /* the DC node the converter draws from, -1: ideal at dc_voltage */
   double conv_idle;        /* converter standing loss [W] */
   double conv_switch;      /* converter switching loss per amp [W/A] */
   double conv_resistance;  /* converter conduction loss resistance [ohm] */
@@ -183,5 +184,12 @@ static inline double ddh_smoothstep(double s) {
   }
   return s * s * (3.0 - 2.0 * s);
 }
+
+/* Ideal DC voltage source behind a series resistance, on a DC node (dc_source.c) */
+typedef struct ddh_dc_source {
+  int port;          /* the DC node */
+  double voltage;    /* open-circuit voltage [V] */
+  double resistance; /* series resistance [ohm] */
+} ddh_dc_source;
 
 #endif

@@ -42,10 +42,10 @@ static const ddh_param params[] = {
 static const char *const xname[] = {"position", "velocity"};
 static const double xnom[] = {1e-2, 1e-2}; /* 10 mm, 10 mm/s */
 static const ddh_equant quants[] = {
-    {"friction", EQ_LOSS, "seal friction"},
-    {"leakage", EQ_LOSS, "leakage across the piston"},
-    {"end_stop", EQ_LOSS, "energy absorbed by the end stops"},
-    {"hydraulic_work", EQ_INFO, "hydraulic work on the piston, integral of (p1 A1 - p3 A3) v"},
+    {"friction", EQ_LOSS, "seal friction", DDH_LG(DDH_LOSS_CYLINDER)},
+    {"leakage", EQ_LOSS, "leakage across the piston", DDH_LG(DDH_LOSS_CYLINDER)},
+    {"end_stop", EQ_LOSS, "energy absorbed by the end stops", DDH_LG(DDH_LOSS_CYLINDER)},
+    {"hydraulic_work", EQ_INFO, "hydraulic work on the piston, integral of (p1 A1 - p3 A3) v", 0},
 };
 static const ddh_chan chans[] = {
     {"position", "m", "extension"},

@@ -15,7 +15,7 @@ static const ddh_param params[] = {
 
 static const ddh_chan chans[] = {{"height", "m", "height gained above the start"}};
 static const ddh_equant quants[] = {
-    {"external_work", EQ_BOUNDARY, "work done against an external force or extra mass"},
+    {"external_work", EQ_BOUNDARY, "work done against an external force or extra mass", 0},
 };
 
 static double height(const ddh_model *m, const ddh_comp *c, const double *x) {

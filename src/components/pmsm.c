@@ -5,7 +5,10 @@
  * Speed PI (anti-windup by back-calculation) -> torque reference, clamped to +-torque_max;
  * current PI with back-EMF feed-forward -> voltage, clamped to +-u_max = sqrt(3/2) V_dc.
  * DC-bus power P_dc = u i + P_conv, P_conv = P_idle + k_sw |i| + R_c i^2; P_dc < 0 is
- * energy regenerated to the bus. See docs/components/pmsm.md. */
+ * energy regenerated to the bus. On a DC node (bus:) the converter draws i_dc = P_dc / V_bus
+ * from it and its voltage limit follows the bus, u_max = sqrt(3/2) V_bus; without one it
+ * sees an ideal source at dc_voltage, and its P_dc is the model's electrical supply.
+ * See docs/components/pmsm.md. */
 #include "internal.h"
 
 #define S ddh_pmsm
@@ -36,7 +39,10 @@ static const ddh_param params[] = {
        "eddy-current iron loss, as a drag torque per speed"),
     PR(speed_smoothing, "speed_smoothing", "rad/s", "rad/s", 1.0, 0, 100, PF_LOX | PF_ANGLE,
        "speed over which friction's sign(w) is smoothed (tanh)"),
-    PR(dc_voltage, "dc_voltage", "V", "V", 560, 0, 2000, PF_LOX, "DC-bus voltage"),
+    PR(dc_voltage, "dc_voltage", "V", "V", 560, 0, 2000, PF_LOX,
+       "DC-bus voltage of the ideal supply when no bus node is given"),
+    {"bus", P_NODE, offsetof(S, bus), "", "", NAN, 0, 0, PF_PORTOPT | PF_DC,
+     "the DC node the converter draws from (default: an ideal supply at dc_voltage)"},
     PR(conv_idle, "converter_idle_loss", "W", "W", 0, 0, 1e4, 0,
        "converter standing loss (auxiliaries)"),
     PR(conv_switch, "converter_switching_loss", "W/A", "W/A", 1.5, 0, 1e3, 0,
@@ -56,15 +62,15 @@ static const char *const xname[] = {"speed", "angle", "current", "speed_integral
                                     "current_integral"};
 static const double xnom[] = {10.0, 100.0, 1.0, 1.0, 10.0}; /* rad/s, rad, A, N m, V */
 static const ddh_equant quants[] = {
-    {"electrical_in", EQ_SUPPLY, "energy drawn from the DC bus"},
-    {"regenerated", EQ_RETURN, "energy returned to the DC bus"},
-    {"copper", EQ_LOSS, "winding resistance loss R i^2"},
-    {"iron", EQ_LOSS, "iron loss (hysteresis and eddy currents)"},
-    {"friction", EQ_LOSS, "bearing friction"},
-    {"converter", EQ_LOSS, "frequency converter loss"},
-    {"shaft", EQ_INFO, "mechanical work delivered to the shaft load"},
-    {"electromagnetic", EQ_INFO, "integral of kt i w: the paper's E_mech from the drive's torque"},
-    {"terminal", EQ_INFO, "integral of u i: electrical energy at the motor terminals"},
+    {"electrical_in", EQ_SUPPLY, "energy drawn from the DC bus", 0},
+    {"regenerated", EQ_RETURN, "energy returned to the DC bus", 0},
+    {"copper", EQ_LOSS, "winding resistance loss R i^2", DDH_LG(DDH_LOSS_MACHINE)},
+    {"iron", EQ_LOSS, "iron loss (hysteresis and eddy currents)", DDH_LG(DDH_LOSS_MACHINE)},
+    {"friction", EQ_LOSS, "bearing friction", DDH_LG(DDH_LOSS_MACHINE)},
+    {"converter", EQ_LOSS, "frequency converter loss", DDH_LG(DDH_LOSS_CONVERTER)},
+    {"shaft", EQ_INFO, "mechanical work delivered to the shaft load", 0},
+    {"electromagnetic", EQ_INFO, "integral of kt i w: the paper's E_mech from the drive's torque", 0},
+    {"terminal", EQ_INFO, "integral of u i: electrical energy at the motor terminals", 0},
 };
 static const ddh_chan chans[] = {
     {"speed", "rad_s", "shaft speed"},
@@ -146,7 +152,8 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   double iref = d.tref / p->kt;
   double ei = iref - i;
   double uraw = p->kp_i * ei + zi + p->kt * om;
-  double u = clampd(uraw, p->u_max);
+  double vbus = p->bus >= 0 ? w->p[p->bus] : p->dc_voltage;
+  double u = clampd(uraw, p->bus >= 0 ? sqrt(1.5) * (vbus > 0.0 ? vbus : 0.0) : p->u_max);
   dx[c->x + 4] = p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i);
   dx[c->x + 2] = (u - p->r_eq * i - p->kt * om) / p->l_eq;
   /* mechanics of the whole rotor group */
@@ -160,6 +167,9 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   /* DC bus */
   double pconv = p->conv_idle + p->conv_switch * ddh_sabs(i, 1e-3) + p->conv_resistance * i * i;
   double pdc = u * i + pconv;
+  if (p->bus >= 0) { /* the converter's DC current; a collapsed bus delivers nothing */
+    w->idc[p->bus] -= vbus > 1e-3 ? pdc / vbus : 0.0;
+  }
   double *q = w->qd + c->q;
   q[0] = pdc > 0 ? pdc : 0.0;
   q[1] = pdc < 0 ? -pdc : 0.0;
@@ -202,6 +212,15 @@ static void settle(const ddh_model *m, const ddh_comp *c, double *x, const ddh_w
   x[c->x + 4] = p->r_eq * t / p->kt;
 }
 
+/* on a bus node, the motor's DC power is a transfer within the model, not its supply */
+static void kinds(const ddh_model *m, const ddh_comp *c, int *kind) {
+  (void)m;
+  if (c->u.pmsm.bus >= 0) {
+    kind[0] = EQ_INFO;
+    kind[1] = EQ_INFO;
+  }
+}
+
 static double stored(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w) {
   (void)m;
   (void)w;
@@ -220,5 +239,5 @@ const ddh_ctype ddh_type_pmsm = {
     .ny = 8, .y = chans,
     .nscratch = 5,
     .setup = setup, .init = init, .pre = pre, .eval = eval, .out = out, .stored = stored,
-    .settle = settle,
+    .settle = settle, .kinds = kinds,
 };

@@ -11,8 +11,8 @@ static const ddh_param params[] = {
 };
 
 static const ddh_equant quants[] = {
-    {"outflow_energy", EQ_BOUNDARY, "energy p*Q carried into the reservoir"},
-    {"oil_in", EQ_MASS, "oil mass taken into the reservoir [kg]"},
+    {"outflow_energy", EQ_BOUNDARY, "energy p*Q carried into the reservoir", 0},
+    {"oil_in", EQ_MASS, "oil mass taken into the reservoir [kg]", 0},
 };
 static const ddh_chan chans[] = {{"flow", "m3_s", "flow into the reservoir"}};
 

@@ -93,6 +93,14 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
     double pmin, pmax, pfin, cav;
     ddh_node_stats(m, d, i, &pmin, &pmax, &pfin, &cav);
     fprintf(f, "%s\n    \"%s\": {", i ? "," : "", m->node[i].name);
+    if (m->node[i].domain == DDH_DOMAIN_DC) {
+      fputs("\"domain\": \"dc\", ", f);
+      kv(f, "v_min_V", pmin, true);
+      kv(f, "v_max_V", pmax, true);
+      kv(f, "v_final_V", pfin, false);
+      fputs("}", f);
+      continue;
+    }
     kv(f, "p_min_Pa", pmin, true);
     kv(f, "p_max_Pa", pmax, true);
     kv(f, "p_final_Pa", pfin, true);

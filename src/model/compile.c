@@ -14,7 +14,7 @@ const ddh_ctype *const ddh_ctypes[] = {
     &ddh_type_pmsm,         &ddh_type_pump,        &ddh_type_gearbox, &ddh_type_cylinder,
     &ddh_type_accumulator,  &ddh_type_mass,        &ddh_type_boom,    &ddh_type_check_valve,
     &ddh_type_relief_valve, &ddh_type_orifice,     &ddh_type_hose,    &ddh_type_tank,
-    &ddh_type_holding_valve,
+    &ddh_type_holding_valve, &ddh_type_dc_source,
 };
 const int ddh_nctypes = (int)(sizeof ddh_ctypes / sizeof ddh_ctypes[0]);
 
@@ -490,7 +490,7 @@ static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
     }
   }
   for (int i = 0; i < m->nnodes; i++) {
-    if (isnan(m->node[i].p0)) {
+    if (isnan(m->node[i].p0) && m->node[i].domain == DDH_DOMAIN_HYDRAULIC) {
       return ddh_fail(err, DDH_ERR_KEY,
                       "%s:%d: node %s: missing key \"initial_pressure\" (only cylinder chambers "
                       "can be found from equilibrium)",
@@ -562,15 +562,20 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   for (int i = 0; i < m->nnodes; i++) {
-    snprintf(m->yname[i], sizeof m->yname[i], "%s.p_Pa", m->node[i].name);
-    snprintf(m->yname[m->nnodes + i], sizeof m->yname[0], "%s.oil_mass_kg", m->node[i].name);
-    snprintf(m->yunit[i], sizeof m->yunit[0], "Pa");
-    snprintf(m->yunit[m->nnodes + i], sizeof m->yunit[0], "kg");
-    if (m->node[i].x >= 0) {
-      m->x0[m->node[i].x] = m->node[i].p0;
-      m->xnom[m->node[i].x] = m->solver.atol_pressure;
-      snprintf(m->qname[m->node[i].q], sizeof m->qname[0], "%s.compression", m->node[i].name);
-      m->qkind[m->node[i].q] = EQ_STORE;
+    const ddh_node *n = &m->node[i];
+    bool dc = n->domain == DDH_DOMAIN_DC;
+    /* per node two channels: pressure and oil mass, or voltage and net current */
+    snprintf(m->yname[i], sizeof m->yname[i], dc ? "%s.voltage_V" : "%s.p_Pa", n->name);
+    snprintf(m->yname[m->nnodes + i], sizeof m->yname[0], dc ? "%s.current_A" : "%s.oil_mass_kg",
+             n->name);
+    snprintf(m->yunit[i], sizeof m->yunit[0], dc ? "V" : "Pa");
+    snprintf(m->yunit[m->nnodes + i], sizeof m->yunit[0], dc ? "A" : "kg");
+    if (n->x >= 0) {
+      m->x0[n->x] = dc ? n->v0 : n->p0;
+      m->xnom[n->x] = dc ? 10.0 : m->solver.atol_pressure;
+      snprintf(m->qname[n->q], sizeof m->qname[0], dc ? "%s.capacitor" : "%s.compression",
+               n->name);
+      m->qkind[n->q] = EQ_STORE;
     }
   }
   for (int i = 0; i < m->ncomps; i++) {
@@ -589,6 +594,9 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     for (int j = 0; j < c->type->nq; j++) {
       snprintf(m->qname[c->q + j], sizeof m->qname[0], "%s.%s", c->name, c->type->q[j].name);
       m->qkind[c->q + j] = c->type->q[j].kind;
+    }
+    if (c->type->kinds) {
+      c->type->kinds(m, c, m->qkind + c->q);
     }
     for (int j = 0; j < c->type->nx; j++) {
       m->xnom[c->x + j] = c->type->xnom[j];
@@ -734,6 +742,14 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       }
       if (p->kind == P_NODE) {
         m->node[idx].nports++;
+        int want = (p->flags & PF_DC) ? DDH_DOMAIN_DC : DDH_DOMAIN_HYDRAULIC;
+        if (m->node[idx].domain != want) {
+          static const char *const dom[] = {"hydraulic", "dc"};
+          st = ddh_fail(err, DDH_ERR_NETLIST,
+                        "%s:%d: %s.%s: \"%s\" is a %s node; the %s port of a %s takes a %s node",
+                        m->path, c->line, c->name, p->name, m->node[idx].name,
+                        dom[m->node[idx].domain], p->name, c->type->name, dom[want]);
+        }
       } else if (p->kind == P_SHAFT) {
         const ddh_ctype *t = m->comp[idx].type;
         if (t != &ddh_type_pmsm && t != &ddh_type_gearbox) {
@@ -827,6 +843,27 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     if (n->nports == 0) {
       st = ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: node %s is dangling: no component port names it",
                     m->path, n->line, n->name);
+    } else if (n->domain == DDH_DOMAIN_DC) {
+      const char *wrong = !isnan(n->volume)       ? "volume"
+                          : !isnan(n->p0)         ? "initial_pressure"
+                          : !isnan(n->wall_modulus) ? "wall_bulk_modulus"
+                                                    : NULL;
+      if (wrong) {
+        st = ddh_fail(err, DDH_ERR_KEY,
+                      "%s:%d: node %s: \"%s\" is a key of hydraulic nodes; a dc node has "
+                      "capacitance and initial_voltage",
+                      m->path, n->line, n->name, wrong);
+      } else if (isnan(n->capacitance) || isnan(n->v0)) {
+        st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"%s\" (a dc node, in %s)",
+                      m->path, n->line, n->name,
+                      isnan(n->capacitance) ? "capacitance" : "initial_voltage",
+                      isnan(n->capacitance) ? "mF" : "V");
+      }
+    } else if (!isnan(n->capacitance) || !isnan(n->v0)) {
+      st = ddh_fail(err, DDH_ERR_KEY,
+                    "%s:%d: node %s: \"%s\" is a key of dc nodes; give domain: dc, or volume "
+                    "and initial_pressure for a hydraulic node",
+                    m->path, n->line, n->name, !isnan(n->capacitance) ? "capacitance" : "initial_voltage");
     } else if (!n->fixed && isnan(n->volume)) {
       st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"volume\" (in L)", m->path,
                     n->line, n->name);
@@ -846,7 +883,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
   }
   if (!st) {
     for (int i = 0; i < m->nnodes; i++) {
-      if (m->node[i].x >= 0) {
+      if (m->node[i].x >= 0 && m->node[i].domain == DDH_DOMAIN_HYDRAULIC) {
         m->x0[m->node[i].x] = m->node[i].p0;
       }
     }
@@ -868,6 +905,10 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
 int ddh_model_node_count(const ddh_model *m) { return m->nnodes; }
 const char *ddh_model_node_name(const ddh_model *m, int i) {
   return i >= 0 && i < m->nnodes ? m->node[i].name : NULL;
+}
+const char *ddh_model_node_domain(const ddh_model *m, int i) {
+  return i >= 0 && i < m->nnodes ? (m->node[i].domain == DDH_DOMAIN_DC ? "dc" : "hydraulic")
+                                 : NULL;
 }
 int ddh_model_component_count(const ddh_model *m) { return m->ncomps; }
 const char *ddh_model_component_name(const ddh_model *m, int i) {

@@ -225,7 +225,8 @@ static ddh_status merge_setting(ddh_spec *s, spec_block *b, const spec_entry *e,
 }
 
 ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *sub,
-                                const char *prefix, ddh_error *err) {
+                                const char *prefix, char *const *connect, int nconnect,
+                                ddh_error *err) {
   if (sub->sec[SEC_CONTROLLER].name || sub->sec[SEC_FAULTS].name) {
     return ddh_fail(err, DDH_ERR_KEY,
                     "%s: instances.%s: %s has a %s section; a sub-model with the drive's "
@@ -249,6 +250,48 @@ ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *s
     for (int k = 0; !st && k < src->n; k++) {
       const spec_entry *e = &src->e[k];
       st = copy_entry(s, b, e, NULL, e->text && is_port(src, e->key) ? prefix : "", err);
+    }
+    /* ports wired to the model's own nodes or components, by their own names */
+    for (int k = 0; !st && k < nconnect; k++) {
+      const char *dot = strchr(connect[2 * k], '.');
+      size_t nl = dot ? (size_t)(dot - connect[2 * k]) : 0;
+      if (!dot || strlen(src->name) != nl || strncmp(src->name, connect[2 * k], nl) != 0) {
+        continue;
+      }
+      if (!is_port(src, dot + 1)) {
+        return ddh_fail(err, DDH_ERR_KEY,
+                        "%s: instances.%s.connect: %s: \"%s\" is not a port of %s", s->path,
+                        inst, connect[2 * k], dot + 1, src->name);
+      }
+      spec_entry *e = NULL;
+      for (int j = 0; j < b->n; j++) {
+        if (strcmp(b->e[j].key, dot + 1) == 0) {
+          e = &b->e[j];
+          free(e->text);
+          e->text = NULL;
+        }
+      }
+      const char *origin = own_origin(s, s->path);
+      e = e ? e : (origin ? ddh_spec_block_add(b, dot + 1, b->line, origin) : NULL);
+      e->text = e ? ddh_spec_dupn(connect[2 * k + 1], strlen(connect[2 * k + 1])) : NULL;
+      if (!e || !e->text) {
+        return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      }
+    }
+  }
+  for (int k = 0; !st && k < nconnect; k++) {
+    const char *dot = strchr(connect[2 * k], '.');
+    bool found = false;
+    for (int i = 0; dot && i < sub->ncomps; i++) {
+      found = found || (strlen(sub->comps[i].name) == (size_t)(dot - connect[2 * k]) &&
+                        strncmp(sub->comps[i].name, connect[2 * k],
+                                (size_t)(dot - connect[2 * k])) == 0);
+    }
+    if (!found) {
+      return ddh_fail(err, DDH_ERR_KEY,
+                      "%s: instances.%s.connect: \"%s\" names no component of %s (write "
+                      "COMPONENT.PORT: NODE)",
+                      s->path, inst, connect[2 * k], sub->path);
     }
   }
   for (int sec = 0; !st && sec < SEC_COUNT; sec++) {

@@ -220,7 +220,9 @@ static ddh_status read_instance(ddh_spec *s, struct fy_node *k, struct fy_node *
   int line = node_line(k);
   ddh_status st = DDH_OK;
   char *model = NULL, *prefix = NULL;
-  struct fy_node *set = NULL;
+  struct fy_node *set = NULL, *conn = NULL;
+  char **connect = NULL;
+  int nconnect = 0;
   ddh_spec *sub = NULL;
   char path[4096];
   if (!inst) {
@@ -246,10 +248,13 @@ static ddh_status read_instance(ddh_spec *s, struct fy_node *k, struct fy_node *
       prefix = scalar_dup(val);
     } else if (key && strcmp(key, "set") == 0 && val && fy_node_get_type(val) == FYNT_MAPPING) {
       set = val;
+    } else if (key && strcmp(key, "connect") == 0 && val &&
+               fy_node_get_type(val) == FYNT_MAPPING) {
+      conn = val;
     } else {
       st = ddh_fail(err, DDH_ERR_KEY,
-                    "%s:%d: instances.%s.%s: expected model: FILE, prefix: NAME_ or set: "
-                    "{owner.key: value, ...}",
+                    "%s:%d: instances.%s.%s: expected model: FILE, prefix: NAME_, set: "
+                    "{owner.key: value, ...} or connect: {component.port: node, ...}",
                     s->path, kl, inst, key ? key : "?");
     }
     free(key);
@@ -323,15 +328,40 @@ static ddh_status read_instance(ddh_spec *s, struct fy_node *k, struct fy_node *
     free(tmp.cells);
     free(key);
   }
+  /* connect: component.port -> a node (or component) of this model, by its own name */
+  int nc = conn ? fy_node_mapping_item_count(conn) : 0;
+  connect = nc > 0 ? calloc((size_t)(2 * nc), sizeof *connect) : NULL;
+  if (!st && nc > 0 && !connect) {
+    st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  it = NULL;
+  while (!st && connect && (pr = fy_node_mapping_iterate(conn, &it)) != NULL) {
+    struct fy_node *cv = fy_node_pair_value(pr);
+    if (!cv || fy_node_get_type(cv) != FYNT_SCALAR) {
+      st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: instances.%s.connect: values are node names",
+                    s->path, node_line(fy_node_pair_key(pr)), inst);
+      break;
+    }
+    connect[2 * nconnect] = scalar_dup(fy_node_pair_key(pr));
+    connect[2 * nconnect + 1] = scalar_dup(cv);
+    nconnect++;
+    if (!connect[2 * nconnect - 2] || !connect[2 * nconnect - 1]) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+  }
   if (!st) {
     char pfx[DDH_NAME_MAX];
     snprintf(pfx, sizeof pfx, "%s", prefix ? prefix : inst);
     if (!prefix && strlen(pfx) + 1 < sizeof pfx) {
       strcat(pfx, "_");
     }
-    st = ddh_spec_instantiate(s, inst, sub, pfx, err);
+    st = ddh_spec_instantiate(s, inst, sub, pfx, connect, nconnect, err);
   }
 out:
+  for (int i = 0; i < 2 * nconnect; i++) {
+    free(connect[i]);
+  }
+  free(connect);
   ddh_spec_free(sub);
   free(model);
   free(prefix);

@@ -1,6 +1,7 @@
 /* rhs.c - one evaluation of the network: node properties, the components' kinematics,
- * flows, forces and torques in evaluation order, then the node pressure equations
- *   dp/dt = (sum(mdot) - rho dV_ch/dt) / (V d(rho)/dp + rho (C_acc + V_line/K_wall))
+ * flows, forces, torques and currents in evaluation order, then the node equations
+ *   hydraulic: dp/dt = (sum(mdot) - rho dV_ch/dt) / (V d(rho)/dp + rho (C_acc + V_line/K_wall))
+ *   DC:        dV/dt = sum(i) / C
  * and the components that need dp/dt (accumulator flows, tank balances). No allocation. */
 #include "internal.h"
 
@@ -11,6 +12,16 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
   w->t = t;
   for (int i = 0; i < nn; i++) {
     const ddh_node *n = &m->node[i];
+    w->idc[i] = 0.0;
+    if (n->domain == DDH_DOMAIN_DC) { /* a bus: its voltage, and no oil */
+      w->p[i] = x[n->x];
+      w->rho[i] = w->drho[i] = 0.0;
+      w->mdot[i] = w->qvol[i] = w->dvdt[i] = w->cacc[i] = w->vsp[i] = w->pdot[i] = 0.0;
+      if (!isfinite(w->p[i])) {
+        return 1;
+      }
+      continue;
+    }
     double p = n->fixed ? n->p_fixed : x[n->x];
     if (!(p > 0.0) || !isfinite(p)) {
       return 1; /* outside the fluid model's domain: ask for a smaller step */
@@ -43,6 +54,12 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
   }
   for (int i = 0; i < nn; i++) {
     const ddh_node *n = &m->node[i];
+    if (n->domain == DDH_DOMAIN_DC) { /* charge balance: C dV/dt = sum(i) */
+      w->pdot[i] = w->idc[i] / n->capacitance;
+      dx[n->x] = w->pdot[i];
+      w->qd[n->q] = w->p[i] * w->idc[i];
+      continue;
+    }
     if (n->fixed) {
       continue;
     }

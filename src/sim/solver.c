@@ -90,7 +90,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   size_t njac = (size_t)m->jac.nnz + 1;
   size_t ninv = (m->jac.boff ? (size_t)m->jac.boff[m->jac.nblocks] : 0) + 1;
   size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
-                    + 10 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc   /* work */
+                    + 11 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc   /* work */
                     + njac + ninv + 11 * nx + nq                           /* sdirk */
                     + 9 * nx + 6 * nq + 3 * (size_t)m->nr;                /* esdirk */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
@@ -128,6 +128,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(w->cacc, nn);
   TAKE(w->vsp, nn);
   TAKE(w->pdot, nn);
+  TAKE(w->idc, nn);
   p += nn; /* spare */
   TAKE(w->w, nc);
   TAKE(w->tq, nc);
@@ -260,7 +261,9 @@ static ddh_status outputs_at(ddh_data *d, double t, const double *x, double *y) 
   for (int i = 0; i < m->nnodes; i++) {
     y[i] = d->w.p[i];
     /* oil in the node, its chambers and accumulators (NaN for a tank's boundless one) */
-    y[m->nnodes + i] = m->node[i].fixed ? NAN : d->w.rho[i] * d->w.vsp[i];
+    y[m->nnodes + i] = m->node[i].domain == DDH_DOMAIN_DC ? d->w.idc[i]
+                       : m->node[i].fixed                 ? NAN
+                                                           : d->w.rho[i] * d->w.vsp[i];
   }
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];
@@ -310,7 +313,7 @@ static void track(ddh_data *d, double t_prev, double t) {
     double p = m->node[i].fixed ? m->node[i].p_fixed : d->x[m->node[i].x];
     d->pmin[i] = p < d->pmin[i] ? p : d->pmin[i];
     d->pmax[i] = p > d->pmax[i] ? p : d->pmax[i];
-    if (p < m->fluid.vapour_pressure) {
+    if (p < m->fluid.vapour_pressure && m->node[i].domain == DDH_DOMAIN_HYDRAULIC) {
       d->cav[i] += t - t_prev;
     }
   }
