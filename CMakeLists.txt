@@ -57,6 +57,7 @@ set(DDH_CORE_SOURCES
   src/components/mass.c src/components/boom.c src/components/check_valve.c
   src/components/relief_valve.c src/components/orifice.c src/components/hose.c
   src/components/tank.c src/components/holding_valve.c src/components/dc_source.c
+  src/components/drive.c
   src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c
   src/sim/newton.c src/sim/esdirk.c)
 set(DDH_SOURCES ${DDH_CORE_SOURCES}

@@ -50,8 +50,9 @@ static int median_run(const char *path, int runs, double rtol, double *med, doub
   return 0;
 }
 
-/* --zones PATTERN: how the cost grows with the number of independent units */
-static int zones(const char *pattern, double rtol) {
+/* --zones PATTERN [RTOL] [RUNS]: how the cost grows with the number of independent units
+ * (PATTERN has a %d for N = 1, 2, 4, 8, 16; at most RUNS runs each) */
+static int zones(const char *pattern, double rtol, int runs_max) {
   static const int ns[] = {1, 2, 4, 8, 16};
   double t1 = 0;
   printf("ddh bench: cost against the number of zones (%s), rtol %.0e\n", pattern, rtol);
@@ -64,6 +65,7 @@ static int zones(const char *pattern, double rtol) {
     ddh_solver_stats s;
     ddh_structure js;
     int runs = ns[k] <= 4 ? 60 : 20;
+    runs = runs > runs_max ? runs_max : runs;
     if (median_run(path, runs, rtol, &med, &tl, &s, &js)) {
       return 1;
     }
@@ -79,7 +81,7 @@ static int zones(const char *pattern, double rtol) {
 
 int main(int argc, char **argv) {
   if (argc > 2 && strcmp(argv[1], "--zones") == 0) {
-    return zones(argv[2], argc > 3 ? atof(argv[3]) : 1e-6);
+    return zones(argv[2], argc > 3 ? atof(argv[3]) : 1e-6, argc > 4 ? atoi(argv[4]) : 60);
   }
   const char *path = argc > 1 ? argv[1] : "models/prototype2.yaml";
   int runs = argc > 2 ? atoi(argv[2]) : 200;
@@ -95,6 +97,21 @@ int main(int argc, char **argv) {
     return 1;
   }
   double t_load = bench_now_s() - t0;
+  /* load+compile again: the unit database is read once per process, so these are what a
+   * fuzzer, a sweep or an optimizer pays for each model */
+  double tl[21];
+  for (int i = 0; i < 21; i++) {
+    double a = bench_now_s();
+    ddh_model *m2 = NULL;
+    if (ddh_model_load(path, NULL, 0, &m2, &err)) {
+      fprintf(stderr, "bench: %s\n", err.msg);
+      return 1;
+    }
+    tl[i] = bench_now_s() - a;
+    ddh_model_free(m2);
+  }
+  double ql[4];
+  bench_quartiles(tl, 21, ql);
   ddh_data *d = NULL;
   if (ddh_data_create(m, &d, &err)) {
     fprintf(stderr, "bench: %s\n", err.msg);
@@ -122,7 +139,8 @@ int main(int argc, char **argv) {
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   printf("ddh bench: %s, %.4g s scenario, rtol %.0e, %d runs\n", path, dur, rtol, runs);
-  printf("  model load+compile  %.2f ms\n", 1e3 * t_load);
+  printf("  model load+compile  %.3f ms median (the first, reading the unit database: %.2f ms)\n",
+         1e3 * ql[1], 1e3 * t_load);
   printf("  wall per run        median %.3f ms  (q1 %.3f, q3 %.3f, min %.3f)\n", 1e3 * med,
          1e3 * q1, 1e3 * q3, 1e3 * q[3]);
   printf("  real-time factor    %.0fx (median)\n", dur / med);

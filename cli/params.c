@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char help[] =
@@ -28,9 +29,11 @@ static int print_type(int t, bool md) {
            "meaning");
   }
   int n = ddh_type_param_count(t);
-  double sdef[64], slo[64], shi[64];
-  if (n > 64 || ddh_type_params_shown(t, sdef, slo, shi, n)) {
-    fprintf(stderr, "ddh params: cannot load the unit database\n");
+  double *sdef = malloc(3 * (size_t)(n > 0 ? n : 1) * sizeof *sdef);
+  double *slo = sdef ? sdef + n : NULL, *shi = sdef ? sdef + 2 * n : NULL;
+  if (!sdef || ddh_type_params_shown(t, sdef, slo, shi, n)) {
+    fprintf(stderr, "ddh params: %s\n", sdef ? "cannot load the unit database" : "out of memory");
+    free(sdef);
     return 1;
   }
   for (int i = 0; i < n; i++) {
@@ -70,6 +73,7 @@ static int print_type(int t, bool md) {
     }
   }
   printf("\n");
+  free(sdef);
   return 0;
 }
 

@@ -63,12 +63,16 @@ static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, cons
     printf("  %.*s: position %.4f .. %.4f m\n", len, name, r->pmin[i], r->pmax[i]);
   }
   ddh_ctrl_status cs;
-  if (ddh_ctrl_status_get(m, d, &cs) == DDH_OK && cs.active) {
+  for (int k = 0; k < ddh_drive_count(m); k++) {
+    if (ddh_drive_status_get(m, d, k, &cs) != DDH_OK) {
+      continue;
+    }
+    const char *dn = ddh_drive_name(m, k);
     if (cs.fault) {
-      printf("  controller: FAULT %s at %.4g s (position then %.4f m), safe state held\n",
+      printf("  %s: FAULT %s at %.4g s (position then %.4f m), safe state held\n", dn,
              cs.fault_name, cs.t_detect, cs.x_detect);
     } else {
-      printf("  controller: no fault\n");
+      printf("  %s: no fault\n", dn);
     }
     if (cs.homings > 0) {
       printf("  sensorless: %d homing%s, last drift %+.2f mm\n", cs.homings,

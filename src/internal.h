@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #define DDH_NAME_MAX 48
 #define DDH_PI 3.14159265358979323846
@@ -205,10 +206,32 @@ typedef struct ddh_faults_par {
 
 extern const ddh_param ddh_controller_params[], ddh_faults_params[];
 extern const int ddh_controller_nparams, ddh_faults_nparams;
-/* Resolve the controller's components and nodes, derive what was not given, check it
- * (compile.c calls it last). given: the model has a controller or faults section. */
-typedef struct ddh_model ddh_model;
-ddh_status ddh_ctrl_setup(ddh_model *m, bool given, ddh_error *err);
+
+/* A drive: the control program of one axis (components/drive.c). Its record holds the
+ * settings above, what compile derives from them, and its scenario commands. The
+ * controller: and faults: sections of a model are one drive named "controller". */
+typedef struct ddh_drive {
+  ddh_ctrl_par ctrl;        /* first: the controller table's offsets are the record's */
+  ddh_faults_par faults;
+  int table_pos, table_vel, table_home; /* scenario tables, -1: none */
+  int slot;                 /* its index among the model's drives (its discrete state) */
+  double ts;                /* speed-loop sample time [s] */
+  ddhc_drive_cfg cfg;       /* the drive program's configuration */
+} ddh_drive;
+
+/* The discrete state of one drive in the loop: the program's own state, its outputs held
+ * between samples, its sample counter and its sensors' state (ddh_data, one per drive). */
+typedef struct ddh_drive_state {
+  ddhc_drive drive;
+  ddhc_drive_out out;
+  long k;               /* next sample is k * ts */
+  uint64_t rng;         /* sensor noise */
+  uint32_t enc_frozen;  /* last encoder count before a dropout */
+  double stuck[4];      /* last transducer readings (cap, rod, low, drain) [Pa] */
+  double cmd_pos, cmd_vel; /* commands set as inputs (NaN: the scenario's) */
+  double t_detect;      /* time the first fault latched [s], NaN: none */
+  double x_detect;      /* true position then [m] */
+} ddh_drive_state;
 
 /* ---------- nodes ---------- */
 /* Node domains: a hydraulic node's state is its pressure (mass balance), a DC node's its
@@ -287,6 +310,8 @@ typedef struct ddh_ctype {
   void (*settle)(const ddh_model *m, const ddh_comp *c, double *x, const ddh_work *w);
   /* root functions (event locations) */
   void (*roots)(const ddh_model *m, const ddh_comp *c, const double *x, double *g);
+  /* after the state layout: resolve and check what refers to the whole model */
+  ddh_status (*check)(ddh_model *m, ddh_comp *c, ddh_error *err);
   /* this instance's ledger kinds, where they depend on its connections (kind[nq], filled
    * from q[] before the call) */
   void (*kinds)(const ddh_model *m, const ddh_comp *c, int *kind);
@@ -295,7 +320,7 @@ typedef struct ddh_ctype {
 extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
     ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve,
     ddh_type_relief_valve, ddh_type_orifice, ddh_type_hose, ddh_type_tank,
-    ddh_type_holding_valve, ddh_type_dc_source;
+    ddh_type_holding_valve, ddh_type_dc_source, ddh_type_drive;
 extern const ddh_ctype *const ddh_ctypes[];
 extern const int ddh_nctypes;
 const ddh_ctype *ddh_ctype_find(const char *name);
@@ -331,6 +356,10 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out);
 typedef struct ddh_energy ddh_energy;
 double ddh_var_energy(const ddh_energy *e, int k);
 
+/* what a drive reads off a pmsm's converter: current [A], voltage [V], DC voltage [V] */
+void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, const double *x,
+                       const ddh_work *w, double *current, double *voltage, double *v_dc);
+
 /* force a load (mass or boom) puts on its cylinder's rod at extension x [N] (compile.c) */
 double ddh_load_force(const ddh_model *m, int load, double x);
 
@@ -358,6 +387,7 @@ struct ddh_comp {
     ddh_tank tank;
     ddh_holding_valve hvalve;
     ddh_dc_source dcsrc;
+    ddh_drive drive;
   } u;
 };
 
@@ -406,15 +436,10 @@ struct ddh_model {
   int nbreaks;
   double *breaks; /* every table breakpoint time, sorted, unique [s] */
   ddh_jstruct jac; /* the Jacobian's structure */
-  /* the drive's control program in the loop, when the scenario gives position, velocity
-   * or homing commands */
-  bool has_ctrl;
-  ddh_ctrl_par ctrl;
-  ddh_faults_par faults;
-  int table_pos, table_vel, table_home; /* scenario tables, -1: none */
-  int yctrl;                            /* first controller output channel */
-  ddhc_drive_cfg dcfg;                  /* the drive program's configuration */
-  double ctrl_ts;                       /* its speed-loop sample time [s] */
+  /* the drives' control programs in the loop (components of type drive) */
+  int ndrives;
+  int *drives;   /* their component indices [ndrives] */
+  bool has_ctrl; /* ndrives > 0 */
 };
 
 /* ---------- the work area of one evaluation (part of ddh_data) ---------- */
@@ -438,6 +463,7 @@ struct ddh_work {
   double *in_speed, *in_torque; /* per component inputs, NaN = scenario */
   double *in_cmd; /* per component command (valve opening 0..1), NaN = default */
   double *in_force, *in_mass; /* per mass: external force [N], mass [kg]; NaN = none */
+  const ddh_drive_state *drv; /* the drives' discrete states [ndrives] (read by outputs) */
 };
 
 /* mass/volume flow Q [m^3/s] from node a to node b, by the average port density */

@@ -162,8 +162,6 @@ static void test_instance_errors(void **state) {
   expect_error("instances:\n  z1: {model: prototype2.yaml}\n"
                "  z2: {model: prototype2.yaml, prefix: z1_}\n",
                "\"z1_line_a\" is already a node or component");
-  expect_error("instances:\n  z1: {model: prototype2-position.yaml}\n",
-               "has a controller section");
   expect_error("instances:\n  z1: {model: prototype2.yaml, set: {scenario.duration: 3 s}}\n"
                "  z2: {model: prototype2.yaml}\n",
                "instances.z2: scenario.duration = 14 s differs from");
@@ -172,6 +170,53 @@ static void test_instance_errors(void **state) {
   expect_error("instances:\n  z1: {modle: prototype2.yaml}\n", "expected model: FILE");
   expect_error("instances:\n  z1: {prefix: a_}\n", "model: FILE is required");
   expect_error("instances: [a, b]\n", "instances must be a mapping");
+}
+
+/* Instances of a model with the drive's program: each instance's controller: section is
+ * its own drive, on its own axis; each tracks its own profile as well as the single axis
+ * of prototype2-position does. */
+static double tracking_rms(const tu_run *r, int xref, int x) {
+  double se = 0;
+  for (int i = 0; i < r->n; i++) {
+    double e = r->y[xref][i] - r->y[x][i];
+    se += e * e;
+  }
+  return sqrt(se / r->n);
+}
+
+static void test_instance_drives(void **state) {
+  (void)state;
+  ddh_run_opts o = {.every = 1e-3};
+  const char *one_cols[] = {"controller.x_ref_m", "cylinder.position_m", NULL};
+  tu_run one;
+  tu_simulate(&one, "prototype2-position", NULL, &o, one_cols);
+  double rms1 = tracking_rms(&one, 0, 1);
+  tu_free(&one);
+  const char *cols[] = {"z1_controller.x_ref_m", "z1_cylinder.position_m",
+                        "z2_controller.x_ref_m", "z2_cylinder.position_m",
+                        "z3_controller.x_ref_m", "z3_cylinder.position_m",
+                        "z4_controller.x_ref_m", "z4_cylinder.position_m", NULL};
+  tu_run r;
+  tu_simulate(&r, "bench/zones-position-4", NULL, &o, cols);
+  assert_int_equal(ddh_drive_count(r.m), 4);
+  assert_string_equal(ddh_drive_name(r.m, 2), "z3_controller");
+  for (int z = 0; z < 4; z++) {
+    double rms = tracking_rms(&r, 2 * z, 2 * z + 1);
+    double top = tu_max(&r, 2 * z + 1, 0, 14);
+    ddh_ctrl_status s;
+    assert_int_equal(ddh_drive_status_get(r.m, r.d, z, &s), DDH_OK);
+    print_message("zone %d: tracking %.4f mm RMS (one axis alone: %.4f mm), top %.2f mm, "
+                  "fault %s\n",
+                  z + 1, 1e3 * rms, 1e3 * rms1, 1e3 * top, s.fault_name);
+    assert_true(rms <= 0.05e-3 || rms <= 1.1 * rms1);
+    assert_near(top, 0.300 - 0.010 * z, 0.5e-3);
+    assert_int_equal(s.fault, 0);
+  }
+  /* a command input reaches its own drive only */
+  ddh_data *d = r.d;
+  assert_int_equal(ddh_set_input(r.m, d, "z2_controller.position", 0.1), DDH_OK);
+  assert_int_equal(ddh_set_input(r.m, d, "z9_controller.position", 0.1), DDH_ERR_KEY);
+  tu_free(&r);
 }
 
 /* the model's own settings win over those its instances bring */
@@ -195,7 +240,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_aliases),         cmocka_unit_test(test_alias_bomb),
       cmocka_unit_test(test_instances),       cmocka_unit_test(test_instance_errors),
-      cmocka_unit_test(test_instance_settings),
+      cmocka_unit_test(test_instance_settings), cmocka_unit_test(test_instance_drives),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -87,8 +87,8 @@ const char *ddh_energy_item_name(const ddh_model *m, int i);
 const char *ddh_energy_item_kind(const ddh_model *m, int i); /* "loss", "store", ... */
 double ddh_energy_item_value(const ddh_model *m, const ddh_data *d, int i);
 
-/* --- The drive's control program in the loop (when the scenario gives position,
- * velocity or homing commands; see docs/controller.md) --- */
+/* --- The drives' control programs in the loop (components of type drive, or the
+ * controller: section; see docs/controller.md) --- */
 typedef struct ddh_ctrl_status {
   int active;             /* 1 if the model runs the controller */
   int mode;               /* ddhc_mode now: 0 off, 1 position, 2 velocity, 3 pressure,
@@ -103,7 +103,12 @@ typedef struct ddh_ctrl_status {
   double x_sensorless;    /* its estimate now [m] */
   int balances;           /* balancings of the closed circuit done (balance_valve) */
 } ddh_ctrl_status;
+/* the first drive's status (active = 0 when the model has none) */
 ddh_status ddh_ctrl_status_get(const ddh_model *m, const ddh_data *d, ddh_ctrl_status *s);
+int ddh_drive_count(const ddh_model *m);
+const char *ddh_drive_name(const ddh_model *m, int i); /* "controller" for the section's */
+ddh_status ddh_drive_status_get(const ddh_model *m, const ddh_data *d, int i,
+                                ddh_ctrl_status *s);
 
 /* --- Snapshots of a running simulation (FMU states, rollback) ---
  * The whole mutable state of a simulation as bytes, position-independent: restore it

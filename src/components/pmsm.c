@@ -212,6 +212,17 @@ static void settle(const ddh_model *m, const ddh_comp *c, double *x, const ddh_w
   x[c->x + 4] = p->r_eq * t / p->kt;
 }
 
+/* what a drive's program reads off the converter after an evaluation: current [A], voltage
+ * [V], and the DC voltage it sees: the bus node's, or the ideal supply's [V] */
+void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, const double *x,
+                       const ddh_work *w, double *current, double *voltage, double *v_dc) {
+  (void)m;
+  const S *p = &c->u.pmsm;
+  *current = x[c->x + 2];
+  *voltage = w->sc[c->s + 3];
+  *v_dc = p->bus >= 0 ? w->p[p->bus] : p->dc_voltage;
+}
+
 /* on a bus node, the motor's DC power is a transfer within the model, not its supply */
 static void kinds(const ddh_model *m, const ddh_comp *c, int *kind) {
   (void)m;

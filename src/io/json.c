@@ -147,9 +147,17 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   kv(f, "initial", d->mass0, true);
   kv(f, "final", mass, true);
   kv(f, "relative_change", (mass - d->mass0) / d->mass0, false);
+  /* "controller": the first drive (as before drives were components); "drives": each */
   ddh_ctrl_status cs;
-  if (ddh_ctrl_status_get(m, d, &cs) == DDH_OK && cs.active) {
-    fputs("},\n  \"controller\": {", f);
+  for (int k = -1; k < ddh_drive_count(m); k++) {
+    if (ddh_drive_status_get(m, d, k < 0 ? 0 : k, &cs) != DDH_OK || !cs.active) {
+      continue;
+    }
+    if (k < 0) {
+      fputs("},\n  \"controller\": {", f);
+    } else {
+      fprintf(f, "%s\"%s\": {", k == 0 ? "},\n  \"drives\": {" : "}, ", ddh_drive_name(m, k));
+    }
     kv(f, "mode", cs.mode, true);
     kv(f, "fault", cs.fault, true);
     fprintf(f, "\"fault_name\": \"%s\", ", cs.fault_name);
@@ -160,6 +168,9 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
     kv(f, "drift", cs.drift, true);
     kv(f, "x_sensorless", cs.x_sensorless, true);
     kv(f, "balances", cs.balances, false);
+    if (k == ddh_drive_count(m) - 1) {
+      fputs("}", f);
+    }
   }
   fputs("},\n  \"solver\": {", f);
   kv(f, "method", s.method, true);

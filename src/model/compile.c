@@ -14,7 +14,7 @@ const ddh_ctype *const ddh_ctypes[] = {
     &ddh_type_pmsm,         &ddh_type_pump,        &ddh_type_gearbox, &ddh_type_cylinder,
     &ddh_type_accumulator,  &ddh_type_mass,        &ddh_type_boom,    &ddh_type_check_valve,
     &ddh_type_relief_valve, &ddh_type_orifice,     &ddh_type_hose,    &ddh_type_tank,
-    &ddh_type_holding_valve, &ddh_type_dc_source,
+    &ddh_type_holding_valve, &ddh_type_dc_source, &ddh_type_drive,
 };
 const int ddh_nctypes = (int)(sizeof ddh_ctypes / sizeof ddh_ctypes[0]);
 
@@ -239,6 +239,7 @@ void ddh_model_free(ddh_model *m) {
   free(m->breaks);
   free(m->node);
   free(m->comp);
+  free(m->drives);
   free(m->order);
   free(m->x0);
   free(m->xnom);
@@ -301,7 +302,6 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
       m->comp[i].u.pmsm.table_torque = -1;
     }
   }
-  m->table_pos = m->table_vel = m->table_home = -1;
   m->tables = calloc((size_t)b->n + 1, sizeof *m->tables);
   if (!m->tables) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
@@ -318,19 +318,46 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
       kind = 1;
       rest = e->key + 12;
     } else {
-      /* the controller's commands */
+      /* a drive's commands: position, velocity, homing (the only drive) or KEY.DRIVE */
       static const char *const ckeys[] = {"position", "velocity", "homing"};
       for (int j = 0; j < 3; j++) {
-        if (strcmp(e->key, ckeys[j]) == 0) {
-          ddh_status st = read_table(s, e, &ddh_scenario_params[4 + j], &m->tables[m->ntables],
-                                     err);
-          m->ntables++;
-          if (st) {
-            return st;
+        size_t kl = strlen(ckeys[j]);
+        if (strncmp(e->key, ckeys[j], kl) || (e->key[kl] && e->key[kl] != '.')) {
+          continue;
+        }
+        where(e, b, at, sizeof at);
+        int di = -1;
+        if (e->key[kl] == '.') {
+          di = ddh_model_component_index(m, e->key + kl + 1);
+          if (di < 0 || m->comp[di].type != &ddh_type_drive) {
+            return ddh_fail(err, DDH_ERR_KEY, "%s: scenario.%s: \"%s\" is not a drive", at,
+                            e->key, e->key + kl + 1);
           }
-          int *slot = j == 0 ? &m->table_pos : (j == 1 ? &m->table_vel : &m->table_home);
-          *slot = m->ntables - 1;
-          m->has_ctrl = true;
+        } else if (m->ndrives == 1) {
+          di = m->drives[0];
+        } else {
+          return ddh_fail(err, DDH_ERR_KEY,
+                          "%s: scenario.%s: the model has %d drives; name one as %s.NAME", at,
+                          e->key, m->ndrives, e->key);
+        }
+        ddh_status st = read_table(s, e, &ddh_scenario_params[4 + j], &m->tables[m->ntables],
+                                   err);
+        m->ntables++;
+        if (st) {
+          return st;
+        }
+        ddh_drive *dr = &m->comp[di].u.drive;
+        int *slot = j == 0 ? &dr->table_pos : (j == 1 ? &dr->table_vel : &dr->table_home);
+        if (*slot >= 0) {
+          return ddh_fail(err, DDH_ERR_KEY, "%s: scenario.%s: drive \"%s\" has that table already",
+                          at, e->key, m->comp[di].name);
+        }
+        *slot = m->ntables - 1;
+        if (dr->table_pos >= 0 && dr->table_vel >= 0) {
+          return ddh_fail(err, DDH_ERR_KEY,
+                          "%s: scenario: give drive \"%s\" position or velocity commands, not "
+                          "both",
+                          s->path, m->comp[di].name);
         }
       }
       continue;
@@ -367,10 +394,6 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
                       e->key, m->comp[mi].name);
     }
     *slot = m->ntables - 1;
-  }
-  if (m->table_pos >= 0 && m->table_vel >= 0) {
-    return ddh_fail(err, DDH_ERR_KEY, "%s: scenario: give position or velocity commands, not both",
-                    s->path);
   }
   /* breakpoints: every table time inside the run, and the onsets of physical faults */
   int nb = 2 * m->ncomps;
@@ -542,10 +565,6 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     c->r = nr;
     nr += c->type->nroots;
   }
-  m->yctrl = ny;
-  if (m->has_ctrl) {
-    ny += ddh_ctrl_nchans;
-  }
   m->nx = nx;
   m->nq = nq;
   m->nyall = ny;
@@ -605,15 +624,6 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
       c->type->init(m, c, m->x0);
     }
   }
-  for (int j = 0; m->has_ctrl && j < ddh_ctrl_nchans; j++) {
-    snprintf(m->yname[m->yctrl + j], sizeof m->yname[0], "controller.%s_%s",
-             ddh_ctrl_chans[j].name, ddh_ctrl_chans[j].unit);
-    char *u = m->yunit[m->yctrl + j];
-    snprintf(u, sizeof m->yunit[0], "%s", ddh_ctrl_chans[j].unit);
-    for (char *q = u; *q; q++) {
-      *q = *q == '_' ? '/' : *q;
-    }
-  }
   return DDH_OK;
 }
 
@@ -642,14 +652,6 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     st = apply(s, &s->sec[SEC_SOLVER], ddh_solver_params, ddh_solver_nparams, &m->solver,
                "solver", "solver section", NULL, err);
   }
-  if (!st) {
-    st = apply(s, &s->sec[SEC_CONTROLLER], ddh_controller_params, ddh_controller_nparams,
-               &m->ctrl, "controller", "controller section", NULL, err);
-  }
-  if (!st) {
-    st = apply(s, &s->sec[SEC_FAULTS], ddh_faults_params, ddh_faults_nparams, &m->faults,
-               "faults", "faults section", NULL, err);
-  }
   if (!st && !s->sec[SEC_SCENARIO].name) {
     st = ddh_fail(err, DDH_ERR_KEY, "%s: missing section \"scenario\" (duration and references)",
                   s->path);
@@ -663,7 +665,9 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     } else {
       int n = 0;
       for (int i = 0; i < sc.n; i++) {
-        if (strncmp(sc.e[i].key, "motor_speed.", 12) && strncmp(sc.e[i].key, "motor_torque.", 13)) {
+        const char *k = sc.e[i].key;
+        if (strncmp(k, "motor_speed.", 12) && strncmp(k, "motor_torque.", 13) &&
+            strncmp(k, "position.", 9) && strncmp(k, "velocity.", 9) && strncmp(k, "homing.", 7)) {
           keep[n++] = sc.e[i];
         }
       }
@@ -696,11 +700,45 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
   if (!st && s->ncomps == 0) {
     st = ddh_fail(err, DDH_ERR_NETLIST, "%s: the model has no components", s->path);
   }
+  /* the controller: and faults: sections, and bare position, velocity or homing commands,
+   * are the settings of one drive named "controller" */
+  bool legacy = s->sec[SEC_CONTROLLER].name || s->sec[SEC_FAULTS].name;
+  for (int i = 0; i < s->sec[SEC_SCENARIO].n; i++) {
+    const char *k = s->sec[SEC_SCENARIO].e[i].key;
+    bool cmd = !strcmp(k, "position") || !strcmp(k, "velocity") || !strcmp(k, "homing");
+    bool drives = false;
+    for (int j = 0; cmd && j < s->ncomps; j++) {
+      const spec_entry *t = ddh_spec_find(&s->comps[j], "type");
+      drives = drives || (t && t->text && !strcmp(t->text, "drive"));
+    }
+    legacy = legacy || (cmd && !drives);
+  }
+  for (int j = 0; !st && legacy && j < s->ncomps; j++) {
+    if (!strcmp(s->comps[j].name, "controller")) {
+      st = ddh_fail(err, DDH_ERR_KEY,
+                    "%s:%d: a component named \"controller\" and a controller: section (or "
+                    "faults:, or scenario commands without a drive); the sections are the drive "
+                    "named controller",
+                    s->comps[j].origin, s->comps[j].line);
+    }
+  }
   if (!st) {
-    m->ncomps = s->ncomps;
-    m->comp = calloc((size_t)s->ncomps, sizeof *m->comp);
+    m->ncomps = s->ncomps + (legacy ? 1 : 0);
+    m->comp = calloc((size_t)m->ncomps, sizeof *m->comp);
     if (!m->comp) {
       st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+  }
+  if (!st && legacy) {
+    ddh_comp *c = &m->comp[s->ncomps];
+    snprintf(c->name, sizeof c->name, "controller");
+    c->type = &ddh_type_drive;
+    c->line = s->sec[SEC_CONTROLLER].name ? s->sec[SEC_CONTROLLER].line : 0;
+    st = apply(s, &s->sec[SEC_CONTROLLER], ddh_controller_params, ddh_controller_nparams,
+               &c->u.drive.ctrl, "controller", "controller section", NULL, err);
+    if (!st) {
+      st = apply(s, &s->sec[SEC_FAULTS], ddh_faults_params, ddh_faults_nparams,
+                 &c->u.drive.faults, "faults", "faults section", NULL, err);
     }
   }
   for (int i = 0; !st && i < s->ncomps; i++) {
@@ -728,6 +766,20 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     }
     st = apply(s, b, c->type->par, c->type->npar, &c->u, c->name, c->type->name, "type", err);
   }
+  /* the drives, each with its slot of discrete state */
+  if (!st) {
+    m->drives = calloc((size_t)m->ncomps + 1, sizeof *m->drives);
+    st = m->drives ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  for (int i = 0; !st && i < m->ncomps; i++) {
+    if (m->comp[i].type == &ddh_type_drive) {
+      m->comp[i].u.drive.slot = m->ndrives;
+      m->comp[i].u.drive.table_pos = m->comp[i].u.drive.table_vel = -1;
+      m->comp[i].u.drive.table_home = -1;
+      m->drives[m->ndrives++] = i;
+    }
+  }
+  m->has_ctrl = m->ndrives > 0;
   /* netlist: count ports on nodes, check kinds of shaft and load references */
   for (int i = 0; !st && i < m->ncomps; i++) {
     ddh_comp *c = &m->comp[i];
@@ -888,9 +940,11 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       }
     }
   }
-  if (!st) {
-    st = ddh_ctrl_setup(m, s->sec[SEC_CONTROLLER].name != NULL || s->sec[SEC_FAULTS].name != NULL,
-                        err);
+  /* what refers to the whole model (the drives) */
+  for (int i = 0; !st && i < m->ncomps; i++) {
+    if (m->comp[i].type->check) {
+      st = m->comp[i].type->check(m, &m->comp[i], err);
+    }
   }
   if (st) {
     ddh_model_free(m);
@@ -970,17 +1024,15 @@ const ddh_param *ddh_param_find(const ddh_model *m, const char *key, const void 
     tab = ddh_solver_params, n = ddh_solver_nparams, *base = &m->solver;
   } else if (strcmp(owner, "scenario") == 0) {
     tab = ddh_scenario_params, n = ddh_scenario_nparams, *base = &m->scen;
-  } else if (strcmp(owner, "controller") == 0) {
-    tab = ddh_controller_params, n = ddh_controller_nparams, *base = &m->ctrl;
-  } else if (strcmp(owner, "faults") == 0) {
-    tab = ddh_faults_params, n = ddh_faults_nparams, *base = &m->faults;
   } else {
+    /* the faults: section's keys are those of the drive named controller */
+    const char *on = strcmp(owner, "faults") == 0 ? "controller" : owner;
     for (int i = 0; i < m->nnodes && !tab; i++) {
-      if (strcmp(m->node[i].name, owner) == 0) {
+      if (strcmp(m->node[i].name, on) == 0) {
         tab = ddh_node_params, n = ddh_node_nparams, *base = &m->node[i];
       }
     }
-    int ci = tab ? -1 : ddh_model_component_index(m, owner);
+    int ci = tab ? -1 : ddh_model_component_index(m, on);
     if (ci >= 0) {
       tab = m->comp[ci].type->par, n = m->comp[ci].type->npar, *base = &m->comp[ci].u;
     }
@@ -1026,7 +1078,8 @@ static const section sections[] = {
     {"solver", "integrator settings (section solver:)", ddh_solver_params, &ddh_solver_nparams},
     {"scenario", "duration, output interval and reference tables (section scenario:)",
      ddh_scenario_params, &ddh_scenario_nparams},
-    {"node", "hydraulic node: a lumped volume with a pressure state (under nodes:)",
+    {"node", "node (under nodes:): hydraulic, a lumped volume with a pressure state; or dc, a "
+             "bus with a voltage state",
      ddh_node_params, &ddh_node_nparams},
     {"controller", "the drive's control program in the loop (section controller:)",
      ddh_controller_params, &ddh_controller_nparams},

@@ -4,7 +4,10 @@
  * the sub-model's nodes and components are copied with prefixed names and prefixed port
  * references (the component's parameter table says which keys are ports), its scenario
  * tables are renamed to the prefixed motors, and its fluid, environment, solver and
- * scenario settings are adopted where the model gives none (instances must agree). */
+ * scenario settings are adopted where the model gives none (instances must agree). A
+ * sub-model's controller: and faults: sections become its drive component "controller"
+ * (prefixed like the rest), naming its only motor, cylinder and holding valve, so that
+ * each instance's drive controls its own axis. */
 #define _POSIX_C_SOURCE 200809L
 #include "internal.h"
 
@@ -192,13 +195,36 @@ static ddh_status merge_scenario(ddh_spec *s, const ddh_spec *sub, const spec_en
       return copy_entry(s, b, e, key, "", err);
     }
   }
-  if (strcmp(e->key, "position") == 0 || strcmp(e->key, "velocity") == 0 ||
-      strcmp(e->key, "homing") == 0) {
-    return ddh_fail(err, DDH_ERR_KEY,
-                    "%s:%d: scenario.%s: instances.%s: a sub-model with the drive's control "
-                    "program is not supported yet (one controller per model); give its unit "
-                    "motor_speed or motor_torque tables",
-                    e->origin, e->line, e->key, inst);
+  static const char *const ckeys[] = {"position", "velocity", "homing"};
+  for (int j = 0; j < 3; j++) {
+    size_t kl = strlen(ckeys[j]);
+    if (strncmp(e->key, ckeys[j], kl) || (e->key[kl] && e->key[kl] != '.')) {
+      continue;
+    }
+    /* a drive's commands: to the prefixed drive (the only one: the sub-model's own) */
+    const char *drive = e->key[kl] == '.' ? e->key + kl + 1 : NULL;
+    int nd = 0;
+    for (int i = 0; !drive && i < sub->ncomps; i++) {
+      const spec_entry *t = ddh_spec_find(&sub->comps[i], "type");
+      if (t && t->text && strcmp(t->text, "drive") == 0) {
+        drive = sub->comps[i].name;
+        nd++;
+      }
+    }
+    if (!drive) {
+      drive = "controller"; /* the sections' drive */
+    } else if (nd > 1) {
+      return ddh_fail(err, DDH_ERR_KEY,
+                      "%s:%d: scenario.%s: %s has %d drives; name one as %s.NAME", e->origin,
+                      e->line, e->key, sub->path, nd, ckeys[j]);
+    }
+    char key[3 * DDH_NAME_MAX];
+    snprintf(key, sizeof key, "%s.%s%s", ckeys[j], prefix, drive);
+    if (ddh_spec_find(b, key)) {
+      return DDH_OK; /* the model's own table for this drive wins */
+    }
+    (void)inst;
+    return copy_entry(s, b, e, key, "", err);
   }
   *done = false; /* a plain setting: the caller merges it */
   return DDH_OK;
@@ -224,17 +250,67 @@ static ddh_status merge_setting(ddh_spec *s, spec_block *b, const spec_entry *e,
   return DDH_OK;
 }
 
+/* the only component of a type in the sub-model, or NULL (none, several, or `except`) */
+static const char *only(const ddh_spec *sub, const char *type, const char *except) {
+  const char *name = NULL;
+  int n = 0;
+  for (int i = 0; i < sub->ncomps; i++) {
+    const spec_entry *t = ddh_spec_find(&sub->comps[i], "type");
+    if (t && t->text && strcmp(t->text, type) == 0 &&
+        !(except && strcmp(sub->comps[i].name, except) == 0)) {
+      name = sub->comps[i].name;
+      n++;
+    }
+  }
+  return n == 1 ? name : NULL;
+}
+
+/* the sub-model's controller: and faults: sections (or bare drive commands) as its drive
+ * component, prefixed; what the sections leave to "the only one" is named, so that the
+ * drive finds its own axis among the model's */
+static ddh_status legacy_drive(ddh_spec *s, const ddh_spec *sub, const char *prefix,
+                               const char *inst, ddh_error *err) {
+  bool legacy = sub->sec[SEC_CONTROLLER].name || sub->sec[SEC_FAULTS].name;
+  bool drives = only(sub, "drive", NULL) != NULL;
+  for (int i = 0; !drives && i < sub->sec[SEC_SCENARIO].n; i++) {
+    const char *k = sub->sec[SEC_SCENARIO].e[i].key;
+    legacy = legacy || !strcmp(k, "position") || !strcmp(k, "velocity") || !strcmp(k, "homing");
+  }
+  if (!legacy) {
+    return DDH_OK;
+  }
+  const spec_block *sc = &sub->sec[SEC_CONTROLLER];
+  spec_block src = {.name = "controller", .line = sc->name ? sc->line : 0,
+                    .origin = sub->path};
+  spec_block *b;
+  ddh_status st = add_block(s, &s->comps, &s->ncomps, &s->capcomps, &src, prefix, inst, &b, err);
+  spec_entry type = {.key = "type", .text = "drive", .origin = sub->path};
+  st = st ? st : copy_entry(s, b, &type, NULL, "", err);
+  for (int sec = SEC_CONTROLLER; !st && sec <= SEC_FAULTS; sec++) {
+    for (int k = 0; !st && k < sub->sec[sec].n; k++) {
+      const spec_entry *e = &sub->sec[sec].e[k];
+      st = copy_entry(s, b, e, NULL, e->text && is_port(b, e->key) ? prefix : "", err);
+    }
+  }
+  const spec_entry *bv = ddh_spec_find(sc, "balance_valve");
+  const char *defaults[3][3] = {{"motor", "pmsm", NULL},
+                                {"cylinder", "cylinder", NULL},
+                                {"holding_valve", "holding_valve", bv ? bv->text : NULL}};
+  for (int k = 0; !st && k < 3; k++) {
+    const char *name = ddh_spec_find(sc, defaults[k][0]) ? NULL
+                                                          : only(sub, defaults[k][1], defaults[k][2]);
+    if (name) {
+      spec_entry e = {.key = (char *)defaults[k][0], .text = (char *)name, .origin = sub->path};
+      st = copy_entry(s, b, &e, NULL, prefix, err);
+    }
+  }
+  return st;
+}
+
 ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *sub,
                                 const char *prefix, char *const *connect, int nconnect,
                                 ddh_error *err) {
-  if (sub->sec[SEC_CONTROLLER].name || sub->sec[SEC_FAULTS].name) {
-    return ddh_fail(err, DDH_ERR_KEY,
-                    "%s: instances.%s: %s has a %s section; a sub-model with the drive's "
-                    "control program is not supported yet (one controller per model)",
-                    s->path, inst, sub->path,
-                    sub->sec[SEC_CONTROLLER].name ? "controller" : "faults");
-  }
-  ddh_status st = DDH_OK;
+  ddh_status st = legacy_drive(s, sub, prefix, inst, err);
   for (int i = 0; !st && i < sub->nnodes; i++) {
     spec_block *b;
     st = add_block(s, &s->nodes, &s->nnodes, &s->capnodes, &sub->nodes[i], prefix, inst, &b,
@@ -296,8 +372,8 @@ ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *s
   }
   for (int sec = 0; !st && sec < SEC_COUNT; sec++) {
     const spec_block *sb = &sub->sec[sec];
-    if (!sb->name) {
-      continue;
+    if (!sb->name || sec == SEC_CONTROLLER || sec == SEC_FAULTS) {
+      continue; /* those are the instance's drive (legacy_drive) */
     }
     spec_block *b = &s->sec[sec];
     if (!b->name) {

@@ -80,6 +80,10 @@ ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
     parent[i] = i;
   }
   for (int ci = 0; ci < m->ncomps; ci++) {
+    const ddh_ctype *t = m->comp[ci].type;
+    if (!t->pre && !t->eval && !t->post) {
+      continue; /* no part in the derivatives (a drive acts between samples only) */
+    }
     memset(set, 0, (size_t)n);
     touch(m, ci, set, 0);
     int k = 0;

@@ -100,21 +100,25 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
   snprintf(v->unit, sizeof v->unit, "s");
   v->doc = "simulation time";
   /* inputs */
-  if (with_ctrl) {
-    const ddh_comp *cy = &m->comp[m->ctrl.cylinder];
+  for (int k = 0; with_ctrl && k < m->ndrives; k++) { /* each drive's set-point */
+    const ddh_comp *dc = &m->comp[m->drives[k]];
+    const ddh_drive *dr = &dc->u.drive;
+    const ddh_comp *cy = &m->comp[dr->ctrl.cylinder];
     v = add(&b);
     if (!v) {
       goto oom;
     }
     v->kind = DDH_VAR_INPUT;
-    snprintf(v->name, sizeof v->name, "controller.position");
-    snprintf(v->key, sizeof v->key, "controller.position");
+    snprintf(v->name, sizeof v->name, "%s.position", dc->name);
+    snprintf(v->key, sizeof v->key, "%s.position", dc->name);
     snprintf(v->unit, sizeof v->unit, "m");
     v->doc = "cylinder position set-point of the drive (until set: the scenario's)";
-    v->start = m->table_pos >= 0 ? ddh_table_eval(&m->tables[m->table_pos], 0.0) : cy->u.cylinder.x0;
+    v->start = dr->table_pos >= 0 ? ddh_table_eval(&m->tables[dr->table_pos], 0.0)
+                                  : cy->u.cylinder.x0;
     v->lo = 0;
     v->hi = cy->u.cylinder.stroke;
-  } else {
+  }
+  if (!with_ctrl) {
     for (int i = 0; i < m->ncomps; i++) {
       const ddh_comp *c = &m->comp[i];
       if (c->type != &ddh_type_pmsm) {
@@ -166,10 +170,13 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
         goto oom;
       }
       v->kind = DDH_VAR_OUTPUT;
-      snprintf(v->name, sizeof v->name, "%s.%s", m->node[i].name, k ? "oil_mass" : "p");
-      snprintf(v->unit, sizeof v->unit, "%s", k ? "kg" : "Pa");
-      v->doc = k ? "oil mass in the node with its chambers and accumulators"
-                 : "absolute pressure";
+      bool dc = m->node[i].domain == DDH_DOMAIN_DC;
+      snprintf(v->name, sizeof v->name, "%s.%s", m->node[i].name,
+               dc ? (k ? "current" : "voltage") : (k ? "oil_mass" : "p"));
+      snprintf(v->unit, sizeof v->unit, "%s", dc ? (k ? "A" : "V") : (k ? "kg" : "Pa"));
+      v->doc = dc ? (k ? "net current charging the bus" : "bus voltage")
+                  : (k ? "oil mass in the node with its chambers and accumulators"
+                       : "absolute pressure");
       v->index = k ? m->nnodes + i : i;
     }
   }
@@ -186,17 +193,6 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
       v->doc = c->type->y[j].doc;
       v->index = c->y + j;
     }
-  }
-  for (int j = 0; m->has_ctrl && j < ddh_ctrl_nchans; j++) {
-    v = add(&b);
-    if (!v) {
-      goto oom;
-    }
-    v->kind = DDH_VAR_OUTPUT;
-    snprintf(v->name, sizeof v->name, "controller.%s", ddh_ctrl_chans[j].name);
-    chan_unit(ddh_ctrl_chans[j].unit, v->unit, sizeof v->unit);
-    v->doc = ddh_ctrl_chans[j].doc;
-    v->index = m->yctrl + j;
   }
   for (int k = 0; k < DDH_VAR_NENERGY; k++) {
     v = add(&b);
@@ -224,10 +220,6 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
     if (params_of(&b, m, c->name, c->type->par, c->type->npar, &c->u)) {
       goto oom;
     }
-  }
-  if (m->has_ctrl &&
-      params_of(&b, m, "controller", ddh_controller_params, ddh_controller_nparams, &m->ctrl)) {
-    goto oom;
   }
   *out = b.v;
   return b.n;

@@ -44,13 +44,8 @@ struct ddh_data {
   double mass0; /* oil mass at reset [kg] */
   double t_last_stats;
   ddh_work w;
-  /* the drive's control program in the loop (control.c) */
-  ddhc_drive drive;
-  ddhc_drive_out dout;
-  long ctrl_k;          /* next controller sample is ctrl_k * m->ctrl_ts */
-  uint64_t rng;         /* sensor noise */
-  uint32_t enc_frozen;  /* last encoder count before a dropout */
-  double stuck[4];      /* last transducer readings (cap, rod, low, drain) [Pa] */
+  /* the drives' control programs in the loop (control.c) */
+  ddh_drive_state *drv; /* one per drive [m->ndrives] */
   /* the fixed-step integrator (sdirk.c) */
   bool sdirk;           /* this run uses it */
   double h_fixed;       /* its step [s] */
@@ -79,9 +74,6 @@ struct ddh_data {
   double es_h;          /* next step [s], 0: choose one */
   double es_eprev;      /* error norm of the last accepted step */
   double es_rate;       /* Newton convergence-rate estimate */
-  double cmd_pos, cmd_vel; /* controller commands set as inputs (NaN: the scenario's) */
-  double t_detect;      /* time the first fault latched [s], NaN: none */
-  double x_detect;      /* true position then [m] */
 };
 
 void ddh_ctrl_reset(const ddh_model *m, ddh_data *d);
@@ -99,7 +91,6 @@ ddh_status ddh_esdirk_step(ddh_data *d, double tstop, ddh_error *err);
 void ddh_esdirk_interp(const ddh_data *d, double ts, double *out);
 void ddh_esdirk_tableau(const double **c, const double **a, const double **b,
                         const double **bhat, int *stages);
-int ddh_ctrl_sample(const ddh_model *m, ddh_data *d, double t);
-void ddh_ctrl_outputs(const ddh_model *m, const ddh_data *d, double *y);
+void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t);
 
 #endif

@@ -78,6 +78,9 @@ void ddh_data_free(ddh_data *d) {
   free(d);
 }
 
+/* a drive's discrete state, in doubles of the data's one block */
+#define DRV_DOUBLES ((sizeof(ddh_drive_state) + sizeof(double) - 1) / sizeof(double))
+
 ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   if (!m || !out) {
     return ddh_fail(err, DDH_ERR_ARG, "ddh_data_create: model and out are required");
@@ -92,14 +95,13 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
                     + 11 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc   /* work */
                     + njac + ninv + 11 * nx + nq                           /* sdirk */
-                    + 9 * nx + 6 * nq + 3 * (size_t)m->nr;                /* esdirk */
+                    + 9 * nx + 6 * nq + 3 * (size_t)m->nr                 /* esdirk */
+                    + (size_t)m->ndrives * DRV_DOUBLES;                   /* drives */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   d->m = m;
-  d->cmd_pos = NAN;
-  d->cmd_vel = NAN;
   double *p = (double *)(d + 1);
 #define TAKE(field, n) \
   do {                 \
@@ -165,6 +167,13 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   TAKE(d->sd_sol, nx);
   d->sd_piv = (int *)p; /* nx ints fit in nx doubles */
   p += nx;
+  d->drv = (ddh_drive_state *)p; /* aligned as doubles are */
+  p += (size_t)m->ndrives * DRV_DOUBLES;
+  for (int k = 0; k < m->ndrives; k++) {
+    d->drv[k].cmd_pos = NAN;
+    d->drv[k].cmd_vel = NAN;
+  }
+  w->drv = d->drv;
 #undef TAKE
   w->qd = d->qds;
   for (size_t i = 0; i < nc; i++) {
@@ -270,9 +279,6 @@ static ddh_status outputs_at(ddh_data *d, double t, const double *x, double *y) 
     if (c->type->out) {
       c->type->out(m, c, x, &d->w, y + c->y);
     }
-  }
-  if (m->has_ctrl) {
-    ddh_ctrl_outputs(m, d, y);
   }
   return DDH_OK;
 }
@@ -382,9 +388,12 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   memset(&d->acc, 0, sizeof d->acc);
   d->sdirk = m->solver.method == 2 || (m->solver.method == 0 && m->has_ctrl);
   d->h_fixed = m->solver.fixed_step;
-  if (m->has_ctrl) {
-    double k = ceil(m->ctrl_ts / m->solver.fixed_step - 1e-9);
-    d->h_fixed = m->ctrl_ts / k;
+  /* with drives: the largest step at most fixed_step that divides the fastest one's sample
+   * (the others' samples end steps where they fall) */
+  for (int k = 0; k < m->ndrives; k++) {
+    double ts = m->comp[m->drives[k]].u.drive.ts;
+    double h = ts / ceil(ts / m->solver.fixed_step - 1e-9);
+    d->h_fixed = k == 0 || h < d->h_fixed ? h : d->h_fixed;
   }
   d->esdirk = m->solver.method == 3 || (m->solver.method == 0 && !m->has_ctrl);
   d->es_fsal = false;
@@ -483,17 +492,23 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
   while (!st && d->t < t - eps) {
     double tstop = t;
     if (m->has_ctrl) {
-      /* the controller samples on its grid; its outputs are held in between */
-      double tk = (double)d->ctrl_k * m->ctrl_ts;
-      if (tk <= d->t + eps) {
-        if (ddh_ctrl_sample(m, d, d->t)) {
-          return ddh_fail(err, DDH_ERR_SOLVER, "%s: controller sample failed at t = %g s",
-                          m->path, d->t);
+      /* each drive samples on its own grid; its outputs are held in between */
+      bool evaluated = false;
+      for (int k = 0; k < m->ndrives; k++) {
+        double ts = m->comp[m->drives[k]].u.drive.ts;
+        double tk = (double)d->drv[k].k * ts;
+        if (tk <= d->t + eps) {
+          if (!evaluated && ddh_rhs_eval(m, &d->w, d->t, d->x, d->dx)) {
+            return ddh_fail(err, DDH_ERR_SOLVER, "%s: drive sample failed at t = %g s",
+                            m->path, d->t);
+          }
+          evaluated = true;
+          ddh_ctrl_sample(m, d, k, d->t);
+          d->es_fsal = false; /* a new torque reference */
+          tk = (double)d->drv[k].k * ts;
         }
-        d->es_fsal = false; /* a new torque reference */
-        tk = (double)d->ctrl_k * m->ctrl_ts;
+        tstop = tk < tstop ? tk : tstop;
       }
-      tstop = tk < t ? tk : t;
     }
     while (d->next_break < m->nbreaks && m->breaks[d->next_break] <= d->t) {
       d->next_break++;
@@ -598,18 +613,19 @@ ddh_status ddh_set_input(const ddh_model *m, ddh_data *d, const char *key, doubl
   if (!ddh_split_key(key, name, &k)) {
     return DDH_ERR_KEY;
   }
-  if (strcmp(name, "controller") == 0 && m->has_ctrl) {
+  int ci = ddh_model_component_index(m, name);
+  if (ci >= 0 && m->comp[ci].type == &ddh_type_drive) { /* NAME.position, NAME.velocity */
+    ddh_drive_state *ds = &d->drv[m->comp[ci].u.drive.slot];
     if (strcmp(k, "position") == 0) {
-      d->cmd_pos = value;
+      ds->cmd_pos = value;
       return DDH_OK;
     }
     if (strcmp(k, "velocity") == 0) {
-      d->cmd_vel = value;
+      ds->cmd_vel = value;
       return DDH_OK;
     }
     return DDH_ERR_KEY;
   }
-  int ci = ddh_model_component_index(m, name);
   if (ci >= 0 && m->comp[ci].type == &ddh_type_holding_valve && strcmp(k, "command") == 0) {
     d->w.in_cmd[ci] = value;
     return DDH_OK;
@@ -745,16 +761,13 @@ typedef struct snap_head {
   unsigned magic;
   unsigned nx, nq, nc, nn;
   double t;
-  long next_k, ctrl_k;
+  unsigned ndrives;
+  long next_k;
   int next_break;
   bool ready;
-  uint64_t rng;
-  uint32_t enc_frozen;
-  double stuck[4], t_detect, x_detect, cmd_pos, cmd_vel, mass0, sd_tprev, es_h, es_eprev;
+  double mass0, sd_tprev, es_h, es_eprev;
   ddh_solver_stats acc;
-  ddhc_drive drive;
-  ddhc_drive_out dout;
-} snap_head;
+} snap_head; /* then the drives' states, then the arrays */
 
 /* the arrays, in order, with their lengths */
 static int snap_arrays(const ddh_model *m, const ddh_data *d, double **a, size_t *n) {
@@ -772,7 +785,8 @@ static int snap_arrays(const ddh_model *m, const ddh_data *d, double **a, size_t
 
 size_t ddh_state_size(const ddh_model *m) {
   size_t nx = (size_t)m->nx, nq = (size_t)m->nq, nc = (size_t)m->ncomps, nn = (size_t)m->nnodes;
-  return sizeof(snap_head) + sizeof(double) * (2 * nx + 2 * nq + 1 + 6 * nc + 3 * nn);
+  return sizeof(snap_head) + (size_t)m->ndrives * sizeof(ddh_drive_state) +
+         sizeof(double) * (2 * nx + 2 * nq + 1 + 6 * nc + 3 * nn);
 }
 
 ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size_t size) {
@@ -787,27 +801,20 @@ ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size
   h.nc = (unsigned)m->ncomps;
   h.nn = (unsigned)m->nnodes;
   h.t = d->t;
+  h.ndrives = (unsigned)m->ndrives;
   h.next_k = d->next_k;
-  h.ctrl_k = d->ctrl_k;
   h.next_break = d->next_break;
   h.ready = d->ready;
-  h.rng = d->rng;
-  h.enc_frozen = d->enc_frozen;
-  memcpy(h.stuck, d->stuck, sizeof h.stuck);
-  h.t_detect = d->t_detect;
-  h.x_detect = d->x_detect;
-  h.cmd_pos = d->cmd_pos;
-  h.cmd_vel = d->cmd_vel;
   h.mass0 = d->mass0;
   h.sd_tprev = d->sd_tprev;
   h.es_h = d->es_h;
   h.es_eprev = d->es_eprev;
   h.acc = d->acc;
-  h.drive = d->drive;
-  h.dout = d->dout;
   unsigned char *p = buf;
   memcpy(p, &h, sizeof h);
   p += sizeof h;
+  memcpy(p, d->drv, (size_t)m->ndrives * sizeof *d->drv);
+  p += (size_t)m->ndrives * sizeof *d->drv;
   double *a[16];
   size_t n[16];
   int k = snap_arrays(m, d, a, n);
@@ -830,10 +837,13 @@ ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, s
   }
   memcpy(&h, buf, sizeof h);
   if (h.magic != SNAP_MAGIC || h.nx != (unsigned)m->nx || h.nq != (unsigned)m->nq ||
-      h.nc != (unsigned)m->ncomps || h.nn != (unsigned)m->nnodes) {
+      h.nc != (unsigned)m->ncomps || h.nn != (unsigned)m->nnodes ||
+      h.ndrives != (unsigned)m->ndrives) {
     return ddh_fail(err, DDH_ERR_ARG, "ddh_state_restore: the state is not one of this model");
   }
   const unsigned char *p = (const unsigned char *)buf + sizeof h;
+  memcpy(d->drv, p, (size_t)m->ndrives * sizeof *d->drv);
+  p += (size_t)m->ndrives * sizeof *d->drv;
   double *a[16];
   size_t n[16];
   int k = snap_arrays(m, d, a, n);
@@ -843,23 +853,13 @@ ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, s
   }
   d->t = h.t;
   d->next_k = h.next_k;
-  d->ctrl_k = h.ctrl_k;
   d->next_break = h.next_break;
   d->ready = h.ready;
-  d->rng = h.rng;
-  d->enc_frozen = h.enc_frozen;
-  memcpy(d->stuck, h.stuck, sizeof h.stuck);
-  d->t_detect = h.t_detect;
-  d->x_detect = h.x_detect;
-  d->cmd_pos = h.cmd_pos;
-  d->cmd_vel = h.cmd_vel;
   d->mass0 = h.mass0;
   d->sd_tprev = h.sd_tprev;
   d->es_h = h.es_h;
   d->es_eprev = h.es_eprev;
   d->acc = h.acc;
-  d->drive = h.drive;
-  d->dout = h.dout;
   d->sd_jac_ok = false;
   d->sd_fprev_ok = false;
   d->sd_gh = NAN;
