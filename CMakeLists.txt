@@ -132,9 +132,17 @@ target_include_directories(ddh-bench-ctrl PRIVATE ctrl/include)
 target_link_libraries(ddh-bench-ctrl PRIVATE m)
 
 if(DDH_FUZZ)
+  # one target per input format: the YAML model, the flat (FMU) model, a measured CSV, the
+  # pump catalog
   add_executable(fuzz_model tests/fuzz/fuzz_model.c)
-  target_link_libraries(fuzz_model PRIVATE ddh_static)
-  target_link_options(fuzz_model PRIVATE -fsanitize=fuzzer)
+  add_executable(fuzz_flat tests/fuzz/fuzz_flat.c)
+  add_executable(fuzz_csv tests/fuzz/fuzz_file.c)
+  target_compile_definitions(fuzz_csv PRIVATE FUZZ_CSV=1)
+  add_executable(fuzz_catalog tests/fuzz/fuzz_file.c)
+  foreach(t fuzz_model fuzz_flat fuzz_csv fuzz_catalog)
+    target_link_libraries(${t} PRIVATE ddh_static)
+    target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
 
 if(DDH_TESTS)

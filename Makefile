@@ -39,13 +39,22 @@ check-clang: deps-test
 	CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Debug
 	cmake --build build-clang -j $(JOBS)
 
-# fuzz the model parser and compiler (libFuzzer); FUZZ_SECONDS to run longer
+# fuzz every reader (libFuzzer): the YAML model with its compiler, the flat (FMU) model, a
+# measured CSV, the pump catalog; FUZZ_SECONDS each (default 60)
 FUZZ_SECONDS ?= 60
 fuzz: deps-test
 	CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DDDH_FUZZ=ON -DDDH_TESTS=OFF -DDDH_MPI=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_model
-	mkdir -p build-fuzz/corpus && cp models/*.yaml build-fuzz/corpus/
-	build-fuzz/fuzz_model -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 build-fuzz/corpus
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_model fuzz_flat fuzz_csv fuzz_catalog
+	mkdir -p build-fuzz/corpus-model build-fuzz/corpus-flat build-fuzz/corpus-csv build-fuzz/corpus-catalog
+	cp models/*.yaml build-fuzz/corpus-model/
+	cp tests/fuzz/seeds/flat/*.ddh build-fuzz/corpus-flat/
+	cp tests/fuzz/seeds/csv/*.csv build-fuzz/corpus-csv/
+	cp data/pumps.yaml build-fuzz/corpus-catalog/
+	export LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp; \
+	build-fuzz/fuzz_model -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 build-fuzz/corpus-model && \
+	build-fuzz/fuzz_flat -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 build-fuzz/corpus-flat && \
+	build-fuzz/fuzz_csv -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 build-fuzz/corpus-csv && \
+	build-fuzz/fuzz_catalog -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 build-fuzz/corpus-catalog
 
 bench: build
 	$(BUILD)/ddh-bench models/prototype2.yaml

@@ -62,6 +62,8 @@ static const bad cases[] = {
      "  payload:\n    type: mass\n    mass: 150 kg\n  cyl2: {type: cylinder, piston_diameter: 60 mm,"
      " rod_diameter: 30 mm, stroke: 400 mm, cap: line_c, rod: line_b, load: payload}",
      NULL, "already carried", 0},
+    {"table cell not a value", "[[0 s, 0 rpm], [1 s, 0 rpm]", "[[0 s, [0 rpm]], [1 s, 0 rpm]",
+     NULL, "cells must be values", 0},
     {"set: unknown owner", NULL, NULL, "pump9.mass=3", "no node, component or section named", 0},
     {"set: no equals", NULL, NULL, "payload.mass", "expected NAME.KEY=VALUE", 0},
     {"set: out of range", NULL, NULL, "payload.mass=-5kg", "out of range (0 kg", 0},
@@ -269,10 +271,81 @@ static void test_domains(void **state) {
   rmdir(dir);
 }
 
+/* A file that is not UTF-8 text is refused with its line and column, before the YAML
+ * reader sees it (libfyaml 0.7 loops forever on "%" followed by such a byte: the fuzzer's
+ * find); a NUL byte likewise. */
+static void test_not_utf8(void **state) {
+  (void)state;
+  static const char *const texts[] = {"name: \xb7\xb7\xb7\n", "name: x\ndescription: caf\xe9\n",
+                                      "name: x\n\xc0\xaf: 1\n"};
+  static const char *const where[] = {":1:7:", ":2:17:", ":2:1:"};
+  char dir[] = "/tmp/ddh-bad-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  for (int i = 0; i < 3; i++) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/u%d.yaml", dir, i);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fputs(texts[i], f);
+    fclose(f);
+    ddh_model *m = NULL;
+    ddh_error err = {0};
+    assert_int_not_equal(ddh_model_load(path, NULL, 0, &m, &err), DDH_OK);
+    print_message("%s\n", err.msg);
+    assert_non_null(strstr(err.msg, "not valid UTF-8"));
+    assert_non_null(strstr(err.msg, where[i]));
+    remove(path);
+  }
+  char path[256];
+  /* directives: "%YAML 1.2" is read, any other refused */
+  snprintf(path, sizeof path, "%s/d.yaml", dir);
+  static const char *const dirs[] = {"%YAML 1.2\n---\nname: x\n", "%%%%%%%%\nname: x\n",
+                                     "%TAG ! tag:x,2026:\nname: x\n", "%\xb7\xb7\xb7\n",
+                                     "\r%.%%%%%%%%\n"};
+  for (int i = 0; i < 5; i++) {
+    FILE *g = fopen(path, "wb");
+    assert_non_null(g);
+    fputs(dirs[i], g);
+    fclose(g);
+    ddh_model *md = NULL;
+    ddh_error e2 = {0};
+    assert_int_not_equal(ddh_model_load(path, NULL, 0, &md, &e2), DDH_OK);
+    print_message("%s\n", e2.msg);
+    assert_true((strstr(e2.msg, "YAML directive") != NULL) == (i > 0));
+  }
+  remove(path);
+  snprintf(path, sizeof path, "%s/nul.yaml", dir);
+  FILE *f = fopen(path, "wb");
+  assert_non_null(f);
+  fwrite("name: x\n\0x: 1\n", 1, 14, f);
+  fclose(f);
+  ddh_model *m = NULL;
+  ddh_error err = {0};
+  assert_int_not_equal(ddh_model_load(path, NULL, 0, &m, &err), DDH_OK);
+  assert_non_null(strstr(err.msg, "a NUL byte"));
+  remove(path);
+  rmdir(dir);
+}
+
+/* The flat form an FMU carries, saved with CR LF and without its last LF, ends in a CR:
+ * it is read to the end (it hung forever on that CR before). */
+static void test_flat_trailing_cr(void **state) {
+  (void)state;
+  ddh_spec *s = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_spec_load_flat("# ddh\r\n@node a\r\na.volume=0.001\r", "cr", &s, &err),
+                   DDH_OK);
+  ddh_spec_free(s);
+  assert_int_equal(ddh_spec_load_flat("@node a\r", "cr", &s, &err), DDH_OK);
+  ddh_spec_free(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_library_errors),
       cmocka_unit_test(test_domains),
+      cmocka_unit_test(test_not_utf8),
+      cmocka_unit_test(test_flat_trailing_cr),
       cmocka_unit_test(test_cli_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -123,11 +123,32 @@ static void test_cli(void **state) {
   assert_non_null(strstr(out, "no pair runs within its speed range"));
 }
 
+/* A catalog that is not UTF-8 text or holds a YAML directive is refused before the YAML
+ * reader sees it (libfyaml 0.7 hangs on "%Dp\xff...": make fuzz's find) */
+static void test_catalog_refused(void **state) {
+  (void)state;
+  char path[] = "/tmp/ddh-catalog-XXXXXX";
+  int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  FILE *f = fdopen(fd, "wb");
+  assert_non_null(f);
+  fputs("%Dp\xffr%Dp\xff", f);
+  fclose(f);
+  ddh_catalog_pump *cat = NULL;
+  int n = 0;
+  ddh_error err = {0};
+  assert_int_not_equal(ddh_catalog_load(path, &cat, &n, &err), DDH_OK);
+  assert_null(cat);
+  assert_non_null(strstr(err.msg, "YAML directive"));
+  remove(path);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_prototype2_by_hand),
       cmocka_unit_test(test_prototype1_crane_load),
       cmocka_unit_test(test_cli),
+      cmocka_unit_test(test_catalog_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

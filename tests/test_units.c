@@ -7,6 +7,7 @@
 
 #include <locale.h>
 #include <string.h>
+#include <stdlib.h>
 
 static double si(const char *text, const char *unit, bool angle) {
   ddh_units *u = NULL;
@@ -107,12 +108,40 @@ static void test_locale_independent(void **state) {
   assert_string_equal(buf, "0.25");
 }
 
+/* The unit database is read once per process: a handle made after the first does not read
+ * it again (with UDUNITS2_XML_PATH pointing nowhere it still works), and handles are
+ * independent (freeing one leaves the others working). */
+static void test_database_once(void **state) {
+  (void)state;
+  ddh_units *a = NULL, *b = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_units_create(&a, &err), DDH_OK);
+  const char *old = getenv("UDUNITS2_XML_PATH");
+  char *keep = old ? strdup(old) : NULL;
+  setenv("UDUNITS2_XML_PATH", "/nonexistent/udunits2.xml", 1);
+  ddh_status st = ddh_units_create(&b, &err);
+  if (keep) {
+    setenv("UDUNITS2_XML_PATH", keep, 1);
+    free(keep);
+  } else {
+    unsetenv("UDUNITS2_XML_PATH");
+  }
+  assert_int_equal(st, DDH_OK);
+  ddh_units_free(a);
+  double v = NAN;
+  char why[128];
+  assert_true(ddh_units_to_si(b, "11 cm3/rev", "m3/rad", true, &v, why, sizeof why));
+  assert_near(v, 11e-6 / (2 * DDH_PI), 1e-18);
+  ddh_units_free(b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_conversions),
       cmocka_unit_test(test_rejections),
       cmocka_unit_test(test_public_helpers),
       cmocka_unit_test(test_locale_independent),
+      cmocka_unit_test(test_database_once),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

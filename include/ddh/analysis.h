@@ -164,7 +164,8 @@ typedef struct ddh_catalog_pump {
   double max_pressure; /* [Pa] */
   double drain_limit;  /* gauge [Pa] */
 } ddh_catalog_pump;
-/* Read a pump catalog (YAML: pumps: {NAME: {series, displacement, min_speed, ...}}). */
+/* Read a pump catalog (YAML: pumps: {NAME: {series, displacement, min_speed, ...}}).
+ * *out is malloc'd: the caller frees it with free(). */
 ddh_status ddh_catalog_load(const char *path, ddh_catalog_pump **out, int *n, ddh_error *err);
 
 typedef struct ddh_size_opts {

@@ -38,6 +38,10 @@ static const struct {
 ddh_status ddh_catalog_load(const char *path, ddh_catalog_pump **out, int *n, ddh_error *err) {
   *out = NULL;
   *n = 0;
+  ddh_status chk = ddh_yaml_check_file(path, err);
+  if (chk) {
+    return chk;
+  }
   struct fy_diag_cfg dcfg;
   fy_diag_cfg_default(&dcfg);
   dcfg.fp = NULL;

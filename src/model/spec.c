@@ -57,6 +57,8 @@ static ddh_status read_value(struct fy_node *v, spec_entry *e, const char *origi
     for (int k = 0; k < 2; k++) {
       struct fy_node *cell = fy_node_sequence_iterate(row, &it2);
       if (fy_node_get_type(cell) != FYNT_SCALAR) {
+        free(e->cells[2 * e->nrows]); /* the row's first cell, if read: not counted yet */
+        e->cells[2 * e->nrows] = NULL;
         return ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: %s: row %d: cells must be values",
                         origin, e->line, e->key, e->nrows + 1);
       }
@@ -183,6 +185,78 @@ static void quiet_output(struct fy_diag *diag, void *user, const char *buf, size
       dt->msg[--n] = 0;
     }
   }
+}
+
+/* A model file is UTF-8 text of at most DDH_MODEL_MAX_BYTES, whose only YAML directive may
+ * be "%YAML 1.x": checked before libfyaml reads it (libfyaml 0.7's directive scanner loops
+ * forever on "%" followed by a byte that is not UTF-8, and for seconds on "%%%%..."). */
+#define DDH_MODEL_MAX_BYTES (16L << 20)
+static ddh_status check_text(const unsigned char *b, size_t n, const char *path,
+                             ddh_error *err) {
+  if (n > (size_t)DDH_MODEL_MAX_BYTES) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s: %zu bytes; a YAML file ddh reads has at most %ld MiB", path, n,
+                    DDH_MODEL_MAX_BYTES >> 20);
+  }
+  int line = 1;
+  size_t col0 = 0;
+  for (size_t i = 0; i < n;) {
+    unsigned c = b[i];
+    size_t len = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    bool ok = len > 0 && i + len <= n && c != 0 && !(len == 2 && c < 0xc2);
+    for (size_t k = 1; ok && k < len; k++) {
+      ok = (b[i + k] & 0xc0) == 0x80;
+    }
+    if (!ok) {
+      return ddh_fail(err, DDH_ERR_SYNTAX,
+                      "%s:%d:%zu: %s (byte 0x%02x); ddh reads UTF-8 text", path, line,
+                      i - col0 + 1, c == 0 ? "a NUL byte" : "not valid UTF-8", c);
+    }
+    if (c == '%' && i == col0) {
+      size_t k = i + 1;
+      bool yaml = n - k >= 8 && memcmp(b + k, "YAML 1.", 7) == 0 && b[k + 7] >= '0' &&
+                  b[k + 7] <= '9';
+      for (k += 8; yaml && k < n && b[k] != '\n' && b[k] != '#'; k++) {
+        yaml = b[k] == ' ' || b[k] == '\t' || b[k] == '\r';
+      }
+      if (!yaml) {
+        return ddh_fail(err, DDH_ERR_SYNTAX,
+                        "%s:%d:1: a YAML directive other than %%YAML 1.x; ddh's YAML files have "
+                        "none (quote a value that starts with %%)",
+                        path, line);
+      }
+    }
+    if (c == '\n' || (c == '\r' && (i + 1 >= n || b[i + 1] != '\n'))) {
+      line++; /* YAML's line breaks: LF, CR LF, and a lone CR */
+      col0 = i + 1;
+    }
+    i += len;
+  }
+  return DDH_OK;
+}
+
+ddh_status ddh_yaml_check_file(const char *path, ddh_error *err) {
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    return DDH_OK; /* libfyaml's attempt reports it */
+  }
+  long size = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
+  if (size < 0 || fseek(f, 0, SEEK_SET) != 0) {
+    fclose(f);
+    return DDH_OK; /* not a regular file: libfyaml reads what it can */
+  }
+  if (size > DDH_MODEL_MAX_BYTES) {
+    fclose(f);
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s: %ld bytes; a YAML file ddh reads has at most %ld MiB", path, size,
+                    DDH_MODEL_MAX_BYTES >> 20);
+  }
+  unsigned char *buf = malloc((size_t)size + 1);
+  size_t n = buf ? fread(buf, 1, (size_t)size, f) : 0;
+  fclose(f);
+  ddh_status st = buf ? check_text(buf, n, path, err) : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  free(buf);
+  return st;
 }
 
 /* the number of nodes under n with aliases expanded, counting stops past limit */
@@ -401,6 +475,13 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
   if (!diag) {
     ddh_spec_free(s);
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  st = text ? check_text((const unsigned char *)text, strlen(text), path, err)
+            : ddh_yaml_check_file(path, err);
+  if (st) {
+    fy_diag_unref(diag);
+    ddh_spec_free(s);
+    return st;
   }
   struct fy_parse_cfg cfg = {.search_path = "", .flags = FYPCF_QUIET, .diag = diag};
   struct fy_document *doc = text ? fy_document_build_from_string(&cfg, text, FY_NT)

@@ -324,6 +324,7 @@ ddh_status ddh_spec_load_flat(const char *text, const char *name, ddh_spec **out
   for (const char *p = text; !st && *p;) {
     const char *eol = strchr(p, '\n');
     size_t len = eol ? (size_t)(eol - p) : strlen(p);
+    const char *next = eol ? eol + 1 : p + len; /* before a CR is trimmed off len */
     line++;
     char *ln = ddh_spec_dupn(p, len);
     if (!ln) {
@@ -347,7 +348,7 @@ ddh_status ddh_spec_load_flat(const char *text, const char *name, ddh_spec **out
       st = ddh_spec_set(s, ln, err);
     }
     free(ln);
-    p = eol ? eol + 1 : p + len;
+    p = next;
   }
   if (st) {
     ddh_spec_free(s);

@@ -3,8 +3,9 @@
  * Because UDUNITS treats the radian as dimensionless, "11 cm3" would silently convert to
  * m^3/rad; quantities per angle therefore must name their angle unit (rev, rad, rpm).
  * UDUNITS-2 is not thread-safe (its prefix maps and error handler are process-global), so
- * every call into it holds units_lock: the one piece of static state in ddh, guarding the
- * library's. Only loading and compiling touch units; simulations run in parallel freely. */
+ * every call into it holds units_lock; the unit database is read once per process and
+ * shared (the only static state in ddh, guarding and caching the library's). Only loading
+ * and compiling touch units; simulations run in parallel freely. */
 #include "internal.h"
 
 #include <pthread.h>
@@ -28,45 +29,46 @@ static bool alias(ut_system *sys, const char *name, const char *def) {
   return st == UT_SUCCESS;
 }
 
+/* The unit database, read once per process (reading its XML files costs ~25 ms, which
+ * every model load paid before) and shared by every ddh_units handle; it stays until the
+ * process ends (reachable, never leaked). Guarded, like every UDUNITS call, by units_lock. */
+static ut_system *shared_sys;
+static int shared_state; /* 0 not read yet, 1 ready, 2 failed (database), 3 failed (aliases) */
+
 ddh_status ddh_units_create(ddh_units **out, ddh_error *err) {
   *out = NULL;
   pthread_mutex_lock(&units_lock);
-  ut_set_error_message_handler(ut_ignore);
-  ut_system *sys = ut_read_xml(NULL);
-  bool aliased = sys && alias(sys, "rev", "revolution") && alias(sys, "Nm", "N.m") &&
-                 alias(sys, "cc", "cm3") && alias(sys, "deg", "arc_degree");
-  if (sys && !aliased) {
-    ut_free_system(sys);
+  if (shared_state == 0) {
+    ut_set_error_message_handler(ut_ignore);
+    ut_system *sys = ut_read_xml(NULL);
+    bool aliased = sys && alias(sys, "rev", "revolution") && alias(sys, "Nm", "N.m") &&
+                   alias(sys, "cc", "cm3") && alias(sys, "deg", "arc_degree");
+    if (sys && !aliased) {
+      ut_free_system(sys);
+    }
+    shared_sys = aliased ? sys : NULL;
+    shared_state = aliased ? 1 : (sys ? 3 : 2);
   }
+  int state = shared_state;
   pthread_mutex_unlock(&units_lock);
-  if (!sys) {
+  if (state == 2) {
     return ddh_fail(err, DDH_ERR_IO,
                     "cannot load the UDUNITS-2 unit database (package libudunits2-data; or set "
                     "UDUNITS2_XML_PATH)");
   }
-  if (!aliased) {
+  if (state == 3) {
     return ddh_fail(err, DDH_ERR_IO, "cannot define the unit aliases rev, Nm, cc, deg");
   }
   ddh_units *u = calloc(1, sizeof *u);
   if (!u) {
-    pthread_mutex_lock(&units_lock);
-    ut_free_system(sys);
-    pthread_mutex_unlock(&units_lock);
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
-  u->sys = sys;
+  u->sys = shared_sys;
   *out = u;
   return DDH_OK;
 }
 
-void ddh_units_free(ddh_units *u) {
-  if (u) {
-    pthread_mutex_lock(&units_lock);
-    ut_free_system(u->sys);
-    pthread_mutex_unlock(&units_lock);
-    free(u);
-  }
-}
+void ddh_units_free(ddh_units *u) { free(u); } /* the shared database stays */
 
 static bool names_angle(const char *unit) {
   static const char *const words[] = {"rev", "rad", "rpm", "deg", "turn", "cycle", "rotation",
