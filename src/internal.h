@@ -282,7 +282,6 @@ typedef struct ddh_ctype {
   const char *name, *summary;
   const ddh_param *par;
   int npar;
-  int order; /* evaluation order: lower first */
   int nx;
   const char *const *xname;
   const double *xnom; /* nominal magnitudes, for absolute tolerances */
@@ -425,7 +424,7 @@ struct ddh_model {
   ddh_node *node;
   int ncomps;
   ddh_comp *comp;
-  int *order; /* component indices in evaluation order */
+  int *order; /* component indices in evaluation order (from the netlist: compile.c) */
   int nx, nq, ny, ns, nr; /* states, quadratures, component outputs, scratch, roots */
   int nyall;              /* outputs incl. node channels */
   double *x0;             /* initial state */

@@ -222,17 +222,28 @@ static void compare(const run *r, const char *name, verdict *v) {
   char p[1024];
   path_of(p, sizeof p, name, "csv");
   char *text = tu_slurp(p);
-  /* header: the same channels in the same order */
+  /* header: the same channels, matched by name (the column order is not compared) */
   char *line = strtok(text, "\n");
   assert_non_null(line);
-  char hdr[8192] = "time_s";
-  for (int k = 0; k < r->tr.ncol; k++) {
-    strncat(hdr, ",", sizeof hdr - strlen(hdr) - 1);
-    strncat(hdr, ddh_output_name(r->m, r->tr.col[k]), sizeof hdr - strlen(hdr) - 1);
+  int map[GOLD_MAXCOL + 1]; /* reference column k holds the run's column map[k] */
+  int nref = 0;
+  char hdr[8192];
+  snprintf(hdr, sizeof hdr, "%s", line);
+  for (char *save = NULL, *tok = strtok_r(hdr, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+    assert_true(nref <= GOLD_MAXCOL);
+    map[nref] = nref == 0 && !strcmp(tok, "time_s") ? 0 : -1;
+    for (int k = 0; k < r->tr.ncol && map[nref] < 0; k++) {
+      if (!strcmp(tok, ddh_output_name(r->m, r->tr.col[k]))) {
+        map[nref] = k + 1;
+      }
+    }
+    if (map[nref] < 0) {
+      fail_msg("%s: the run has no channel %s (the reference has)", name, tok);
+    }
+    nref++;
   }
-  if (strcmp(line, hdr)) {
-    fail_msg("%s: the reference's channels differ:\n  reference %s\n  run       %s", name, line,
-             hdr);
+  if (nref != r->tr.ncol + 1) {
+    fail_msg("%s: the run keeps %d channels, the reference %d", name, r->tr.ncol, nref - 1);
   }
   int w = r->tr.ncol + 1, rows = 0;
   double *ref = malloc((size_t)r->tr.n * (size_t)w * sizeof *ref);
@@ -257,7 +268,7 @@ static void compare(const run *r, const char *name, verdict *v) {
     }
     for (int i = 0; i < rows; i++) {
       double y0 = ref[(size_t)i * (size_t)w + (size_t)k];
-      double y = r->tr.v[(size_t)i * (size_t)w + (size_t)k];
+      double y = r->tr.v[(size_t)i * (size_t)w + (size_t)map[k]];
       double e = (y - y0) / (TR_RTOL * fabs(y0) + TR_ATOL * big + 1e-300);
       sum += e * e;
     }
@@ -265,7 +276,7 @@ static void compare(const run *r, const char *name, verdict *v) {
     if (wrms > v->trace) {
       v->trace = wrms;
       snprintf(v->why[0], sizeof v->why[0], "%s: weighted RMS error %.3g",
-               ddh_output_name(r->m, r->tr.col[k - 1]), wrms);
+               ddh_output_name(r->m, r->tr.col[map[k] - 1]), wrms);
     }
   }
   free(ref);

@@ -149,7 +149,6 @@ const ddh_ctype ddh_type_accumulator = {
     .name = "accumulator",
     .summary = "gas-charged diaphragm accumulator (polytropic, smooth when empty)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 10,
     .nq = 3, .q = quants,
     .ny = 4, .y = chans,
     .nscratch = 7,

@@ -137,7 +137,6 @@ const ddh_ctype ddh_type_boom = {
     .name = "boom",
     .summary = "planar boom turned by the cylinder, with a mass at the tip (test crane)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 20,
     .ny = 3, .y = chans,
     .setup = setup, .eval = eval, .out = out, .stored = stored,
 };

@@ -57,7 +57,6 @@ const ddh_ctype ddh_type_check_valve = {
     .name = "check_valve",
     .summary = "check valve a -> b with cracking pressure and smooth opening",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 30,
     .nq = 1, .q = quants,
     .ny = 2, .y = chans,
     .nscratch = 2,

@@ -176,7 +176,6 @@ const ddh_ctype ddh_type_cylinder = {
     .name = "cylinder",
     .summary = "asymmetric double-acting cylinder with seal friction and end stops",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 60,
     .nx = 2, .xname = xname, .xnom = xnom,
     .nq = 4, .q = quants,
     .ny = 6, .y = chans,

@@ -47,7 +47,6 @@ const ddh_ctype ddh_type_dc_source = {
     .name = "dc_source",
     .summary = "ideal DC voltage source behind a series resistance, on a DC node",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 30,
     .nq = 3, .q = quants,
     .ny = 2, .y = chans,
     .nscratch = 2,

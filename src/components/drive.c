@@ -374,7 +374,6 @@ const ddh_ctype ddh_type_drive = {
     .summary = "the drive's control program of one axis: position, velocity, pQ, homing, "
                "balancing, safety (ctrl/)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 90,
     .ny = (int)(sizeof ddh_ctrl_chans / sizeof ddh_ctrl_chans[0]), .y = ddh_ctrl_chans,
     .check = check, .out = out,
 };

@@ -57,7 +57,6 @@ const ddh_ctype ddh_type_gearbox = {
     .name = "gearbox",
     .summary = "gear stage between a motor and its pumps (ratio, efficiency)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 50,
     .nq = 1, .q = quants,
     .ny = 2, .y = chans,
     .nscratch = 2,

@@ -66,7 +66,6 @@ const ddh_ctype ddh_type_holding_valve = {
     .name = "holding_valve",
     .summary = "load-holding valve: solenoid poppet, closed when de-energized",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 30,
     .nx = 1, .xname = xname, .xnom = xnom,
     .nq = 1, .q = quants,
     .ny = 2, .y = chans,

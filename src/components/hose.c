@@ -54,7 +54,6 @@ const ddh_ctype ddh_type_hose = {
     .name = "hose",
     .summary = "hose or pipe resistance (laminar + turbulent)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 30,
     .nq = 1, .q = quants,
     .ny = 1, .y = chans,
     .nscratch = 1,

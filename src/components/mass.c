@@ -69,7 +69,6 @@ const ddh_ctype ddh_type_mass = {
     .name = "mass",
     .summary = "payload mass on a cylinder rod (inclined) or at a boom tip",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 20,
     .nq = 1, .q = quants,
     .ny = 1, .y = chans,
     .setup = setup, .eval = eval, .out = out, .stored = stored,

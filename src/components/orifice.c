@@ -50,7 +50,6 @@ const ddh_ctype ddh_type_orifice = {
     .name = "orifice",
     .summary = "fixed orifice (turbulent, laminar near zero flow)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 30,
     .nq = 1, .q = quants,
     .ny = 1, .y = chans,
     .nscratch = 1,

@@ -244,7 +244,6 @@ const ddh_ctype ddh_type_pmsm = {
     .name = "pmsm",
     .summary = "PMSM servo motor + frequency converter + drive speed loop (one shaft)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 70,
     .nx = 5, .xname = xname, .xnom = xnom,
     .nq = 9, .q = quants,
     .ny = 8, .y = chans,

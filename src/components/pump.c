@@ -185,7 +185,6 @@ const ddh_ctype ddh_type_pump = {
     .name = "pump",
     .summary = "external gear pump/motor: displacement, laminar leakage, torque losses",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 40,
     .nq = 2, .q = quants,
     .ny = 6, .y = chans,
     .nscratch = 6,

@@ -32,7 +32,6 @@ const ddh_ctype ddh_type_relief_valve = {
     .name = "relief_valve",
     .summary = "pressure-relief valve a -> b with set pressure and override",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 30,
     .nq = 1, .q = quants,
     .ny = 2, .y = chans,
     .nscratch = 2,

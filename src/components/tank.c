@@ -42,7 +42,6 @@ const ddh_ctype ddh_type_tank = {
     .name = "tank",
     .summary = "open reservoir at fixed pressure (makes its node a boundary)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .order = 10,
     .nq = 2, .q = quants,
     .ny = 1, .y = chans,
     .nscratch = 1,

@@ -523,27 +523,78 @@ static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
   return DDH_OK;
 }
 
-static ddh_status layout(ddh_model *m, ddh_error *err) {
-  m->order = malloc((size_t)(m->ncomps + 1) * sizeof(int));
-  if (!m->order) {
-    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-  }
-  for (int i = 0; i < m->ncomps; i++) {
-    m->order[i] = i;
-  }
-  /* insertion sort by (order, index): deterministic and re-entrant */
-  for (int i = 1; i < m->ncomps; i++) {
-    int v = m->order[i], j = i - 1;
-    while (j >= 0) {
-      const ddh_comp *a = &m->comp[m->order[j]], *b = &m->comp[v];
-      if (a->type->order < b->type->order ||
-          (a->type->order == b->type->order && m->order[j] < v)) {
+/* The evaluation order, from the netlist: what a component provides is evaluated before
+ * what uses it. Torque flows to a shaft, so a component on a shaft (P_SHAFT) is evaluated
+ * before the shaft's motor or gearbox, which sums it; a load (P_LOAD) provides its mass and
+ * force, so it is evaluated before its cylinder or boom. (The kinematic pass, `pre`, runs
+ * in the reverse order: a shaft's speed before what turns on it.) Ties go by position in
+ * the file. A cycle of references is refused. */
+static ddh_status eval_order(ddh_model *m, ddh_error *err) {
+  const int n = m->ncomps;
+  m->order = malloc((size_t)(n + 1) * sizeof(int));
+  int *indeg = calloc((size_t)n + 1, sizeof *indeg);
+  bool *done = calloc((size_t)n + 1, sizeof *done);
+  ddh_status st = m->order && indeg && done ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  /* edge a -> b: a before b; in-degrees first */
+  for (int pass = 0; !st && pass < 2; pass++) {
+    int placed = 0;
+    while (pass == 1 && placed < n) {
+      int next = -1;
+      for (int i = 0; i < n && next < 0; i++) {
+        next = !done[i] && indeg[i] == 0 ? i : -1;
+      }
+      if (next < 0) {
+        for (int i = 0; i < n; i++) {
+          if (!done[i]) {
+            st = ddh_fail(err, DDH_ERR_NETLIST,
+                          "%s:%d: %s: its shaft or load references go round in a circle",
+                          m->path, m->comp[i].line, m->comp[i].name);
+            break;
+          }
+        }
         break;
       }
-      m->order[j + 1] = m->order[j];
-      j--;
+      done[next] = true;
+      m->order[placed++] = next;
+      /* release what waits for it */
+      for (int b = 0; b < n; b++) {
+        const ddh_comp *c = &m->comp[b];
+        for (int k = 0; k < c->type->npar; k++) {
+          const ddh_param *p = &c->type->par[k];
+          int idx = p->kind == P_SHAFT || p->kind == P_LOAD
+                        ? *(const int *)((const char *)&c->u + p->off)
+                        : -1;
+          if (idx < 0 || idx >= n || idx == b) {
+            continue;
+          }
+          if ((p->kind == P_SHAFT && b == next) || (p->kind == P_LOAD && idx == next)) {
+            indeg[p->kind == P_SHAFT ? idx : b]--;
+          }
+        }
+      }
     }
-    m->order[j + 1] = v;
+    for (int b = 0; pass == 0 && b < n; b++) {
+      const ddh_comp *c = &m->comp[b];
+      for (int k = 0; k < c->type->npar; k++) {
+        const ddh_param *p = &c->type->par[k];
+        int idx = p->kind == P_SHAFT || p->kind == P_LOAD
+                      ? *(const int *)((const char *)&c->u + p->off)
+                      : -1;
+        if (idx >= 0 && idx < n && idx != b) {
+          indeg[p->kind == P_SHAFT ? idx : b]++;
+        }
+      }
+    }
+  }
+  free(indeg);
+  free(done);
+  return st;
+}
+
+static ddh_status layout(ddh_model *m, ddh_error *err) {
+  ddh_status st = eval_order(m, err);
+  if (st) {
+    return st;
   }
   int nx = 0, nq = 0, ny = 0, ns = 0, nr = 0;
   for (int i = 0; i < m->nnodes; i++) {
@@ -552,8 +603,9 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   }
   int ynode = 2 * m->nnodes; /* per node: pressure, oil mass */
   ny = ynode;
+  /* states, ledger items and outputs in the order of the model file */
   for (int k = 0; k < m->ncomps; k++) {
-    ddh_comp *c = &m->comp[m->order[k]];
+    ddh_comp *c = &m->comp[k];
     c->x = nx;
     nx += c->type->nx;
     c->q = nq;
