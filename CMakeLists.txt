@@ -46,6 +46,9 @@ foreach(lib sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_
   find_library(${lib}_LIB ${lib} REQUIRED)
   list(APPEND SUNDIALS_LIBS ${${lib}_LIB})
 endforeach()
+# SuiteSparse KLU: the sparse LU of large blocks of the Newton matrix (src/sim/sparse_lu.c)
+find_path(KLU_INCLUDE klu.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(KLU_LIB klu REQUIRED)
 
 # the simulator core: what the FMU binary carries too
 set(DDH_CORE_SOURCES
@@ -61,7 +64,7 @@ set(DDH_CORE_SOURCES
   src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c
   src/sim/newton.c src/sim/esdirk.c)
 set(DDH_SOURCES ${DDH_CORE_SOURCES}
-  src/model/spec.c src/model/compose.c src/model/units.c
+  src/model/spec.c src/model/compose.c src/model/units.c src/sim/sparse_lu.c
   src/io/csv.c src/io/json.c
   src/analysis/leakage.c src/analysis/energy.c src/analysis/sweep.c src/analysis/fit.c
   src/analysis/size.c src/plot/ticks.c src/plot/figure.c
@@ -77,13 +80,13 @@ target_compile_options(ddhc PRIVATE -ffreestanding -Wdouble-promotion)
 target_include_directories(ddhc PUBLIC ctrl/include)
 
 add_library(ddh_obj OBJECT ${DDH_SOURCES})
-target_include_directories(ddh_obj PUBLIC include ctrl/include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE})
+target_include_directories(ddh_obj PUBLIC include ctrl/include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE} ${KLU_INCLUDE})
 target_link_libraries(ddh_obj PUBLIC PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO PkgConfig::ZIP)
 # ddh fmu packages the FMU binary built here
 set_source_files_properties(src/io/fmu_export.c PROPERTIES
   COMPILE_DEFINITIONS DDH_FMU_BINARY="$<TARGET_FILE:ddh_fmu>")
 
-set(DDH_LINK PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO PkgConfig::ZIP ${UDUNITS_LIB} ${SUNDIALS_LIBS} ${CSV_LIB} Threads::Threads m)
+set(DDH_LINK PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO PkgConfig::ZIP ${UDUNITS_LIB} ${SUNDIALS_LIBS} ${KLU_LIB} ${CSV_LIB} Threads::Threads m)
 add_library(ddh_static STATIC $<TARGET_OBJECTS:ddh_obj> $<TARGET_OBJECTS:ddhc>)
 set_target_properties(ddh_static PROPERTIES OUTPUT_NAME ddh)
 target_include_directories(ddh_static PUBLIC include ctrl/include)
@@ -103,6 +106,8 @@ endforeach()
 add_library(ddh_fmu SHARED ${DDH_CORE_SOURCES} src/model/units_si.c fmu/instance.c fmu/fmi3.c
   fmu/fmi2.c $<TARGET_OBJECTS:ddhc>)
 set_target_properties(ddh_fmu PROPERTIES OUTPUT_NAME ddh-fmu C_VISIBILITY_PRESET hidden)
+# the FMU's Newton matrices are dense inverses per block: it carries no KLU
+target_compile_definitions(ddh_fmu PRIVATE DDH_NO_KLU=1)
 target_include_directories(ddh_fmu PRIVATE include ctrl/include src fmu ${SUNDIALS_INCLUDE})
 target_include_directories(ddh_fmu PRIVATE $<TARGET_PROPERTY:PkgConfig::FYAML,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(ddh_fmu PRIVATE ${FMU_STATIC_LIBS} m)

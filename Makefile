@@ -61,6 +61,7 @@ bench: build
 	$(BUILD)/ddh-bench models/prototype1.yaml
 	$(BUILD)/ddh-bench models/prototype2-position.yaml 20
 	$(BUILD)/ddh-bench --zones models/bench/zones-%d.yaml
+	$(BUILD)/ddh-bench --zones models/bench/zones-bus-%d.yaml
 	$(BUILD)/ddh-bench --zones models/bench/zones-position-%d.yaml 1e-6 3
 	$(BUILD)/ddh-bench-ctrl
 	@rm -f $(BUILD)/bench-sweep-1.csv $(BUILD)/bench-sweep-2.csv

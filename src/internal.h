@@ -140,6 +140,7 @@ typedef struct ddh_solver_par {
   double max_step; /* [s], 0 = unlimited */
   double atol_pressure; /* absolute tolerance scale of pressures per unit rtol [Pa] */
   int method;           /* 0 auto, 1 bdf (CVODE), 2 sdirk (fixed step) */
+  int linear;           /* Newton matrices: 0 auto, 1 dense inverse, 2 KLU (per block) */
   double fixed_step;    /* step of the fixed-step method [s] */
 } ddh_solver_par;
 

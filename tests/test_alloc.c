@@ -46,8 +46,8 @@ static void run_without_allocating(const char *name) {
   /* a first run, so that everything lazily made is made */
   assert_int_equal(ddh_simulate(m, d, NULL, sample, &(long){0}, &err), DDH_OK);
   long samples = 0;
-  double y[128];
-  assert_true(ddh_output_count(m) <= 128);
+  double y[1024];
+  assert_true(ddh_output_count(m) <= 1024);
   ddh_energy e;
   allocations = 0;
   counting = 1;
@@ -83,10 +83,25 @@ static void test_no_allocation_prototype1(void **state) {
   run_without_allocating("prototype1");
 }
 
+/* at any N: 8 units; 4 units on a DC bus (one block by KLU); drives in the loop */
+static void test_no_allocation_machines(void **state) {
+  (void)state;
+  run_without_allocating("bench/zones-8");
+  run_without_allocating("bench/zones-bus-4");
+  run_without_allocating("two-zones-bus");
+}
+
+static void test_no_allocation_drives(void **state) {
+  (void)state;
+  run_without_allocating("bench/zones-position-2");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_no_allocation_prototype2),
       cmocka_unit_test(test_no_allocation_prototype1),
+      cmocka_unit_test(test_no_allocation_machines),
+      cmocka_unit_test(test_no_allocation_drives),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -391,12 +391,50 @@ static void test_jacobian_pattern(void **state) {
   }
 }
 
+/* The sparse LU (KLU) of the Newton matrix gives the dense inverse's answer: on prototype2
+ * (one block of 10 states) and on four units on one DC bus (one block of 41, which the
+ * default factors by KLU). */
+static void klu_against_dense(const char *name, double *pos) {
+  const char *sets[][2] = {{"solver.linear_solver=dense", NULL}, {"solver.linear_solver=klu", NULL}};
+  for (int k = 0; k < 2; k++) {
+    ddh_model *m = tu_load(name, sets[k]);
+    ddh_data *d = NULL;
+    ddh_error err;
+    assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+    ddh_run_opts o = {.rtol = 1e-8};
+    if (ddh_simulate(m, d, &o, NULL, NULL, &err)) {
+      fail_msg("%s: %s", name, err.msg);
+    }
+    double *y = malloc((size_t)ddh_output_count(m) * sizeof *y);
+    assert_non_null(y);
+    assert_int_equal(ddh_outputs(m, d, y), DDH_OK);
+    int i = ddh_output_index(m, "cylinder.position_m");
+    i = i >= 0 ? i : ddh_output_index(m, "z1_cylinder.position_m");
+    pos[k] = y[i];
+    free(y);
+    ddh_data_free(d);
+    ddh_model_free(m);
+  }
+  print_message("%s: final position dense %.12f m, klu %.12f m\n", name, pos[0], pos[1]);
+  assert_near(pos[1], pos[0], 1e-8);
+}
+
+static void test_klu(void **state) {
+  (void)state;
+  double a[2], b[2];
+  klu_against_dense("prototype2", a);
+  klu_against_dense("bench/zones-bus-4", b);
+  /* a unit on the bus moves as the unit alone, within the integration error */
+  assert_near(b[0], a[0], 1e-6);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_esdirk_tableau),        cmocka_unit_test(test_newton_inverse),
       cmocka_unit_test(test_events_exact_motion),   cmocka_unit_test(test_methods_agree),
       cmocka_unit_test(test_tolerance_proportional), cmocka_unit_test(test_no_states),
       cmocka_unit_test(test_jacobian_pattern),
+      cmocka_unit_test(test_klu),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

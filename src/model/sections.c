@@ -25,6 +25,10 @@ const ddh_param ddh_solver_params[] = {
      "with the drive's controller in the loop, else esdirk"},
     PR(ddh_solver_par, fixed_step, "fixed_step", "s", "ms", 6.25e-5, 0, 1, PF_LOX,
        "step of the sdirk method (with a controller: the largest that divides its sample)"),
+    {"linear_solver", P_CHOICE, offsetof(ddh_solver_par, linear), "", "auto|dense|klu", 0, 0,
+     0, 0,
+     "Newton matrices of the esdirk and sdirk methods, per block of the circuit: dense "
+     "inverse, or sparse LU by SuiteSparse KLU; auto: KLU for blocks of more than 32 states"},
 };
 const int ddh_solver_nparams = (int)(sizeof ddh_solver_params / sizeof ddh_solver_params[0]);
 

@@ -12,6 +12,8 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+typedef struct ddh_klu ddh_klu;
+
 struct ddh_data {
   const ddh_model *m;
   /* integrator */
@@ -49,6 +51,8 @@ struct ddh_data {
   /* the fixed-step integrator (sdirk.c) */
   bool sdirk;           /* this run uses it */
   double h_fixed;       /* its step [s] */
+  ddh_klu **klu;        /* per block: its sparse LU, or NULL (dense inverse) [nblocks] */
+  bool use_klu;         /* some block is factored by KLU */
   double *sd_J;         /* Jacobian on the model's pattern, by columns [jac.nnz] */
   double *sd_Mi;        /* (I - g h J)^-1, block by block, dense [jac.boff[nblocks]] */
   double *sd_sol;       /* solve scratch [nx] */
@@ -75,6 +79,15 @@ struct ddh_data {
   double es_eprev;      /* error norm of the last accepted step */
   double es_rate;       /* Newton convergence-rate estimate */
 };
+
+/* sparse_lu.c: a large block's Newton matrix by SuiteSparse KLU */
+ddh_status ddh_klu_create(const ddh_model *m, int block, ddh_klu **out, ddh_error *err);
+void ddh_klu_free(ddh_klu *k);
+int ddh_klu_factor(ddh_klu *k, const ddh_model *m, const double *J, double gh);
+void ddh_klu_solve(ddh_klu *k, const ddh_model *m, double *b);
+long ddh_klu_refactors(const ddh_klu *k);
+/* blocks above this many states are factored by KLU (solver.linear_solver: auto) */
+#define DDH_DENSE_MAX 32
 
 void ddh_ctrl_reset(const ddh_model *m, ddh_data *d);
 /* newton.c: shared by the one-step implicit integrators */

@@ -155,6 +155,15 @@ int ddh_nw_factor(ddh_data *d, double gh) {
   const ddh_jstruct *js = &d->m->jac;
   for (int b = 0; b < js->nblocks; b++) {
     const int n0 = js->bstart[b], nb = js->bstart[b + 1] - n0;
+#ifndef DDH_NO_KLU
+    if (d->klu[b]) {
+      if (ddh_klu_factor(d->klu[b], d->m, d->sd_J, gh)) {
+        d->sd_gh = NAN;
+        return 1;
+      }
+      continue;
+    }
+#endif
     double *v = d->sd_Mi + js->boff[b];
     memset(v, 0, (size_t)nb * (size_t)nb * sizeof *v);
     for (int k = 0; k < nb; k++) {
@@ -177,7 +186,7 @@ int ddh_nw_factor(ddh_data *d, double gh) {
 void ddh_nw_solve(const ddh_data *d, double *restrict b) {
   const ddh_jstruct *js = &d->m->jac;
   double *restrict y = d->sd_sol;
-  if (js->nblocks == 1) { /* one connected circuit: states in their own order */
+  if (js->nblocks == 1 && !d->use_klu) { /* one connected circuit: states in their order */
     const int n = d->m->nx;
     const double *restrict v = d->sd_Mi;
     for (int i = 0; i < n; i++) {
@@ -196,6 +205,15 @@ void ddh_nw_solve(const ddh_data *d, double *restrict b) {
     const int *restrict st = js->bstate + n0;
     const double *restrict v = d->sd_Mi + js->boff[bl];
     double *restrict yb = y + n0;
+#ifndef DDH_NO_KLU
+    if (d->klu[bl]) { /* in place on b; y keeps b's values for the scatter below */
+      ddh_klu_solve(d->klu[bl], d->m, b);
+      for (int i = 0; i < nb; i++) {
+        yb[i] = b[st[i]];
+      }
+      continue;
+    }
+#endif
     for (int i = 0; i < nb; i++) {
       const double *row = v + (size_t)i * (size_t)nb;
       double s = 0.0;

@@ -75,6 +75,12 @@ void ddh_data_free(ddh_data *d) {
   if (d->ctx) {
     SUNContext_Free(&d->ctx);
   }
+#ifndef DDH_NO_KLU
+  for (int b = 0; d->klu && b < d->m->jac.nblocks; b++) {
+    ddh_klu_free(d->klu[b]);
+  }
+#endif
+  free(d->klu);
   free(d);
 }
 
@@ -184,6 +190,24 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
     w->in_mass[i] = NAN;
   }
   ddh_status st = DDH_OK;
+  /* large blocks of the circuit (or every block, linear_solver: klu) by sparse LU */
+  d->klu = calloc((size_t)m->jac.nblocks + 1, sizeof *d->klu);
+  if (!d->klu) {
+    st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    goto fail;
+  }
+#ifndef DDH_NO_KLU
+  for (int b = 0; b < m->jac.nblocks; b++) {
+    int nb = m->jac.bstart[b + 1] - m->jac.bstart[b];
+    if (m->solver.linear == 2 || (m->solver.linear == 0 && nb > DDH_DENSE_MAX)) {
+      st = ddh_klu_create(m, b, &d->klu[b], err);
+      if (st) {
+        goto fail;
+      }
+      d->use_klu = true;
+    }
+  }
+#endif
   if (SUNContext_Create(NULL, &d->ctx)) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "cannot create the SUNDIALS context");
     goto fail;
