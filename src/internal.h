@@ -267,7 +267,9 @@ typedef struct ddh_chan {
   const char *unit; /* column suffix unit, e.g. "m", "m3_s" */
   const char *doc;
 } ddh_chan;
-extern const ddh_chan ddh_ctrl_chans[]; /* the controller's output channels (control.c) */
+extern const ddh_chan ddh_ctrl_chans[]; /* a drive's output channels (drive.c) */
+/* a channel's SI unit from its column suffix (m3_s -> m3/s, Nm -> N.m): compile.c */
+void ddh_chan_unit(const char *suffix, char *out, size_t n);
 extern const int ddh_ctrl_nchans;
 
 enum { EQ_LOSS, EQ_STORE, EQ_SUPPLY, EQ_RETURN, EQ_BOUNDARY, EQ_INFO, EQ_MASS };

@@ -96,7 +96,8 @@ static void test_simulate_csv_json(void **state) {
   const char *keys[] = {"\"final\"", "\"position_m\"", "\"nodes\"", "\"p_min_Pa\"", "\"p_max_Pa\"",
                         "\"energy_J\"", "\"electrical_in\"", "\"regenerated\"", "\"shaft\"",
                         "\"potential_change\"", "\"losses\"", "\"p1.leakage\"", "\"residual\"",
-                        "\"solver\"", "\"steps\"", "\"rhs_evals\"", "\"wall_s\""};
+                        "\"solver\"", "\"steps\"", "\"rhs_evals\"", "\"wall_s\"",
+                        "\"integrator\": \"esdirk\""};
   for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
     if (!strstr(out, keys[i])) {
       fail_msg("JSON lacks %s: %s", keys[i], out);

@@ -135,6 +135,22 @@ static void test_database_once(void **state) {
   ddh_units_free(b);
 }
 
+/* Every channel's unit comes from one conversion of its column suffix: the controller's
+ * torque reference is in N.m like the motor's (it said Nm), a flow in m3/s. */
+static void test_channel_units(void **state) {
+  (void)state;
+  ddh_model *m = tu_load("prototype2-position", NULL);
+  const char *want[][2] = {{"controller.torque_ref_Nm", "N.m"}, {"motor.torque_Nm", "N.m"},
+                           {"p1.flow_m3_s", "m3/s"},            {"controller.mode_1", "1"},
+                           {"controller.v_ref_m_s", "m/s"},     {"line_a.p_Pa", "Pa"}};
+  for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+    int k = ddh_output_index(m, want[i][0]);
+    assert_true(k >= 0);
+    assert_string_equal(ddh_output_unit(m, k), want[i][1]);
+  }
+  ddh_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_conversions),
@@ -142,6 +158,7 @@ int main(void) {
       cmocka_unit_test(test_public_helpers),
       cmocka_unit_test(test_locale_independent),
       cmocka_unit_test(test_database_once),
+      cmocka_unit_test(test_channel_units),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -591,6 +591,15 @@ static ddh_status eval_order(ddh_model *m, ddh_error *err) {
   return st;
 }
 
+/* A channel's SI unit (UDUNITS syntax) from its column suffix: '_' stands for '/', and Nm
+ * is N.m: m3_s -> m3/s, Nm -> N.m, 1 -> 1. The one conversion; vars.c uses it too. */
+void ddh_chan_unit(const char *suffix, char *out, size_t n) {
+  snprintf(out, n, "%s", strcmp(suffix, "Nm") == 0 ? "N.m" : suffix);
+  for (char *q = out; *q; q++) {
+    *q = *q == '_' ? '/' : *q;
+  }
+}
+
 static ddh_status layout(ddh_model *m, ddh_error *err) {
   ddh_status st = eval_order(m, err);
   if (st) {
@@ -654,13 +663,7 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     for (int j = 0; j < c->type->ny; j++) {
       snprintf(m->yname[c->y + j], sizeof m->yname[0], "%s.%s_%s", c->name, c->type->y[j].name,
                c->type->y[j].unit);
-      /* the column suffix with '_' for '/' is the unit: m3_s -> m3/s, Nm -> N.m */
-      char *u = m->yunit[c->y + j];
-      snprintf(u, sizeof m->yunit[0], "%s",
-               strcmp(c->type->y[j].unit, "Nm") == 0 ? "N.m" : c->type->y[j].unit);
-      for (char *q = u; *q; q++) {
-        *q = *q == '_' ? '/' : *q;
-      }
+      ddh_chan_unit(c->type->y[j].unit, m->yunit[c->y + j], sizeof m->yunit[0]);
     }
     for (int j = 0; j < c->type->nq; j++) {
       snprintf(m->qname[c->q + j], sizeof m->qname[0], "%s.%s", c->name, c->type->q[j].name);

@@ -52,13 +52,6 @@ static ddh_var *add(builder *b) {
 }
 
 /* a channel unit column suffix ("m3_s", "Nm") as a unit ("m3/s", "N.m") */
-static void chan_unit(const char *suffix, char *out, size_t n) {
-  snprintf(out, n, "%s", strcmp(suffix, "Nm") == 0 ? "N.m" : suffix);
-  for (char *q = out; *q; q++) {
-    *q = *q == '_' ? '/' : *q;
-  }
-}
-
 static int params_of(builder *b, const ddh_model *m, const char *owner, const ddh_param *tab,
                      int n, const void *base) {
   for (int i = 0; i < n; i++) {
@@ -189,7 +182,7 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
       }
       v->kind = DDH_VAR_OUTPUT;
       snprintf(v->name, sizeof v->name, "%s.%s", c->name, c->type->y[j].name);
-      chan_unit(c->type->y[j].unit, v->unit, sizeof v->unit);
+      ddh_chan_unit(c->type->y[j].unit, v->unit, sizeof v->unit);
       v->doc = c->type->y[j].doc;
       v->index = c->y + j;
     }
