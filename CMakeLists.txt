@@ -140,7 +140,8 @@ if(DDH_FUZZ)
   # one target per input format: the YAML model, the flat (FMU) model, a measured CSV, the
   # pump catalog
   add_executable(fuzz_model tests/fuzz/fuzz_model.c)
-  add_executable(fuzz_flat tests/fuzz/fuzz_flat.c)
+  add_executable(fuzz_flat tests/fuzz/fuzz_model.c)
+  target_compile_definitions(fuzz_flat PRIVATE FUZZ_FLAT=1)
   add_executable(fuzz_csv tests/fuzz/fuzz_file.c)
   target_compile_definitions(fuzz_csv PRIVATE FUZZ_CSV=1)
   add_executable(fuzz_catalog tests/fuzz/fuzz_file.c)

@@ -11,9 +11,16 @@
 #include <sys/resource.h>
 #include <time.h>
 
-/* the median wall time of `runs` runs of a model [s]; its stats in s */
-static int median_run(const char *path, int runs, double rtol, double *med, double *t_load,
-                      ddh_solver_stats *s, ddh_structure *js) {
+/* The wall times of `runs` runs of a model (after `warm` runs that warm the caches) as
+ * quartiles q[4] (q1, median, q3, min) [s]; its load+compile time, solver statistics,
+ * structure and scenario duration. */
+typedef struct bench_result {
+  double q[4], t_load, duration;
+  ddh_solver_stats s;
+  ddh_structure js;
+} bench_result;
+
+static int median_run(const char *path, int runs, int warm, double rtol, bench_result *r) {
   ddh_error err = {0};
   double t0 = bench_now_s();
   ddh_model *m = NULL;
@@ -21,8 +28,9 @@ static int median_run(const char *path, int runs, double rtol, double *med, doub
     fprintf(stderr, "bench: %s\n", err.msg);
     return 1;
   }
-  *t_load = bench_now_s() - t0;
-  *js = ddh_model_structure(m);
+  r->t_load = bench_now_s() - t0;
+  r->js = ddh_model_structure(m);
+  r->duration = ddh_model_duration(m);
   ddh_data *d = NULL;
   if (ddh_data_create(m, &d, &err)) {
     fprintf(stderr, "bench: %s\n", err.msg);
@@ -30,20 +38,18 @@ static int median_run(const char *path, int runs, double rtol, double *med, doub
   }
   ddh_run_opts o = {.rtol = rtol};
   double *t = malloc((size_t)runs * sizeof *t);
-  for (int i = 0; i < runs + 2; i++) {
+  for (int i = 0; i < runs + warm; i++) {
     double a = bench_now_s();
     if (ddh_simulate(m, d, &o, NULL, NULL, &err)) {
       fprintf(stderr, "bench: %s\n", err.msg);
       return 1;
     }
-    if (i >= 2) {
-      t[i - 2] = bench_now_s() - a;
+    if (i >= warm) {
+      t[i - warm] = bench_now_s() - a;
     }
   }
-  ddh_solver_stats_get(d, s);
-  double q[4];
-  bench_quartiles(t, runs, q);
-  *med = q[1];
+  ddh_solver_stats_get(d, &r->s);
+  bench_quartiles(t, runs, r->q);
   free(t);
   ddh_data_free(d);
   ddh_model_free(m);
@@ -61,14 +67,15 @@ static int zones(const char *pattern, double rtol, int runs_max) {
   for (size_t k = 0; k < sizeof ns / sizeof ns[0]; k++) {
     char path[512];
     snprintf(path, sizeof path, pattern, ns[k]);
-    double med, tl;
-    ddh_solver_stats s;
-    ddh_structure js;
     int runs = ns[k] <= 4 ? 60 : 20;
     runs = runs > runs_max ? runs_max : runs;
-    if (median_run(path, runs, rtol, &med, &tl, &s, &js)) {
+    bench_result r;
+    if (median_run(path, runs, 2, rtol, &r)) {
       return 1;
     }
+    double med = r.q[1];
+    const ddh_solver_stats s = r.s;
+    const ddh_structure js = r.js;
     if (k == 0) {
       t1 = med;
     }
@@ -89,16 +96,13 @@ int main(int argc, char **argv) {
   if (runs < 5) {
     runs = 5;
   }
-  ddh_error err = {0};
-  double t0 = bench_now_s();
-  ddh_model *m = NULL;
-  if (ddh_model_load(path, NULL, 0, &m, &err)) {
-    fprintf(stderr, "bench: %s\n", err.msg);
+  bench_result r;
+  if (median_run(path, runs, 3, rtol, &r)) {
     return 1;
   }
-  double t_load = bench_now_s() - t0;
   /* load+compile again: the unit database is read once per process, so these are what a
    * fuzzer, a sweep or an optimizer pays for each model */
+  ddh_error err = {0};
   double tl[21];
   for (int i = 0; i < 21; i++) {
     double a = bench_now_s();
@@ -112,39 +116,17 @@ int main(int argc, char **argv) {
   }
   double ql[4];
   bench_quartiles(tl, 21, ql);
-  ddh_data *d = NULL;
-  if (ddh_data_create(m, &d, &err)) {
-    fprintf(stderr, "bench: %s\n", err.msg);
-    return 1;
-  }
-  ddh_run_opts o = {.rtol = rtol};
-  double *t = malloc((size_t)runs * sizeof *t);
-  ddh_solver_stats s = {0};
-  for (int i = 0; i < runs + 3; i++) {
-    double a = bench_now_s();
-    if (ddh_simulate(m, d, &o, NULL, NULL, &err)) {
-      fprintf(stderr, "bench: %s\n", err.msg);
-      return 1;
-    }
-    double b = bench_now_s() - a;
-    if (i >= 3) { /* the first runs warm the caches */
-      t[i - 3] = b;
-    }
-  }
-  ddh_solver_stats_get(d, &s);
-  double q[4];
-  bench_quartiles(t, runs, q);
-  double med = q[1], q1 = q[0], q3 = q[2];
-  double dur = ddh_model_duration(m);
+  const double med = r.q[1], dur = r.duration;
+  const ddh_solver_stats s = r.s;
+  const ddh_structure js = r.js;
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   printf("ddh bench: %s, %.4g s scenario, rtol %.0e, %d runs\n", path, dur, rtol, runs);
   printf("  model load+compile  %.3f ms median (the first, reading the unit database: %.2f ms)\n",
-         1e3 * ql[1], 1e3 * t_load);
+         1e3 * ql[1], 1e3 * r.t_load);
   printf("  wall per run        median %.3f ms  (q1 %.3f, q3 %.3f, min %.3f)\n", 1e3 * med,
-         1e3 * q1, 1e3 * q3, 1e3 * q[3]);
+         1e3 * r.q[0], 1e3 * r.q[2], 1e3 * r.q[3]);
   printf("  real-time factor    %.0fx (median)\n", dur / med);
-  ddh_structure js = ddh_model_structure(m);
   printf("  structure           %d states, %d Jacobian entries, %d column groups, %d blocks "
          "(largest %d)\n",
          js.states, js.entries, js.groups, js.blocks, js.largest_block);
@@ -153,8 +135,5 @@ int main(int argc, char **argv) {
          s.steps, s.rhs_evals, s.lin_rhs_evals, s.jac_evals);
   printf("  time per step       %.2f us\n", 1e6 * med / (double)s.steps);
   printf("  peak memory (RSS)   %.1f MB\n", (double)ru.ru_maxrss / 1024.0);
-  free(t);
-  ddh_data_free(d);
-  ddh_model_free(m);
   return 0;
 }

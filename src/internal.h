@@ -77,6 +77,8 @@ const spec_entry *ddh_spec_find(const spec_block *b, const char *key);
 extern const char *const ddh_spec_sec_names[SEC_COUNT];
 char *ddh_spec_dupn(const char *s, size_t n);
 spec_entry *ddh_spec_block_add(spec_block *b, const char *key, int line, const char *origin);
+/* a new empty block named name at the end of a list of nodes or components; NULL: no memory */
+spec_block *ddh_spec_list_append(spec_block **list, int *n, int *cap, const char *name);
 /* ddh_spec_set with the entry's origin (a file's path) and line; where NULL: "--set ..." */
 ddh_status ddh_spec_set_at(ddh_spec *s, const char *assign, const char *where, int line,
                            ddh_error *err);

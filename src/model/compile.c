@@ -529,59 +529,58 @@ static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
  * force, so it is evaluated before its cylinder or boom. (The kinematic pass, `pre`, runs
  * in the reverse order: a shaft's speed before what turns on it.) Ties go by position in
  * the file. A cycle of references is refused. */
+/* the ordering constraint reference k of component b makes: from before to; false if none */
+static bool order_edge(const ddh_model *m, int b, int k, int *from, int *to) {
+  const ddh_comp *c = &m->comp[b];
+  const ddh_param *p = &c->type->par[k];
+  if (p->kind != P_SHAFT && p->kind != P_LOAD) {
+    return false;
+  }
+  int idx = *(const int *)((const char *)&c->u + p->off);
+  if (idx < 0 || idx >= m->ncomps || idx == b) {
+    return false;
+  }
+  *from = p->kind == P_SHAFT ? b : idx;
+  *to = p->kind == P_SHAFT ? idx : b;
+  return true;
+}
+
 static ddh_status eval_order(ddh_model *m, ddh_error *err) {
   const int n = m->ncomps;
   m->order = malloc((size_t)(n + 1) * sizeof(int));
   int *indeg = calloc((size_t)n + 1, sizeof *indeg);
   bool *done = calloc((size_t)n + 1, sizeof *done);
-  ddh_status st = m->order && indeg && done ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-  /* edge a -> b: a before b; in-degrees first */
-  for (int pass = 0; !st && pass < 2; pass++) {
-    int placed = 0;
-    while (pass == 1 && placed < n) {
-      int next = -1;
-      for (int i = 0; i < n && next < 0; i++) {
-        next = !done[i] && indeg[i] == 0 ? i : -1;
-      }
-      if (next < 0) {
-        for (int i = 0; i < n; i++) {
-          if (!done[i]) {
-            st = ddh_fail(err, DDH_ERR_NETLIST,
-                          "%s:%d: %s: its shaft or load references go round in a circle",
-                          m->path, m->comp[i].line, m->comp[i].name);
-            break;
-          }
-        }
-        break;
-      }
-      done[next] = true;
-      m->order[placed++] = next;
-      /* release what waits for it */
-      for (int b = 0; b < n; b++) {
-        const ddh_comp *c = &m->comp[b];
-        for (int k = 0; k < c->type->npar; k++) {
-          const ddh_param *p = &c->type->par[k];
-          int idx = p->kind == P_SHAFT || p->kind == P_LOAD
-                        ? *(const int *)((const char *)&c->u + p->off)
-                        : -1;
-          if (idx < 0 || idx >= n || idx == b) {
-            continue;
-          }
-          if ((p->kind == P_SHAFT && b == next) || (p->kind == P_LOAD && idx == next)) {
-            indeg[p->kind == P_SHAFT ? idx : b]--;
-          }
-        }
+  ddh_status st =
+      m->order && indeg && done ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  for (int b = 0; !st && b < n; b++) {
+    for (int k = 0, from, to; k < m->comp[b].type->npar; k++) {
+      if (order_edge(m, b, k, &from, &to)) {
+        indeg[to]++;
       }
     }
-    for (int b = 0; pass == 0 && b < n; b++) {
-      const ddh_comp *c = &m->comp[b];
-      for (int k = 0; k < c->type->npar; k++) {
-        const ddh_param *p = &c->type->par[k];
-        int idx = p->kind == P_SHAFT || p->kind == P_LOAD
-                      ? *(const int *)((const char *)&c->u + p->off)
-                      : -1;
-        if (idx >= 0 && idx < n && idx != b) {
-          indeg[p->kind == P_SHAFT ? idx : b]++;
+  }
+  /* Kahn's algorithm, the lowest index first among the ready */
+  for (int placed = 0; !st && placed < n; placed++) {
+    int next = -1;
+    for (int i = 0; i < n && next < 0; i++) {
+      next = !done[i] && indeg[i] == 0 ? i : -1;
+    }
+    if (next < 0) {
+      for (int i = 0; i < n && !st; i++) {
+        if (!done[i]) {
+          st = ddh_fail(err, DDH_ERR_NETLIST,
+                        "%s:%d: %s: its shaft or load references go round in a circle",
+                        m->path, m->comp[i].line, m->comp[i].name);
+        }
+      }
+      break;
+    }
+    done[next] = true;
+    m->order[placed] = next;
+    for (int b = 0; b < n; b++) { /* release what waits for it */
+      for (int k = 0, from, to; k < m->comp[b].type->npar; k++) {
+        if (order_edge(m, b, k, &from, &to) && from == next) {
+          indeg[to]--;
         }
       }
     }

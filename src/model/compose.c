@@ -114,25 +114,13 @@ static ddh_status add_block(ddh_spec *s, spec_block **list, int *n, int *cap,
                     "%s: instances.%s: \"%s\" is already a node or component of the model",
                     s->path, inst, name);
   }
-  if (*n == *cap) {
-    int nc = *cap ? 2 * *cap : 8;
-    spec_block *nb = realloc(*list, (size_t)nc * sizeof *nb);
-    if (!nb) {
-      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-    }
-    *list = nb;
-    *cap = nc;
-  }
-  spec_block *b = &(*list)[*n];
-  memset(b, 0, sizeof *b);
-  b->name = ddh_spec_dupn(name, strlen(name));
-  b->origin = own_origin(s, src->origin ? src->origin : "");
-  if (!b->name || !b->origin) {
-    free(b->name);
+  const char *origin = own_origin(s, src->origin ? src->origin : "");
+  spec_block *b = origin ? ddh_spec_list_append(list, n, cap, name) : NULL;
+  if (!b) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
+  b->origin = origin;
   b->line = src->line;
-  (*n)++;
   *out = b;
   return DDH_OK;
 }

@@ -274,6 +274,26 @@ ddh_status ddh_spec_set_at(ddh_spec *s, const char *assign, const char *where, i
   return read_table(value, e, origin, err);
 }
 
+spec_block *ddh_spec_list_append(spec_block **list, int *n, int *cap, const char *name) {
+  if (*n == *cap) {
+    int nc = *cap ? 2 * *cap : 8;
+    spec_block *nb = realloc(*list, (size_t)nc * sizeof *nb);
+    if (!nb) {
+      return NULL;
+    }
+    *list = nb;
+    *cap = nc;
+  }
+  spec_block *b = &(*list)[*n];
+  memset(b, 0, sizeof *b);
+  b->name = ddh_spec_dupn(name, strlen(name));
+  if (!b->name) {
+    return NULL;
+  }
+  (*n)++;
+  return b;
+}
+
 /* a node or component block named name, appended to the list */
 static ddh_status add_named(spec_block **list, int *n, int *cap, const char *name,
                             const char *origin, int line, ddh_error *err) {
@@ -285,24 +305,12 @@ static ddh_status add_named(spec_block **list, int *n, int *cap, const char *nam
   if (!name[0] || strlen(name) >= DDH_NAME_MAX) {
     return ddh_fail(err, DDH_ERR_KEY, "%s:%d: \"%s\" is not a name", origin, line, name);
   }
-  if (*n == *cap) {
-    int nc = *cap ? 2 * *cap : 8;
-    spec_block *nb = realloc(*list, (size_t)nc * sizeof *nb);
-    if (!nb) {
-      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-    }
-    *list = nb;
-    *cap = nc;
-  }
-  spec_block *b = &(*list)[*n];
-  memset(b, 0, sizeof *b);
-  b->name = ddh_spec_dupn(name, strlen(name));
-  if (!b->name) {
+  spec_block *b = ddh_spec_list_append(list, n, cap, name);
+  if (!b) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   b->line = line;
   b->origin = origin;
-  (*n)++;
   return DDH_OK;
 }
 

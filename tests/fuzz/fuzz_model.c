@@ -1,6 +1,8 @@
-/* fuzz_model.c - libFuzzer target: any bytes as a model file, parsed, overridden and
- * compiled. Nothing may crash, leak or read out of bounds; errors are statuses.
- *   make fuzz            (clang -fsanitize=fuzzer,address,undefined; seeds: models/) */
+/* fuzz_model.c - libFuzzer targets: any bytes as a model file (YAML; with FUZZ_FLAT, the
+ * flat SI form an FMU carries), parsed, overridden, compiled and reset. Nothing may crash,
+ * hang, leak or read out of bounds; errors are statuses.
+ *   make fuzz            (clang -fsanitize=fuzzer,address,undefined; seeds: models/ and
+ *                         tests/fuzz/seeds/flat/) */
 #include "ddh/ddh.h"
 
 #include <stdint.h>
@@ -18,7 +20,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   text[size] = 0;
   ddh_spec *spec = NULL;
   ddh_error err;
-  if (ddh_spec_load_string(text, "fuzz", &spec, &err) == DDH_OK) {
+#ifdef FUZZ_FLAT
+  ddh_status loaded = ddh_spec_load_flat(text, "fuzz", &spec, &err);
+#else
+  ddh_status loaded = ddh_spec_load_string(text, "fuzz", &spec, &err);
+#endif
+  if (loaded == DDH_OK) {
     ddh_model *m = NULL;
     /* an override too, so that the --set path is fuzzed with the file */
     ddh_spec_set(spec, "scenario.duration=0.01s", &err);
