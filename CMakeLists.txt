@@ -75,11 +75,14 @@ set(DDH_SOURCES ${DDH_CORE_SOURCES}
 set(DDHC_SOURCES ctrl/src/pi.c ctrl/src/profile.c ctrl/src/encoder.c ctrl/src/estimator.c
   ctrl/src/fault.c ctrl/src/drive.c)
 add_library(ddhc OBJECT ${DDHC_SOURCES})
-set_target_properties(ddhc PROPERTIES C_STANDARD 99)
+set_target_properties(ddhc PROPERTIES C_STANDARD 99 C_VISIBILITY_PRESET hidden)
 target_compile_options(ddhc PRIVATE -ffreestanding -Wdouble-promotion)
 target_include_directories(ddhc PUBLIC ctrl/include)
 
 add_library(ddh_obj OBJECT ${DDH_SOURCES})
+# libddh exports what include/ddh/ declares and nothing else (the headers mark it default;
+# tests/check-exports checks the shared library)
+set_target_properties(ddh_obj PROPERTIES C_VISIBILITY_PRESET hidden)
 target_include_directories(ddh_obj PUBLIC include ctrl/include PRIVATE src ${UDUNITS_INCLUDE} ${SUNDIALS_INCLUDE} ${KLU_INCLUDE})
 target_link_libraries(ddh_obj PUBLIC PkgConfig::FYAML PkgConfig::GSL PkgConfig::CAIRO PkgConfig::ZIP)
 # ddh fmu packages the FMU binary built here

@@ -42,6 +42,9 @@ if(CLANG_FORMAT)
     ${PROJECT_SOURCE_DIR}/src/sim/rhs.c WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(clang_format_config PROPERTIES FAIL_REGULAR_EXPRESSION "error:")
 endif()
+# the shared library exports only what include/ddh/ declares
+add_test(NAME exported_symbols COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-exports
+  $<TARGET_FILE:ddh_shared> ${PROJECT_SOURCE_DIR})
 # golden runs: every shipped model against tests/golden/ (test_golden --update rewrites them)
 ddh_test(test_golden)
 target_compile_definitions(test_golden PRIVATE DDH_GOLDEN="${PROJECT_SOURCE_DIR}/tests/golden")

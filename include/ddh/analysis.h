@@ -8,6 +8,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* what a public header declares is libddh's interface: the only symbols it exports */
+#pragma GCC visibility push(default)
 
 /* The DDH as the paper's analysis sees it, found in a compiled model: one cylinder; pump
  * P1 between line A and the cap side C; pump P2 between the rod side B and line A. */
@@ -215,6 +217,7 @@ ddh_status ddh_csv_read(const char *path, int ncols, const char *const *names,
                         const char *const *units, const char *const *si_units, double **cols,
                         int *nrows, ddh_error *err);
 
+#pragma GCC visibility pop
 #ifdef __cplusplus
 }
 #endif

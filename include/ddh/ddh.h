@@ -10,6 +10,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* what a public header declares is libddh's interface: the only symbols it exports */
+#pragma GCC visibility push(default)
 
 #define DDH_VERSION_MAJOR 0
 #define DDH_VERSION_MINOR 1
@@ -49,6 +51,7 @@ typedef struct ddh_error {
 /* Library version string, e.g. "0.1.0". */
 const char *ddh_version(void);
 
+#pragma GCC visibility pop
 #ifdef __cplusplus
 }
 #endif

@@ -12,6 +12,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* what a public header declares is libddh's interface: the only symbols it exports */
+#pragma GCC visibility push(default)
 
 typedef struct ddh_fmu_opts {
   int fmi;              /* 3 (default) or 2 */
@@ -31,6 +33,7 @@ ddh_status ddh_fmu_model_description(const ddh_model *m, const char *identifier,
                                      const char *token, const ddh_fmu_opts *opts, FILE *f,
                                      ddh_error *err);
 
+#pragma GCC visibility pop
 #ifdef __cplusplus
 }
 #endif

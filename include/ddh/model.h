@@ -11,6 +11,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* what a public header declares is libddh's interface: the only symbols it exports */
+#pragma GCC visibility push(default)
 
 typedef struct ddh_spec ddh_spec;
 typedef struct ddh_model ddh_model;
@@ -100,6 +102,7 @@ ddh_status ddh_parse_quantity(const char *text, const char *si_unit, double *out
 /* Convert v from one unit to another ("Pa" -> "MPa"). */
 ddh_status ddh_convert(double v, const char *from, const char *to, double *out);
 
+#pragma GCC visibility pop
 #ifdef __cplusplus
 }
 #endif

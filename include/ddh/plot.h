@@ -7,6 +7,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* what a public header declares is libddh's interface: the only symbols it exports */
+#pragma GCC visibility push(default)
 
 /* "Nice" axis ticks (1, 2 or 5 times a power of ten) covering [lo, hi] with at most
  * max_ticks ticks; writes them to ticks[cap] and returns how many (0 on bad input). */
@@ -42,6 +44,7 @@ ddh_status ddh_plot_sankey(const char *path, const char *title, const char *inpu
                            const char *output_label, double output, int width, int height,
                            ddh_error *err);
 
+#pragma GCC visibility pop
 #ifdef __cplusplus
 }
 #endif

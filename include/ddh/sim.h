@@ -10,6 +10,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* what a public header declares is libddh's interface: the only symbols it exports */
+#pragma GCC visibility push(default)
 
 typedef struct ddh_data ddh_data;
 
@@ -128,6 +130,7 @@ void ddh_csv_abort(ddh_csv *w);                        /* remove temporary and f
 /* JSON summary of the run (final state, node pressures, energy, solver). */
 ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f);
 
+#pragma GCC visibility pop
 #ifdef __cplusplus
 }
 #endif
