@@ -210,12 +210,31 @@ static void test_dc_bus_two_motors(void **state) {
   tu_free(&r);
 }
 
+/* The last output sample is the end of the run, also when the interval does not divide it
+ * (0.3 s into 14 s: 0, 0.3, ..., 13.8, 14; a 15-s interval: 0 and 14). */
+static void test_last_sample(void **state) {
+  (void)state;
+  const double every[] = {0.3, 15.0};
+  const int rows[] = {48, 2};
+  for (int k = 0; k < 2; k++) {
+    tu_run r;
+    ddh_run_opts o = {.every = every[k]};
+    const char *cols[] = {"cylinder.position_m", NULL};
+    tu_simulate(&r, "prototype2", NULL, &o, cols);
+    print_message("every %g s: %d rows, the last at %g s\n", every[k], r.n, r.t[r.n - 1]);
+    assert_int_equal(r.n, rows[k]);
+    assert_near(r.t[r.n - 1], 14.0, 1e-12);
+    assert_near(r.t[r.n - 2], k == 0 ? 13.8 : 0.0, 1e-9);
+    tu_free(&r);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_energy_balance), cmocka_unit_test(test_oil_mass),
       cmocka_unit_test(test_statics_ideal),  cmocka_unit_test(test_convergence),
       cmocka_unit_test(test_regeneration),   cmocka_unit_test(test_model_shared),
-      cmocka_unit_test(test_dc_bus_two_motors),
+      cmocka_unit_test(test_dc_bus_two_motors), cmocka_unit_test(test_last_sample),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -36,7 +36,8 @@ double ddh_time(const ddh_data *d);
 /* Called at every output time with the output vector (ddh_output_count values).
  * Return non-zero to stop the run (DDH_ERR_ABORTED). */
 typedef int (*ddh_sample_fn)(void *user, double t, const double *y, int ny);
-/* reset + advance to the end, sampling every opts->every. */
+/* reset + advance to the end, sampling every opts->every and at the end (when the interval
+ * does not divide the run, its last sample is the end time). */
 ddh_status ddh_simulate(const ddh_model *m, ddh_data *d, const ddh_run_opts *opts,
                         ddh_sample_fn fn, void *user, ddh_error *err);
 

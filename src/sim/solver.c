@@ -622,6 +622,15 @@ ddh_status ddh_simulate(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, 
   d->fn = fn;
   d->user = user;
   st = ddh_advance(m, d, d->t_end, err);
+  /* the run's end is a sample too when the interval does not divide it */
+  double last = (double)(d->next_k - 1) * d->every;
+  if (!st && fn && d->next_k > 0 && last < d->t_end * (1 - 1e-12) - 1e-12) {
+    if (outputs_at(d, d->t, d->x, d->yout)) {
+      st = ddh_fail(err, DDH_ERR_SOLVER, "output evaluation failed at t = %g s", d->t);
+    } else if (fn(user, d->t, d->yout, m->nyall)) {
+      st = ddh_fail(err, DDH_ERR_ABORTED, "stopped by the caller at t = %g s", d->t);
+    }
+  }
   d->fn = NULL;
   d->user = NULL;
   d->acc.wall_s = now_s() - t0;
