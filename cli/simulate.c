@@ -17,7 +17,7 @@ static const char help[] =
     "  --out FILE            write the time series as CSV (time_s + one column per output)\n"
     "  --every DT            output interval, e.g. 1ms (default: scenario.output_interval)\n"
     "  --rtol R              relative tolerance (default: solver.rtol, 1e-6)\n"
-    "  --t-end T             stop earlier than scenario.duration\n"
+    "  --t-end T             stop earlier than scenario.duration (not later)\n"
     "  --json                print the summary as JSON instead of text\n"
     "  --quiet               print nothing but errors\n"
     "  --help                this text\n\n"
@@ -180,6 +180,14 @@ int cmd_simulate(int argc, char **argv) {
   ddh_model *m = cli_load(&mo);
   if (!m) {
     return 1;
+  }
+  if (tend && ro.t_end > ddh_model_duration(m) * (1 + 1e-12)) {
+    double dur = ddh_model_duration(m);
+    ddh_model_free(m);
+    return cli_usage_error("simulate",
+                           "--t-end %s is after the scenario's end (%g s): it stops a run "
+                           "earlier; for a longer run --set scenario.duration=%s",
+                           tend, dur, tend);
   }
   ddh_data *d = NULL;
   if (ddh_data_create(m, &d, &err)) {

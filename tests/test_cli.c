@@ -113,6 +113,20 @@ static void test_simulate_csv_json(void **state) {
   }
 }
 
+/* --t-end only stops a run earlier: beyond the scenario's end it is a usage error that
+ * says how to lengthen the run (it ran to the scenario's end silently) */
+static void test_t_end_beyond(void **state) {
+  (void)state;
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --t-end 20s 2>&1", DDH_EXE,
+                         tu_model("prototype2")),
+                   2);
+  assert_non_null(strstr(out, "after the scenario's end (14 s)"));
+  assert_non_null(strstr(out, "--set scenario.duration=20s"));
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --t-end 1e300s 2>&1", DDH_EXE,
+                         tu_model("prototype2")),
+                   2);
+}
+
 /* the docs' parameter tables are the code's */
 static void test_docs_in_sync(void **state) {
   (void)state;
@@ -129,6 +143,7 @@ int main(void) {
       cmocka_unit_test(test_params),
       cmocka_unit_test(test_check),
       cmocka_unit_test(test_simulate_csv_json),
+      cmocka_unit_test(test_t_end_beyond),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -229,12 +229,51 @@ static void test_last_sample(void **state) {
   }
 }
 
+static int tu_count_sample(void *user, double t, const double *y, int ny) {
+  (void)t;
+  (void)y;
+  (void)ny;
+  (*(long *)user)++;
+  return 0;
+}
+
+/* Runs that would never end or fill the disk are refused before they start, with the
+ * figures (13.11): an output every 1e-300 s, 1e-9 s over 14 s, a fixed step of 1e-9 s over
+ * 1e7 s. */
+static void test_run_limits(void **state) {
+  (void)state;
+  ddh_model *m = tu_load("prototype2", NULL);
+  ddh_data *d = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  const double every[] = {1e-300, 1e-9};
+  for (int k = 0; k < 2; k++) {
+    ddh_run_opts o = {.every = every[k]};
+    assert_int_equal(ddh_simulate(m, d, &o, tu_count_sample, &(long){0}, &err), DDH_ERR_RANGE);
+    print_message("%s\n", err.msg);
+    assert_non_null(strstr(err.msg, "raise the output interval"));
+  }
+  ddh_data_free(d);
+  ddh_model_free(m);
+  const char *sets[] = {"solver.method=sdirk", "solver.fixed_step=1e-9", "scenario.duration=1e7",
+                        NULL};
+  m = tu_load("prototype2", sets);
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  ddh_run_opts o = {.every = 1e3};
+  assert_int_equal(ddh_simulate(m, d, &o, NULL, NULL, &err), DDH_ERR_RANGE);
+  print_message("%s\n", err.msg);
+  assert_non_null(strstr(err.msg, "fixed steps"));
+  ddh_data_free(d);
+  ddh_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_energy_balance), cmocka_unit_test(test_oil_mass),
       cmocka_unit_test(test_statics_ideal),  cmocka_unit_test(test_convergence),
       cmocka_unit_test(test_regeneration),   cmocka_unit_test(test_model_shared),
       cmocka_unit_test(test_dc_bus_two_motors), cmocka_unit_test(test_last_sample),
+      cmocka_unit_test(test_run_limits),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

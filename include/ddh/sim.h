@@ -37,7 +37,11 @@ double ddh_time(const ddh_data *d);
  * Return non-zero to stop the run (DDH_ERR_ABORTED). */
 typedef int (*ddh_sample_fn)(void *user, double t, const double *y, int ny);
 /* reset + advance to the end, sampling every opts->every and at the end (when the interval
- * does not divide the run, its last sample is the end time). */
+ * does not divide the run, its last sample is the end time). A run of more than
+ * DDH_MAX_ROWS samples, or of more than DDH_MAX_FIXED_STEPS fixed steps, is refused before
+ * it starts (DDH_ERR_RANGE). */
+#define DDH_MAX_ROWS 1e8
+#define DDH_MAX_FIXED_STEPS 1e10
 ddh_status ddh_simulate(const ddh_model *m, ddh_data *d, const ddh_run_opts *opts,
                         ddh_sample_fn fn, void *user, ddh_error *err);
 

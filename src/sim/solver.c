@@ -619,6 +619,20 @@ ddh_status ddh_simulate(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, 
   if (st) {
     return st;
   }
+  /* what a run may cost, refused before it starts (DDH_MAX_ROWS, DDH_MAX_FIXED_STEPS) */
+  double rows = fn ? floor(d->t_end / d->every) + 2.0 : 0.0;
+  if (rows > DDH_MAX_ROWS) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s: an output every %g s over %g s is %.3g samples, more than %.0e; "
+                    "raise the output interval",
+                    m->path, d->every, d->t_end, rows, DDH_MAX_ROWS);
+  }
+  if (d->sdirk && d->t_end / d->h_fixed > DDH_MAX_FIXED_STEPS) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s: %g s in fixed steps of %g s is %.3g steps, more than %.0e; shorten "
+                    "the scenario or raise solver.fixed_step",
+                    m->path, d->t_end, d->h_fixed, d->t_end / d->h_fixed, DDH_MAX_FIXED_STEPS);
+  }
   d->fn = fn;
   d->user = user;
   st = ddh_advance(m, d, d->t_end, err);
