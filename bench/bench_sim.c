@@ -62,8 +62,8 @@ static int zones(const char *pattern, double rtol, int runs_max) {
   static const int ns[] = {1, 2, 4, 8, 16};
   double t1 = 0;
   printf("ddh bench: cost against the number of zones (%s), rtol %.0e\n", pattern, rtol);
-  printf("  %5s %6s %6s %6s %7s %9s %10s %10s\n", "zones", "states", "groups", "blocks",
-         "steps", "RHS evals", "median ms", "/ (N t1)");
+  printf("  %5s %6s %6s %6s %7s %9s %10s %10s\n", "zones", "states", "groups", "blocks", "steps",
+         "RHS evals", "median ms", "/ (N t1)");
   for (size_t k = 0; k < sizeof ns / sizeof ns[0]; k++) {
     char path[512];
     snprintf(path, sizeof path, pattern, ns[k]);
@@ -79,9 +79,8 @@ static int zones(const char *pattern, double rtol, int runs_max) {
     if (k == 0) {
       t1 = med;
     }
-    printf("  %5d %6d %6d %6d %7ld %9ld %10.3f %10.2f\n", ns[k], js.states, js.groups,
-           js.blocks, s.steps, s.rhs_evals + s.lin_rhs_evals, 1e3 * med,
-           med / (ns[k] * t1));
+    printf("  %5d %6d %6d %6d %7ld %9ld %10.3f %10.2f\n", ns[k], js.states, js.groups, js.blocks,
+           s.steps, s.rhs_evals + s.lin_rhs_evals, 1e3 * med, med / (ns[k] * t1));
   }
   return 0;
 }

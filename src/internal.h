@@ -102,7 +102,7 @@ enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE, P_CHOICE, P_COMP };
 #define PF_HIX 8u    /* upper bound excluded */
 #define PF_ANGLE 16u /* value involves an angle: the unit must name one (rev, rad, rpm) */
 #define PF_PORTOPT 32u
-#define PF_DC 64u    /* a port on an electrical DC node (ports without it are hydraulic) */
+#define PF_DC 64u /* a port on an electrical DC node (ports without it are hydraulic) */
 
 typedef struct ddh_param {
   const char *name;
@@ -217,12 +217,12 @@ extern const int ddh_controller_nparams, ddh_faults_nparams;
  * settings above, what compile derives from them, and its scenario commands. The
  * controller: and faults: sections of a model are one drive named "controller". */
 typedef struct ddh_drive {
-  ddh_ctrl_par ctrl;        /* first: the controller table's offsets are the record's */
+  ddh_ctrl_par ctrl; /* first: the controller table's offsets are the record's */
   ddh_faults_par faults;
   int table_pos, table_vel, table_home; /* scenario tables, -1: none */
-  int slot;                 /* its index among the model's drives (its discrete state) */
-  double ts;                /* speed-loop sample time [s] */
-  ddhc_drive_cfg cfg;       /* the drive program's configuration */
+  int slot;           /* its index among the model's drives (its discrete state) */
+  double ts;          /* speed-loop sample time [s] */
+  ddhc_drive_cfg cfg; /* the drive program's configuration */
 } ddh_drive;
 
 /* The discrete state of one drive in the loop: the program's own state, its outputs held
@@ -230,13 +230,13 @@ typedef struct ddh_drive {
 typedef struct ddh_drive_state {
   ddhc_drive drive;
   ddhc_drive_out out;
-  long k;               /* next sample is k * ts */
-  uint64_t rng;         /* sensor noise */
-  uint32_t enc_frozen;  /* last encoder count before a dropout */
-  double stuck[4];      /* last transducer readings (cap, rod, low, drain) [Pa] */
+  long k;                  /* next sample is k * ts */
+  uint64_t rng;            /* sensor noise */
+  uint32_t enc_frozen;     /* last encoder count before a dropout */
+  double stuck[4];         /* last transducer readings (cap, rod, low, drain) [Pa] */
   double cmd_pos, cmd_vel; /* commands set as inputs (NaN: the scenario's) */
-  double t_detect;      /* time the first fault latched [s], NaN: none */
-  double x_detect;      /* true position then [m] */
+  double t_detect;         /* time the first fault latched [s], NaN: none */
+  double x_detect;         /* true position then [m] */
 } ddh_drive_state;
 
 /* ---------- nodes ---------- */
@@ -325,9 +325,9 @@ typedef struct ddh_ctype {
 } ddh_ctype;
 
 extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
-    ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve,
-    ddh_type_relief_valve, ddh_type_orifice, ddh_type_hose, ddh_type_tank,
-    ddh_type_holding_valve, ddh_type_dc_source, ddh_type_drive;
+    ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve, ddh_type_relief_valve,
+    ddh_type_orifice, ddh_type_hose, ddh_type_tank, ddh_type_holding_valve, ddh_type_dc_source,
+    ddh_type_drive;
 extern const ddh_ctype *const ddh_ctypes[];
 extern const int ddh_nctypes;
 const ddh_ctype *ddh_ctype_find(const char *name);
@@ -364,8 +364,8 @@ typedef struct ddh_energy ddh_energy;
 double ddh_var_energy(const ddh_energy *e, int k);
 
 /* what a drive reads off a pmsm's converter: current [A], voltage [V], DC voltage [V] */
-void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, const double *x,
-                       const ddh_work *w, double *current, double *voltage, double *v_dc);
+void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+                       double *current, double *voltage, double *v_dc);
 
 /* force a load (mass or boom) puts on its cylinder's rod at extension x [N] (compile.c) */
 double ddh_load_force(const ddh_model *m, int load, double x);
@@ -403,10 +403,10 @@ struct ddh_comp {
  * parts of the circuit), each factored on its own. */
 typedef struct ddh_jstruct {
   int nnz;
-  int *colptr;   /* column j's rows are rowidx[colptr[j] .. colptr[j+1]) [nx + 1] */
-  int *rowidx;   /* [nnz] */
-  int ngroups;   /* column groups: columns of one group share no row */
-  int *group;    /* group of each column [nx] */
+  int *colptr; /* column j's rows are rowidx[colptr[j] .. colptr[j+1]) [nx + 1] */
+  int *rowidx; /* [nnz] */
+  int ngroups; /* column groups: columns of one group share no row */
+  int *group;  /* group of each column [nx] */
   int nblocks, maxblock;
   int *block_of; /* block of each state [nx] */
   int *pos;      /* its place within the block [nx] */
@@ -429,7 +429,7 @@ struct ddh_model {
   ddh_node *node;
   int ncomps;
   ddh_comp *comp;
-  int *order; /* component indices in evaluation order (from the netlist: compile.c) */
+  int *order;             /* component indices in evaluation order (from the netlist: compile.c) */
   int nx, nq, ny, ns, nr; /* states, quadratures, component outputs, scratch, roots */
   int nyall;              /* outputs incl. node channels */
   double *x0;             /* initial state */
@@ -453,7 +453,7 @@ struct ddh_model {
 struct ddh_work {
   double t;
   double *p, *rho, *drho; /* per node: pressure [Pa] (DC node: voltage [V]), density, drho/dp */
-  double *idc;   /* per node: net current into a DC node [A] */
+  double *idc;            /* per node: net current into a DC node [A] */
   double *mdot;  /* per node: net mass inflow [kg/s] */
   double *qvol;  /* per node: net volumetric inflow as the components see it [m^3/s] */
   double *dvdt;  /* per node: rate of growth of chamber volumes [m^3/s] */

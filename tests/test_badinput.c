@@ -23,8 +23,8 @@ static const bad cases[] = {
      "unknown key \"displacment\"", 39},
     {"missing port", "    b: line_c\n    drain: line_a\n", "    b: line_c\n", NULL,
      "missing port \"drain\"", 0},
-    {"dangling node", "  line_c: {volume: 0.1 L}", "  line_c: {volume: 0.1 L}\n  line_x: {volume: 1 L}",
-     NULL, "line_x is dangling", 0},
+    {"dangling node", "  line_c: {volume: 0.1 L}",
+     "  line_c: {volume: 0.1 L}\n  line_x: {volume: 1 L}", NULL, "line_x is dangling", 0},
     {"unit mismatch", "    displacement: 11 cm3/rev", "    displacement: 11 MPa", NULL,
      "cannot be converted", 39},
     {"angle missing", "    displacement: 11 cm3/rev", "    displacement: 11 cm3", NULL,
@@ -38,32 +38,36 @@ static const bad cases[] = {
      "out of range (0 L", 20},
     {"precharge <= 0", "    precharge: 0.15 MPa", "    precharge: 0 MPa", NULL,
      "out of range (0 MPa", 0},
-    {"efficiency > 1", "    volumetric_efficiency: 0.95       #", "    volumetric_efficiency: 1.2 #",
-     NULL, "out of range (0, 1]", 0},
-    {"unknown type", "    type: accumulator\n    port: line_b", "    type: acumulator\n    port: line_b",
-     NULL, "unknown component type \"acumulator\"", 0},
-    {"port names no node", "    a: line_b\n", "    a: line_x\n", NULL, "\"line_x\" is not a node", 0},
-    {"shaft is a pump", "    shaft: motor\n    displacement: 8", "    shaft: p1\n    displacement: 8",
-     NULL, "a shaft is a pmsm or a gearbox", 0},
+    {"efficiency > 1", "    volumetric_efficiency: 0.95       #",
+     "    volumetric_efficiency: 1.2 #", NULL, "out of range (0, 1]", 0},
+    {"unknown type", "    type: accumulator\n    port: line_b",
+     "    type: acumulator\n    port: line_b", NULL, "unknown component type \"acumulator\"", 0},
+    {"port names no node", "    a: line_b\n", "    a: line_x\n", NULL, "\"line_x\" is not a node",
+     0},
+    {"shaft is a pump", "    shaft: motor\n    displacement: 8",
+     "    shaft: p1\n    displacement: 8", NULL, "a shaft is a pmsm or a gearbox", 0},
     {"load is a pump", "    load: payload", "    load: p2", NULL, "a load is a mass or a boom", 0},
-    {"YAML syntax", "  payload:\n    type: mass", "  payload:\n    type: [mass", NULL, "YAML syntax", 0},
+    {"YAML syntax", "  payload:\n    type: mass", "  payload:\n    type: [mass", NULL,
+     "YAML syntax", 0},
     {"no scenario", "scenario:\n  duration: 14 s", "ending:\n  duration: 14 s", NULL,
      "unknown top-level key \"ending\"", 0},
-    {"times not increasing", "[5.5 s, 1000 rpm], [5.7 s, 0 rpm]", "[5.5 s, 1000 rpm], [5.4 s, 0 rpm]",
-     NULL, "must be later", 0},
-    {"missing required", "    displacement: 8 cm3/rev\n", "", NULL, "missing key \"displacement\"", 0},
-    {"duplicate key", "    polytropic_index: 1.4\n  acc_b:", "    polytropic_index: 1.4\n    volume: 2 L\n  acc_b:",
-     NULL, "duplicate key", 85},
-    {"initial position beyond stroke", "    initial_position: 20 mm", "    initial_position: 500 mm",
-     NULL, "outside the stroke", 0},
+    {"times not increasing", "[5.5 s, 1000 rpm], [5.7 s, 0 rpm]",
+     "[5.5 s, 1000 rpm], [5.4 s, 0 rpm]", NULL, "must be later", 0},
+    {"missing required", "    displacement: 8 cm3/rev\n", "", NULL, "missing key \"displacement\"",
+     0},
+    {"duplicate key", "    polytropic_index: 1.4\n  acc_b:",
+     "    polytropic_index: 1.4\n    volume: 2 L\n  acc_b:", NULL, "duplicate key", 85},
+    {"initial position beyond stroke", "    initial_position: 20 mm",
+     "    initial_position: 500 mm", NULL, "outside the stroke", 0},
     {"node without initial pressure", "  line_a: {volume: 0.1 L, initial_pressure: 0.38 MPa}",
      "  line_a: {volume: 0.1 L}", NULL, "missing key \"initial_pressure\"", 0},
     {"load carried twice", "  payload:\n    type: mass\n    mass: 150 kg",
-     "  payload:\n    type: mass\n    mass: 150 kg\n  cyl2: {type: cylinder, piston_diameter: 60 mm,"
+     "  payload:\n    type: mass\n    mass: 150 kg\n  cyl2: {type: cylinder, piston_diameter: 60 "
+     "mm,"
      " rod_diameter: 30 mm, stroke: 400 mm, cap: line_c, rod: line_b, load: payload}",
      NULL, "already carried", 0},
-    {"table cell not a value", "[[0 s, 0 rpm], [1 s, 0 rpm]", "[[0 s, [0 rpm]], [1 s, 0 rpm]",
-     NULL, "cells must be values", 0},
+    {"table cell not a value", "[[0 s, 0 rpm], [1 s, 0 rpm]", "[[0 s, [0 rpm]], [1 s, 0 rpm]", NULL,
+     "cells must be values", 0},
     {"set: unknown owner", NULL, NULL, "pump9.mass=3", "no node, component or section named", 0},
     {"set: no equals", NULL, NULL, "payload.mass", "expected NAME.KEY=VALUE", 0},
     {"set: out of range", NULL, NULL, "payload.mass=-5kg", "out of range (0 kg", 0},
@@ -184,7 +188,6 @@ static void test_cli_errors(void **state) {
   assert_non_null(strstr(msg, "cannot create"));
 }
 
-
 /* Domains: a port names a node of its own domain, and a node has the keys of its domain.
  * Each case makes two edits of prototype2.yaml; the message names the file, the line of
  * the component or node, and the expected domain. */
@@ -203,11 +206,13 @@ static void test_domains(void **state) {
       {"pump port on a dc node",
        {line_c, NULL},
        {"  line_c: {domain: dc, capacitance: 1 mF, initial_voltage: 560 V}", NULL},
-       "\"line_c\" is a dc node; the b port of a pump takes a hydraulic node", 36},
+       "\"line_c\" is a dc node; the b port of a pump takes a hydraulic node",
+       36},
       {"motor on a hydraulic node",
        {motor, NULL},
        {"    dc_voltage: 560 V\n    bus: line_a\n", NULL},
-       "\"line_a\" is a hydraulic node; the bus port of a pmsm takes a dc node", 25},
+       "\"line_a\" is a hydraulic node; the bus port of a pmsm takes a dc node",
+       25},
       {"dc node with a volume",
        {line_c, motor},
        {"  line_c: {volume: 0.1 L}\n  bus: {domain: dc, volume: 1 L, capacitance: 1 mF, "
@@ -219,15 +224,18 @@ static void test_domains(void **state) {
        {line_c, motor},
        {"  line_c: {volume: 0.1 L}\n  bus: {domain: dc, initial_voltage: 560 V}",
         "    dc_voltage: 560 V\n    bus: bus\n"},
-       "missing key \"capacitance\" (a dc node, in mF)", 23},
+       "missing key \"capacitance\" (a dc node, in mF)",
+       23},
       {"hydraulic node with a capacitance",
        {line_c, NULL},
        {"  line_c: {volume: 0.1 L, capacitance: 1 mF}", NULL},
-       "\"capacitance\" is a key of dc nodes", 22},
+       "\"capacitance\" is a key of dc nodes",
+       22},
       {"unknown domain",
        {line_c, NULL},
        {"  line_c: {volume: 0.1 L, domain: thermal}", NULL},
-       "\"thermal\" is not one of hydraulic|dc", 22},
+       "\"thermal\" is not one of hydraulic|dc",
+       22},
   };
   char dir[] = "/tmp/ddh-bad-XXXXXX";
   assert_non_null(mkdtemp(dir));
@@ -342,10 +350,8 @@ static void test_flat_trailing_cr(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_library_errors),
-      cmocka_unit_test(test_domains),
-      cmocka_unit_test(test_not_utf8),
-      cmocka_unit_test(test_flat_trailing_cr),
+      cmocka_unit_test(test_library_errors), cmocka_unit_test(test_domains),
+      cmocka_unit_test(test_not_utf8),       cmocka_unit_test(test_flat_trailing_cr),
       cmocka_unit_test(test_cli_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

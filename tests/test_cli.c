@@ -93,11 +93,15 @@ static void test_simulate_csv_json(void **state) {
   assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --json --t-end 2s", DDH_EXE,
                          tu_model("prototype2")),
                    0);
-  const char *keys[] = {"\"final\"", "\"position_m\"", "\"nodes\"", "\"p_min_Pa\"", "\"p_max_Pa\"",
-                        "\"energy_J\"", "\"electrical_in\"", "\"regenerated\"", "\"shaft\"",
-                        "\"potential_change\"", "\"losses\"", "\"p1.leakage\"", "\"residual\"",
-                        "\"solver\"", "\"steps\"", "\"rhs_evals\"", "\"wall_s\"",
-                        "\"integrator\": \"esdirk\""};
+  const char *keys[] = {"\"final\"",         "\"position_m\"",
+                        "\"nodes\"",         "\"p_min_Pa\"",
+                        "\"p_max_Pa\"",      "\"energy_J\"",
+                        "\"electrical_in\"", "\"regenerated\"",
+                        "\"shaft\"",         "\"potential_change\"",
+                        "\"losses\"",        "\"p1.leakage\"",
+                        "\"residual\"",      "\"solver\"",
+                        "\"steps\"",         "\"rhs_evals\"",
+                        "\"wall_s\"",        "\"integrator\": \"esdirk\""};
   for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
     if (!strstr(out, keys[i])) {
       fail_msg("JSON lacks %s: %s", keys[i], out);
@@ -117,14 +121,14 @@ static void test_simulate_csv_json(void **state) {
  * says how to lengthen the run (it ran to the scenario's end silently) */
 static void test_t_end_beyond(void **state) {
   (void)state;
-  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --t-end 20s 2>&1", DDH_EXE,
-                         tu_model("prototype2")),
-                   2);
+  assert_int_equal(
+      tu_sh(out, sizeof out, "%s simulate %s --t-end 20s 2>&1", DDH_EXE, tu_model("prototype2")),
+      2);
   assert_non_null(strstr(out, "after the scenario's end (14 s)"));
   assert_non_null(strstr(out, "--set scenario.duration=20s"));
-  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --t-end 1e300s 2>&1", DDH_EXE,
-                         tu_model("prototype2")),
-                   2);
+  assert_int_equal(
+      tu_sh(out, sizeof out, "%s simulate %s --t-end 1e300s 2>&1", DDH_EXE, tu_model("prototype2")),
+      2);
 }
 
 /* the docs' parameter tables are the code's */

@@ -281,7 +281,6 @@ static void test_table(void **state) {
   assert_near(ddh_table_eval(&tb, 9), -10, 0);
 }
 
-
 /* DC domain: a source behind its resistance and a motor's converter on one bus node, at a
  * chosen bus voltage: i = (V0 - V)/R, the converter's current P_dc / V, the node's net
  * current the difference; the motor's DC power is a transfer (info), the source's a supply;
@@ -319,8 +318,7 @@ static void test_dc_bus(void **state) {
       assert_string_equal(k, "store");
     }
   }
-  print_message("source 20 A into a 550-V bus; motor P_dc %.2f W draws %.4f A\n", pdc,
-                pdc / 550.0);
+  print_message("source 20 A into a 550-V bus; motor P_dc %.2f W draws %.4f A\n", pdc, pdc / 550.0);
   rig_free(&r);
   /* every loss item of every type names its group; no other item has one */
   for (int t = 0; t < ddh_nctypes; t++) {
@@ -338,11 +336,16 @@ static void test_dc_bus(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_dc_bus),
-      cmocka_unit_test(test_pump_laminar),   cmocka_unit_test(test_pump_drag_leakage),
-      cmocka_unit_test(test_pump_datasheet), cmocka_unit_test(test_gearbox),
-      cmocka_unit_test(test_cylinder),       cmocka_unit_test(test_boom_kinematics),
-      cmocka_unit_test(test_accumulator),    cmocka_unit_test(test_fluid),
-      cmocka_unit_test(test_orifice_valves_hose), cmocka_unit_test(test_table),
+      cmocka_unit_test(test_pump_laminar),
+      cmocka_unit_test(test_pump_drag_leakage),
+      cmocka_unit_test(test_pump_datasheet),
+      cmocka_unit_test(test_gearbox),
+      cmocka_unit_test(test_cylinder),
+      cmocka_unit_test(test_boom_kinematics),
+      cmocka_unit_test(test_accumulator),
+      cmocka_unit_test(test_fluid),
+      cmocka_unit_test(test_orifice_valves_hose),
+      cmocka_unit_test(test_table),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

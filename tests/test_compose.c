@@ -5,8 +5,8 @@
 
 #include <stdio.h>
 #include <stdlib.h>
-#include <unistd.h>
 #include <string.h>
+#include <unistd.h>
 
 /* load text as if it were a file in models/ (so instances find prototype2.yaml there) */
 static ddh_status load_text(const char *text, const char *const *sets, ddh_model **m,
@@ -47,18 +47,17 @@ static double param(const ddh_model *m, const char *key) {
  * wins over the merged one */
 static void test_aliases(void **state) {
   (void)state;
-  const char *text =
-      "templates:\n"
-      "  acc: &acc {type: accumulator, volume: 1 L, precharge: 0.15 MPa}\n"
-      "  line: &line {volume: 0.1 L, initial_pressure: 0.4 MPa}\n"
-      "nodes:\n"
-      "  a: *line\n"
-      "  b: {<<: *line, initial_pressure: 0.9 MPa}\n"
-      "components:\n"
-      "  acc_a: {<<: *acc, port: a}\n"
-      "  acc_b: {<<: *acc, port: b, precharge: 0.36 MPa}\n"
-      "  o: {type: orifice, a: a, b: b, diameter: 1 mm}\n"
-      "scenario: {duration: 1 s}\n";
+  const char *text = "templates:\n"
+                     "  acc: &acc {type: accumulator, volume: 1 L, precharge: 0.15 MPa}\n"
+                     "  line: &line {volume: 0.1 L, initial_pressure: 0.4 MPa}\n"
+                     "nodes:\n"
+                     "  a: *line\n"
+                     "  b: {<<: *line, initial_pressure: 0.9 MPa}\n"
+                     "components:\n"
+                     "  acc_a: {<<: *acc, port: a}\n"
+                     "  acc_b: {<<: *acc, port: b, precharge: 0.36 MPa}\n"
+                     "  o: {type: orifice, a: a, b: b, diameter: 1 mm}\n"
+                     "scenario: {duration: 1 s}\n";
   ddh_model *m = NULL;
   ddh_error err;
   if (load_text(text, NULL, &m, &err)) {
@@ -142,8 +141,7 @@ static void test_instances(void **state) {
 
 static void test_instance_errors(void **state) {
   (void)state;
-  expect_error("instances:\n  z1: {model: no-such-unit.yaml}\n",
-               "composed.yaml:2: instances.z1: ");
+  expect_error("instances:\n  z1: {model: no-such-unit.yaml}\n", "composed.yaml:2: instances.z1: ");
   /* a file that includes itself */
   char dir[] = "/tmp/ddh-compose-XXXXXX", path[64];
   assert_non_null(mkdtemp(dir));
@@ -192,10 +190,10 @@ static void test_instance_drives(void **state) {
   tu_simulate(&one, "prototype2-position", NULL, &o, one_cols);
   double rms1 = tracking_rms(&one, 0, 1);
   tu_free(&one);
-  const char *cols[] = {"z1_controller.x_ref_m", "z1_cylinder.position_m",
-                        "z2_controller.x_ref_m", "z2_cylinder.position_m",
-                        "z3_controller.x_ref_m", "z3_cylinder.position_m",
-                        "z4_controller.x_ref_m", "z4_cylinder.position_m", NULL};
+  const char *cols[] = {
+      "z1_controller.x_ref_m",  "z1_cylinder.position_m", "z2_controller.x_ref_m",
+      "z2_cylinder.position_m", "z3_controller.x_ref_m",  "z3_cylinder.position_m",
+      "z4_controller.x_ref_m",  "z4_cylinder.position_m", NULL};
   tu_run r;
   tu_simulate(&r, "bench/zones-position-4", NULL, &o, cols);
   assert_int_equal(ddh_drive_count(r.m), 4);
@@ -238,8 +236,8 @@ static void test_instance_settings(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_aliases),         cmocka_unit_test(test_alias_bomb),
-      cmocka_unit_test(test_instances),       cmocka_unit_test(test_instance_errors),
+      cmocka_unit_test(test_aliases),           cmocka_unit_test(test_alias_bomb),
+      cmocka_unit_test(test_instances),         cmocka_unit_test(test_instance_errors),
       cmocka_unit_test(test_instance_settings), cmocka_unit_test(test_instance_drives),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

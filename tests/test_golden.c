@@ -41,7 +41,9 @@ static bool updating(const char *name) {
   return g_nnames == 0;
 }
 
-static bool starts(const char *s, const char *p) { return !strncmp(s, p, strlen(p)); }
+static bool starts(const char *s, const char *p) {
+  return !strncmp(s, p, strlen(p));
+}
 static bool ends(const char *s, const char *e) {
   size_t a = strlen(s), b = strlen(e);
   return a >= b && !strcmp(s + a - b, e);
@@ -70,8 +72,7 @@ static bool keep_channel(const ddh_model *m, const char *name) {
   }
   int c = ddh_model_component_index(m, owner);
   return c >= 0 && !strcmp(ddh_model_component_type(m, c), "pmsm") &&
-         (!strcmp(dot, ".speed_rad_s") || !strcmp(dot, ".torque_Nm") ||
-          !strcmp(dot, ".current_A"));
+         (!strcmp(dot, ".speed_rad_s") || !strcmp(dot, ".torque_Nm") || !strcmp(dot, ".current_A"));
 }
 
 typedef struct trace {
@@ -195,27 +196,26 @@ static void write_golden(const run *r, const char *name) {
   path_of(p, sizeof p, name, "txt");
   f = fopen(p, "w");
   assert_non_null(f);
-  fprintf(f, "# %s at rtol %g: final positions [m], node pressure extremes [Pa], ledger items "
-             "[J], oil mass [kg]\n",
+  fprintf(f,
+          "# %s at rtol %g: final positions [m], node pressure extremes [Pa], ledger items "
+          "[J], oil mass [kg]\n",
           name, GOLD_RTOL);
   for (int i = 0; i < r->ns; i++) {
     fprintf(f, "%s %.12g\n", r->s[i].name, r->s[i].v);
   }
   assert_int_equal(fclose(f), 0);
-  print_message("%s: wrote %d rows x %d channels, %d scalars\n", name, r->tr.n, r->tr.ncol,
-                r->ns);
+  print_message("%s: wrote %d rows x %d channels, %d scalars\n", name, r->tr.n, r->tr.ncol, r->ns);
 }
 
 /* The comparison of a run with a reference: how far off, in the units of each bound (1 is
  * the bound). Fills why with the worst item. */
 typedef struct verdict {
-  double trace;       /* worst channel's weighted RMS error */
-  double position;    /* worst final position error / 1e-6 m */
-  double pressure;    /* worst node extreme's relative error / 1e-5 */
-  double ledger;      /* worst ledger item error / 1e-4 of max(|item|, 1e-3 energy moved) */
+  double trace;    /* worst channel's weighted RMS error */
+  double position; /* worst final position error / 1e-6 m */
+  double pressure; /* worst node extreme's relative error / 1e-5 */
+  double ledger;   /* worst ledger item error / 1e-4 of max(|item|, 1e-3 energy moved) */
   char why[4][256];
 } verdict;
-
 
 static void compare(const run *r, const char *name, verdict *v) {
   memset(v, 0, sizeof *v);
@@ -327,8 +327,7 @@ static void compare(const run *r, const char *name, verdict *v) {
     }
     double worst = slot == 1 ? v->position : slot == 2 ? v->pressure : v->ledger;
     if (e >= worst) {
-      snprintf(v->why[slot], sizeof v->why[slot], "%s = %.10g, reference %.10g", key, s->v,
-               y0);
+      snprintf(v->why[slot], sizeof v->why[slot], "%s = %.10g, reference %.10g", key, s->v, y0);
     }
   }
   if (found != r->ns) {
@@ -382,7 +381,9 @@ static void test_sensitivity(void **state) {
   free_run(&r);
 }
 
-static int is_yaml(const struct dirent *e) { return ends(e->d_name, ".yaml"); }
+static int is_yaml(const struct dirent *e) {
+  return ends(e->d_name, ".yaml");
+}
 
 int main(int argc, char **argv) {
   for (int i = 1; i < argc; i++) {

@@ -144,7 +144,6 @@ static void test_model_shared(void **state) {
   ddh_model_free(m);
 }
 
-
 /* value of the ledger item `name` */
 static double item(const ddh_model *m, const ddh_data *d, const char *name) {
   for (int i = 0; i < ddh_energy_item_count(m); i++) {
@@ -269,9 +268,9 @@ static void test_run_limits(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_energy_balance), cmocka_unit_test(test_oil_mass),
-      cmocka_unit_test(test_statics_ideal),  cmocka_unit_test(test_convergence),
-      cmocka_unit_test(test_regeneration),   cmocka_unit_test(test_model_shared),
+      cmocka_unit_test(test_energy_balance),    cmocka_unit_test(test_oil_mass),
+      cmocka_unit_test(test_statics_ideal),     cmocka_unit_test(test_convergence),
+      cmocka_unit_test(test_regeneration),      cmocka_unit_test(test_model_shared),
       cmocka_unit_test(test_dc_bus_two_motors), cmocka_unit_test(test_last_sample),
       cmocka_unit_test(test_run_limits),
   };

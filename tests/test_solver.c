@@ -319,7 +319,6 @@ static void test_no_states(void **state) {
   assert_near(loss[0], loss[2], 1e-9 * loss[2]);
 }
 
-
 /* The Jacobian's pattern from the netlist (sparsity.c) holds every entry that dense finite
  * differences find, on every shipped model at rest, lifting and lowering; its column groups
  * share no row; every entry lies within one block. */
@@ -370,8 +369,8 @@ static void check_pattern(const char *name) {
       }
     }
   }
-  print_message("%-24s %3d states, %4d of %5d entries, %2d groups, %2d blocks (largest %d)\n",
-                name, n, js->nnz, n * n, js->ngroups, js->nblocks, js->maxblock);
+  print_message("%-24s %3d states, %4d of %5d entries, %2d groups, %2d blocks (largest %d)\n", name,
+                n, js->nnz, n * n, js->ngroups, js->nblocks, js->maxblock);
   assert_int_equal(outside, 0);
   ddh_data_free(d);
   ddh_model_free(m);
@@ -383,8 +382,13 @@ static void check_pattern(const char *name) {
 
 static void test_jacobian_pattern(void **state) {
   (void)state;
-  const char *models[] = {"prototype2", "prototype1", "prototype1-fig14", "prototype2-acc-a-only",
-                          "prototype2-case-4", "prototype2-position", "prototype2-hose-rupture",
+  const char *models[] = {"prototype2",
+                          "prototype1",
+                          "prototype1-fig14",
+                          "prototype2-acc-a-only",
+                          "prototype2-case-4",
+                          "prototype2-position",
+                          "prototype2-hose-rupture",
                           "bench/zones-4"};
   for (size_t i = 0; i < sizeof models / sizeof *models; i++) {
     check_pattern(models[i]);
@@ -395,7 +399,8 @@ static void test_jacobian_pattern(void **state) {
  * (one block of 10 states) and on four units on one DC bus (one block of 41, which the
  * default factors by KLU). */
 static void klu_against_dense(const char *name, double *pos) {
-  const char *sets[][2] = {{"solver.linear_solver=dense", NULL}, {"solver.linear_solver=klu", NULL}};
+  const char *sets[][2] = {{"solver.linear_solver=dense", NULL},
+                           {"solver.linear_solver=klu", NULL}};
   for (int k = 0; k < 2; k++) {
     ddh_model *m = tu_load(name, sets[k]);
     ddh_data *d = NULL;
@@ -430,11 +435,10 @@ static void test_klu(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_esdirk_tableau),        cmocka_unit_test(test_newton_inverse),
-      cmocka_unit_test(test_events_exact_motion),   cmocka_unit_test(test_methods_agree),
+      cmocka_unit_test(test_esdirk_tableau),         cmocka_unit_test(test_newton_inverse),
+      cmocka_unit_test(test_events_exact_motion),    cmocka_unit_test(test_methods_agree),
       cmocka_unit_test(test_tolerance_proportional), cmocka_unit_test(test_no_states),
-      cmocka_unit_test(test_jacobian_pattern),
-      cmocka_unit_test(test_klu),
+      cmocka_unit_test(test_jacobian_pattern),       cmocka_unit_test(test_klu),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -6,8 +6,8 @@
 #include "internal.h"
 
 #include <locale.h>
-#include <string.h>
 #include <stdlib.h>
+#include <string.h>
 
 static double si(const char *text, const char *unit, bool angle) {
   ddh_units *u = NULL;
@@ -140,9 +140,12 @@ static void test_database_once(void **state) {
 static void test_channel_units(void **state) {
   (void)state;
   ddh_model *m = tu_load("prototype2-position", NULL);
-  const char *want[][2] = {{"controller.torque_ref_Nm", "N.m"}, {"motor.torque_Nm", "N.m"},
-                           {"p1.flow_m3_s", "m3/s"},            {"controller.mode_1", "1"},
-                           {"controller.v_ref_m_s", "m/s"},     {"line_a.p_Pa", "Pa"}};
+  const char *want[][2] = {{"controller.torque_ref_Nm", "N.m"},
+                           {"motor.torque_Nm", "N.m"},
+                           {"p1.flow_m3_s", "m3/s"},
+                           {"controller.mode_1", "1"},
+                           {"controller.v_ref_m_s", "m/s"},
+                           {"line_a.p_Pa", "Pa"}};
   for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
     int k = ddh_output_index(m, want[i][0]);
     assert_true(k >= 0);
@@ -153,12 +156,9 @@ static void test_channel_units(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_conversions),
-      cmocka_unit_test(test_rejections),
-      cmocka_unit_test(test_public_helpers),
-      cmocka_unit_test(test_locale_independent),
-      cmocka_unit_test(test_database_once),
-      cmocka_unit_test(test_channel_units),
+      cmocka_unit_test(test_conversions),    cmocka_unit_test(test_rejections),
+      cmocka_unit_test(test_public_helpers), cmocka_unit_test(test_locale_independent),
+      cmocka_unit_test(test_database_once),  cmocka_unit_test(test_channel_units),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

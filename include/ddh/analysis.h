@@ -60,15 +60,15 @@ ddh_status ddh_leakage_simulate(const char *path, const char *const *sets, int n
 enum { DDH_PHASE_LIFT, DDH_PHASE_LOWER, DDH_PHASE_HOLD, DDH_PHASE_TOTAL, DDH_PHASES };
 extern const char *const ddh_phase_name[DDH_PHASES]; /* "lift", "lower", "hold", "total" */
 enum {
-  DDH_LOSS_MACHINE,       /* electrical machine: copper, iron, bearing friction */
-  DDH_LOSS_CONVERTER,     /* frequency converter */
-  DDH_LOSS_PUMP_VOL,      /* pump leakage (volumetric) */
-  DDH_LOSS_PUMP_HM,       /* pump hydro-mechanical friction, gearbox */
-  DDH_LOSS_CYLINDER,      /* cylinder friction, leakage, end stops */
-  DDH_LOSS_THROTTLING,    /* orifices, hoses, check valves */
-  DDH_LOSS_RELIEF,        /* relief valves */
-  DDH_LOSS_ACCUMULATOR,   /* accumulators */
-  DDH_LOSS_SUPPLY,        /* electrical supply: sources' resistance, cables */
+  DDH_LOSS_MACHINE,     /* electrical machine: copper, iron, bearing friction */
+  DDH_LOSS_CONVERTER,   /* frequency converter */
+  DDH_LOSS_PUMP_VOL,    /* pump leakage (volumetric) */
+  DDH_LOSS_PUMP_HM,     /* pump hydro-mechanical friction, gearbox */
+  DDH_LOSS_CYLINDER,    /* cylinder friction, leakage, end stops */
+  DDH_LOSS_THROTTLING,  /* orifices, hoses, check valves */
+  DDH_LOSS_RELIEF,      /* relief valves */
+  DDH_LOSS_ACCUMULATOR, /* accumulators */
+  DDH_LOSS_SUPPLY,      /* electrical supply: sources' resistance, cables */
   DDH_LOSS_GROUPS
 };
 extern const char *const ddh_loss_group_name[DDH_LOSS_GROUPS];

@@ -114,8 +114,7 @@ typedef struct ddh_ctrl_status {
 ddh_status ddh_ctrl_status_get(const ddh_model *m, const ddh_data *d, ddh_ctrl_status *s);
 int ddh_drive_count(const ddh_model *m);
 const char *ddh_drive_name(const ddh_model *m, int i); /* "controller" for the section's */
-ddh_status ddh_drive_status_get(const ddh_model *m, const ddh_data *d, int i,
-                                ddh_ctrl_status *s);
+ddh_status ddh_drive_status_get(const ddh_model *m, const ddh_data *d, int i, ddh_ctrl_status *s);
 
 /* --- Snapshots of a running simulation (FMU states, rollback) ---
  * The whole mutable state of a simulation as bytes, position-independent: restore it

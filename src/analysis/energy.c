@@ -16,7 +16,9 @@ const char *const ddh_loss_group_name[DDH_LOSS_GROUPS] = {
     "electrical_supply"};
 
 /* which loss group a ledger item belongs to: its component type says (DDH_LG) */
-static int loss_group(const ddh_comp *c, int item) { return c->type->q[item].group - 1; }
+static int loss_group(const ddh_comp *c, int item) {
+  return c->type->q[item].group - 1;
+}
 
 static void efficiencies(ddh_audit_phase *p) {
   double in = isnan(p->e_electrical) ? p->e_mech : p->e_electrical;

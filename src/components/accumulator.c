@@ -34,7 +34,8 @@ static const ddh_param params[] = {
 
 static const ddh_equant quants[] = {
     {"gas_store", EQ_INFO, "net hydraulic work into the accumulator", 0},
-    {"regularization", EQ_LOSS, "work of the smooth empty transition, (p - p_gas) dV_oil", DDH_LG(DDH_LOSS_ACCUMULATOR)},
+    {"regularization", EQ_LOSS, "work of the smooth empty transition, (p - p_gas) dV_oil",
+     DDH_LG(DDH_LOSS_ACCUMULATOR)},
     {"gas_escape", EQ_BOUNDARY, "energy that left with escaping gas (gas-loss fault)", 0},
 };
 static const ddh_chan chans[] = {

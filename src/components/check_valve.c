@@ -21,7 +21,8 @@ static const ddh_param params[] = {
 };
 #undef PR
 
-static const ddh_equant quants[] = {{"throttling", EQ_LOSS, "throttling loss dp Q", DDH_LG(DDH_LOSS_THROTTLING)}};
+static const ddh_equant quants[] = {
+    {"throttling", EQ_LOSS, "throttling loss dp Q", DDH_LG(DDH_LOSS_THROTTLING)}};
 static const ddh_chan chans[] = {{"flow", "m3_s", "flow a -> b"},
                                  {"opening", "1", "opening 0..1"}};
 

@@ -7,8 +7,7 @@
 
 #define S ddh_dc_source
 static const ddh_param params[] = {
-    {"port", P_NODE, offsetof(S, port), "", "", NAN, 0, 0, PF_REQ | PF_DC,
-     "the DC node it feeds"},
+    {"port", P_NODE, offsetof(S, port), "", "", NAN, 0, 0, PF_REQ | PF_DC, "the DC node it feeds"},
     {"voltage", P_REAL, offsetof(S, voltage), "V", "V", NAN, 0, 1e5, PF_REQ | PF_LOX,
      "open-circuit voltage"},
     {"resistance", P_REAL, offsetof(S, resistance), "ohm", "ohm", 0.05, 0, 1e6, PF_LOX,
@@ -46,9 +45,13 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
 const ddh_ctype ddh_type_dc_source = {
     .name = "dc_source",
     .summary = "ideal DC voltage source behind a series resistance, on a DC node",
-    .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .nq = 3, .q = quants,
-    .ny = 2, .y = chans,
+    .par = params,
+    .npar = (int)(sizeof params / sizeof params[0]),
+    .nq = 3,
+    .q = quants,
+    .ny = 2,
+    .y = chans,
     .nscratch = 2,
-    .eval = eval, .out = ddh_out_scratch,
+    .eval = eval,
+    .out = ddh_out_scratch,
 };

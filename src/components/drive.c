@@ -9,7 +9,8 @@
 
 #include <string.h>
 
-#define PR(f, n, si, sh, d, lo, hi, fl, doc) {n, P_REAL, OFF(f), si, sh, d, lo, hi, fl, doc}
+#define PR(f, n, si, sh, d, lo, hi, fl, doc)                                                       \
+  { n, P_REAL, OFF(f), si, sh, d, lo, hi, fl, doc }
 #define OPT (PF_OPT)
 #define OFF(f) offsetof(ddh_ctrl_par, f)
 const ddh_param ddh_controller_params[] = {
@@ -44,7 +45,8 @@ const ddh_chan ddh_ctrl_chans[] = {
     {"x_sensorless", "m", "sensorless position estimate"},
     {"speed_ref", "rad_s", "speed-loop reference"},
     {"torque_ref", "Nm", "torque reference to the converter"},
-    {"mode", "1", "mode: 0 off, 1 position, 2 velocity, 3 pressure-limited, 4 homing, 5 safe, "
+    {"mode", "1",
+     "mode: 0 off, 1 position, 2 velocity, 3 pressure-limited, 4 homing, 5 safe, "
      "6 balancing"},
     {"fault", "1", "first latched fault (0 none; see docs/controller.md)"},
     {"valve", "1", "holding-valve command (1 open)"},
@@ -69,8 +71,8 @@ static ddh_status pick(ddh_model *m, const ddh_comp *dc, int *slot, const ddh_ct
   const char *dn = dc->name;
   if (*slot >= 0) {
     if (m->comp[*slot].type != t) {
-      return ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.%s: \"%s\" has type %s, not %s",
-                      m->path, dn, key, m->comp[*slot].name, m->comp[*slot].type->name, t->name);
+      return ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.%s: \"%s\" has type %s, not %s", m->path, dn,
+                      key, m->comp[*slot].name, m->comp[*slot].type->name, t->name);
     }
     return DDH_OK;
   }
@@ -133,8 +135,8 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
                       m->path, dn, n, m->node[capline].name);
     }
   } else if (m->comp[c->pump].type != &ddh_type_pump) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.pump: \"%s\" has type %s, not pump",
-                    m->path, dn, m->comp[c->pump].name, m->comp[c->pump].type->name);
+    return ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.pump: \"%s\" has type %s, not pump", m->path, dn,
+                    m->comp[c->pump].name, m->comp[c->pump].type->name);
   }
   const ddh_pump *p1 = &m->comp[c->pump].u.pump;
   const ddh_pmsm *mo = &m->comp[c->motor].u.pmsm;
@@ -151,8 +153,8 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
                     m->path, dn, m->comp[c->pump].name, m->comp[c->motor].name);
   }
   if (p1->a != capline && p1->b != capline) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.pump: \"%s\" is not on the cap line",
-                    m->path, dn, m->comp[c->pump].name);
+    return ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.pump: \"%s\" is not on the cap line", m->path, dn,
+                    m->comp[c->pump].name);
   }
   double sign = p1->b == capline ? 1.0 : -1.0; /* + speed delivers into the cap */
   if (sign < 0) {
@@ -221,8 +223,8 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
     }
     if (c->bal_target > c->bal_start) {
       return ddh_fail(err, DDH_ERR_RANGE,
-                      "%s: %s: balance_to (%g Pa) must be <= balance_above (%g Pa)",
-                      m->path, dn, c->bal_target, c->bal_start);
+                      "%s: %s: balance_to (%g Pa) must be <= balance_above (%g Pa)", m->path, dn,
+                      c->bal_target, c->bal_start);
     }
     if (c->bal_speed > c->speed_max) {
       return ddh_fail(err, DDH_ERR_RANGE,
@@ -269,13 +271,13 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
                     m->path, dn, c->observer_bw, c->speed_rate);
   }
   if (c->fuse_gain * tsp > 1.0) {
-    return ddh_fail(err, DDH_ERR_RANGE, "%s: %s.fusion_gain %g 1/s is above position_rate",
-                    m->path, dn, c->fuse_gain);
+    return ddh_fail(err, DDH_ERR_RANGE, "%s: %s.fusion_gain %g 1/s is above position_rate", m->path,
+                    dn, c->fuse_gain);
   }
   if (c->drain_peak < c->drain_limit) {
     return ddh_fail(err, DDH_ERR_RANGE,
-                    "%s: %s: drain_limit_short (%g Pa) must be >= drain_limit (%g Pa)",
-                    m->path, dn, c->drain_peak, c->drain_limit);
+                    "%s: %s: drain_limit_short (%g Pa) must be >= drain_limit (%g Pa)", m->path, dn,
+                    c->drain_peak, c->drain_limit);
   }
   ddhc_drive_cfg *d = &dc->u.drive.cfg;
   ddhc_drive_defaults(d);
@@ -298,21 +300,25 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
   d->pq_kp = (ddhc_real)c->pq_kp;
   d->pq_ki = (ddhc_real)c->pq_ki;
   d->p_cap_home = (ddhc_real)c->p_home;
-  d->profile = (ddhc_profile_cfg){(ddhc_real)tsp, (ddhc_real)c->v_max, (ddhc_real)c->a_max,
-                                  (ddhc_real)c->j_max, (ddhc_real)c->x_min, (ddhc_real)c->x_max,
+  d->profile = (ddhc_profile_cfg){(ddhc_real)tsp,
+                                  (ddhc_real)c->v_max,
+                                  (ddhc_real)c->a_max,
+                                  (ddhc_real)c->j_max,
+                                  (ddhc_real)c->x_min,
+                                  (ddhc_real)c->x_max,
                                   c->profile == 0 ? DDHC_SCURVE : DDHC_TRAPEZOID};
   d->encoder = (ddhc_encoder_cfg){(ddhc_real)dc->u.drive.ts, (ddhc_real)c->cpr,
                                   (ddhc_real)(2.0 * DDH_PI * c->observer_bw)};
-  d->estimator = (ddhc_estimator_cfg){(ddhc_real)tsp, d->displacement, d->area,
-                                      (ddhc_real)c->leak, (ddhc_real)c->leak_drag, (ddhc_real)0,
-                                      (ddhc_real)c->home_speed, (ddhc_real)c->home_time,
-                                      (ddhc_real)c->fuse_gain};
+  d->estimator = (ddhc_estimator_cfg){
+      (ddhc_real)tsp,           d->displacement,         d->area,
+      (ddhc_real)c->leak,       (ddhc_real)c->leak_drag, (ddhc_real)0,
+      (ddhc_real)c->home_speed, (ddhc_real)c->home_time, (ddhc_real)c->fuse_gain};
   d->home_speed_ref = (ddhc_real)c->v_home;
   d->feedback = c->feedback;
   if (c->feedback != 0 && !c->wire) {
     return ddh_fail(err, DDH_ERR_KEY,
-                    "%s: %s.feedback: \"%s\" needs a wire encoder (wire_encoder: yes)",
-                    m->path, dn, c->feedback == 1 ? "wire" : "fused");
+                    "%s: %s.feedback: \"%s\" needs a wire encoder (wire_encoder: yes)", m->path, dn,
+                    c->feedback == 1 ? "wire" : "fused");
   }
   d->drain_limit = (ddhc_real)c->drain_limit;
   d->drain_time = (ddhc_real)c->drain_time;
@@ -349,7 +355,6 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
   return DDH_OK;
 }
 
-
 static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
                 double *y) {
   (void)m;
@@ -373,7 +378,10 @@ const ddh_ctype ddh_type_drive = {
     .name = "drive",
     .summary = "the drive's control program of one axis: position, velocity, pQ, homing, "
                "balancing, safety (ctrl/)",
-    .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .ny = (int)(sizeof ddh_ctrl_chans / sizeof ddh_ctrl_chans[0]), .y = ddh_ctrl_chans,
-    .check = check, .out = out,
+    .par = params,
+    .npar = (int)(sizeof params / sizeof params[0]),
+    .ny = (int)(sizeof ddh_ctrl_chans / sizeof ddh_ctrl_chans[0]),
+    .y = ddh_ctrl_chans,
+    .check = check,
+    .out = out,
 };

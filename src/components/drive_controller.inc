@@ -1,6 +1,7 @@
-/* drive_controller.inc - the drive's settings: components, sensors, rates, tuning, limits, listed once. Included by drive.c into the
- * tables of the controller: section (offsets in ddh_ctrl_par) and of the drive component (offsets in
- * ddh_drive): OFF(field) and PR(...) are defined there. */
+/* drive_controller.inc - the drive's settings: components, sensors, rates, tuning,
+ * limits, listed once. Included by drive.c into the tables of the controller: section
+ * (offsets in ddh_ctrl_par) and of the drive component (offsets in ddh_drive): OFF(field)
+ * and PR(...) are defined there. */
     {"motor", P_COMP, OFF(motor), "", "", NAN, 0, 0, PF_OPT | PF_PORTOPT,
      "the pmsm it drives (default: the only one)"},
     {"pump", P_COMP, OFF(pump), "", "", NAN, 0, 0, PF_OPT | PF_PORTOPT,
@@ -45,7 +46,8 @@
        "pQ mode: rod pressure (gauge) above which the drive limits retracting speed"),
     PR(pq_kp, "pressure_kp", "rad/s/Pa", "rpm/MPa", 2e-5, 0, 1, PF_LOX,
        "pQ limiter: speed per pascal of pressure error"),
-    PR(pq_ki, "pressure_ki", "rad/s2/Pa", "rad/s2/Pa", 4e-4, 0, 1e3, 0, "pQ limiter: integral gain"),
+    PR(pq_ki, "pressure_ki", "rad/s2/Pa", "rad/s2/Pa", 4e-4, 0, 1e3, 0,
+       "pQ limiter: integral gain"),
     PR(p_home, "homing_pressure", "Pa", "MPa", 0.15e6, 0, 1e8, 0,
        "homing: cap pressure (gauge) the drive will not pull below, so it stalls at the stop"),
     PR(v_home, "homing_velocity", "m/s", "mm/s", 0.01, 0, 1, PF_LOX, "speed of a homing move"),

@@ -16,7 +16,8 @@ static const ddh_param params[] = {
 };
 #undef PR
 
-static const ddh_equant quants[] = {{"loss", EQ_LOSS, "gear mesh and bearing loss", DDH_LG(DDH_LOSS_PUMP_HM)}};
+static const ddh_equant quants[] = {
+    {"loss", EQ_LOSS, "gear mesh and bearing loss", DDH_LG(DDH_LOSS_PUMP_HM)}};
 static const ddh_chan chans[] = {{"speed", "rad_s", "output shaft speed"},
                                  {"torque", "Nm", "output torque drawn by the pumps"}};
 

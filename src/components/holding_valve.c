@@ -28,7 +28,8 @@ static const ddh_param params[] = {
 
 static const char *const xname[] = {"opening"};
 static const double xnom[] = {1.0};
-static const ddh_equant quants[] = {{"throttling", EQ_LOSS, "throttling loss dp Q", DDH_LG(DDH_LOSS_THROTTLING)}};
+static const ddh_equant quants[] = {
+    {"throttling", EQ_LOSS, "throttling loss dp Q", DDH_LG(DDH_LOSS_THROTTLING)}};
 static const ddh_chan chans[] = {{"flow", "m3_s", "flow a -> b"}, {"opening", "1", "poppet opening 0..1"}};
 
 static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {

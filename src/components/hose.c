@@ -16,7 +16,8 @@ static const ddh_param params[] = {
 };
 #undef PR
 
-static const ddh_equant quants[] = {{"friction", EQ_LOSS, "pressure-drop loss dp Q", DDH_LG(DDH_LOSS_THROTTLING)}};
+static const ddh_equant quants[] = {
+    {"friction", EQ_LOSS, "pressure-drop loss dp Q", DDH_LG(DDH_LOSS_THROTTLING)}};
 static const ddh_chan chans[] = {{"flow", "m3_s", "flow a -> b"}};
 
 static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {

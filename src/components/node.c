@@ -23,8 +23,7 @@ const ddh_param ddh_node_params[] = {
        "effective bulk modulus of hose walls (default: rigid)"),
     PR(capacitance, "capacitance", "F", "mF", NAN, 0, 100, PF_OPT | PF_LOX,
        "DC node: the bus capacitance (DC-link capacitors)"),
-    PR(v0, "initial_voltage", "V", "V", NAN, 0, 1e5, PF_OPT,
-       "DC node: voltage at t = 0"),
+    PR(v0, "initial_voltage", "V", "V", NAN, 0, 1e5, PF_OPT, "DC node: voltage at t = 0"),
 };
 const int ddh_node_nparams = (int)(sizeof ddh_node_params / sizeof ddh_node_params[0]);
 #undef PR

@@ -53,8 +53,7 @@ static const ddh_param params[] = {
        "bandwidth of the converter's current loop"),
     PR(speed_kp, "speed_kp", "N.m.s", "Nm.s/rad", 0.5, 0, 1e3, PF_LOX | PF_ANGLE,
        "speed-loop proportional gain"),
-    PR(speed_ki, "speed_ki", "N.m", "Nm/rad", 10, 0, 1e6, PF_ANGLE,
-       "speed-loop integral gain"),
+    PR(speed_ki, "speed_ki", "N.m", "Nm/rad", 10, 0, 1e6, PF_ANGLE, "speed-loop integral gain"),
 };
 #undef PR
 
@@ -69,7 +68,8 @@ static const ddh_equant quants[] = {
     {"friction", EQ_LOSS, "bearing friction", DDH_LG(DDH_LOSS_MACHINE)},
     {"converter", EQ_LOSS, "frequency converter loss", DDH_LG(DDH_LOSS_CONVERTER)},
     {"shaft", EQ_INFO, "mechanical work delivered to the shaft load", 0},
-    {"electromagnetic", EQ_INFO, "integral of kt i w: the paper's E_mech from the drive's torque", 0},
+    {"electromagnetic", EQ_INFO, "integral of kt i w: the paper's E_mech from the drive's torque",
+     0},
     {"terminal", EQ_INFO, "integral of u i: electrical energy at the motor terminals", 0},
 };
 static const ddh_chan chans[] = {
@@ -214,8 +214,8 @@ static void settle(const ddh_model *m, const ddh_comp *c, double *x, const ddh_w
 
 /* what a drive's program reads off the converter after an evaluation: current [A], voltage
  * [V], and the DC voltage it sees: the bus node's, or the ideal supply's [V] */
-void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, const double *x,
-                       const ddh_work *w, double *current, double *voltage, double *v_dc) {
+void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+                       double *current, double *voltage, double *v_dc) {
   (void)m;
   const S *p = &c->u.pmsm;
   *current = x[c->x + 2];
@@ -243,11 +243,22 @@ static double stored(const ddh_model *m, const ddh_comp *c, const double *x, con
 const ddh_ctype ddh_type_pmsm = {
     .name = "pmsm",
     .summary = "PMSM servo motor + frequency converter + drive speed loop (one shaft)",
-    .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .nx = 5, .xname = xname, .xnom = xnom,
-    .nq = 9, .q = quants,
-    .ny = 8, .y = chans,
+    .par = params,
+    .npar = (int)(sizeof params / sizeof params[0]),
+    .nx = 5,
+    .xname = xname,
+    .xnom = xnom,
+    .nq = 9,
+    .q = quants,
+    .ny = 8,
+    .y = chans,
     .nscratch = 5,
-    .setup = setup, .init = init, .pre = pre, .eval = eval, .out = out, .stored = stored,
-    .settle = settle, .kinds = kinds,
+    .setup = setup,
+    .init = init,
+    .pre = pre,
+    .eval = eval,
+    .out = out,
+    .stored = stored,
+    .settle = settle,
+    .kinds = kinds,
 };

@@ -63,7 +63,8 @@ static const ddh_param params[] = {
 #undef PR
 
 static const ddh_equant quants[] = {
-    {"leakage", EQ_LOSS, "volumetric loss: internal and external leakage", DDH_LG(DDH_LOSS_PUMP_VOL)},
+    {"leakage", EQ_LOSS, "volumetric loss: internal and external leakage",
+     DDH_LG(DDH_LOSS_PUMP_VOL)},
     {"friction", EQ_LOSS, "hydro-mechanical torque loss", DDH_LG(DDH_LOSS_PUMP_HM)},
 };
 static const ddh_chan chans[] = {

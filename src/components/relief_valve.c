@@ -24,7 +24,8 @@ static const ddh_param params[] = {
 };
 #undef PR
 
-static const ddh_equant quants[] = {{"relief", EQ_LOSS, "relief loss dp Q", DDH_LG(DDH_LOSS_RELIEF)}};
+static const ddh_equant quants[] = {
+    {"relief", EQ_LOSS, "relief loss dp Q", DDH_LG(DDH_LOSS_RELIEF)}};
 static const ddh_chan chans[] = {{"flow", "m3_s", "flow a -> b"},
                                  {"opening", "1", "opening 0..1"}};
 

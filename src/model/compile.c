@@ -11,9 +11,9 @@
 #include <string.h>
 
 const ddh_ctype *const ddh_ctypes[] = {
-    &ddh_type_pmsm,         &ddh_type_pump,        &ddh_type_gearbox, &ddh_type_cylinder,
-    &ddh_type_accumulator,  &ddh_type_mass,        &ddh_type_boom,    &ddh_type_check_valve,
-    &ddh_type_relief_valve, &ddh_type_orifice,     &ddh_type_hose,    &ddh_type_tank,
+    &ddh_type_pmsm,          &ddh_type_pump,      &ddh_type_gearbox, &ddh_type_cylinder,
+    &ddh_type_accumulator,   &ddh_type_mass,      &ddh_type_boom,    &ddh_type_check_valve,
+    &ddh_type_relief_valve,  &ddh_type_orifice,   &ddh_type_hose,    &ddh_type_tank,
     &ddh_type_holding_valve, &ddh_type_dc_source, &ddh_type_drive,
 };
 const int ddh_nctypes = (int)(sizeof ddh_ctypes / sizeof ddh_ctypes[0]);
@@ -330,8 +330,8 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
         if (e->key[kl] == '.') {
           di = ddh_model_component_index(m, e->key + kl + 1);
           if (di < 0 || m->comp[di].type != &ddh_type_drive) {
-            return ddh_fail(err, DDH_ERR_KEY, "%s: scenario.%s: \"%s\" is not a drive", at,
-                            e->key, e->key + kl + 1);
+            return ddh_fail(err, DDH_ERR_KEY, "%s: scenario.%s: \"%s\" is not a drive", at, e->key,
+                            e->key + kl + 1);
           }
         } else if (m->ndrives == 1) {
           di = m->drives[0];
@@ -340,8 +340,7 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
                           "%s: scenario.%s: the model has %d drives; name one as %s.NAME", at,
                           e->key, m->ndrives, e->key);
         }
-        ddh_status st = read_table(s, e, &ddh_scenario_params[4 + j], &m->tables[m->ntables],
-                                   err);
+        ddh_status st = read_table(s, e, &ddh_scenario_params[4 + j], &m->tables[m->ntables], err);
         m->ntables++;
         if (st) {
           return st;
@@ -569,8 +568,8 @@ static ddh_status eval_order(ddh_model *m, ddh_error *err) {
       for (int i = 0; i < n && !st; i++) {
         if (!done[i]) {
           st = ddh_fail(err, DDH_ERR_NETLIST,
-                        "%s:%d: %s: its shaft or load references go round in a circle",
-                        m->path, m->comp[i].line, m->comp[i].name);
+                        "%s:%d: %s: its shaft or load references go round in a circle", m->path,
+                        m->comp[i].line, m->comp[i].name);
         }
       }
       break;
@@ -652,8 +651,7 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     if (n->x >= 0) {
       m->x0[n->x] = dc ? n->v0 : n->p0;
       m->xnom[n->x] = dc ? 10.0 : m->solver.atol_pressure;
-      snprintf(m->qname[n->q], sizeof m->qname[0], dc ? "%s.capacitor" : "%s.compression",
-               n->name);
+      snprintf(m->qname[n->q], sizeof m->qname[0], dc ? "%s.capacitor" : "%s.compression", n->name);
       m->qkind[n->q] = EQ_STORE;
     }
   }
@@ -791,8 +789,8 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     st = apply(s, &s->sec[SEC_CONTROLLER], ddh_controller_params, ddh_controller_nparams,
                &c->u.drive.ctrl, "controller", "controller section", NULL, err);
     if (!st) {
-      st = apply(s, &s->sec[SEC_FAULTS], ddh_faults_params, ddh_faults_nparams,
-                 &c->u.drive.faults, "faults", "faults section", NULL, err);
+      st = apply(s, &s->sec[SEC_FAULTS], ddh_faults_params, ddh_faults_nparams, &c->u.drive.faults,
+                 "faults", "faults section", NULL, err);
     }
   }
   for (int i = 0; !st && i < s->ncomps; i++) {
@@ -950,8 +948,8 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       st = ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: node %s is dangling: no component port names it",
                     m->path, n->line, n->name);
     } else if (n->domain == DDH_DOMAIN_DC) {
-      const char *wrong = !isnan(n->volume)       ? "volume"
-                          : !isnan(n->p0)         ? "initial_pressure"
+      const char *wrong = !isnan(n->volume)         ? "volume"
+                          : !isnan(n->p0)           ? "initial_pressure"
                           : !isnan(n->wall_modulus) ? "wall_bulk_modulus"
                                                     : NULL;
       if (wrong) {
@@ -969,7 +967,8 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       st = ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: node %s: \"%s\" is a key of dc nodes; give domain: dc, or volume "
                     "and initial_pressure for a hydraulic node",
-                    m->path, n->line, n->name, !isnan(n->capacitance) ? "capacitance" : "initial_voltage");
+                    m->path, n->line, n->name,
+                    !isnan(n->capacitance) ? "capacitance" : "initial_voltage");
     } else if (!n->fixed && isnan(n->volume)) {
       st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"volume\" (in L)", m->path,
                     n->line, n->name);
@@ -1015,8 +1014,7 @@ const char *ddh_model_node_name(const ddh_model *m, int i) {
   return i >= 0 && i < m->nnodes ? m->node[i].name : NULL;
 }
 const char *ddh_model_node_domain(const ddh_model *m, int i) {
-  return i >= 0 && i < m->nnodes ? (m->node[i].domain == DDH_DOMAIN_DC ? "dc" : "hydraulic")
-                                 : NULL;
+  return i >= 0 && i < m->nnodes ? (m->node[i].domain == DDH_DOMAIN_DC ? "dc" : "hydraulic") : NULL;
 }
 int ddh_model_component_count(const ddh_model *m) { return m->ncomps; }
 const char *ddh_model_component_name(const ddh_model *m, int i) {
@@ -1132,8 +1130,9 @@ static const section sections[] = {
     {"solver", "integrator settings (section solver:)", ddh_solver_params, &ddh_solver_nparams},
     {"scenario", "duration, output interval and reference tables (section scenario:)",
      ddh_scenario_params, &ddh_scenario_nparams},
-    {"node", "node (under nodes:): hydraulic, a lumped volume with a pressure state; or dc, a "
-             "bus with a voltage state",
+    {"node",
+     "node (under nodes:): hydraulic, a lumped volume with a pressure state; or dc, a "
+     "bus with a voltage state",
      ddh_node_params, &ddh_node_nparams},
     {"controller", "the drive's control program in the loop (section controller:)",
      ddh_controller_params, &ddh_controller_nparams},

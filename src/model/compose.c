@@ -99,9 +99,9 @@ static bool name_taken(const ddh_spec *s, const char *name) {
 }
 
 /* a new named block prefix+src->name in list */
-static ddh_status add_block(ddh_spec *s, spec_block **list, int *n, int *cap,
-                            const spec_block *src, const char *prefix, const char *inst,
-                            spec_block **out, ddh_error *err) {
+static ddh_status add_block(ddh_spec *s, spec_block **list, int *n, int *cap, const spec_block *src,
+                            const char *prefix, const char *inst, spec_block **out,
+                            ddh_error *err) {
   char name[2 * DDH_NAME_MAX];
   snprintf(name, sizeof name, "%s%s", prefix, src->name);
   if (strlen(name) >= DDH_NAME_MAX) {
@@ -111,8 +111,8 @@ static ddh_status add_block(ddh_spec *s, spec_block **list, int *n, int *cap,
   }
   if (name_taken(s, name)) {
     return ddh_fail(err, DDH_ERR_KEY,
-                    "%s: instances.%s: \"%s\" is already a node or component of the model",
-                    s->path, inst, name);
+                    "%s: instances.%s: \"%s\" is already a node or component of the model", s->path,
+                    inst, name);
   }
   const char *origin = own_origin(s, src->origin ? src->origin : "");
   spec_block *b = origin ? ddh_spec_list_append(list, n, cap, name) : NULL;
@@ -144,8 +144,7 @@ static bool is_port(const spec_block *comp, const char *key) {
 /* the sub-model's scenario entry e into the model: motor tables renamed to the prefixed
  * motor, settings adopted or checked */
 static ddh_status merge_scenario(ddh_spec *s, const ddh_spec *sub, const spec_entry *e,
-                                 const char *prefix, const char *inst, bool *done,
-                                 ddh_error *err) {
+                                 const char *prefix, const char *inst, bool *done, ddh_error *err) {
   *done = true;
   spec_block *b = &s->sec[SEC_SCENARIO];
   const char *stem = NULL;
@@ -170,8 +169,8 @@ static ddh_status merge_scenario(ddh_spec *s, const ddh_spec *sub, const spec_en
       }
       if (nm != 1) {
         return ddh_fail(err, DDH_ERR_KEY,
-                        "%s:%d: scenario.%s: %s has %d pmsm motors; name one as %s.NAME",
-                        e->origin, e->line, e->key, sub->path, nm, stem);
+                        "%s:%d: scenario.%s: %s has %d pmsm motors; name one as %s.NAME", e->origin,
+                        e->line, e->key, sub->path, nm, stem);
       }
     }
     if (motor) {
@@ -202,9 +201,8 @@ static ddh_status merge_scenario(ddh_spec *s, const ddh_spec *sub, const spec_en
     if (!drive) {
       drive = "controller"; /* the sections' drive */
     } else if (nd > 1) {
-      return ddh_fail(err, DDH_ERR_KEY,
-                      "%s:%d: scenario.%s: %s has %d drives; name one as %s.NAME", e->origin,
-                      e->line, e->key, sub->path, nd, ckeys[j]);
+      return ddh_fail(err, DDH_ERR_KEY, "%s:%d: scenario.%s: %s has %d drives; name one as %s.NAME",
+                      e->origin, e->line, e->key, sub->path, nd, ckeys[j]);
     }
     char key[3 * DDH_NAME_MAX];
     snprintf(key, sizeof key, "%s.%s%s", ckeys[j], prefix, drive);
@@ -219,8 +217,8 @@ static ddh_status merge_scenario(ddh_spec *s, const ddh_spec *sub, const spec_en
 }
 
 /* adopt a setting of the sub-model's section, or check that it agrees */
-static ddh_status merge_setting(ddh_spec *s, spec_block *b, const spec_entry *e,
-                                const char *sec, const char *inst, ddh_error *err) {
+static ddh_status merge_setting(ddh_spec *s, spec_block *b, const spec_entry *e, const char *sec,
+                                const char *inst, ddh_error *err) {
   const spec_entry *have = ddh_spec_find(b, e->key);
   if (!have) {
     return copy_entry(s, b, e, NULL, "", err);
@@ -268,8 +266,7 @@ static ddh_status legacy_drive(ddh_spec *s, const ddh_spec *sub, const char *pre
     return DDH_OK;
   }
   const spec_block *sc = &sub->sec[SEC_CONTROLLER];
-  spec_block src = {.name = "controller", .line = sc->name ? sc->line : 0,
-                    .origin = sub->path};
+  spec_block src = {.name = "controller", .line = sc->name ? sc->line : 0, .origin = sub->path};
   spec_block *b;
   ddh_status st = add_block(s, &s->comps, &s->ncomps, &s->capcomps, &src, prefix, inst, &b, err);
   spec_entry type = {.key = "type", .text = "drive", .origin = sub->path};
@@ -285,8 +282,8 @@ static ddh_status legacy_drive(ddh_spec *s, const ddh_spec *sub, const char *pre
                                 {"cylinder", "cylinder", NULL},
                                 {"holding_valve", "holding_valve", bv ? bv->text : NULL}};
   for (int k = 0; !st && k < 3; k++) {
-    const char *name = ddh_spec_find(sc, defaults[k][0]) ? NULL
-                                                          : only(sub, defaults[k][1], defaults[k][2]);
+    const char *name =
+        ddh_spec_find(sc, defaults[k][0]) ? NULL : only(sub, defaults[k][1], defaults[k][2]);
     if (name) {
       spec_entry e = {.key = (char *)defaults[k][0], .text = (char *)name, .origin = sub->path};
       st = copy_entry(s, b, &e, NULL, prefix, err);
@@ -301,8 +298,7 @@ ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *s
   ddh_status st = legacy_drive(s, sub, prefix, inst, err);
   for (int i = 0; !st && i < sub->nnodes; i++) {
     spec_block *b;
-    st = add_block(s, &s->nodes, &s->nnodes, &s->capnodes, &sub->nodes[i], prefix, inst, &b,
-                   err);
+    st = add_block(s, &s->nodes, &s->nnodes, &s->capnodes, &sub->nodes[i], prefix, inst, &b, err);
     for (int k = 0; !st && k < sub->nodes[i].n; k++) {
       st = copy_entry(s, b, &sub->nodes[i].e[k], NULL, "", err);
     }
@@ -324,8 +320,8 @@ ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *s
       }
       if (!is_port(src, dot + 1)) {
         return ddh_fail(err, DDH_ERR_KEY,
-                        "%s: instances.%s.connect: %s: \"%s\" is not a port of %s", s->path,
-                        inst, connect[2 * k], dot + 1, src->name);
+                        "%s: instances.%s.connect: %s: \"%s\" is not a port of %s", s->path, inst,
+                        connect[2 * k], dot + 1, src->name);
       }
       spec_entry *e = NULL;
       for (int j = 0; j < b->n; j++) {
@@ -347,9 +343,9 @@ ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *s
     const char *dot = strchr(connect[2 * k], '.');
     bool found = false;
     for (int i = 0; dot && i < sub->ncomps; i++) {
-      found = found || (strlen(sub->comps[i].name) == (size_t)(dot - connect[2 * k]) &&
-                        strncmp(sub->comps[i].name, connect[2 * k],
-                                (size_t)(dot - connect[2 * k])) == 0);
+      found = found ||
+              (strlen(sub->comps[i].name) == (size_t)(dot - connect[2 * k]) &&
+               strncmp(sub->comps[i].name, connect[2 * k], (size_t)(dot - connect[2 * k])) == 0);
     }
     if (!found) {
       return ddh_fail(err, DDH_ERR_KEY,

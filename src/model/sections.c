@@ -18,15 +18,13 @@ const ddh_param ddh_solver_params[] = {
        "largest integrator step (0: unlimited); bounds the global error over long holds"),
     PR(ddh_solver_par, atol_pressure, "pressure_scale", "Pa", "kPa", 1e5, 1, 1e8, PF_LOX,
        "nominal pressure: absolute tolerance of pressures is rtol times this"),
-    {"method", P_CHOICE, offsetof(ddh_solver_par, method), "", "auto|bdf|sdirk|esdirk", 0, 0,
-     0, 0,
+    {"method", P_CHOICE, offsetof(ddh_solver_par, method), "", "auto|bdf|sdirk|esdirk", 0, 0, 0, 0,
      "integrator: esdirk (variable-step implicit Runge-Kutta, order 4), bdf (CVODE, "
      "variable order and step), sdirk (fixed-step implicit, real-time style); auto: sdirk "
      "with the drive's controller in the loop, else esdirk"},
     PR(ddh_solver_par, fixed_step, "fixed_step", "s", "ms", 6.25e-5, 0, 1, PF_LOX,
        "step of the sdirk method (with a controller: the largest that divides its sample)"),
-    {"linear_solver", P_CHOICE, offsetof(ddh_solver_par, linear), "", "auto|dense|klu", 0, 0,
-     0, 0,
+    {"linear_solver", P_CHOICE, offsetof(ddh_solver_par, linear), "", "auto|dense|klu", 0, 0, 0, 0,
      "Newton matrices of the esdirk and sdirk methods, per block of the circuit: dense "
      "inverse, or sparse LU by SuiteSparse KLU; auto: KLU for blocks of more than 32 states"},
 };

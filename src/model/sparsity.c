@@ -70,8 +70,8 @@ ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
   js->bstart = malloc((size_t)(n + 1) * sizeof *js->bstart);
   js->boff = malloc((size_t)(n + 1) * sizeof *js->boff);
   ddh_status st = DDH_OK;
-  if (!pat || !set || !list || !parent || !js->colptr || !js->group || !js->block_of ||
-      !js->pos || !js->bstate || !js->bstart || !js->boff) {
+  if (!pat || !set || !list || !parent || !js->colptr || !js->group || !js->block_of || !js->pos ||
+      !js->bstate || !js->bstart || !js->boff) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     goto done;
   }

@@ -191,12 +191,10 @@ static void quiet_output(struct fy_diag *diag, void *user, const char *buf, size
  * be "%YAML 1.x": checked before libfyaml reads it (libfyaml 0.7's directive scanner loops
  * forever on "%" followed by a byte that is not UTF-8, and for seconds on "%%%%..."). */
 #define DDH_MODEL_MAX_BYTES (16L << 20)
-static ddh_status check_text(const unsigned char *b, size_t n, const char *path,
-                             ddh_error *err) {
+static ddh_status check_text(const unsigned char *b, size_t n, const char *path, ddh_error *err) {
   if (n > (size_t)DDH_MODEL_MAX_BYTES) {
-    return ddh_fail(err, DDH_ERR_RANGE,
-                    "%s: %zu bytes; a YAML file ddh reads has at most %ld MiB", path, n,
-                    DDH_MODEL_MAX_BYTES >> 20);
+    return ddh_fail(err, DDH_ERR_RANGE, "%s: %zu bytes; a YAML file ddh reads has at most %ld MiB",
+                    path, n, DDH_MODEL_MAX_BYTES >> 20);
   }
   int line = 1;
   size_t col0 = 0;
@@ -208,14 +206,13 @@ static ddh_status check_text(const unsigned char *b, size_t n, const char *path,
       ok = (b[i + k] & 0xc0) == 0x80;
     }
     if (!ok) {
-      return ddh_fail(err, DDH_ERR_SYNTAX,
-                      "%s:%d:%zu: %s (byte 0x%02x); ddh reads UTF-8 text", path, line,
-                      i - col0 + 1, c == 0 ? "a NUL byte" : "not valid UTF-8", c);
+      return ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d:%zu: %s (byte 0x%02x); ddh reads UTF-8 text",
+                      path, line, i - col0 + 1, c == 0 ? "a NUL byte" : "not valid UTF-8", c);
     }
     if (c == '%' && i == col0) {
       size_t k = i + 1;
-      bool yaml = n - k >= 8 && memcmp(b + k, "YAML 1.", 7) == 0 && b[k + 7] >= '0' &&
-                  b[k + 7] <= '9';
+      bool yaml =
+          n - k >= 8 && memcmp(b + k, "YAML 1.", 7) == 0 && b[k + 7] >= '0' && b[k + 7] <= '9';
       for (k += 8; yaml && k < n && b[k] != '\n' && b[k] != '#'; k++) {
         yaml = b[k] == ' ' || b[k] == '\t' || b[k] == '\r';
       }
@@ -247,14 +244,14 @@ ddh_status ddh_yaml_check_file(const char *path, ddh_error *err) {
   }
   if (size > DDH_MODEL_MAX_BYTES) {
     fclose(f);
-    return ddh_fail(err, DDH_ERR_RANGE,
-                    "%s: %ld bytes; a YAML file ddh reads has at most %ld MiB", path, size,
-                    DDH_MODEL_MAX_BYTES >> 20);
+    return ddh_fail(err, DDH_ERR_RANGE, "%s: %ld bytes; a YAML file ddh reads has at most %ld MiB",
+                    path, size, DDH_MODEL_MAX_BYTES >> 20);
   }
   unsigned char *buf = malloc((size_t)size + 1);
   size_t n = buf ? fread(buf, 1, (size_t)size, f) : 0;
   fclose(f);
-  ddh_status st = buf ? check_text(buf, n, path, err) : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  ddh_status st =
+      buf ? check_text(buf, n, path, err) : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   free(buf);
   return st;
 }
@@ -300,8 +297,7 @@ static ddh_status read_instance(ddh_spec *s, struct fy_node *k, struct fy_node *
   ddh_spec *sub = NULL;
   char path[4096];
   if (!inst) {
-    return ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: instance names are plain names", s->path,
-                    line);
+    return ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: instance names are plain names", s->path, line);
   }
   if (!v || fy_node_get_type(v) != FYNT_MAPPING) {
     st = ddh_fail(err, DDH_ERR_SYNTAX,
@@ -322,8 +318,7 @@ static ddh_status read_instance(ddh_spec *s, struct fy_node *k, struct fy_node *
       prefix = scalar_dup(val);
     } else if (key && strcmp(key, "set") == 0 && val && fy_node_get_type(val) == FYNT_MAPPING) {
       set = val;
-    } else if (key && strcmp(key, "connect") == 0 && val &&
-               fy_node_get_type(val) == FYNT_MAPPING) {
+    } else if (key && strcmp(key, "connect") == 0 && val && fy_node_get_type(val) == FYNT_MAPPING) {
       conn = val;
     } else {
       st = ddh_fail(err, DDH_ERR_KEY,
@@ -334,8 +329,8 @@ static ddh_status read_instance(ddh_spec *s, struct fy_node *k, struct fy_node *
     free(key);
   }
   if (!st && (!model || !model[0])) {
-    st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: instances.%s: model: FILE is required", s->path,
-                  line, inst);
+    st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: instances.%s: model: FILE is required", s->path, line,
+                  inst);
   }
   if (st) {
     goto out;
@@ -384,8 +379,8 @@ static ddh_status read_instance(ddh_spec *s, struct fy_node *k, struct fy_node *
     if (assign) {
       size_t at = (size_t)snprintf(assign, n, "%s=%s", key, tmp.text ? tmp.text : "[");
       for (int i = 0; !tmp.text && i < tmp.nrows; i++) {
-        at += (size_t)snprintf(assign + at, n - at, "%s[%s, %s]", i ? ", " : "",
-                               tmp.cells[2 * i], tmp.cells[2 * i + 1]);
+        at += (size_t)snprintf(assign + at, n - at, "%s[%s, %s]", i ? ", " : "", tmp.cells[2 * i],
+                               tmp.cells[2 * i + 1]);
       }
       if (!tmp.text) {
         snprintf(assign + at, n - at, "]");
@@ -586,8 +581,7 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
       free(key);
       if (fy_node_get_type(v) != FYNT_MAPPING) {
         st = ddh_fail(err, DDH_ERR_SYNTAX,
-                      "%s:%d: instances must be a mapping of name: {model: FILE, ...}", path,
-                      line);
+                      "%s:%d: instances must be a mapping of name: {model: FILE, ...}", path, line);
       }
       instances = v;
     } else if (strcmp(key, "name") == 0 || strcmp(key, "description") == 0) {

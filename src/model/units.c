@@ -68,7 +68,9 @@ ddh_status ddh_units_create(ddh_units **out, ddh_error *err) {
   return DDH_OK;
 }
 
-void ddh_units_free(ddh_units *u) { free(u); } /* the shared database stays */
+void ddh_units_free(ddh_units *u) {
+  free(u);
+} /* the shared database stays */
 
 static bool names_angle(const char *unit) {
   static const char *const words[] = {"rev", "rad", "rpm", "deg", "turn", "cycle", "rotation",

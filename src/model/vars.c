@@ -106,8 +106,8 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
     snprintf(v->key, sizeof v->key, "%s.position", dc->name);
     snprintf(v->unit, sizeof v->unit, "m");
     v->doc = "cylinder position set-point of the drive (until set: the scenario's)";
-    v->start = dr->table_pos >= 0 ? ddh_table_eval(&m->tables[dr->table_pos], 0.0)
-                                  : cy->u.cylinder.x0;
+    v->start =
+        dr->table_pos >= 0 ? ddh_table_eval(&m->tables[dr->table_pos], 0.0) : cy->u.cylinder.x0;
     v->lo = 0;
     v->hi = cy->u.cylinder.stroke;
   }

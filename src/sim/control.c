@@ -28,8 +28,7 @@ static double gauss(uint64_t *s) {
   return sqrt(-2.0 * log(u1)) * cos(2.0 * DDH_PI * u2);
 }
 
-static double transducer(const ddh_model *m, const ddh_ctrl_par *c, ddh_drive_state *ds,
-                         double p) {
+static double transducer(const ddh_model *m, const ddh_ctrl_par *c, ddh_drive_state *ds, double p) {
   double v = p - m->env.ambient_pressure;
   if (c->p_noise > 0) {
     v += c->p_noise * gauss(&ds->rng);
@@ -150,14 +149,15 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   ds->k++;
 }
 
-int ddh_drive_count(const ddh_model *m) { return m ? m->ndrives : 0; }
+int ddh_drive_count(const ddh_model *m) {
+  return m ? m->ndrives : 0;
+}
 
 const char *ddh_drive_name(const ddh_model *m, int i) {
   return m && i >= 0 && i < m->ndrives ? m->comp[m->drives[i]].name : NULL;
 }
 
-ddh_status ddh_drive_status_get(const ddh_model *m, const ddh_data *d, int i,
-                                ddh_ctrl_status *s) {
+ddh_status ddh_drive_status_get(const ddh_model *m, const ddh_data *d, int i, ddh_ctrl_status *s) {
   if (!m || !d || !s || d->m != m) {
     return DDH_ERR_ARG;
   }

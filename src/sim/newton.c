@@ -88,7 +88,8 @@ int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0) {
  * circuit, so its cost grows with the zones, not their cube. The iteration matrix only
  * sets how fast Newton converges, not what it converges to. */
 static int invert_in_place(int n, double *restrict v, int *restrict piv) {
-  for (int k = 0; k < n; k++) {    int p = k;
+  for (int k = 0; k < n; k++) {
+    int p = k;
     for (int i = k + 1; i < n; i++) {
       if (fabs(v[i * n + k]) > fabs(v[p * n + k])) {
         p = i;

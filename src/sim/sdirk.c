@@ -118,8 +118,7 @@ ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
       hs = h - done;
     }
     if (!d->sd_jac_ok || d->sd_jac_age > JAC_AGE_MAX) {
-      if (ddh_nw_rhs(d, d->t, d->x, d->sd_fp, NULL) ||
-          ddh_nw_jacobian(d, d->t, d->x, d->sd_fp)) {
+      if (ddh_nw_rhs(d, d->t, d->x, d->sd_fp, NULL) || ddh_nw_jacobian(d, d->t, d->x, d->sd_fp)) {
         return ddh_fail(err, DDH_ERR_SOLVER, "%s: the state left the fluid model at t = %.6g s",
                         m->path, d->t);
       }

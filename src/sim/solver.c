@@ -99,10 +99,10 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   size_t njac = (size_t)m->jac.nnz + 1;
   size_t ninv = (m->jac.boff ? (size_t)m->jac.boff[m->jac.nblocks] : 0) + 1;
   size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
-                    + 11 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc   /* work */
-                    + njac + ninv + 11 * nx + nq                           /* sdirk */
-                    + 9 * nx + 6 * nq + 3 * (size_t)m->nr                 /* esdirk */
-                    + (size_t)m->ndrives * DRV_DOUBLES;                   /* drives */
+                    + 11 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc /* work */
+                    + njac + ninv + 11 * nx + nq                         /* sdirk */
+                    + 9 * nx + 6 * nq + 3 * (size_t)m->nr                /* esdirk */
+                    + (size_t)m->ndrives * DRV_DOUBLES;                  /* drives */
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
@@ -296,7 +296,7 @@ static ddh_status outputs_at(ddh_data *d, double t, const double *x, double *y) 
     /* oil in the node, its chambers and accumulators (NaN for a tank's boundless one) */
     y[m->nnodes + i] = m->node[i].domain == DDH_DOMAIN_DC ? d->w.idc[i]
                        : m->node[i].fixed                 ? NAN
-                                                           : d->w.rho[i] * d->w.vsp[i];
+                                                          : d->w.rho[i] * d->w.vsp[i];
   }
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];
@@ -523,8 +523,8 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
         double tk = (double)d->drv[k].k * ts;
         if (tk <= d->t + eps) {
           if (!evaluated && ddh_rhs_eval(m, &d->w, d->t, d->x, d->dx)) {
-            return ddh_fail(err, DDH_ERR_SOLVER, "%s: drive sample failed at t = %g s",
-                            m->path, d->t);
+            return ddh_fail(err, DDH_ERR_SOLVER, "%s: drive sample failed at t = %g s", m->path,
+                            d->t);
           }
           evaluated = true;
           ddh_ctrl_sample(m, d, k, d->t);

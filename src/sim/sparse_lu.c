@@ -14,13 +14,13 @@
 
 struct ddh_klu {
   int block, n, nnz;
-  int *ap, *ai;  /* the block's pattern of M by columns, rows as positions in the block */
-  double *ax;    /* its values */
-  double *x;     /* right-hand side and solution [n] */
+  int *ap, *ai; /* the block's pattern of M by columns, rows as positions in the block */
+  double *ax;   /* its values */
+  double *x;    /* right-hand side and solution [n] */
   klu_common common;
   klu_symbolic *sym;
   klu_numeric *num;
-  long refactors;  /* factorizations with pivoting after the first */
+  long refactors; /* factorizations with pivoting after the first */
 };
 
 void ddh_klu_free(ddh_klu *k) {
@@ -78,10 +78,9 @@ ddh_status ddh_klu_create(const ddh_model *m, int block, ddh_klu **out, ddh_erro
   k->sym = klu_analyze(n, k->ap, k->ai, &k->common);
   k->num = k->sym ? klu_factor(k->ap, k->ai, k->ax, k->sym, &k->common) : NULL;
   if (!k->sym || !k->num) {
-    ddh_status st = ddh_fail(err, k->common.status == KLU_OUT_OF_MEMORY ? DDH_ERR_NOMEM
-                                                                      : DDH_ERR_SOLVER,
-                             "KLU cannot analyse block %d (%d states): status %d", block, n,
-                             k->common.status);
+    ddh_status st =
+        ddh_fail(err, k->common.status == KLU_OUT_OF_MEMORY ? DDH_ERR_NOMEM : DDH_ERR_SOLVER,
+                 "KLU cannot analyse block %d (%d states): status %d", block, n, k->common.status);
     ddh_klu_free(k);
     return st;
   }
@@ -132,4 +131,6 @@ void ddh_klu_solve(ddh_klu *k, const ddh_model *m, double *b) {
   }
 }
 
-long ddh_klu_refactors(const ddh_klu *k) { return k ? k->refactors : 0; }
+long ddh_klu_refactors(const ddh_klu *k) {
+  return k ? k->refactors : 0;
+}
