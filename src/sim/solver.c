@@ -87,100 +87,117 @@ void ddh_data_free(ddh_data *d) {
 /* a drive's discrete state, in doubles of the data's one block */
 #define DRV_DOUBLES ((sizeof(ddh_drive_state) + sizeof(double) - 1) / sizeof(double))
 
+/* The lengths the data's arrays are made of. nx is at least 1 (a circuit whose nodes are
+ * all held by tanks integrates one inert state); mx is the model's own count (snapshots). */
+typedef struct data_lens {
+  size_t nx, mx, nq, nn, nc, ns, nr, ny, njac, ninv;
+} data_lens;
+
+static data_lens lens_of(const ddh_model *m) {
+  data_lens z;
+  z.mx = (size_t)m->nx;
+  z.nx = m->nx > 0 ? (size_t)m->nx : 1;
+  z.nq = (size_t)m->nq;
+  z.nn = (size_t)m->nnodes;
+  z.nc = (size_t)m->ncomps;
+  z.ns = (size_t)m->ns;
+  z.nr = (size_t)m->nr;
+  z.ny = (size_t)m->nyall;
+  z.njac = (size_t)m->jac.nnz + 1; /* the Jacobian by the model's pattern */
+  z.ninv = (m->jac.boff ? (size_t)m->jac.boff[m->jac.nblocks] : 0) + 1; /* inverse by blocks */
+  return z;
+}
+
+/* The data's arrays of doubles, listed once, as MuJoCo's MJDATA_POINTERS: the field, its
+ * length, and its length in a snapshot (0: not part of the state). The block's size, the
+ * pointers into it and the snapshot's arrays all come from this list. */
+#define DDH_DATA_ARRAYS(X)                                                                  \
+  X(x, z.nx, z.mx) /* state */                                                              \
+  X(xs, z.nx, 0)        /* interpolated state */                                            \
+  X(dx, z.nx, 0)        /* derivative scratch */                                            \
+  X(xq, z.nq + 1, z.nq + 1) /* ledger quadratures */                                        \
+  X(qds, z.nq, 0)                                                                           \
+  X(qprev, z.nq, z.nq)                                                                      \
+  X(qmid, z.nq, 0)                                                                          \
+  X(yout, z.ny, 0)                                                                          \
+  X(e0, z.nc, z.nc)                                                                         \
+  X(pmin, z.nn, z.nn)                                                                       \
+  X(pmax, z.nn, z.nn)                                                                       \
+  X(cav, z.nn, z.nn)                                                                        \
+  X(w.p, z.nn, 0) /* the work area of one evaluation */                                     \
+  X(w.rho, z.nn, 0)                                                                         \
+  X(w.drho, z.nn, 0)                                                                        \
+  X(w.mdot, z.nn, 0)                                                                        \
+  X(w.qvol, z.nn, 0)                                                                        \
+  X(w.dvdt, z.nn, 0)                                                                        \
+  X(w.cacc, z.nn, 0)                                                                        \
+  X(w.vsp, z.nn, 0)                                                                         \
+  X(w.pdot, z.nn, 0)                                                                        \
+  X(w.idc, z.nn, 0)                                                                         \
+  X(w.w, z.nc, 0)                                                                           \
+  X(w.tq, z.nc, 0)                                                                          \
+  X(w.lm, z.nc, 0)                                                                          \
+  X(w.ldm, z.nc, 0)                                                                         \
+  X(w.lf, z.nc, 0)                                                                          \
+  X(w.sc, z.ns, 0)                                                                          \
+  X(w.in_speed, z.nc, z.nc) /* inputs */                                                    \
+  X(w.in_torque, z.nc, z.nc)                                                                \
+  X(w.in_cmd, z.nc, z.nc)                                                                   \
+  X(w.in_force, z.nc, z.nc)                                                                 \
+  X(w.in_mass, z.nc, z.nc)                                                                  \
+  X(sd_J, z.njac, 0) /* the one-step integrators' Newton machinery */                       \
+  X(sd_Mi, z.ninv, 0)                                                                       \
+  X(sd_tmp, z.nx, 0)                                                                        \
+  X(sd_g, z.nx, 0)                                                                          \
+  X(sd_y1, z.nx, 0)                                                                         \
+  X(sd_f1, z.nx, 0)                                                                         \
+  X(sd_y2, z.nx, 0)                                                                         \
+  X(sd_f2, z.nx, 0)                                                                         \
+  X(sd_fp, z.nx, 0)                                                                         \
+  X(sd_base, z.nx, 0)                                                                       \
+  X(sd_xprev, z.nx, z.mx)                                                                   \
+  X(sd_q1, z.nq, 0)                                                                         \
+  X(sd_sol, z.nx, 0)                                                                        \
+  X(es_K, 6 * z.nx, 0) /* esdirk */                                                         \
+  X(es_Q, 6 * z.nq, 0)                                                                      \
+  X(es_f0, z.nx, 0)                                                                         \
+  X(es_y, z.nx, 0)                                                                          \
+  X(es_ewt, z.nx, 0)                                                                        \
+  X(es_g0, z.nr, 0)                                                                         \
+  X(es_g1, z.nr, 0)                                                                         \
+  X(es_ga, z.nr, 0)
+
 ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   if (!m || !out) {
     return ddh_fail(err, DDH_ERR_ARG, "ddh_data_create: model and out are required");
   }
   *out = NULL;
-  /* a circuit whose nodes are all held by tanks has no states: integrate one inert state */
-  size_t nx = m->nx > 0 ? (size_t)m->nx : 1;
-  size_t nq = (size_t)m->nq, nn = (size_t)m->nnodes, nc = (size_t)m->ncomps;
-  /* the Jacobian by the model's pattern, the Newton inverse per block of the circuit */
-  size_t njac = (size_t)m->jac.nnz + 1;
-  size_t ninv = (m->jac.boff ? (size_t)m->jac.boff[m->jac.nblocks] : 0) + 1;
-  size_t ndoubles = 3 * nx + 4 * nq + 1 + (size_t)m->nyall + nc + 3 * nn /* data */
-                    + 11 * nn + 3 * nc + 3 * nc + (size_t)m->ns + 5 * nc /* work */
-                    + njac + ninv + 11 * nx + nq                         /* sdirk */
-                    + 9 * nx + 6 * nq + 3 * (size_t)m->nr                /* esdirk */
-                    + (size_t)m->ndrives * DRV_DOUBLES;                  /* drives */
+  const data_lens z = lens_of(m);
+  size_t ndoubles = z.nx /* sd_piv: nx ints */ + (size_t)m->ndrives * DRV_DOUBLES;
+#define COUNT(field, len, snap) ndoubles += (len);
+  DDH_DATA_ARRAYS(COUNT)
+#undef COUNT
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
   if (!d) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   d->m = m;
   double *p = (double *)(d + 1);
-#define TAKE(field, n) \
-  do {                 \
-    field = p;         \
-    p += (n);          \
-  } while (0)
-  TAKE(d->x, nx);
-  TAKE(d->xs, nx);
-  TAKE(d->dx, nx);
-  TAKE(d->xq, nq + 1);
-  TAKE(d->qds, nq);
-  TAKE(d->qprev, nq);
-  TAKE(d->qmid, nq);
-  TAKE(d->yout, (size_t)m->nyall);
-  TAKE(d->e0, nc);
-  TAKE(d->pmin, nn);
-  TAKE(d->pmax, nn);
-  TAKE(d->cav, nn);
-  ddh_work *w = &d->w;
-  TAKE(w->p, nn);
-  TAKE(w->rho, nn);
-  TAKE(w->drho, nn);
-  TAKE(w->mdot, nn);
-  TAKE(w->qvol, nn);
-  TAKE(w->dvdt, nn);
-  TAKE(w->cacc, nn);
-  TAKE(w->vsp, nn);
-  TAKE(w->pdot, nn);
-  TAKE(w->idc, nn);
-  p += nn; /* spare */
-  TAKE(w->w, nc);
-  TAKE(w->tq, nc);
-  TAKE(w->lm, nc);
-  TAKE(w->ldm, nc);
-  TAKE(w->lf, nc);
-  p += nc; /* spare */
-  TAKE(w->sc, (size_t)m->ns);
-  TAKE(w->in_speed, nc);
-  TAKE(w->in_torque, nc);
-  TAKE(w->in_cmd, nc);
-  TAKE(w->in_force, nc);
-  TAKE(w->in_mass, nc);
-  TAKE(d->sd_J, njac);
-  TAKE(d->sd_Mi, ninv);
-  TAKE(d->sd_tmp, nx);
-  TAKE(d->sd_g, nx);
-  TAKE(d->sd_y1, nx);
-  TAKE(d->sd_f1, nx);
-  TAKE(d->sd_y2, nx);
-  TAKE(d->sd_f2, nx);
-  TAKE(d->sd_fp, nx);
-  TAKE(d->sd_base, nx);
-  TAKE(d->sd_xprev, nx);
-  TAKE(d->sd_q1, nq);
-  TAKE(d->es_K, 6 * nx);
-  TAKE(d->es_Q, 6 * nq);
-  TAKE(d->es_f0, nx);
-  TAKE(d->es_y, nx);
-  TAKE(d->es_ewt, nx);
-  TAKE(d->es_g0, (size_t)m->nr);
-  TAKE(d->es_g1, (size_t)m->nr);
-  TAKE(d->es_ga, (size_t)m->nr);
-  TAKE(d->sd_sol, nx);
+#define TAKE(field, len, snap) \
+  d->field = p;                \
+  p += (len);
+  DDH_DATA_ARRAYS(TAKE)
+#undef TAKE
   d->sd_piv = (int *)p; /* nx ints fit in nx doubles */
-  p += nx;
+  p += z.nx;
   d->drv = (ddh_drive_state *)p; /* aligned as doubles are */
-  p += (size_t)m->ndrives * DRV_DOUBLES;
   for (int k = 0; k < m->ndrives; k++) {
     d->drv[k].cmd_pos = NAN;
     d->drv[k].cmd_vel = NAN;
   }
+  ddh_work *w = &d->w;
   w->drv = d->drv;
-#undef TAKE
+  const size_t nc = z.nc, nx = z.nx;
   w->qd = d->qds;
   for (size_t i = 0; i < nc; i++) {
     w->in_speed[i] = NAN;
@@ -816,24 +833,27 @@ typedef struct snap_head {
   ddh_solver_stats acc;
 } snap_head; /* then the drives' states, then the arrays */
 
-/* the arrays, in order, with their lengths */
+/* the arrays of the state, in the list's order, with their lengths */
 static int snap_arrays(const ddh_model *m, const ddh_data *d, double **a, size_t *n) {
-  size_t nx = (size_t)m->nx, nq = (size_t)m->nq, nc = (size_t)m->ncomps, nn = (size_t)m->nnodes;
-  double *arr[] = {d->x, d->xq, d->qprev, d->e0, d->pmin, d->pmax, d->cav, d->w.in_speed,
-                   d->w.in_torque, d->w.in_cmd, d->w.in_force, d->w.in_mass, d->sd_xprev};
-  size_t len[] = {nx, nq + 1, nq, nc, nn, nn, nn, nc, nc, nc, nc, nc, nx};
-  int k = (int)(sizeof len / sizeof len[0]);
-  for (int i = 0; i < k; i++) {
-    a[i] = arr[i];
-    n[i] = len[i];
+  const data_lens z = lens_of(m);
+  int k = 0;
+#define SNAP(field, len, snap) \
+  if ((snap) > 0) {            \
+    a[k] = d->field;           \
+    n[k++] = (snap);           \
   }
+  DDH_DATA_ARRAYS(SNAP)
+#undef SNAP
   return k;
 }
 
 size_t ddh_state_size(const ddh_model *m) {
-  size_t nx = (size_t)m->nx, nq = (size_t)m->nq, nc = (size_t)m->ncomps, nn = (size_t)m->nnodes;
-  return sizeof(snap_head) + (size_t)m->ndrives * sizeof(ddh_drive_state) +
-         sizeof(double) * (2 * nx + 2 * nq + 1 + 6 * nc + 3 * nn);
+  const data_lens z = lens_of(m);
+  size_t n = 0;
+#define SIZE(field, len, snap) n += (snap);
+  DDH_DATA_ARRAYS(SIZE)
+#undef SIZE
+  return sizeof(snap_head) + (size_t)m->ndrives * sizeof(ddh_drive_state) + sizeof(double) * n;
 }
 
 ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size_t size) {
@@ -862,8 +882,8 @@ ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size
   p += sizeof h;
   memcpy(p, d->drv, (size_t)m->ndrives * sizeof *d->drv);
   p += (size_t)m->ndrives * sizeof *d->drv;
-  double *a[16];
-  size_t n[16];
+  double *a[32];
+  size_t n[32];
   int k = snap_arrays(m, d, a, n);
   for (int i = 0; i < k; i++) {
     memcpy(p, a[i], n[i] * sizeof(double));
@@ -891,8 +911,8 @@ ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, s
   const unsigned char *p = (const unsigned char *)buf + sizeof h;
   memcpy(d->drv, p, (size_t)m->ndrives * sizeof *d->drv);
   p += (size_t)m->ndrives * sizeof *d->drv;
-  double *a[16];
-  size_t n[16];
+  double *a[32];
+  size_t n[32];
   int k = snap_arrays(m, d, a, n);
   for (int i = 0; i < k; i++) {
     memcpy(a[i], p, n[i] * sizeof(double));
