@@ -348,10 +348,36 @@ static void test_flat_trailing_cr(void **state) {
   ddh_spec_free(s);
 }
 
+/* An override with an empty value removes the key (12.16): a pump given by its efficiency
+ * can be given by its leakage coefficients instead; without the removal both are there and
+ * the pump refuses the pair. */
+static void test_set_unset(void **state) {
+  (void)state;
+  const char *both[] = {"p1.internal_leakage=1e-13", NULL};
+  ddh_model *m = NULL;
+  ddh_error err = {0};
+  assert_int_not_equal(ddh_model_load(tu_model("prototype2"), both, 1, &m, &err), DDH_OK);
+  assert_non_null(strstr(err.msg, "give either volumetric_efficiency or the leakage"));
+  const char *swap[] = {"p1.volumetric_efficiency=", "p1.internal_leakage=1e-13",
+                        "p1.external_leakage=0", NULL};
+  if (ddh_model_load(tu_model("prototype2"), swap, 3, &m, &err) != DDH_OK) {
+    fail_msg("%s", err.msg);
+  }
+  double v = NAN;
+  assert_int_equal(ddh_model_param(m, "p1.internal_leakage", &v), DDH_OK);
+  assert_near(v, 1e-13, 1e-25);
+  ddh_model_free(m);
+  /* removing a key that is not there changes nothing */
+  const char *none[] = {"payload.color=", NULL};
+  assert_int_equal(ddh_model_load(tu_model("prototype2"), none, 1, &m, &err), DDH_OK);
+  ddh_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_library_errors), cmocka_unit_test(test_domains),
       cmocka_unit_test(test_not_utf8),       cmocka_unit_test(test_flat_trailing_cr),
+      cmocka_unit_test(test_set_unset),
       cmocka_unit_test(test_cli_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -244,6 +244,23 @@ ddh_status ddh_spec_set_at(ddh_spec *s, const char *assign, const char *where, i
                     "%s: no node, component or section named \"%s\" in %s", origin, owner,
                     s->path);
   }
+  /* an empty value removes the key: the default applies again, or another form of the
+   * same parameter (--set p1.volumetric_efficiency= --set p1.internal_leakage=...) */
+  const char *v = value;
+  while (*v == ' ' || *v == '\t') {
+    v++;
+  }
+  if (!*v) {
+    for (int i = 0; i < b->n; i++) {
+      if (strcmp(b->e[i].key, key) == 0) {
+        entry_free(&b->e[i]);
+        b->e[i] = b->e[b->n - 1];
+        b->n--;
+        break;
+      }
+    }
+    return DDH_OK;
+  }
   /* replace an existing entry, or add one */
   spec_entry *e = NULL;
   for (int i = 0; i < b->n; i++) {
