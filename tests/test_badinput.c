@@ -373,11 +373,38 @@ static void test_set_unset(void **state) {
   ddh_model_free(m);
 }
 
+/* The printed range round-trips (13.14): "10000 L", the upper bound of a volume as the
+ * message prints it, is accepted; so is the speed bound the message for 1e9 rpm prints. */
+static void test_bounds_round_trip(void **state) {
+  (void)state;
+  ddh_model *m = NULL;
+  ddh_error err = {0};
+  const char *vol[] = {"acc_a.volume=10000L", NULL};
+  if (ddh_model_load(tu_model("prototype2"), vol, 1, &m, &err) != DDH_OK) {
+    fail_msg("%s", err.msg);
+  }
+  ddh_model_free(m);
+  const char *fast[] = {"motor.max_speed=1e9rpm", NULL};
+  assert_int_not_equal(ddh_model_load(tu_model("prototype2"), fast, 1, &m, &err), DDH_OK);
+  const char *hi = strstr(err.msg, ", ");
+  assert_non_null(hi);
+  char bound[64], set[128];
+  assert_int_equal(sscanf(hi + 2, "%63[^]]", bound), 1);
+  print_message("%s\n  upper bound as printed: %s\n", err.msg, bound);
+  snprintf(set, sizeof set, "motor.max_speed=%s", bound);
+  const char *at[] = {set, NULL};
+  if (ddh_model_load(tu_model("prototype2"), at, 1, &m, &err) != DDH_OK) {
+    fail_msg("%s", err.msg);
+  }
+  ddh_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_library_errors), cmocka_unit_test(test_domains),
       cmocka_unit_test(test_not_utf8),       cmocka_unit_test(test_flat_trailing_cr),
       cmocka_unit_test(test_set_unset),
+      cmocka_unit_test(test_bounds_round_trip),
       cmocka_unit_test(test_cli_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

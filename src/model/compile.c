@@ -58,9 +58,19 @@ static void show(ddh_units *u, const ddh_param *p, double v, char *buf, size_t n
   } else {
     d = v;
   }
+  /* as few digits as give the bound back (to within the rounding parse_real forgives),
+   * so that the printed range can be written into a model as it is */
   char num[40];
-  ddh_format_number(num, sizeof num, d, 6);
-  snprintf(buf, n, "%s%s%s", num, unit[0] ? " " : "", unit);
+  for (int digits = 6; digits <= 17; digits++) {
+    ddh_format_number(num, sizeof num, d, digits);
+    snprintf(buf, n, "%s%s%s", num, unit[0] ? " " : "", unit);
+    double back = NAN;
+    char why[128];
+    if (!isfinite(v) || !ddh_units_to_si(u, buf, p->si, false, &back, why, sizeof why) ||
+        fabs(back - v) <= 1e-12 * fabs(v)) {
+      break;
+    }
+  }
 }
 
 static ddh_status range_error(ddh_units *u, const ddh_param *p, const char *at,
@@ -83,7 +93,15 @@ static ddh_status parse_real(ddh_units *u, const ddh_param *p, const spec_entry 
     return ddh_fail(err, DDH_ERR_UNIT, "%s: %s.%s: \"%s\": %s (expected a value in %s)", at,
                     owner, p->name, text, why, p->shown[0] ? p->shown : "SI units");
   }
+  /* a bound written in another unit comes back within rounding: it is the bound */
   double v = *out;
+  if (isfinite(p->lo) && fabs(v - p->lo) <= 1e-12 * fabs(p->lo)) {
+    v = p->lo;
+  }
+  if (isfinite(p->hi) && fabs(v - p->hi) <= 1e-12 * fabs(p->hi)) {
+    v = p->hi;
+  }
+  *out = v;
   bool bad = v < p->lo || v > p->hi || ((p->flags & PF_LOX) && v == p->lo) ||
              ((p->flags & PF_HIX) && v == p->hi);
   if (bad) {
