@@ -282,6 +282,22 @@ static void test_domains(void **state) {
 /* A file that is not UTF-8 text is refused with its line and column, before the YAML
  * reader sees it (libfyaml 0.7 loops forever on "%" followed by such a byte: the fuzzer's
  * find); a NUL byte likewise. */
+/* load n bytes as a model file at path; the load's message, which must be a refusal */
+static const char *refusal(const char *path, const char *bytes, size_t n) {
+  static ddh_error err;
+  FILE *f = fopen(path, "wb");
+  assert_non_null(f);
+  assert_int_equal(fwrite(bytes, 1, n, f), n);
+  assert_int_equal(fclose(f), 0);
+  ddh_model *m = NULL;
+  memset(&err, 0, sizeof err);
+  assert_int_not_equal(ddh_model_load(path, NULL, 0, &m, &err), DDH_OK);
+  assert_null(m);
+  print_message("%s\n", err.msg);
+  remove(path);
+  return err.msg;
+}
+
 static void test_not_utf8(void **state) {
   (void)state;
   static const char *const texts[] = {"name: \xb7\xb7\xb7\n", "name: x\ndescription: caf\xe9\n",
@@ -289,49 +305,22 @@ static void test_not_utf8(void **state) {
   static const char *const where[] = {":1:7:", ":2:17:", ":2:1:"};
   char dir[] = "/tmp/ddh-bad-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  for (int i = 0; i < 3; i++) {
-    char path[256];
-    snprintf(path, sizeof path, "%s/u%d.yaml", dir, i);
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    fputs(texts[i], f);
-    fclose(f);
-    ddh_model *m = NULL;
-    ddh_error err = {0};
-    assert_int_not_equal(ddh_model_load(path, NULL, 0, &m, &err), DDH_OK);
-    print_message("%s\n", err.msg);
-    assert_non_null(strstr(err.msg, "not valid UTF-8"));
-    assert_non_null(strstr(err.msg, where[i]));
-    remove(path);
-  }
   char path[256];
-  /* directives: "%YAML 1.2" is read, any other refused */
-  snprintf(path, sizeof path, "%s/d.yaml", dir);
+  snprintf(path, sizeof path, "%s/u.yaml", dir);
+  for (int i = 0; i < 3; i++) {
+    const char *msg = refusal(path, texts[i], strlen(texts[i]));
+    assert_non_null(strstr(msg, "not valid UTF-8"));
+    assert_non_null(strstr(msg, where[i]));
+  }
+  /* directives: "%YAML 1.2" is read (the file then lacks a scenario), any other refused */
   static const char *const dirs[] = {"%YAML 1.2\n---\nname: x\n", "%%%%%%%%\nname: x\n",
                                      "%TAG ! tag:x,2026:\nname: x\n", "%\xb7\xb7\xb7\n",
                                      "\r%.%%%%%%%%\n"};
   for (int i = 0; i < 5; i++) {
-    FILE *g = fopen(path, "wb");
-    assert_non_null(g);
-    fputs(dirs[i], g);
-    fclose(g);
-    ddh_model *md = NULL;
-    ddh_error e2 = {0};
-    assert_int_not_equal(ddh_model_load(path, NULL, 0, &md, &e2), DDH_OK);
-    print_message("%s\n", e2.msg);
-    assert_true((strstr(e2.msg, "YAML directive") != NULL) == (i > 0));
+    const char *msg = refusal(path, dirs[i], strlen(dirs[i]));
+    assert_true((strstr(msg, "YAML directive") != NULL) == (i > 0));
   }
-  remove(path);
-  snprintf(path, sizeof path, "%s/nul.yaml", dir);
-  FILE *f = fopen(path, "wb");
-  assert_non_null(f);
-  fwrite("name: x\n\0x: 1\n", 1, 14, f);
-  fclose(f);
-  ddh_model *m = NULL;
-  ddh_error err = {0};
-  assert_int_not_equal(ddh_model_load(path, NULL, 0, &m, &err), DDH_OK);
-  assert_non_null(strstr(err.msg, "a NUL byte"));
-  remove(path);
+  assert_non_null(strstr(refusal(path, "name: x\n\0x: 1\n", 14), "a NUL byte"));
   rmdir(dir);
 }
 
