@@ -82,9 +82,9 @@ spec_block *ddh_spec_list_append(spec_block **list, int *n, int *cap, const char
 /* ddh_spec_set with the entry's origin (a file's path) and line; where NULL: "--set ..." */
 ddh_status ddh_spec_set_at(ddh_spec *s, const char *assign, const char *where, int line,
                            ddh_error *err);
-/* spec.c: a YAML file ddh reads is UTF-8 text of at most 16 MiB with no directive but
- * %YAML 1.x (checked before libfyaml reads it); DDH_OK also when it cannot be opened */
-ddh_status ddh_yaml_check_file(const char *path, ddh_error *err);
+/* spec.c: read a YAML file (what: "model file", ...) into *out (malloc'd, NUL-terminated),
+ * checked as what ddh reads: UTF-8 text of at most 16 MiB, no directive but %YAML 1.x */
+ddh_status ddh_yaml_read(const char *path, const char *what, char **out, ddh_error *err);
 /* compose.c: put sub-model sub into s as instance inst, its names prefixed by prefix;
  * connect[2 k] ("comp.port") is wired to the model's own connect[2 k + 1], unprefixed */
 ddh_status ddh_spec_instantiate(ddh_spec *s, const char *inst, const ddh_spec *sub,

@@ -30,28 +30,20 @@ void *__wrap_realloc(void *p, size_t n) {
   return __real_realloc(p, n);
 }
 
-static int sample(void *user, double t, const double *y, int ny) {
-  (void)t;
-  (void)y;
-  (void)ny;
-  (*(long *)user)++;
-  return 0;
-}
-
 static void run_without_allocating(const char *name) {
   ddh_model *m = tu_load(name, NULL);
   ddh_data *d = NULL;
   ddh_error err = {0};
   assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
   /* a first run, so that everything lazily made is made */
-  assert_int_equal(ddh_simulate(m, d, NULL, sample, &(long){0}, &err), DDH_OK);
+  assert_int_equal(ddh_simulate(m, d, NULL, tu_count_sample, &(long){0}, &err), DDH_OK);
   long samples = 0;
   double y[1024];
   assert_true(ddh_output_count(m) <= 1024);
   ddh_energy e;
   allocations = 0;
   counting = 1;
-  ddh_status st = ddh_simulate(m, d, NULL, sample, &samples, &err);
+  ddh_status st = ddh_simulate(m, d, NULL, tu_count_sample, &samples, &err);
   ddh_status so = ddh_outputs(m, d, y);
   ddh_status se = ddh_energy_get(m, d, &e);
   counting = 0;

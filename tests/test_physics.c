@@ -228,14 +228,6 @@ static void test_last_sample(void **state) {
   }
 }
 
-static int tu_count_sample(void *user, double t, const double *y, int ny) {
-  (void)t;
-  (void)y;
-  (void)ny;
-  (*(long *)user)++;
-  return 0;
-}
-
 /* Runs that would never end or fill the disk are refused before they start, with the
  * figures (13.11): an output every 1e-300 s, 1e-9 s over 14 s, a fixed step of 1e-9 s over
  * 1e7 s. */

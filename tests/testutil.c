@@ -181,3 +181,11 @@ char *tu_slurp(const char *path) {
   fclose(f);
   return s;
 }
+
+int tu_count_sample(void *user, double t, const double *y, int ny) {
+  (void)t;
+  (void)y;
+  (void)ny;
+  (*(long *)user)++;
+  return 0;
+}

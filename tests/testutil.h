@@ -42,6 +42,8 @@ double tu_at(const tu_run *r, int c, double t);
 double tu_json_number(const char *json, const char *after, const char *key);
 /* a whole file as a NUL-terminated malloc'd string; fails the test if it cannot be read */
 char *tu_slurp(const char *path);
+/* a sample callback that counts its calls in *(long *)user */
+int tu_count_sample(void *user, double t, const double *y, int ny);
 /* run the ddh command with the shell; returns its exit status, output in out */
 int tu_sh(char *out, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 

@@ -38,7 +38,8 @@ static const struct {
 ddh_status ddh_catalog_load(const char *path, ddh_catalog_pump **out, int *n, ddh_error *err) {
   *out = NULL;
   *n = 0;
-  ddh_status chk = ddh_yaml_check_file(path, err);
+  char *yaml = NULL;
+  ddh_status chk = ddh_yaml_read(path, "pump catalog", &yaml, err);
   if (chk) {
     return chk;
   }
@@ -48,7 +49,7 @@ ddh_status ddh_catalog_load(const char *path, ddh_catalog_pump **out, int *n, dd
   dcfg.output_fn = quiet;
   struct fy_diag *diag = fy_diag_create(&dcfg);
   struct fy_parse_cfg cfg = {.search_path = "", .flags = FYPCF_QUIET, .diag = diag};
-  struct fy_document *doc = diag ? fy_document_build_from_file(&cfg, path) : NULL;
+  struct fy_document *doc = diag ? fy_document_build_from_string(&cfg, yaml, FY_NT) : NULL;
   struct fy_node *pumps = doc ? fy_node_by_path(fy_document_root(doc), "/pumps", FY_NT, 0) : NULL;
   ddh_status st = DDH_OK;
   if (!doc || !pumps || fy_node_get_type(pumps) != FYNT_MAPPING) {
@@ -98,6 +99,7 @@ ddh_status ddh_catalog_load(const char *path, ddh_catalog_pump **out, int *n, dd
   if (diag) {
     fy_diag_unref(diag);
   }
+  free(yaml);
   if (st) {
     free(cat);
     return st;

@@ -232,28 +232,50 @@ static ddh_status check_text(const unsigned char *b, size_t n, const char *path,
   return DDH_OK;
 }
 
-ddh_status ddh_yaml_check_file(const char *path, ddh_error *err) {
+ddh_status ddh_yaml_read(const char *path, const char *what, char **out, ddh_error *err) {
+  *out = NULL;
   FILE *f = fopen(path, "rb");
   if (!f) {
-    return DDH_OK; /* libfyaml's attempt reports it */
+    return ddh_fail(err, DDH_ERR_IO, "%s: cannot open the %s", path, what);
   }
-  long size = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
-  if (size < 0 || fseek(f, 0, SEEK_SET) != 0) {
-    fclose(f);
-    return DDH_OK; /* not a regular file: libfyaml reads what it can */
+  /* in chunks, so that a pipe or a device is read as a file is, up to the limit */
+  size_t n = 0, cap = 0;
+  char *buf = NULL;
+  ddh_status st = DDH_OK;
+  for (;;) {
+    if (n + 4096 + 1 > cap) {
+      size_t nc = cap ? 2 * cap : 8192;
+      char *nb = nc > (size_t)DDH_MODEL_MAX_BYTES + 8192 ? NULL : realloc(buf, nc);
+      if (!nb) {
+        st = nc > (size_t)DDH_MODEL_MAX_BYTES + 8192
+                 ? ddh_fail(err, DDH_ERR_RANGE, "%s: a YAML file ddh reads has at most %ld MiB",
+                            path, DDH_MODEL_MAX_BYTES >> 20)
+                 : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+        break;
+      }
+      buf = nb;
+      cap = nc;
+    }
+    size_t got = fread(buf + n, 1, 4096, f);
+    n += got;
+    if (got < 4096) {
+      break;
+    }
   }
-  if (size > DDH_MODEL_MAX_BYTES) {
-    fclose(f);
-    return ddh_fail(err, DDH_ERR_RANGE, "%s: %ld bytes; a YAML file ddh reads has at most %ld MiB",
-                    path, size, DDH_MODEL_MAX_BYTES >> 20);
+  if (!st && ferror(f)) {
+    st = ddh_fail(err, DDH_ERR_IO, "%s: cannot read the %s", path, what);
   }
-  unsigned char *buf = malloc((size_t)size + 1);
-  size_t n = buf ? fread(buf, 1, (size_t)size, f) : 0;
   fclose(f);
-  ddh_status st =
-      buf ? check_text(buf, n, path, err) : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-  free(buf);
-  return st;
+  if (!st) {
+    buf[n] = '\0';
+    st = check_text((const unsigned char *)buf, n, path, err);
+  }
+  if (st) {
+    free(buf);
+    return st;
+  }
+  *out = buf;
+  return DDH_OK;
 }
 
 /* the number of nodes under n with aliases expanded, counting stops past limit */
@@ -471,21 +493,19 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
     ddh_spec_free(s);
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
+  /* the text, read once and checked before libfyaml sees it (its documents point into it) */
+  char *owned = NULL;
   st = text ? check_text((const unsigned char *)text, strlen(text), path, err)
-            : ddh_yaml_check_file(path, err);
+            : ddh_yaml_read(path, "model file", &owned, err);
   if (st) {
     fy_diag_unref(diag);
     ddh_spec_free(s);
     return st;
   }
   struct fy_parse_cfg cfg = {.search_path = "", .flags = FYPCF_QUIET, .diag = diag};
-  struct fy_document *doc = text ? fy_document_build_from_string(&cfg, text, FY_NT)
-                                 : fy_document_build_from_file(&cfg, path);
+  struct fy_document *doc = fy_document_build_from_string(&cfg, text ? text : owned, FY_NT);
   if (!doc) {
-    FILE *probe = text ? NULL : fopen(path, "r");
-    if (!text && !probe) {
-      st = ddh_fail(err, DDH_ERR_IO, "%s: cannot open the model file", path);
-    } else if (dt.msg[0]) {
+    if (dt.msg[0]) {
       /* libfyaml writes "line:col: message" (or "file:line:col: message") */
       const char *m = dt.msg;
       const char *base = strrchr(path, '/');
@@ -494,6 +514,8 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
         m += strlen(path);
       } else if (strncmp(m, base, strlen(base)) == 0) {
         m += strlen(base);
+      } else if (*m == '<' && strchr(m, '>')) {
+        m = strchr(m, '>') + 1; /* the buffer libfyaml read: "<memory-@...>" */
       }
       while (*m == ':' || *m == ' ') {
         m++;
@@ -515,10 +537,8 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
     } else {
       st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: not a valid YAML document", path);
     }
-    if (probe) {
-      fclose(probe);
-    }
     fy_diag_unref(diag);
+    free(owned);
     ddh_spec_free(s);
     return st;
   }
@@ -627,6 +647,7 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
 done:
   fy_document_destroy(doc);
   fy_diag_unref(diag);
+  free(owned);
   if (st) {
     ddh_spec_free(s);
     return st;
