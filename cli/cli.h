@@ -29,6 +29,10 @@ int cli_take_common(int argc, char **argv, int *i, cli_model_opts *o, const char
                     const char *help, int *exit_code);
 int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 int cli_fail(const ddh_error *err);
+/* 0 if `out` may be written; a usage error (2) if it is the same file as in1 or in2 */
+int cli_check_output(const char *cmd, const char *out, const char *in1, const char *in2);
+/* SIGINT, SIGTERM and SIGHUP remove the temporaries in flight, then end the process */
+void cli_signals(void);
 /* load, override and compile; prints the error and returns NULL on failure */
 ddh_model *cli_load(const cli_model_opts *o);
 

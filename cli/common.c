@@ -1,5 +1,7 @@
-/* common.c - option helpers shared by the subcommands. */
+#define _POSIX_C_SOURCE 200809L
 #include "cli.h"
+
+#include <signal.h>
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -88,4 +90,31 @@ ddh_model *cli_load(const cli_model_opts *o) {
     return NULL;
   }
   return m;
+}
+
+int cli_check_output(const char *cmd, const char *out, const char *in1, const char *in2) {
+  const char *in[2] = {in1, in2};
+  for (int k = 0; out && k < 2; k++) {
+    if (in[k] && strcmp(out, "-") != 0 && ddh_same_file(out, in[k])) {
+      return cli_usage_error(cmd, "the output %s is the input %s; it would be replaced", out,
+                             in[k]);
+    }
+  }
+  return 0;
+}
+
+static void on_signal(int sig) {
+  ddh_outfile_cleanup();
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+void cli_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  sigaction(SIGHUP, &sa, NULL);
 }

@@ -253,6 +253,13 @@ int cmd_energy(int argc, char **argv) {
       return cli_usage_error("energy", "unknown or incomplete option \"%s\"", argv[i]);
     }
   }
+  if (sankey_path && !ddh_plot_format(sankey_path)) {
+    return cli_usage_error("energy", "--sankey %s: a figure is .png, .svg or .pdf", sankey_path);
+  }
+  if (cli_check_output("energy", sankey_path, mo.model, measured) ||
+      cli_check_output("energy", sankey_path, model_for_data, NULL)) {
+    return 2;
+  }
   ddh_error err = {0};
   ddh_audit a;
   if (!measured) {

@@ -96,6 +96,10 @@ static int run(const cli_model_opts *mo, const char *const *extra, int nextra,
 }
 
 /* DIR/NAME.FMT into buf */
+/* the figures' paths are the folder and a short name: a longer folder name is refused before
+ * anything is made, rather than cut short into some other file's name */
+#define FIG_DIR_MAX 1100
+
 static const char *figure(char *buf, size_t n, const char *dir, const char *name, const char *fmt) {
   snprintf(buf, n, "%s/%s.%s", dir, name, fmt);
   return buf;
@@ -117,6 +121,10 @@ static ddh_plot_panel panel(const char *ylabel, const series *s, const char *con
  * to `note`. Returns 0, or 1 after printing the error. */
 int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, FILE *note,
                    int *made_out) {
+  if (strlen(dir) > FIG_DIR_MAX) {
+    fprintf(stderr, "ddh: error: a figure folder name of at most %d characters\n", FIG_DIR_MAX);
+    return 1;
+  }
   ddh_model *m = cli_load(mo);
   if (!m) {
     return 1;
@@ -329,6 +337,9 @@ int cmd_figures(int argc, char **argv) {
   }
   if (!mo.model || !dir) {
     return cli_usage_error("figures", "needs MODEL and -o DIR");
+  }
+  if (strlen(dir) > FIG_DIR_MAX) {
+    return cli_usage_error("figures", "-o: a folder name of at most %d characters", FIG_DIR_MAX);
   }
   if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
     fprintf(stderr, "ddh figures: %s: %s\n", dir, strerror(errno));

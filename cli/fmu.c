@@ -51,6 +51,9 @@ int cmd_fmu(int argc, char **argv) {
   if (!mo.model) {
     return cli_usage_error("fmu", "missing MODEL file");
   }
+  if (cli_check_output("fmu", out, mo.model, NULL)) {
+    return 2;
+  }
   ddh_error err = {0};
   if (list) {
     ddh_model *m = cli_load(&mo);

@@ -41,6 +41,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   const char *cmd = argv[1];
+  cli_signals();
   if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
     printf("ddh %s\n", ddh_version());
     return 0;

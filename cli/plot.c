@@ -171,6 +171,12 @@ int cmd_plot(int argc, char **argv) {
   if (!run || !out || np == 0) {
     return cli_usage_error("plot", "needs RUN.csv, at least one --panel and -o FIG");
   }
+  if (!ddh_plot_format(out)) {
+    return cli_usage_error("plot", "-o %s: a figure is .png, .svg or .pdf", out);
+  }
+  if (cli_check_output("plot", out, run, measured)) {
+    return 2;
+  }
   /* the columns, panel by panel */
   const char *want[MAXC];
   int owner[MAXC], nw = 0;

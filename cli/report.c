@@ -115,6 +115,9 @@ int cmd_report(int argc, char **argv) {
   if (!mo.model || !out) {
     return cli_usage_error("report", "needs MODEL and -o report.html");
   }
+  if (cli_check_output("report", out, mo.model, NULL)) {
+    return 2;
+  }
   ddh_model *m = cli_load(&mo);
   if (!m) {
     return 1;
@@ -137,24 +140,39 @@ int cmd_report(int argc, char **argv) {
       have_topo = 0;
     }
   }
-  /* the figures, as SVG in a private folder */
-  char dir[] = "/tmp/ddh-report-XXXXXX";
-  int made = 0;
-  FILE *notes = tmpfile();
-  int figs = mkdtemp(dir) != NULL && have_topo && notes &&
-             cli_figure_set(&mo, dir, "svg", notes, &made) == 0;
-  /* the HTML, to a temporary file renamed into place */
-  char tmp[1100];
-  snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", out);
-  int fd = mkstemp(tmp);
-  FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
-  if (!f) {
-    fprintf(stderr, "ddh report: %s: cannot create the file\n", out);
+  /* the HTML, through an outfile: nothing under `out` changes before it is complete */
+  ddh_outfile *of = NULL;
+  if (ddh_outfile_open(out, &of, &err)) {
     ddh_data_free(d);
     ddh_model_free(m);
-    return 1;
+    return cli_fail(&err);
   }
-  fchmod(fd, 0644);
+  FILE *f = ddh_outfile_stream(of);
+  /* the figures, as SVG in a private folder that a signal or a failure does not leave behind */
+  static const char *const names[] = {"fig05-speed-torque-pressure", "fig08-leakage-cases",
+                                      "fig11-flows",                 "fig12-accumulator-b",
+                                      "fig13-pressures",             "fig14-sankey"};
+  enum { NFIG = sizeof names / sizeof names[0] };
+  const char *tmpdir = getenv("TMPDIR");
+  size_t nd = strlen(tmpdir && tmpdir[0] ? tmpdir : "/tmp") + 32;
+  char *dir = malloc(nd), *fig[NFIG] = {0};
+  int made = 0, have_dir = 0;
+  if (dir) {
+    snprintf(dir, nd, "%s/ddh-report-XXXXXX", tmpdir && tmpdir[0] ? tmpdir : "/tmp");
+    have_dir = mkdtemp(dir) != NULL;
+  }
+  if (have_dir) {
+    ddh_outfile_track(dir, 1);
+    for (int i = 0; i < NFIG; i++) {
+      size_t n = strlen(dir) + strlen(names[i]) + 8;
+      if ((fig[i] = malloc(n))) {
+        snprintf(fig[i], n, "%s/%s.svg", dir, names[i]);
+        ddh_outfile_track(fig[i], 0);
+      }
+    }
+  }
+  FILE *notes = tmpfile();
+  int figs = have_dir && have_topo && notes && cli_figure_set(&mo, dir, "svg", notes, &made) == 0;
   const char *name = ddh_model_name(m)[0] ? ddh_model_name(m) : mo.model;
   fprintf(f, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>ddh report: ");
   esc(f, name);
@@ -257,15 +275,12 @@ int cmd_report(int argc, char **argv) {
   /* figures */
   if (figs) {
     fputs("<h2>Figures</h2>\n", f);
-    const char *names[] = {"fig05-speed-torque-pressure", "fig08-leakage-cases", "fig11-flows",
-                           "fig12-accumulator-b",         "fig13-pressures",     "fig14-sankey"};
-    for (int i = 0; i < 6; i++) {
-      char path[1200];
-      snprintf(path, sizeof path, "%s/%s.svg", dir, names[i]);
+    for (int i = 0; i < NFIG; i++) {
       char prefix[16];
       snprintf(prefix, sizeof prefix, "f%d-", i);
-      inline_svg(f, path, prefix);
-      unlink(path);
+      if (fig[i]) {
+        inline_svg(f, fig[i], prefix);
+      }
     }
     rewind(notes);
     char line[512];
@@ -275,7 +290,18 @@ int cmd_report(int argc, char **argv) {
       fputs("</em></p>\n", f);
     }
   }
-  rmdir(dir);
+  for (int i = 0; i < NFIG; i++) {
+    if (fig[i]) {
+      unlink(fig[i]);
+      ddh_outfile_forget(fig[i]);
+      free(fig[i]);
+    }
+  }
+  if (have_dir) {
+    rmdir(dir);
+    ddh_outfile_forget(dir);
+  }
+  free(dir);
   if (notes) {
     fclose(notes);
   }
@@ -313,15 +339,11 @@ int cmd_report(int argc, char **argv) {
     fputs("</table>\n", f);
   }
   fputs("</body></html>\n", f);
-  int bad = ferror(f) != 0;
-  bad = fclose(f) != 0 || bad;
   ddh_data_free(d);
   ddh_model_free(m);
-  if (bad || rename(tmp, out) != 0) {
-    unlink(tmp);
-    fprintf(stderr, "ddh report: writing %s failed\n", out);
-    return 1;
+  if (ddh_outfile_commit(of, &err)) {
+    return cli_fail(&err);
   }
-  printf("%s: report with %d figures\n", out, made);
+  fprintf(strcmp(out, "-") ? stdout : stderr, "%s: report with %d figures\n", out, made);
   return 0;
 }

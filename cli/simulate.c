@@ -48,19 +48,20 @@ static int on_sample(void *user, double t, const double *y, int ny) {
   return 0;
 }
 
-static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, const char *out) {
+static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ctx *r,
+                         const char *out) {
   ddh_solver_stats s;
   ddh_solver_stats_get(d, &s);
   double dur = ddh_time(d);
   static const char *const method[] = {"", "bdf", "sdirk", "esdirk"};
-  printf("  %.4g s simulated in %.3g ms (%.0fx real time), %ld %s steps, %ld RHS evaluations\n",
+  fprintf(so, "  %.4g s simulated in %.3g ms (%.0fx real time), %ld %s steps, %ld RHS evaluations\n",
          dur, 1e3 * s.wall_s, s.wall_s > 0 ? dur / s.wall_s : 0.0, s.steps,
          s.method >= 1 && s.method <= 3 ? method[s.method] : "?",
          s.rhs_evals + s.lin_rhs_evals);
   for (int i = 0; i < r->ncyl; i++) {
     const char *name = ddh_output_name(m, r->pos[i]);
     int len = (int)(strchr(name, '.') - name);
-    printf("  %.*s: position %.4f .. %.4f m\n", len, name, r->pmin[i], r->pmax[i]);
+    fprintf(so, "  %.*s: position %.4f .. %.4f m\n", len, name, r->pmin[i], r->pmax[i]);
   }
   ddh_ctrl_status cs;
   for (int k = 0; k < ddh_drive_count(m); k++) {
@@ -69,21 +70,21 @@ static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, cons
     }
     const char *dn = ddh_drive_name(m, k);
     if (cs.fault) {
-      printf("  %s: FAULT %s at %.4g s (position then %.4f m), safe state held\n", dn,
+      fprintf(so, "  %s: FAULT %s at %.4g s (position then %.4f m), safe state held\n", dn,
              cs.fault_name, cs.t_detect, cs.x_detect);
     } else {
-      printf("  %s: no fault\n", dn);
+      fprintf(so, "  %s: no fault\n", dn);
     }
     if (cs.homings > 0) {
-      printf("  sensorless: %d homing%s, last drift %+.2f mm\n", cs.homings,
+      fprintf(so, "  sensorless: %d homing%s, last drift %+.2f mm\n", cs.homings,
              cs.homings == 1 ? "" : "s", 1e3 * cs.drift);
     }
     if (cs.balances > 0) {
-      printf("  balancing: %d run%s (low side back down to balance_to)\n", cs.balances,
+      fprintf(so, "  balancing: %d run%s (low side back down to balance_to)\n", cs.balances,
              cs.balances == 1 ? "" : "s");
     }
   }
-  printf("  %-14s %9s %9s %9s\n", "pressure", "min", "max", "final  [MPa, absolute]");
+  fprintf(so, "  %-14s %9s %9s %9s\n", "pressure", "min", "max", "final  [MPa, absolute]");
   int ndc = 0;
   for (int i = 0; i < ddh_model_node_count(m); i++) {
     double pmin, pmax, pfin, cav;
@@ -92,25 +93,25 @@ static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, cons
       ndc++;
       continue;
     }
-    printf("  %-14s %9.4f %9.4f %9.4f%s\n", ddh_model_node_name(m, i), pmin * 1e-6, pmax * 1e-6,
+    fprintf(so, "  %-14s %9.4f %9.4f %9.4f%s\n", ddh_model_node_name(m, i), pmin * 1e-6, pmax * 1e-6,
            pfin * 1e-6, cav > 0 ? "  (cavitating)" : "");
   }
   if (ndc > 0) {
-    printf("  %-14s %9s %9s %9s\n", "DC bus", "min", "max", "final  [V]");
+    fprintf(so, "  %-14s %9s %9s %9s\n", "DC bus", "min", "max", "final  [V]");
   }
   for (int i = 0; ndc > 0 && i < ddh_model_node_count(m); i++) {
     double vmin, vmax, vfin, cav;
     ddh_node_stats(m, d, i, &vmin, &vmax, &vfin, &cav);
     if (strcmp(ddh_model_node_domain(m, i), "dc") == 0) {
-      printf("  %-14s %9.2f %9.2f %9.2f\n", ddh_model_node_name(m, i), vmin, vmax, vfin);
+      fprintf(so, "  %-14s %9.2f %9.2f %9.2f\n", ddh_model_node_name(m, i), vmin, vmax, vfin);
     }
   }
   ddh_energy e;
   if (ddh_energy_get(m, d, &e) == DDH_OK) {
-    printf("  energy [J]: electrical in %.1f, regenerated %.1f, shaft %.1f, hydraulic %.1f,\n"
+    fprintf(so, "  energy [J]: electrical in %.1f, regenerated %.1f, shaft %.1f, hydraulic %.1f,\n"
            "              potential change %.1f, losses %.1f\n",
            e.electrical_in, e.regenerated, e.shaft, e.hydraulic, e.potential_change, e.losses);
-    printf("  losses [J]:");
+    fprintf(so, "  losses [J]:");
     int col = 0;
     for (int i = 0; i < ddh_energy_item_count(m); i++) {
       if (strcmp(ddh_energy_item_kind(m, i), "loss") == 0) {
@@ -118,16 +119,16 @@ static void text_summary(const ddh_model *m, ddh_data *d, const run_ctx *r, cons
         if (fabs(v) < 0.05) {
           continue;
         }
-        printf("%s %s %.1f", col && col % 5 == 0 ? "\n             " : (col ? "," : ""),
+        fprintf(so, "%s %s %.1f", col && col % 5 == 0 ? "\n             " : (col ? "," : ""),
                ddh_energy_item_name(m, i), v);
         col++;
       }
     }
-    printf("\n  balance: residual %.3g J (%.2g %% of electrical input)\n", e.residual,
+    fprintf(so, "\n  balance: residual %.3g J (%.2g %% of electrical input)\n", e.residual,
            e.electrical_in > 0 ? 100.0 * e.residual / e.electrical_in : 0.0);
   }
   if (out) {
-    printf("  wrote %s (%ld rows x %d columns)\n", out, r->rows, ddh_output_count(m) + 1);
+    fprintf(so, "  wrote %s (%ld rows x %d columns)\n", out, r->rows, ddh_output_count(m) + 1);
   }
 }
 
@@ -162,6 +163,9 @@ int cmd_simulate(int argc, char **argv) {
   }
   if (!mo.model) {
     return cli_usage_error("simulate", "missing MODEL file");
+  }
+  if (cli_check_output("simulate", out, mo.model, NULL)) {
+    return 2;
   }
   ddh_run_opts ro = {0};
   ddh_error err = {0};
@@ -223,12 +227,14 @@ int cmd_simulate(int argc, char **argv) {
     }
   }
   if (!rc && !quiet) {
+    /* with the CSV on standard output (--out -), the summary goes to standard error */
+    FILE *so = out && strcmp(out, "-") == 0 ? stderr : stdout;
     if (json) {
-      ddh_summary_json(m, d, stdout);
+      ddh_summary_json(m, d, so);
     } else {
       const char *desc = ddh_model_description(m);
-      printf("%s%s%s\n", mo.model, desc[0] ? ": " : "", desc);
-      text_summary(m, d, &r, out);
+      fprintf(so, "%s%s%s\n", mo.model, desc[0] ? ": " : "", desc);
+      text_summary(so, m, d, &r, out);
     }
   }
   ddh_data_free(d);

@@ -326,6 +326,9 @@ int cmd_sweep(int argc, char **argv) {
   if (!mo.model || !out || s.nv == 0) {
     return cli_usage_error("sweep", "needs MODEL, at least one --vary and --out");
   }
+  if (cli_check_output("sweep", out, mo.model, NULL)) {
+    return 2;
+  }
   /* the base model: names, units of the varied keys, node names for the header */
   ddh_model *m = cli_load(&mo);
   if (!m) {

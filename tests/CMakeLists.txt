@@ -22,7 +22,7 @@ endfunction()
 
 foreach(t test_units test_components test_physics test_paper test_badinput test_cli test_alloc
     test_leakage test_energy test_sweep test_fit test_size test_plot test_ctrl test_fmu
-    test_solver test_compose)
+    test_solver test_compose test_outputs)
   ddh_test(${t})
 endforeach()
 # test_control's two long duty-cycle tests run as their own CTest entries, in parallel

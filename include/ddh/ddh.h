@@ -61,5 +61,6 @@ const char *ddh_version(void);
 #include "ddh/analysis.h"
 #include "ddh/plot.h"
 #include "ddh/fmu.h"
+#include "ddh/outfile.h"
 
 #endif

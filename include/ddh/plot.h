@@ -28,6 +28,8 @@ typedef struct ddh_plot_panel {
   ddh_plot_line line[DDH_PLOT_LINES];
   int nlines;
 } ddh_plot_panel;
+/* The figure format of a path by its extension: 1 .svg, 2 .pdf, 3 .png, 0 none of them. */
+int ddh_plot_format(const char *path);
 /* Panels stacked over one shared x axis. width, height in pixels (points for SVG/PDF). */
 ddh_status ddh_plot_panels(const char *path, const char *title, const char *xlabel,
                            const ddh_plot_panel *panels, int npanels, int width, int height,

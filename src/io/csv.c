@@ -1,6 +1,6 @@
 /* csv.c - the run's time series as CSV: time_s, then one column per output channel, in
- * the C locale. Written to PATH.tmp.XXXXXX and renamed into place on commit, so a failed
- * or interrupted run never leaves a half-written file under the user's name. */
+ * the C locale. Written through an outfile (include/ddh/outfile.h), so a failed or
+ * interrupted run never leaves a half-written file under the user's name. */
 #define _POSIX_C_SOURCE 200809L
 #include "sim/data.h"
 
@@ -8,12 +8,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 struct ddh_csv {
+  ddh_outfile *of;
   FILE *f;
-  char *path, *tmp;
   int ny;
   locale_t c;
   bool failed;
@@ -22,30 +20,15 @@ struct ddh_csv {
 ddh_status ddh_csv_open(const ddh_model *m, const char *path, ddh_csv **out, ddh_error *err) {
   *out = NULL;
   ddh_csv *w = calloc(1, sizeof *w);
-  size_t n = strlen(path);
-  if (!w || !(w->path = malloc(n + 1)) || !(w->tmp = malloc(n + 16))) {
-    if (w) {
-      free(w->path);
-    }
-    free(w);
+  if (!w) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
-  memcpy(w->path, path, n + 1);
-  snprintf(w->tmp, n + 16, "%s.tmp.XXXXXX", path);
-  int fd = mkstemp(w->tmp);
-  if (fd >= 0) {
-    fchmod(fd, 0644); /* mkstemp makes it private; the result is an ordinary file */
-  }
-  if (fd < 0 || !(w->f = fdopen(fd, "w"))) {
-    if (fd >= 0) {
-      close(fd);
-      unlink(w->tmp);
-    }
-    free(w->path);
-    free(w->tmp);
+  ddh_status st = ddh_outfile_open(path, &w->of, err);
+  if (st) {
     free(w);
-    return ddh_fail(err, DDH_ERR_IO, "%s: cannot create the output file", path);
+    return st;
   }
+  w->f = ddh_outfile_stream(w->of);
   w->ny = ddh_output_count(m);
   w->c = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
   fputs("time_s", w->f);
@@ -80,21 +63,16 @@ static void csv_free(ddh_csv *w) {
   if (w->c) {
     freelocale(w->c);
   }
-  free(w->path);
-  free(w->tmp);
   free(w);
 }
 
 ddh_status ddh_csv_commit(ddh_csv *w, ddh_error *err) {
-  /* every step runs, whatever the earlier ones said */
-  bool bad = w->failed;
-  bad = (fflush(w->f) != 0) || bad;
-  bad = (ferror(w->f) != 0) || bad;
-  bad = (fclose(w->f) != 0) || bad;
   ddh_status st = DDH_OK;
-  if (bad || rename(w->tmp, w->path) != 0) {
-    unlink(w->tmp);
-    st = ddh_fail(err, DDH_ERR_IO, "%s: writing the output failed", w->path);
+  if (w->failed) {
+    st = ddh_fail(err, DDH_ERR_IO, "%s: writing the output failed", ddh_outfile_path(w->of));
+    ddh_outfile_abort(w->of);
+  } else {
+    st = ddh_outfile_commit(w->of, err);
   }
   csv_free(w);
   return st;
@@ -104,7 +82,6 @@ void ddh_csv_abort(ddh_csv *w) {
   if (!w) {
     return;
   }
-  fclose(w->f);
-  unlink(w->tmp);
+  ddh_outfile_abort(w->of);
   csv_free(w);
 }

@@ -99,14 +99,26 @@ static bool exponents(const char *u, int e[B_N]) {
 
 static bool declared(const char *u) { return u[0] && strcmp(u, "1") != 0; }
 
+/* attribute text: markup escaped, tab and line breaks as character references (an
+ * attribute would fold them into spaces), and the C0 controls XML 1.0 cannot carry at all
+ * as U+FFFD, so that the file stays well-formed whatever a model's name holds */
 static void xml_text(FILE *f, const char *s) {
   for (; s && *s; s++) {
-    switch (*s) {
+    unsigned char c = (unsigned char)*s;
+    switch (c) {
     case '&': fputs("&amp;", f); break;
     case '<': fputs("&lt;", f); break;
     case '>': fputs("&gt;", f); break;
     case '"': fputs("&quot;", f); break;
-    default: fputc(*s, f);
+    case '\t': fputs("&#9;", f); break;
+    case '\n': fputs("&#10;", f); break;
+    case '\r': fputs("&#13;", f); break;
+    default:
+      if (c < 0x20) {
+        fputs("\xEF\xBF\xBD", f);
+      } else {
+        fputc(c, f);
+      }
     }
   }
 }
@@ -314,6 +326,34 @@ static uint64_t fnv1a(uint64_t h, const void *p, size_t n) {
   return h;
 }
 
+/* the finished in-memory archive into `out` */
+static ddh_status write_archive(zip_source_t *zs, const char *out, ddh_error *err) {
+  ddh_outfile *of = NULL;
+  ddh_status st = ddh_outfile_open(out, &of, err);
+  if (st) {
+    return st;
+  }
+  if (zip_source_open(zs) < 0) {
+    ddh_outfile_abort(of);
+    return ddh_fail(err, DDH_ERR_IO, "%s: cannot read the archive back", out);
+  }
+  FILE *f = ddh_outfile_stream(of);
+  char buf[65536];
+  zip_int64_t n;
+  bool bad = false;
+  while ((n = zip_source_read(zs, buf, sizeof buf)) > 0) {
+    bad = fwrite(buf, 1, (size_t)n, f) != (size_t)n || bad;
+  }
+  bad = n < 0 || bad;
+  zip_source_close(zs);
+  if (bad) {
+    st = ddh_fail(err, DDH_ERR_IO, "%s: writing the FMU failed", out);
+    ddh_outfile_abort(of);
+    return st;
+  }
+  return ddh_outfile_commit(of, err);
+}
+
 static ddh_status add_buffer(zip_t *z, const char *name, const char *data, size_t n,
                              ddh_error *err) {
   zip_source_t *src = zip_source_buffer(z, data, n, 0);
@@ -411,18 +451,26 @@ ddh_status ddh_fmu_export(const char *path, const char *const *sets, int nsets,
       fclose(xf);
     }
   }
-  char tmp[1100];
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", out, (long)getpid());
+  /* the archive is built in memory and then written through an outfile, so that nothing
+   * under `out` changes before the whole FMU is there */
   zip_t *z = NULL;
+  zip_source_t *zs = NULL;
   if (!st) {
-    int zerr = 0;
-    z = zip_open(tmp, ZIP_CREATE | ZIP_TRUNCATE, &zerr);
+    zip_error_t ze;
+    zip_error_init(&ze);
+    zs = zip_source_buffer_create(NULL, 0, 0, &ze);
+    z = zs ? zip_open_from_source(zs, ZIP_TRUNCATE, &ze) : NULL;
     if (!z) {
-      zip_error_t ze;
-      zip_error_init_with_code(&ze, zerr);
-      st = ddh_fail(err, DDH_ERR_IO, "cannot create %s: %s", tmp, zip_error_strerror(&ze));
-      zip_error_fini(&ze);
+      st = ddh_fail(err, DDH_ERR_NOMEM, "%s: cannot start the archive: %s", out,
+                    zip_error_strerror(&ze));
+      if (zs) {
+        zip_source_free(zs);
+        zs = NULL;
+      }
+    } else {
+      zip_source_keep(zs);
     }
+    zip_error_fini(&ze);
   }
   char soname[300];
   snprintf(soname, sizeof soname, "binaries/%s/%s.so", o.fmi == 3 ? "x86_64-linux" : "linux64",
@@ -453,11 +501,11 @@ ddh_status ddh_fmu_export(const char *path, const char *const *sets, int nsets,
       zip_discard(z);
     }
   }
-  if (!st && rename(tmp, out) != 0) {
-    st = ddh_fail(err, DDH_ERR_IO, "cannot rename %s to %s: %s", tmp, out, strerror(errno));
+  if (!st) {
+    st = write_archive(zs, out, err);
   }
-  if (st) {
-    remove(tmp);
+  if (zs) {
+    zip_source_free(zs);
   }
   free(mtext);
   free(xtext);

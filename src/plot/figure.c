@@ -1,7 +1,7 @@
 /* figure.c - drawing with cairo: stacked time-series panels over a shared time axis (nice
  * ticks, grid, units in the labels, legends) and the Sankey diagram of an energy ledger.
- * The surface follows the file's extension (.png, .svg, .pdf); the figure is drawn into a
- * temporary file that replaces the target only when complete. */
+ * The surface follows the file's extension (.png, .svg, .pdf); the figure is streamed into
+ * an outfile (include/ddh/outfile.h), which replaces the target only when complete. */
 #define _POSIX_C_SOURCE 200809L
 #include "internal.h"
 
@@ -17,36 +17,50 @@
 typedef struct canvas {
   cairo_surface_t *surface;
   cairo_t *cr;
-  char tmp[1100];
+  ddh_outfile *of;
   int png;
 } canvas;
 
+static cairo_status_t canvas_write(void *closure, const unsigned char *data, unsigned int n) {
+  FILE *f = ddh_outfile_stream(closure);
+  return fwrite(data, 1, n, f) == n ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
+
+int ddh_plot_format(const char *path) {
+  const char *ext = path ? strrchr(path, '.') : NULL;
+  static const char *const exts[] = {".svg", ".pdf", ".png"};
+  for (int k = 0; ext && k < 3; k++) {
+    if (strcmp(ext, exts[k]) == 0) {
+      return k + 1;
+    }
+  }
+  return 0;
+}
+
 static ddh_status canvas_open(canvas *c, const char *path, int w, int h, ddh_error *err) {
   memset(c, 0, sizeof *c);
-  const char *ext = strrchr(path, '.');
-  snprintf(c->tmp, sizeof c->tmp, "%s.tmp.XXXXXX", path);
-  int fd = mkstemp(c->tmp);
-  if (fd < 0) {
-    return ddh_fail(err, DDH_ERR_IO, "%s: cannot create the figure file", path);
-  }
-  fchmod(fd, 0644); /* mkstemp makes it private; the figure is an ordinary file */
-  close(fd);
-  if (ext && strcmp(ext, ".svg") == 0) {
-    c->surface = cairo_svg_surface_create(c->tmp, w, h);
-  } else if (ext && strcmp(ext, ".pdf") == 0) {
-    c->surface = cairo_pdf_surface_create(c->tmp, w, h);
-  } else if (ext && strcmp(ext, ".png") == 0) {
-    c->surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
-    c->png = 1;
-  } else {
-    unlink(c->tmp);
+  int kind = ddh_plot_format(path);
+  if (!kind) {
     return ddh_fail(err, DDH_ERR_ARG, "%s: a figure is .png, .svg or .pdf", path);
   }
+  ddh_status st = ddh_outfile_open(path, &c->of, err);
+  if (st) {
+    return st;
+  }
+  if (kind == 1) {
+    c->surface = cairo_svg_surface_create_for_stream(canvas_write, c->of, w, h);
+  } else if (kind == 2) {
+    c->surface = cairo_pdf_surface_create_for_stream(canvas_write, c->of, w, h);
+  } else {
+    c->surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+    c->png = 1;
+  }
   if (cairo_surface_status(c->surface) != CAIRO_STATUS_SUCCESS) {
+    st = ddh_fail(err, DDH_ERR_IO, "%s: cairo: %s", path,
+                  cairo_status_to_string(cairo_surface_status(c->surface)));
     cairo_surface_destroy(c->surface);
-    unlink(c->tmp);
-    return ddh_fail(err, DDH_ERR_IO, "%s: cairo: %s", path,
-                    cairo_status_to_string(cairo_surface_status(c->surface)));
+    ddh_outfile_abort(c->of);
+    return st;
   }
   c->cr = cairo_create(c->surface);
   cairo_set_source_rgb(c->cr, 1, 1, 1);
@@ -59,19 +73,19 @@ static ddh_status canvas_close(canvas *c, const char *path, ddh_error *err) {
   cairo_status_t st = cairo_status(c->cr);
   cairo_destroy(c->cr);
   if (c->png && st == CAIRO_STATUS_SUCCESS) {
-    st = cairo_surface_write_to_png(c->surface, c->tmp);
+    st = cairo_surface_write_to_png_stream(c->surface, canvas_write, c->of);
   }
   cairo_surface_finish(c->surface);
   if (st == CAIRO_STATUS_SUCCESS) {
     st = cairo_surface_status(c->surface);
   }
   cairo_surface_destroy(c->surface);
-  if (st != CAIRO_STATUS_SUCCESS || rename(c->tmp, path) != 0) {
-    unlink(c->tmp);
+  if (st != CAIRO_STATUS_SUCCESS) {
+    ddh_outfile_abort(c->of);
     return ddh_fail(err, DDH_ERR_IO, "%s: writing the figure failed: %s", path,
                     cairo_status_to_string(st));
   }
-  return DDH_OK;
+  return ddh_outfile_commit(c->of, err);
 }
 
 static void text(cairo_t *cr, double x, double y, const char *s, double size, double ax,
