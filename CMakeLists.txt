@@ -141,14 +141,19 @@ target_link_libraries(ddh-bench-ctrl PRIVATE m)
 
 if(DDH_FUZZ)
   # one target per input format: the YAML model, the flat (FMU) model, a measured CSV, the
-  # pump catalog
+  # pump catalog, a simulation state
   add_executable(fuzz_model tests/fuzz/fuzz_model.c)
   add_executable(fuzz_flat tests/fuzz/fuzz_model.c)
   target_compile_definitions(fuzz_flat PRIVATE FUZZ_FLAT=1)
   add_executable(fuzz_csv tests/fuzz/fuzz_file.c)
   target_compile_definitions(fuzz_csv PRIVATE FUZZ_CSV=1)
   add_executable(fuzz_catalog tests/fuzz/fuzz_file.c)
-  foreach(t fuzz_model fuzz_flat fuzz_csv fuzz_catalog)
+  # a simulation state from outside (an FMU state), changed byte by byte
+  add_executable(fuzz_state tests/fuzz/fuzz_state.c)
+  target_include_directories(fuzz_state PRIVATE src)
+  target_compile_definitions(fuzz_state PRIVATE
+    DDH_FUZZ_STATE_MODEL="${PROJECT_SOURCE_DIR}/models/prototype2-position.yaml")
+  foreach(t fuzz_model fuzz_flat fuzz_csv fuzz_catalog fuzz_state)
     target_link_libraries(${t} PRIVATE ddh_static)
     target_link_options(${t} PRIVATE -fsanitize=fuzzer)
   endforeach()

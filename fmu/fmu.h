@@ -8,6 +8,10 @@
 
 #include <stdarg.h>
 
+/* the largest start time and horizon [s] (about 32 years): beyond it a step is refused,
+ * rather than run for ever or lost in rounding */
+#define FMU_TIME_MAX 1e9
+
 enum { FMU_OK, FMU_WARNING, FMU_DISCARD, FMU_ERROR, FMU_FATAL };
 enum { ST_INSTANTIATED, ST_INIT, ST_STEP, ST_TERMINATED, ST_ERROR };
 /* log categories (modelDescription <LogCategories>) */

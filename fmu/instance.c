@@ -281,8 +281,12 @@ int fmu_enter_init(fmu *f, bool tol_defined, double tol, double start, bool stop
     fmu_log(f, FMU_OK, CAT_EVENTS, "tolerance %g noted; the model's solver settings are used",
             tol);
   }
-  if (!isfinite(start) || (stop_defined && !(stop > start))) {
-    fmu_log(f, FMU_ERROR, CAT_ERROR, "enterInitializationMode: start %g, stop %g", start, stop);
+  if (!(fabs(start) <= FMU_TIME_MAX) ||
+      (stop_defined && !(stop > start && stop - start <= FMU_TIME_MAX))) {
+    fmu_log(f, FMU_ERROR, CAT_ERROR,
+            "enterInitializationMode: start %g s, stop %g s: the start within +-%g s, the stop "
+            "after it and at most %g s later",
+            start, stop, FMU_TIME_MAX, FMU_TIME_MAX);
     return FMU_ERROR;
   }
   f->t0 = start;
@@ -329,14 +333,17 @@ int fmu_do_step(fmu *f, double t, double h, double *last) {
   if (!fmu_in(f, 1u << ST_STEP, "doStep")) {
     return FMU_ERROR;
   }
-  double tol = 1e-9 * (fabs(t) > 1.0 ? fabs(t) : 1.0);
-  if (fabs(t - f->t) > tol) {
+  double tol = 1e-9 * (fabs(f->t) > 1.0 ? fabs(f->t) : 1.0);
+  if (!(fabs(t - f->t) <= tol)) { /* NaN too */
     fmu_log(f, FMU_ERROR, CAT_ERROR,
             "doStep: currentCommunicationPoint %.17g is not the FMU's time %.17g", t, f->t);
     return FMU_ERROR;
   }
-  if (!(h > 0) || !isfinite(h)) {
-    fmu_log(f, FMU_ERROR, CAT_ERROR, "doStep: communicationStepSize %g must be > 0", h);
+  if (!(h > 0) || !(t + h - f->t0 <= FMU_TIME_MAX)) {
+    fmu_log(f, FMU_ERROR, CAT_ERROR,
+            "doStep: communicationStepSize %g s: positive, and the time at most %g s after the "
+            "start",
+            h, FMU_TIME_MAX);
     return FMU_ERROR;
   }
   if (f->stop_defined && t + h > f->t_stop + tol) {
@@ -592,7 +599,16 @@ typedef struct ser_head {
   size_t size;
   double t;
   int state;
+  uint64_t check; /* FNV-1a of the serialized bytes after the header */
 } ser_head;
+
+static uint64_t ser_check(const unsigned char *p, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; i++) {
+    h = (h ^ p[i]) * 1099511628211ull;
+  }
+  return h;
+}
 
 int fmu_state_bytes(fmu *f, const fmu_state *s, size_t *n) {
   if (!fmu_valid(f) || !s || s->magic != STATE_MAGIC || !n) {
@@ -614,15 +630,21 @@ int fmu_serialize(fmu *f, const fmu_state *s, unsigned char *buf, size_t n) {
     fmu_log(f, FMU_ERROR, CAT_ERROR, "serializeFMUState: %zu bytes given, it needs %zu", n, need);
     return FMU_ERROR;
   }
-  ser_head h = {STATE_MAGIC, (unsigned)f->nvars, s->size, s->t, s->state};
-  unsigned char *p = buf;
-  memcpy(p, &h, sizeof h);
-  p += sizeof h;
+  ser_head h;
+  memset(&h, 0, sizeof h);
+  h.magic = STATE_MAGIC;
+  h.nvars = (unsigned)f->nvars;
+  h.size = s->size;
+  h.t = s->t;
+  h.state = s->state;
+  unsigned char *p = buf + sizeof h;
   memcpy(p, s->snap, s->size);
   p += s->size;
   memcpy(p, s->pval, (size_t)f->nvars * sizeof(double));
   p += (size_t)f->nvars * sizeof(double);
   memcpy(p, s->pset, (size_t)f->nvars);
+  h.check = ser_check(buf + sizeof h, need - sizeof h);
+  memcpy(buf, &h, sizeof h);
   return FMU_OK;
 }
 
@@ -641,6 +663,22 @@ int fmu_deserialize(fmu *f, const unsigned char *buf, size_t n, fmu_state **out)
   if (h.magic != STATE_MAGIC || h.nvars != (unsigned)f->nvars || h.size != size ||
       h.state < ST_INIT || h.state > ST_TERMINATED) {
     fmu_log(f, FMU_ERROR, CAT_ERROR, "deserializeFMUState: not a state of this FMU");
+    return FMU_ERROR;
+  }
+  /* every field, before anything is taken: the simulation's state (checksum, counts,
+   * indices, flags, numbers), the time, and the values the importer had set */
+  ddh_error err = {0};
+  const unsigned char *pv = buf + sizeof h + size, *ps = pv + (size_t)f->nvars * sizeof(double);
+  bool ok = h.check == ser_check(buf + sizeof h, need - sizeof h) && isfinite(h.t) &&
+            ddh_state_check(f->m, buf + sizeof h, size, &err) == DDH_OK;
+  for (int i = 0; ok && i < f->nvars; i++) {
+    double v;
+    memcpy(&v, pv + (size_t)i * sizeof v, sizeof v);
+    ok = ps[i] <= 2 && !isinf(v); /* 2: set during initialization mode */
+  }
+  if (!ok) {
+    fmu_log(f, FMU_ERROR, CAT_ERROR, "deserializeFMUState: the state is corrupted or out of range%s%s",
+            err.msg[0] ? ": " : "", err.msg);
     return FMU_ERROR;
   }
   fmu_state *s = state_new(f, size, "deserializeFMUState");

@@ -21,6 +21,11 @@ ddh_status ddh_fail(ddh_error *err, ddh_status s, const char *fmt, ...)
  * into text). Returns false if there is no dot or the owner is too long. */
 bool ddh_split_key(const char *text, char owner[DDH_NAME_MAX], const char **key);
 
+/* ---------- snapshots (src/sim/solver.c) ---------- */
+/* Recompute a snapshot's checksum after a deliberate change of its bytes (the state
+ * fuzzer uses it to reach the field checks behind the checksum). */
+void ddh_state_seal(void *buf, size_t size);
+
 /* ---------- locale-independent numbers (src/util/num.c) ---------- */
 /* Parse a decimal number at s; *end past it. Returns false if none. */
 bool ddh_parse_number(const char *s, double *v, const char **end);

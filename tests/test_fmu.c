@@ -493,6 +493,20 @@ static void misuse(void **state) {
   assert_int_equal(SYM(&p, fmi3Terminate)(in), fmi3Error);
   assert_int_equal(nlog, 1);
   assert_int_equal(SYM(&p, fmi3Reset)(in), fmi3OK);
+  /* times that would run for ever or be lost in rounding (13.7): a start of 1e300 s, a NaN
+   * communication point, a step of 1e300 s; then the instance still steps */
+  nlog = 0;
+  assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 1e300, 0, 0), fmi3Error);
+  assert_true(nlog == 1 && strstr(lastlog, "start"));
+  assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 0, 0), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
+  nlog = 0;
+  assert_int_equal(SYM(&p, fmi3DoStep)(in, NAN, 0.01, 1, &ev, &term, &early, &last), fmi3Error);
+  assert_true(nlog == 1 && strstr(lastlog, "FMU's time"));
+  nlog = 0;
+  assert_int_equal(SYM(&p, fmi3DoStep)(in, 0, 1e300, 1, &ev, &term, &early, &last), fmi3Error);
+  assert_true(nlog == 1 && strstr(lastlog, "at most"));
+  assert_int_equal(SYM(&p, fmi3DoStep)(in, 0, 0.01, 1, &ev, &term, &early, &last), fmi3OK);
   SYM(&p, fmi3FreeInstance)(in);
   SYM(&p, fmi3FreeInstance)(NULL);
   /* FMI 2: the same guard */
@@ -608,6 +622,60 @@ static void states(void **state) {
   free(buf);
   SYM(&p, fmi3FreeInstance)(in);
   free(m);
+  close_pkg(&p);
+}
+
+/* a corrupted serialized state (the controller FMU's, with a drive in SAFE or running) is
+ * refused by fmi3DeserializeFMUState, whichever byte is changed, and the instance runs on;
+ * before the checks, such a state segfaulted the next doStep (13.5) */
+static void corrupt_states(void **state) {
+  (void)state;
+  pkg p;
+  export_and_open(&p, "prototype2-position", 3, "--with-controller");
+  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("c", p.token, p.res, 0, 0, 0, 0, NULL, 0,
+                                                         NULL, log_cb3, NULL);
+  assert_non_null(in);
+  assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 0, 0), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
+  fmi3Boolean ev, term, early;
+  double last;
+  for (int s = 0; s < 150; s++) {
+    assert_int_equal(SYM(&p, fmi3DoStep)(in, s * 0.01, 0.01, 0, &ev, &term, &early, &last), fmi3OK);
+  }
+  fmi3FMUState st = NULL;
+  assert_int_equal(SYM(&p, fmi3GetFMUState)(in, &st), fmi3OK);
+  size_t n = 0;
+  assert_int_equal(SYM(&p, fmi3SerializedFMUStateSize)(in, st, &n), fmi3OK);
+  unsigned char *buf = malloc(n);
+  assert_int_equal(SYM(&p, fmi3SerializeFMUState)(in, st, buf, n), fmi3OK);
+  uint64_t rng = 0x1234567u;
+  int refused = 0;
+  for (int k = 0; k < 400; k++) {
+    rng = rng * 6364136223846793005ull + 1442695040888963407ull;
+    size_t at = (size_t)(rng >> 33) % n;
+    unsigned char keep = buf[at];
+    buf[at] ^= (unsigned char)(1u + (rng >> 20) % 255u);
+    fmi3FMUState bad = NULL;
+    int before = nlog;
+    if (SYM(&p, fmi3DeserializeFMUState)(in, buf, n, &bad) == fmi3Error) {
+      refused++;
+      assert_true(nlog > before);
+    } else {
+      fail_msg("byte %zu of %zu changed, the state was taken", at, n);
+    }
+    buf[at] = keep;
+  }
+  fmi3FMUState good = NULL;
+  assert_int_equal(SYM(&p, fmi3DeserializeFMUState)(in, buf, n, &good), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3SetFMUState)(in, good), fmi3OK);
+  for (int s = 150; s < 200; s++) {
+    assert_int_equal(SYM(&p, fmi3DoStep)(in, s * 0.01, 0.01, 0, &ev, &term, &early, &last), fmi3OK);
+  }
+  printf("# corrupted FMU states refused: %d of 400 (%zu bytes)\n", refused, n);
+  SYM(&p, fmi3FreeFMUState)(in, &st);
+  SYM(&p, fmi3FreeFMUState)(in, &good);
+  free(buf);
+  SYM(&p, fmi3FreeInstance)(in);
   close_pkg(&p);
 }
 
@@ -778,6 +846,30 @@ static void cli_errors(void **state) {
   rc = tu_sh(out, sizeof out, "ls -A %s", dir);
   assert_int_equal(rc, 0);
   assert_string_equal(out, ""); /* no FMU, no temporary file */
+  /* control characters in the model's name and description (13.7): modelDescription.xml
+   * stays well-formed (no raw C0 control; tab and newline as character references) */
+  char *text = tu_slurp(tu_model("prototype2"));
+  char *body = strstr(text, "\ndescription:");
+  assert_non_null(body);
+  body = strchr(body + 1, '\n'); /* the model after its name and description */
+  assert_non_null(body);
+  char yaml[300];
+  snprintf(yaml, sizeof yaml, "%s/c.yaml", dir);
+  FILE *f = fopen(yaml, "w");
+  assert_non_null(f);
+  fprintf(f, "name: \"a\\x01b\\tc<\\x1f\\\"\"\ndescription: \"line\\nnext \\x02\"\n%s",
+          body);
+  fclose(f);
+  free(text);
+  rc = tu_sh(out, sizeof out,
+             "%s fmu %s -o %s/c.fmu && unzip -p %s/c.fmu modelDescription.xml | "
+             "LC_ALL=C tr -d '\\n' | LC_ALL=C grep -c '[[:cntrl:]]'; "
+             "unzip -p %s/c.fmu modelDescription.xml | grep -o 'modelName=\"[^\"]*\"'",
+             DDH_EXE, yaml, dir, dir, dir);
+  printf("# a model name with control characters: %s", out);
+  assert_non_null(strstr(out, "\n0\n")); /* no control character but line ends */
+  assert_non_null(strstr(out, "modelName=\"a\xEF\xBF\xBD" "b&#9;c&lt;\xEF\xBF\xBD&quot;\""));
+  rc = tu_sh(out, sizeof out, "rm -f %s/c.yaml %s/c.fmu", dir, dir);
   rmdir(dir);
 }
 
@@ -821,6 +913,7 @@ int main(void) {
       cmocka_unit_test(cli_errors), cmocka_unit_test(inputs),
       cmocka_unit_test(reproduce_simulate), cmocka_unit_test(misuse),
       cmocka_unit_test(two_instances),      cmocka_unit_test(states),
+      cmocka_unit_test(corrupt_states),
       cmocka_unit_test(consistency),        cmocka_unit_test(with_controller),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

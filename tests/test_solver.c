@@ -433,12 +433,132 @@ static void test_klu(void **state) {
   assert_near(b[0], a[0], 1e-6);
 }
 
+/* snapshots from outside (13.5): a state whose bytes were changed is refused by its
+ * checksum; one changed and resealed (so that the checksum passes) is refused by the field
+ * checks when a field is out of range; one that passes both steps on without reading out
+ * of bounds (the sanitizers watch). Legitimate states, saved through a run with the drive
+ * in the loop and through a fault, all restore. */
+static void test_state_checks(void **state) {
+  (void)state;
+  const char *const sets[] = {"faults.encoder_dropout=2s", NULL};
+  ddh_model *m = tu_load("prototype2-position", sets);
+  ddh_error err = {0};
+  ddh_data *d = NULL, *e = NULL;
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  assert_int_equal(ddh_data_create(m, &e, &err), DDH_OK);
+  ddh_run_opts o = {0};
+  assert_int_equal(ddh_reset(m, d, &o, &err), DDH_OK);
+  assert_int_equal(ddh_reset(m, e, &o, &err), DDH_OK);
+  size_t n = ddh_state_size(m);
+  unsigned char *buf = malloc(n), *bad = malloc(n);
+  /* legitimate states: every 0.25 s through the run, through the fault at 2 s */
+  int good = 0;
+  for (double t = 0.25; t <= 4.0; t += 0.25) {
+    assert_int_equal(ddh_advance(m, d, t, &err), DDH_OK);
+    assert_int_equal(ddh_state_save(m, d, buf, n), DDH_OK);
+    if (ddh_state_restore(m, e, buf, n, &err) != DDH_OK) {
+      fail_msg("a saved state at %g s was refused: %s", t, err.msg);
+    }
+    good++;
+  }
+  const ddh_drive_state *ds = &d->drv[0];
+  assert_int_equal(ds->drive.mode, DDHC_MODE_SAFE); /* the fault latched */
+  /* changed bytes: the checksum */
+  uint64_t rng = 42;
+  for (int k = 0; k < 2000; k++) {
+    memcpy(bad, buf, n);
+    rng = rng * 6364136223846793005ull + 1442695040888963407ull;
+    bad[(rng >> 33) % n] ^= (unsigned char)(1u + (rng >> 13) % 255u);
+    assert_int_equal(ddh_state_restore(m, e, bad, n, &err), DDH_ERR_ARG);
+    assert_true(strstr(err.msg, "checksum") || strstr(err.msg, "not one of this model"));
+  }
+  /* resealed fields out of range: each refused */
+  /* the drives' states follow the header: where the bytes equal d->drv */
+  size_t off_drv = 0;
+  while (off_drv + sizeof(ddh_drive_state) <= n &&
+         memcmp(buf + off_drv, &d->drv[0], sizeof(ddh_drive_state)) != 0) {
+    off_drv += 8;
+  }
+  assert_true(off_drv > 0 && off_drv + sizeof(ddh_drive_state) <= n);
+  struct {
+    size_t at;
+    int width;
+    long long value;
+    const char *what;
+  } cases[] = {
+      {off_drv + offsetof(ddh_drive_state, drive.mode), 4, 99, "mode"},
+      {off_drv + offsetof(ddh_drive_state, drive.prof.head), 4, 4000, "profile ring index"},
+      {off_drv + offsetof(ddh_drive_state, drive.tick), 4, -3, "tick"},
+      {off_drv + offsetof(ddh_drive_state, drive.out.fault), 4, 77, "fault"},
+      {off_drv + offsetof(ddh_drive_state, drive.out.valve_open), 4, 5, "valve flag"},
+      {off_drv + offsetof(ddh_drive_state, drive.balance_phase), 4, 9, "balance phase"},
+      {off_drv + offsetof(ddh_drive_state, k), 8, -1, "sample counter"},
+  };
+  for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+    memcpy(bad, buf, n);
+    if (cases[c].width == 4) {
+      int32_t v = (int32_t)cases[c].value;
+      memcpy(bad + cases[c].at, &v, 4);
+    } else {
+      int64_t v = (int64_t)cases[c].value;
+      memcpy(bad + cases[c].at, &v, 8);
+    }
+    ddh_state_seal(bad, n);
+    if (ddh_state_restore(m, e, bad, n, &err) != DDH_ERR_ARG) {
+      fail_msg("a state with a bad %s was taken", cases[c].what);
+    }
+  }
+  /* the header's fields: next_break, ready, the time, and a NaN in the state vector */
+  for (int c = 0; c < 4; c++) {
+    memcpy(bad, buf, n);
+    size_t hdr = 6 * sizeof(uint32_t); /* magic, nx, nq, nc, nn, ndrives */
+    if (c == 0) {
+      int32_t v = 1 << 28;
+      memcpy(bad + hdr, &v, 4); /* next_break */
+    } else if (c == 1) {
+      int32_t v = 7;
+      memcpy(bad + hdr + 4, &v, 4); /* ready */
+    } else if (c == 2) {
+      double v = NAN;
+      memcpy(bad + hdr + 8 + 8 + 8, &v, 8); /* t */
+    } else {
+      double v = NAN;
+      memcpy(bad + off_drv + (size_t)m->ndrives * sizeof(ddh_drive_state), &v, 8); /* x[0] */
+    }
+    ddh_state_seal(bad, n);
+    assert_int_equal(ddh_state_restore(m, e, bad, n, &err), DDH_ERR_ARG);
+  }
+  /* resealed random changes: refused, or taken and stepped from without harm */
+  int taken = 0;
+  for (int k = 0; k < 300; k++) {
+    memcpy(bad, buf, n);
+    for (int j = 0; j < 4; j++) {
+      rng = rng * 6364136223846793005ull + 1442695040888963407ull;
+      bad[(rng >> 33) % n] ^= (unsigned char)(1u + (rng >> 13) % 255u);
+    }
+    ddh_state_seal(bad, n);
+    if (ddh_state_restore(m, e, bad, n, &err) == DDH_OK) {
+      taken++;
+      ddh_advance(m, e, ddh_time(e) + 0.01, &err); /* may fail; must not crash */
+      assert_int_equal(ddh_state_restore(m, e, buf, n, &err), DDH_OK);
+    }
+  }
+  printf("# states: %d saved ones restored; 2000 changed refused by the checksum; resealed "
+         "random changes: %d of 300 taken and stepped\n", good, taken);
+  free(buf);
+  free(bad);
+  ddh_data_free(d);
+  ddh_data_free(e);
+  ddh_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_esdirk_tableau),         cmocka_unit_test(test_newton_inverse),
       cmocka_unit_test(test_events_exact_motion),    cmocka_unit_test(test_methods_agree),
       cmocka_unit_test(test_tolerance_proportional), cmocka_unit_test(test_no_states),
       cmocka_unit_test(test_jacobian_pattern),       cmocka_unit_test(test_klu),
+      cmocka_unit_test(test_state_checks),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -321,6 +321,15 @@ ddhc_status ddhc_drive_init(ddhc_drive *d, const ddhc_drive_cfg *cfg);
 void ddhc_drive_reset(ddhc_drive *d, ddhc_real x0, uint32_t enc_count, ddhc_real torque0);
 /* One speed-loop sample (the position layer runs on every pos_divider-th). */
 void ddhc_drive_step(ddhc_drive *d, const ddhc_drive_in *in, ddhc_drive_out *out);
+/* A drive restored from saved bytes (a snapshot, an FMU state): take every configured and
+ * derived setting (the cfg of the drive and of its blocks, the profile's window length, the
+ * observer's gains) from `model`, a drive initialised from the configuration in force, so
+ * that only the dynamic state comes from the bytes. */
+void ddhc_drive_adopt_config(ddhc_drive *d, const ddhc_drive *model);
+/* DDHC_OK if d's dynamic state is one the program can step from: every enum and counter
+ * in its range, every flag 0 or 1, ring indices inside the ring, every number finite;
+ * DDHC_ERR_CONFIG otherwise (e.g. corrupted bytes). */
+ddhc_status ddhc_drive_check(const ddhc_drive *d);
 /* Fill cfg with the defaults of a prototype2-sized axis (ddhc.c documents them). */
 void ddhc_drive_defaults(ddhc_drive_cfg *cfg);
 

@@ -510,3 +510,65 @@ void ddhc_drive_step(ddhc_drive *d, const ddhc_drive_in *in, ddhc_drive_out *out
     *out = d->out;
   }
 }
+
+/* ---------- restoring a saved drive ---------- */
+void ddhc_drive_adopt_config(ddhc_drive *d, const ddhc_drive *model) {
+  d->cfg = model->cfg;
+  d->prof.cfg = model->prof.cfg;
+  d->prof.ntaps = model->prof.ntaps;
+  d->enc.cfg = model->enc.cfg;
+  d->enc.k1 = model->enc.k1;
+  d->enc.k2 = model->enc.k2;
+  d->est.cfg = model->est.cfg;
+  d->pos.cfg = model->pos.cfg;
+  d->spd.cfg = model->spd.cfg;
+}
+
+static int finite(ddhc_real x) { return x - x == R(0.0); } /* NaN and infinities fail */
+static int flag(int v) { return v == 0 || v == 1; }
+static int in(int v, int lo, int hi) { return v >= lo && v <= hi; }
+
+static int all_finite(const ddhc_real *x, int n) {
+  for (int i = 0; i < n; i++) {
+    if (!finite(x[i])) {
+      return 0;
+    }
+  }
+  return 1;
+}
+
+static int pi_ok(const ddhc_pi *p) {
+  return finite(p->integ) && finite(p->out) && flag(p->saturated);
+}
+
+ddhc_status ddhc_drive_check(const ddhc_drive *d) {
+  if (!d) {
+    return DDHC_ERR_ARG;
+  }
+  const ddhc_profile *p = &d->prof;
+  const ddhc_drive_out *o = &d->out;
+  const ddhc_real prof[] = {p->target, p->v_cmd, p->xt, p->vt, p->x, p->v, p->a, p->vsum};
+  const ddhc_real enc[] = {d->enc.theta_e, d->enc.speed};
+  const ddhc_real est[] = {d->est.x, d->est.x_raw, d->est.angle, d->est.drift, d->est.stall_t,
+                           d->est.w_f};
+  const ddhc_real own[] = {d->pq_hi,     d->pq_lo,       d->pq_home,     d->w_pos,
+                           d->x_hold,    d->t_drain,     d->t_torque,    d->t_emf,
+                           d->t_stuck_cap, d->t_stuck_rod, d->last_p_cap, d->last_p_rod,
+                           d->i_prev,    d->w_emf,       d->p_drain_f,   d->p_low_f,
+                           d->t_balance, d->t_pq,        o->torque_ref,  o->speed_ref,
+                           o->x_ref,     o->v_ref,       o->x_est,       o->x_sensorless,
+                           o->speed};
+  int ok = all_finite(prof, (int)(sizeof prof / sizeof prof[0])) &&
+           all_finite(p->vbuf, DDHC_PROFILE_TAPS) && flag(p->velocity_mode) &&
+           in(p->ntaps, 1, DDHC_PROFILE_TAPS) && in(p->head, 0, p->ntaps - 1) &&
+           all_finite(enc, 2) && all_finite(est, (int)(sizeof est / sizeof est[0])) &&
+           d->est.homed >= 0 && pi_ok(&d->pos) && pi_ok(&d->spd) &&
+           all_finite(own, (int)(sizeof own / sizeof own[0])) &&
+           in(d->tick, 0, d->cfg.pos_divider - 1) && in(d->mode, DDHC_MODE_OFF, DDHC_MODE_BALANCE) &&
+           in(o->mode, DDHC_MODE_OFF, DDHC_MODE_BALANCE) &&
+           in(o->fault, DDHC_FAULT_NONE, DDHC_FAULT_COUNT - 1) &&
+           o->faults < FAULT_BIT(DDHC_FAULT_COUNT) && flag(o->valve_open) &&
+           flag(o->balance_open) && flag(o->brake) && d->balances >= 0 &&
+           in(d->balance_phase, 0, 2) && flag(d->homing_done) && flag(d->outside_ok);
+  return ok ? DDHC_OK : DDHC_ERR_CONFIG;
+}

@@ -119,9 +119,13 @@ ddh_status ddh_drive_status_get(const ddh_model *m, const ddh_data *d, int i, dd
 /* --- Snapshots of a running simulation (FMU states, rollback) ---
  * The whole mutable state of a simulation as bytes, position-independent: restore it
  * into the same ddh_data, or another one made for the same model and reset with the same
- * options. The multistep integrator restarts at a restored time (as at a breakpoint). */
+ * options. The multistep integrator restarts at a restored time (as at a breakpoint).
+ * A state is checked before anything of it is taken (a checksum over its bytes, then every
+ * count, index, flag and number in its range); ddh_state_check does only that. A drive's
+ * settings always come from the model, never from the bytes. */
 size_t ddh_state_size(const ddh_model *m);
 ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size_t size);
+ddh_status ddh_state_check(const ddh_model *m, const void *buf, size_t size, ddh_error *err);
 ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, size_t size,
                              ddh_error *err);
 

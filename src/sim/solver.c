@@ -109,63 +109,64 @@ static data_lens lens_of(const ddh_model *m) {
 }
 
 /* The data's arrays of doubles, listed once, as MuJoCo's MJDATA_POINTERS: the field, its
- * length, and its length in a snapshot (0: not part of the state). The block's size, the
- * pointers into it and the snapshot's arrays all come from this list. */
-#define DDH_DATA_ARRAYS(X)                                                                  \
-  X(x, z.nx, z.mx) /* state */                                                              \
-  X(xs, z.nx, 0)        /* interpolated state */                                            \
-  X(dx, z.nx, 0)        /* derivative scratch */                                            \
-  X(xq, z.nq + 1, z.nq + 1) /* ledger quadratures */                                        \
-  X(qds, z.nq, 0)                                                                           \
-  X(qprev, z.nq, z.nq)                                                                      \
-  X(qmid, z.nq, 0)                                                                          \
-  X(yout, z.ny, 0)                                                                          \
-  X(e0, z.nc, z.nc)                                                                         \
-  X(pmin, z.nn, z.nn)                                                                       \
-  X(pmax, z.nn, z.nn)                                                                       \
-  X(cav, z.nn, z.nn)                                                                        \
-  X(w.p, z.nn, 0) /* the work area of one evaluation */                                     \
-  X(w.rho, z.nn, 0)                                                                         \
-  X(w.drho, z.nn, 0)                                                                        \
-  X(w.mdot, z.nn, 0)                                                                        \
-  X(w.qvol, z.nn, 0)                                                                        \
-  X(w.dvdt, z.nn, 0)                                                                        \
-  X(w.cacc, z.nn, 0)                                                                        \
-  X(w.vsp, z.nn, 0)                                                                         \
-  X(w.pdot, z.nn, 0)                                                                        \
-  X(w.idc, z.nn, 0)                                                                         \
-  X(w.w, z.nc, 0)                                                                           \
-  X(w.tq, z.nc, 0)                                                                          \
-  X(w.lm, z.nc, 0)                                                                          \
-  X(w.ldm, z.nc, 0)                                                                         \
-  X(w.lf, z.nc, 0)                                                                          \
-  X(w.sc, z.ns, 0)                                                                          \
-  X(w.in_speed, z.nc, z.nc) /* inputs */                                                    \
-  X(w.in_torque, z.nc, z.nc)                                                                \
-  X(w.in_cmd, z.nc, z.nc)                                                                   \
-  X(w.in_force, z.nc, z.nc)                                                                 \
-  X(w.in_mass, z.nc, z.nc)                                                                  \
-  X(sd_J, z.njac, 0) /* the one-step integrators' Newton machinery */                       \
-  X(sd_Mi, z.ninv, 0)                                                                       \
-  X(sd_tmp, z.nx, 0)                                                                        \
-  X(sd_g, z.nx, 0)                                                                          \
-  X(sd_y1, z.nx, 0)                                                                         \
-  X(sd_f1, z.nx, 0)                                                                         \
-  X(sd_y2, z.nx, 0)                                                                         \
-  X(sd_f2, z.nx, 0)                                                                         \
-  X(sd_fp, z.nx, 0)                                                                         \
-  X(sd_base, z.nx, 0)                                                                       \
-  X(sd_xprev, z.nx, z.mx)                                                                   \
-  X(sd_q1, z.nq, 0)                                                                         \
-  X(sd_sol, z.nx, 0)                                                                        \
-  X(es_K, 6 * z.nx, 0) /* esdirk */                                                         \
-  X(es_Q, 6 * z.nq, 0)                                                                      \
-  X(es_f0, z.nx, 0)                                                                         \
-  X(es_y, z.nx, 0)                                                                          \
-  X(es_ewt, z.nx, 0)                                                                        \
-  X(es_g0, z.nr, 0)                                                                         \
-  X(es_g1, z.nr, 0)                                                                         \
-  X(es_ga, z.nr, 0)
+ * length, its length in a snapshot (0: not part of the state) and what a restored
+ * snapshot's values may be (V_*). The block's size, the pointers into it and the
+ * snapshot's arrays and checks all come from this list. */
+#define DDH_DATA_ARRAYS(X)                                                                 \
+  X(x, z.nx, z.mx, V_FINITE) /* state */                                                   \
+  X(xs, z.nx, 0, V_NONE)        /* interpolated state */                                   \
+  X(dx, z.nx, 0, V_NONE)        /* derivative scratch */                                   \
+  X(xq, z.nq + 1, z.nq + 1, V_FINITE) /* ledger quadratures */                             \
+  X(qds, z.nq, 0, V_NONE)                                                                  \
+  X(qprev, z.nq, z.nq, V_FINITE)                                                           \
+  X(qmid, z.nq, 0, V_NONE)                                                                 \
+  X(yout, z.ny, 0, V_NONE)                                                                 \
+  X(e0, z.nc, z.nc, V_FINITE)                                                              \
+  X(pmin, z.nn, z.nn, V_NOTNAN)                                                            \
+  X(pmax, z.nn, z.nn, V_NOTNAN)                                                            \
+  X(cav, z.nn, z.nn, V_FINITE)                                                             \
+  X(w.p, z.nn, 0, V_NONE) /* the work area of one evaluation */                            \
+  X(w.rho, z.nn, 0, V_NONE)                                                                \
+  X(w.drho, z.nn, 0, V_NONE)                                                               \
+  X(w.mdot, z.nn, 0, V_NONE)                                                               \
+  X(w.qvol, z.nn, 0, V_NONE)                                                               \
+  X(w.dvdt, z.nn, 0, V_NONE)                                                               \
+  X(w.cacc, z.nn, 0, V_NONE)                                                               \
+  X(w.vsp, z.nn, 0, V_NONE)                                                                \
+  X(w.pdot, z.nn, 0, V_NONE)                                                               \
+  X(w.idc, z.nn, 0, V_NONE)                                                                \
+  X(w.w, z.nc, 0, V_NONE)                                                                  \
+  X(w.tq, z.nc, 0, V_NONE)                                                                 \
+  X(w.lm, z.nc, 0, V_NONE)                                                                 \
+  X(w.ldm, z.nc, 0, V_NONE)                                                                \
+  X(w.lf, z.nc, 0, V_NONE)                                                                 \
+  X(w.sc, z.ns, 0, V_NONE)                                                                 \
+  X(w.in_speed, z.nc, z.nc, V_NOTINF) /* inputs */                                         \
+  X(w.in_torque, z.nc, z.nc, V_NOTINF)                                                     \
+  X(w.in_cmd, z.nc, z.nc, V_NOTINF)                                                        \
+  X(w.in_force, z.nc, z.nc, V_NOTINF)                                                      \
+  X(w.in_mass, z.nc, z.nc, V_NOTINF)                                                       \
+  X(sd_J, z.njac, 0, V_NONE) /* the one-step integrators' Newton machinery */              \
+  X(sd_Mi, z.ninv, 0, V_NONE)                                                              \
+  X(sd_tmp, z.nx, 0, V_NONE)                                                               \
+  X(sd_g, z.nx, 0, V_NONE)                                                                 \
+  X(sd_y1, z.nx, 0, V_NONE)                                                                \
+  X(sd_f1, z.nx, 0, V_NONE)                                                                \
+  X(sd_y2, z.nx, 0, V_NONE)                                                                \
+  X(sd_f2, z.nx, 0, V_NONE)                                                                \
+  X(sd_fp, z.nx, 0, V_NONE)                                                                \
+  X(sd_base, z.nx, 0, V_NONE)                                                              \
+  X(sd_xprev, z.nx, z.mx, V_FINITE)                                                        \
+  X(sd_q1, z.nq, 0, V_NONE)                                                                \
+  X(sd_sol, z.nx, 0, V_NONE)                                                               \
+  X(es_K, 6 * z.nx, 0, V_NONE) /* esdirk */                                                \
+  X(es_Q, 6 * z.nq, 0, V_NONE)                                                             \
+  X(es_f0, z.nx, 0, V_NONE)                                                                \
+  X(es_y, z.nx, 0, V_NONE)                                                                 \
+  X(es_ewt, z.nx, 0, V_NONE)                                                               \
+  X(es_g0, z.nr, 0, V_NONE)                                                                \
+  X(es_g1, z.nr, 0, V_NONE)                                                                \
+  X(es_ga, z.nr, 0, V_NONE)
 
 ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   if (!m || !out) {
@@ -174,7 +175,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   *out = NULL;
   const data_lens z = lens_of(m);
   size_t ndoubles = z.nx /* sd_piv: nx ints */ + (size_t)m->ndrives * DRV_DOUBLES;
-#define COUNT(field, len, snap) ndoubles += (len);
+#define COUNT(field, len, snap, rule) ndoubles += (len);
   DDH_DATA_ARRAYS(COUNT)
 #undef COUNT
   ddh_data *d = calloc(1, sizeof *d + ndoubles * sizeof(double));
@@ -183,7 +184,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   }
   d->m = m;
   double *p = (double *)(d + 1);
-#define TAKE(field, len, snap) \
+#define TAKE(field, len, snap, rule) \
   d->field = p;                \
   p += (len);
   DDH_DATA_ARRAYS(TAKE)
@@ -819,28 +820,35 @@ double ddh_energy_item_value(const ddh_model *m, const ddh_data *d, int i) {
 }
 
 /* ---------- snapshots ---------- */
-#define SNAP_MAGIC 0x64646873u /* "ddhs" */
+/* A snapshot is the header, the drives' states and the state arrays, with a checksum over
+ * all of it: a state from outside (an FMU importer's bytes) is checked field by field
+ * before anything of it is taken, and a bad one is refused. */
+#define SNAP_MAGIC 0x64646874u /* "ddht" (version 2: with a checksum) */
+enum { V_NONE, V_FINITE, V_NOTNAN, V_NOTINF }; /* what a snapshot array's values may be */
 
 typedef struct snap_head {
-  unsigned magic;
-  unsigned nx, nq, nc, nn;
+  uint32_t magic;
+  uint32_t nx, nq, nc, nn;
+  uint32_t ndrives;
+  int32_t next_break;
+  int32_t ready; /* 0 or 1 (not a bool: any byte may arrive here) */
+  int64_t next_k;
+  uint64_t check; /* of the whole snapshot with this field zero */
   double t;
-  unsigned ndrives;
-  long next_k;
-  int next_break;
-  bool ready;
   double mass0, sd_tprev, es_h, es_eprev;
   ddh_solver_stats acc;
 } snap_head; /* then the drives' states, then the arrays */
 
-/* the arrays of the state, in the list's order, with their lengths */
-static int snap_arrays(const ddh_model *m, const ddh_data *d, double **a, size_t *n) {
+/* the arrays of the state, in the list's order, with their lengths and value rules */
+/* (d NULL: the lengths and rules only) */
+static int snap_arrays(const ddh_model *m, const ddh_data *d, double **a, size_t *n, int *rule) {
   const data_lens z = lens_of(m);
   int k = 0;
-#define SNAP(field, len, snap) \
-  if ((snap) > 0) {            \
-    a[k] = d->field;           \
-    n[k++] = (snap);           \
+#define SNAP(field, len, snap, r) \
+  if ((snap) > 0) {               \
+    a[k] = d ? d->field : NULL;   \
+    rule[k] = (r);                \
+    n[k++] = (snap);              \
   }
   DDH_DATA_ARRAYS(SNAP)
 #undef SNAP
@@ -850,10 +858,28 @@ static int snap_arrays(const ddh_model *m, const ddh_data *d, double **a, size_t
 size_t ddh_state_size(const ddh_model *m) {
   const data_lens z = lens_of(m);
   size_t n = 0;
-#define SIZE(field, len, snap) n += (snap);
+#define SIZE(field, len, snap, rule) n += (snap);
   DDH_DATA_ARRAYS(SIZE)
 #undef SIZE
   return sizeof(snap_head) + (size_t)m->ndrives * sizeof(ddh_drive_state) + sizeof(double) * n;
+}
+
+static uint64_t snap_hash(const unsigned char *p, size_t n) {
+  uint64_t h = 1469598103934665603ull; /* FNV-1a */
+  for (size_t i = 0; i < n; i++) {
+    h = (h ^ p[i]) * 1099511628211ull;
+  }
+  return h;
+}
+
+/* the checksum of a snapshot: its bytes with the header's check field read as zero */
+static uint64_t snap_check(const unsigned char *buf, size_t size) {
+  snap_head h;
+  memcpy(&h, buf, sizeof h);
+  h.check = 0;
+  uint64_t a = snap_hash((const unsigned char *)&h, sizeof h);
+  uint64_t b = snap_hash(buf + sizeof h, size - sizeof h);
+  return a ^ (b * 0x9E3779B97F4A7C15ull);
 }
 
 ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size_t size) {
@@ -863,15 +889,15 @@ ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size
   snap_head h;
   memset(&h, 0, sizeof h);
   h.magic = SNAP_MAGIC;
-  h.nx = (unsigned)m->nx;
-  h.nq = (unsigned)m->nq;
-  h.nc = (unsigned)m->ncomps;
-  h.nn = (unsigned)m->nnodes;
+  h.nx = (uint32_t)m->nx;
+  h.nq = (uint32_t)m->nq;
+  h.nc = (uint32_t)m->ncomps;
+  h.nn = (uint32_t)m->nnodes;
   h.t = d->t;
-  h.ndrives = (unsigned)m->ndrives;
+  h.ndrives = (uint32_t)m->ndrives;
   h.next_k = d->next_k;
   h.next_break = d->next_break;
-  h.ready = d->ready;
+  h.ready = d->ready ? 1 : 0;
   h.mass0 = d->mass0;
   h.sd_tprev = d->sd_tprev;
   h.es_h = d->es_h;
@@ -884,12 +910,105 @@ ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size
   p += (size_t)m->ndrives * sizeof *d->drv;
   double *a[32];
   size_t n[32];
-  int k = snap_arrays(m, d, a, n);
+  int rule[32];
+  int k = snap_arrays(m, d, a, n, rule);
   for (int i = 0; i < k; i++) {
     memcpy(p, a[i], n[i] * sizeof(double));
     p += n[i] * sizeof(double);
   }
+  h.check = snap_check(buf, size);
+  memcpy(buf, &h, sizeof h);
   return DDH_OK;
+}
+
+static bool nan_or_finite(double v) { return isnan(v) || isfinite(v); }
+
+/* a saved drive state: its settings become the model's (from a drive initialised now),
+ * its dynamic state must be one the program can step from */
+static bool drive_state_ok(const ddh_model *m, int k, ddh_drive_state *ds) {
+  const ddh_drive *dr = &m->comp[m->drives[k]].u.drive;
+  ddhc_drive ref;
+  if (ddhc_drive_init(&ref, &dr->cfg) != DDHC_OK) {
+    return false;
+  }
+  ddhc_drive_adopt_config(&ds->drive, &ref);
+  ddhc_drive probe = ds->drive;
+  probe.out = ds->out; /* the copy the outputs read obeys the same rules */
+  bool ok = ddhc_drive_check(&ds->drive) == DDHC_OK && ddhc_drive_check(&probe) == DDHC_OK &&
+            ds->k >= 0 && ds->k <= DDH_MAX_FIXED_STEPS && nan_or_finite(ds->cmd_pos) &&
+            nan_or_finite(ds->cmd_vel) && nan_or_finite(ds->t_detect) &&
+            nan_or_finite(ds->x_detect);
+  for (int i = 0; i < 4; i++) {
+    ok = ok && isfinite(ds->stuck[i]);
+  }
+  return ok;
+}
+
+ddh_status ddh_state_check(const ddh_model *m, const void *buf, size_t size, ddh_error *err) {
+  if (!m || !buf) {
+    return ddh_fail(err, DDH_ERR_ARG, "state: no model or no state");
+  }
+  snap_head h;
+  if (size != ddh_state_size(m)) {
+    return ddh_fail(err, DDH_ERR_ARG, "state: %zu bytes, this model's states have %zu",
+                    size, ddh_state_size(m));
+  }
+  memcpy(&h, buf, sizeof h);
+  if (h.magic != SNAP_MAGIC || h.nx != (uint32_t)m->nx || h.nq != (uint32_t)m->nq ||
+      h.nc != (uint32_t)m->ncomps || h.nn != (uint32_t)m->nnodes ||
+      h.ndrives != (uint32_t)m->ndrives) {
+    return ddh_fail(err, DDH_ERR_ARG, "state: the state is not one of this model");
+  }
+  if (h.check != snap_check(buf, size)) {
+    return ddh_fail(err, DDH_ERR_ARG, "state: the state is corrupted (checksum)");
+  }
+  const ddh_solver_stats *c = &h.acc;
+  if (!(h.ready == 0 || h.ready == 1) || !isfinite(h.t) || h.next_k < 0 ||
+      h.next_k > DDH_MAX_ROWS + 1 || h.next_break < 0 || h.next_break > m->nbreaks ||
+      !isfinite(h.mass0) || !isfinite(h.sd_tprev) || !isfinite(h.es_h) || h.es_h < 0 ||
+      !isfinite(h.es_eprev) || c->steps < 0 || c->rhs_evals < 0 || c->jac_evals < 0 ||
+      c->lin_rhs_evals < 0 || c->err_test_fails < 0 || c->nonlin_fails < 0 || c->events < 0 ||
+      c->reinits < 0 || !isfinite(c->wall_s) || c->method < 0 || c->method > DDH_METHOD_ESDIRK) {
+    return ddh_fail(err, DDH_ERR_ARG, "state: the state's header is out of range");
+  }
+  const unsigned char *pdrv = (const unsigned char *)buf + sizeof h;
+  /* the drives, each checked in a copy before any is taken */
+  for (int k = 0; k < m->ndrives; k++) {
+    ddh_drive_state tmp;
+    memcpy(&tmp, pdrv + (size_t)k * sizeof tmp, sizeof tmp);
+    if (!drive_state_ok(m, k, &tmp)) {
+      return ddh_fail(err, DDH_ERR_ARG,
+                      "state: drive %s: the saved state is out of range",
+                      m->comp[m->drives[k]].name);
+    }
+  }
+  const unsigned char *p = pdrv + (size_t)m->ndrives * sizeof(ddh_drive_state);
+  double *a[32];
+  size_t n[32];
+  int rule[32];
+  int k = snap_arrays(m, NULL, a, n, rule);
+  const unsigned char *q = p;
+  for (int i = 0; i < k; i++) {
+    for (size_t j = 0; j < n[i]; j++, q += sizeof(double)) {
+      double v;
+      memcpy(&v, q, sizeof v);
+      if ((rule[i] == V_FINITE && !isfinite(v)) || (rule[i] == V_NOTNAN && isnan(v)) ||
+          (rule[i] == V_NOTINF && isinf(v))) {
+        return ddh_fail(err, DDH_ERR_ARG,
+                        "state: the state holds a value out of range (%g)", v);
+      }
+    }
+  }
+  return DDH_OK;
+}
+
+/* internal: after a deliberate change of a snapshot's bytes (the state fuzzer), make its
+ * checksum match again, so that the field checks behind it are reached */
+void ddh_state_seal(void *buf, size_t size) {
+  snap_head h;
+  memcpy(&h, buf, sizeof h);
+  h.check = snap_check(buf, size);
+  memcpy(buf, &h, sizeof h);
 }
 
 ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, size_t size,
@@ -897,23 +1016,23 @@ ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, s
   if (!m || !d || !buf || d->m != m) {
     return ddh_fail(err, DDH_ERR_ARG, "ddh_state_restore: the data were not made for this model");
   }
+  ddh_status st = ddh_state_check(m, buf, size, err);
+  if (st) {
+    return st;
+  }
   snap_head h;
-  if (size != ddh_state_size(m)) {
-    return ddh_fail(err, DDH_ERR_ARG, "ddh_state_restore: %zu bytes, this model's states have %zu",
-                    size, ddh_state_size(m));
-  }
   memcpy(&h, buf, sizeof h);
-  if (h.magic != SNAP_MAGIC || h.nx != (unsigned)m->nx || h.nq != (unsigned)m->nq ||
-      h.nc != (unsigned)m->ncomps || h.nn != (unsigned)m->nnodes ||
-      h.ndrives != (unsigned)m->ndrives) {
-    return ddh_fail(err, DDH_ERR_ARG, "ddh_state_restore: the state is not one of this model");
-  }
-  const unsigned char *p = (const unsigned char *)buf + sizeof h;
-  memcpy(d->drv, p, (size_t)m->ndrives * sizeof *d->drv);
-  p += (size_t)m->ndrives * sizeof *d->drv;
+  const unsigned char *pdrv = (const unsigned char *)buf + sizeof h;
+  const unsigned char *p = pdrv + (size_t)m->ndrives * sizeof *d->drv;
   double *a[32];
   size_t n[32];
-  int k = snap_arrays(m, d, a, n);
+  int rule[32];
+  int k = snap_arrays(m, d, a, n, rule);
+  /* all checked: take it */
+  for (int j = 0; j < m->ndrives; j++) {
+    memcpy(&d->drv[j], pdrv + (size_t)j * sizeof *d->drv, sizeof *d->drv);
+    drive_state_ok(m, j, &d->drv[j]); /* checked above; this puts in the model's settings */
+  }
   for (int i = 0; i < k; i++) {
     memcpy(a[i], p, n[i] * sizeof(double));
     p += n[i] * sizeof(double);
@@ -921,7 +1040,7 @@ ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, s
   d->t = h.t;
   d->next_k = h.next_k;
   d->next_break = h.next_break;
-  d->ready = h.ready;
+  d->ready = h.ready == 1;
   d->mass0 = h.mass0;
   d->sd_tprev = h.sd_tprev;
   d->es_h = h.es_h;
