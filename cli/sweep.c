@@ -8,12 +8,15 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 #ifdef DDH_MPI
@@ -29,10 +32,12 @@ static const char help[] =
     "row per run with its inputs (SI) and summary figures, appended as runs finish.\n\n"
     "options:\n"
     "  --vary KEY=A:B:N     e.g. acc_b.precharge=0.2MPa:0.8MPa:13, payload.mass=50kg:250kg:5\n"
-    "  --random N           N random points instead of the grid (A:B ranges; N ignored)\n"
+    "  --random N           N random points instead of the grid (then --vary KEY=A:B)\n"
     "  --seed S             seed of the random points (default 1)\n"
     "  --out FILE           the results (required)\n"
     "  --resume             continue an interrupted sweep in FILE, skipping finished runs\n"
+    "                       (refused if FILE holds another sweep: its sweep_id column\n"
+    "                       hashes the model file, --set, --vary, --random and --seed)\n"
     "  --jobs N             worker threads (default: the number of processors)\n"
     "  --set NAME.KEY=VALUE base override for every run (repeatable)\n"
     "  --quiet              no progress bar\n";
@@ -54,6 +59,7 @@ typedef struct sweep {
   uint64_t seed;
   FILE *out;
   int ncols;
+  char id[17]; /* the sweep's definition, hashed: the last column of every row */
   char *done; /* per run: finished already */
   long next, finished, failed, total_todo;
   pthread_mutex_t lock;
@@ -164,9 +170,9 @@ static void *worker(void *arg) {
       for (int i = 0; i < r->nnodes; i++) {
         n += snprintf(row + n, sizeof row - (size_t)n, ",%.10g,%.10g", r->p_min[i], r->p_max[i]);
       }
-      n += snprintf(row + n, sizeof row - (size_t)n, ",%.10g,%.10g,%.10g,%.10g,%.10g,%ld,%.6g,\n",
+      n += snprintf(row + n, sizeof row - (size_t)n, ",%.10g,%.10g,%.10g,%.10g,%.10g,%ld,%.6g,,%s\n",
                     e->electrical_in, e->regenerated, e->losses, e->potential_change, e->residual,
-                    r->steps, r->wall_s);
+                    r->steps, r->wall_s, s->id);
     } else {
       char msg[1024];
       snprintf(msg, sizeof msg, "%s", r->error);
@@ -175,7 +181,7 @@ static void *worker(void *arg) {
       for (int i = 0; i < s->ncols - 3 - s->nv; i++) {
         n += snprintf(row + n, sizeof row - (size_t)n, ",");
       }
-      n += snprintf(row + n, sizeof row - (size_t)n, "%s\n", msg);
+      n += snprintf(row + n, sizeof row - (size_t)n, "%s,%s\n", msg, s->id);
     }
     pthread_mutex_lock(&s->lock);
     if (s->out) {
@@ -269,6 +275,60 @@ static void send_rows(sweep *s) {
 }
 #endif
 
+/* a whole count written as digits (or as 1e3): 1 if it is one in [1, max] */
+static int parse_count(const char *t, double max, long *out) {
+  char *end = NULL;
+  errno = 0;
+  double v = t ? strtod(t, &end) : NAN;
+  if (!t || end == t || *end || errno || !(v >= 1 && v <= max) || v != floor(v)) {
+    return 0;
+  }
+  *out = (long)v;
+  return 1;
+}
+
+/* FNV-1a over bytes, continued from h */
+static uint64_t fnv(uint64_t h, const void *p, size_t n) {
+  const unsigned char *b = p;
+  for (size_t i = 0; i < n; i++) {
+    h = (h ^ b[i]) * 1099511628211ull;
+  }
+  return h;
+}
+
+/* the sweep's definition as 16 hex digits: the model file's bytes, the --set overrides,
+ * each --vary (key and SI range), the number of runs, random or grid, and the seed; what a
+ * resumed sweep must share with the rows already in the file */
+static int sweep_id(const sweep *s, const cli_model_opts *mo, char id[17]) {
+  FILE *f = fopen(mo->model, "rb");
+  if (!f) {
+    return 0;
+  }
+  uint64_t h = 1469598103934665603ull;
+  char buf[65536];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, f)) > 0) {
+    h = fnv(h, buf, n);
+  }
+  int bad = ferror(f);
+  fclose(f);
+  for (int i = 0; i < mo->nsets; i++) {
+    h = fnv(h, mo->sets[i], strlen(mo->sets[i]) + 1);
+  }
+  for (int k = 0; k < s->nv; k++) {
+    char t[400];
+    int len = snprintf(t, sizeof t, "%s=%.17g:%.17g:%d", s->v[k].key, s->v[k].lo, s->v[k].hi,
+                       s->v[k].n);
+    h = fnv(h, t, (size_t)len + 1);
+  }
+  char t[128];
+  int len = snprintf(t, sizeof t, "runs %ld random %d seed %llu", s->nruns, s->random,
+                     (unsigned long long)s->seed);
+  h = fnv(h, t, (size_t)len);
+  snprintf(id, 17, "%016llx", (unsigned long long)h);
+  return !bad;
+}
+
 static int count_fields(const char *line) {
   int n = 1;
   for (; *line && *line != '\n'; line++) {
@@ -309,12 +369,16 @@ int cmd_sweep(int argc, char **argv) {
         return cli_usage_error("sweep", "--jobs %s: expected 1..256", v);
       }
     } else if ((v = cli_value(argc, argv, &i, "--random"))) {
-      nrandom = atol(v);
-      if (nrandom < 1) {
-        return cli_usage_error("sweep", "--random %s: expected a positive count", v);
+      if (!parse_count(v, 1e8, &nrandom)) {
+        return cli_usage_error("sweep", "--random %s: expected a whole count in [1, 1e8]", v);
       }
     } else if ((v = cli_value(argc, argv, &i, "--seed"))) {
-      s.seed = strtoull(v, NULL, 10);
+      char *end = NULL;
+      errno = 0;
+      s.seed = strtoull(v, &end, 10);
+      if (end == v || *end || errno || v[0] == '-') {
+        return cli_usage_error("sweep", "--seed %s: expected a whole number >= 0", v);
+      }
     } else if (strcmp(argv[i], "--resume") == 0) {
       resume = true;
     } else if (strcmp(argv[i], "--quiet") == 0) {
@@ -338,19 +402,44 @@ int cmd_sweep(int argc, char **argv) {
   for (int k = 0; k < s.nv; k++) {
     vary *x = &s.v[k];
     const char *eq = strchr(vary_text[k], '=');
-    char a[128], b[128];
-    int n = 1;
+    char a[128] = "", b[128] = "", c[128] = "";
+    long n = 1;
     int got = 0;
     if (eq && (size_t)(eq - vary_text[k]) < sizeof x->key) {
       memcpy(x->key, vary_text[k], (size_t)(eq - vary_text[k]));
       x->key[eq - vary_text[k]] = 0;
-      got = sscanf(eq + 1, "%127[^:]:%127[^:]:%d", a, b, &n);
+      /* exactly A:B (random) or A:B:N (grid), nothing after */
+      const char *p1 = strchr(eq + 1, ':'), *p2 = p1 ? strchr(p1 + 1, ':') : NULL;
+      const char *p3 = p2 ? strchr(p2 + 1, ':') : NULL;
+      size_t la = p1 ? (size_t)(p1 - eq - 1) : 0, lb = p1 ? (p2 ? (size_t)(p2 - p1 - 1) : strlen(p1 + 1)) : 0;
+      if (p1 && !p3 && la && la < sizeof a && lb && lb < sizeof b &&
+          (!p2 || strlen(p2 + 1) < sizeof c)) {
+        memcpy(a, eq + 1, la);
+        memcpy(b, p1 + 1, lb);
+        got = 2;
+        if (p2) {
+          snprintf(c, sizeof c, "%s", p2 + 1);
+          got = parse_count(c, 1e8, &n) ? 3 : -1;
+        }
+      }
     }
     const char *unit = eq ? ddh_model_param_unit(m, x->key) : NULL;
     ddh_error err = {0};
-    if (!eq || got < 2 || (got == 2 && !nrandom) || n < 1) {
+    if (!eq || got < 2 || (got == 2 && !nrandom)) {
       ddh_model_free(m);
-      return cli_usage_error("sweep", "--vary %s: expected KEY=A:B:N", vary_text[k]);
+      return cli_usage_error("sweep", "--vary %s: expected KEY=A:B:N (N a whole count in [1, 1e8])",
+                             vary_text[k]);
+    }
+    if (got == 3 && nrandom) {
+      ddh_model_free(m);
+      return cli_usage_error("sweep", "--vary %s: with --random the range is KEY=A:B (no N)",
+                             vary_text[k]);
+    }
+    for (int j = 0; j < k; j++) {
+      if (strcmp(s.v[j].key, x->key) == 0) {
+        ddh_model_free(m);
+        return cli_usage_error("sweep", "--vary %s: %s is varied twice", vary_text[k], x->key);
+      }
     }
     if (!unit) {
       ddh_model_free(m);
@@ -361,7 +450,11 @@ int cmd_sweep(int argc, char **argv) {
       ddh_model_free(m);
       return cli_usage_error("sweep", "--vary %s: %s", vary_text[k], err.msg);
     }
-    x->n = nrandom ? 1 : n;
+    x->n = nrandom ? 1 : (int)n;
+    if (s.nruns * x->n > 100000000L) {
+      ddh_model_free(m);
+      return cli_usage_error("sweep", "the grid has more than 1e8 runs");
+    }
     s.nruns *= x->n;
   }
   s.random = nrandom > 0;
@@ -385,7 +478,7 @@ int cmd_sweep(int argc, char **argv) {
   }
   n += snprintf(header + n, sizeof header - (size_t)n,
                 ",electrical_in_J,regenerated_J,losses_J,potential_change_J,residual_J,steps,"
-                "wall_s,error\n");
+                "wall_s,error,sweep_id\n");
   ddh_model_free(m);
   s.ncols = count_fields(header);
   s.rank = 0;
@@ -409,23 +502,41 @@ int cmd_sweep(int argc, char **argv) {
 #endif
     return 1;
   }
-  /* rank 0: a new file, or the rows of an interrupted one */
+  /* rank 0: a new file, or the rows of an interrupted one; locked while the sweep writes it,
+   * so that a second sweep (or resume) on the same file is refused instead of mixed in */
   long already = 0;
   int file_error = 0;
-  FILE *f = s.rank == 0 ? fopen(out, "r") : NULL;
-  if (f && !resume) {
-    fclose(f);
-    f = NULL;
-    fprintf(stderr, "ddh sweep: %s exists; add --resume to continue it, or remove it\n", out);
+  if (s.rank == 0 && !sweep_id(&s, &mo, s.id)) {
+    fprintf(stderr, "ddh sweep: %s: cannot read: %s\n", mo.model, strerror(errno));
     file_error = 1;
   }
-  if (f) {
+  int fd = -1;
+  if (s.rank == 0 && !file_error) {
+    fd = open(out, O_RDWR | O_CREAT | O_CLOEXEC | (resume ? 0 : O_EXCL), 0666);
+    if (fd < 0 && errno == EEXIST) {
+      fprintf(stderr, "ddh sweep: %s exists; add --resume to continue it, or remove it\n", out);
+      file_error = 1;
+    } else if (fd < 0) {
+      fprintf(stderr, "ddh sweep: %s: cannot write: %s\n", out, strerror(errno));
+      file_error = 1;
+    } else if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      fprintf(stderr, "ddh sweep: %s: another ddh sweep is writing it (%s)\n", out,
+              strerror(errno));
+      file_error = 1;
+    }
+  }
+  struct stat st;
+  int have_rows = fd >= 0 && !file_error && fstat(fd, &st) == 0 && S_ISREG(st.st_mode) &&
+                  st.st_size > 0;
+  if (have_rows) {
+    int rfd = dup(fd);
+    FILE *f = rfd >= 0 ? fdopen(rfd, "r") : NULL;
     char *line = NULL;
     size_t cap = 0;
     ssize_t len;
     long keep = 0, pos = 0;
-    int first = 1, bad = 0;
-    while ((len = getline(&line, &cap, f)) > 0) {
+    int first = 1, bad = 0, other = 0;
+    while (f && (len = getline(&line, &cap, f)) > 0) {
       pos += len;
       if (first) {
         bad = strcmp(line, header) != 0;
@@ -439,6 +550,11 @@ int cmd_sweep(int argc, char **argv) {
       if (line[len - 1] != '\n' || count_fields(line) != s.ncols) {
         break; /* an interrupted last row: drop it */
       }
+      const char *last = strrchr(line, ',');
+      if (!last || strncmp(last + 1, s.id, 16) != 0 || last[17] != '\n') {
+        other = 1; /* a row of another sweep definition */
+        break;
+      }
       long run = atol(line);
       if (run >= 0 && run < s.nruns && !s.done[run]) {
         s.done[run] = 1;
@@ -447,18 +563,30 @@ int cmd_sweep(int argc, char **argv) {
       keep = pos;
     }
     free(line);
-    fclose(f);
-    if (bad || first) {
+    if (f) {
+      fclose(f);
+    } else if (rfd >= 0) {
+      close(rfd);
+    }
+    if (!f || bad || first) {
       fprintf(stderr, "ddh sweep: %s is not this sweep's results (header differs)\n", out);
       file_error = 1;
-    } else if (truncate(out, keep) != 0) {
+    } else if (other) {
+      fprintf(stderr,
+              "ddh sweep: %s holds runs of another sweep (its sweep_id is not %s: the model "
+              "file, --set, --vary, --random or --seed differ); not resumed\n",
+              out, s.id);
+      file_error = 1;
+    } else if (ftruncate(fd, keep) != 0 || lseek(fd, 0, SEEK_END) < 0) {
       fprintf(stderr, "ddh sweep: %s: %s\n", out, strerror(errno));
       file_error = 1;
     } else {
-      s.out = fopen(out, "a");
+      s.out = fdopen(fd, "a");
+      fd = s.out ? -1 : fd;
     }
-  } else if (s.rank == 0 && !file_error) {
-    s.out = fopen(out, "w");
+  } else if (fd >= 0 && !file_error) {
+    s.out = fdopen(fd, "w");
+    fd = s.out ? -1 : fd;
     if (s.out && (fputs(header, s.out) < 0 || fflush(s.out) != 0)) {
       s.io_error = 1;
     }
@@ -466,6 +594,9 @@ int cmd_sweep(int argc, char **argv) {
   if (s.rank == 0 && !file_error && !s.out) {
     fprintf(stderr, "ddh sweep: %s: cannot write: %s\n", out, strerror(errno));
     file_error = 1;
+  }
+  if (fd >= 0) {
+    close(fd);
   }
 #ifdef DDH_MPI
   /* every rank learns whether to go on, and which runs the file has already */

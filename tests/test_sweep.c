@@ -34,8 +34,8 @@ static void prefix_fields(const char *line, int upto, char *dst, size_t n) {
   dst[i] = 0;
 }
 
-/* every data row of `a` matches exactly one row of `b` in all fields but the last two
- * (wall time, error) */
+/* every data row of `a` matches exactly one row of `b` in all fields but the last three
+ * (wall time, error, sweep id) */
 static void assert_same_rows(char a[][2048], int na, char b[][2048], int nb, const char *what) {
   int ncols = 1;
   for (const char *p = a[0]; *p; p++) {
@@ -43,10 +43,10 @@ static void assert_same_rows(char a[][2048], int na, char b[][2048], int nb, con
   }
   for (int i = 1; i < na; i++) {
     char pa[2048], pb[2048];
-    prefix_fields(a[i], ncols - 2, pa, sizeof pa);
+    prefix_fields(a[i], ncols - 3, pa, sizeof pa);
     int found = 0;
     for (int j = 1; j < nb; j++) {
-      prefix_fields(b[j], ncols - 2, pb, sizeof pb);
+      prefix_fields(b[j], ncols - 3, pb, sizeof pb);
       found += strcmp(pa, pb) == 0;
     }
     if (found != 1) {
@@ -97,6 +97,14 @@ static void test_grid_and_failures(void **state) {
   }
   assert_int_equal(ok, 6);
   assert_int_equal(failed, 3);
+  /* failed runs are rows like the others: a resume keeps them (they had a field too few
+   * and were run again) */
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s sweep %s --vary acc_b.precharge=0.2MPa:0.8MPa:3 --vary "
+                         "payload.mass=-50kg:250kg:3 --out %s --resume --set scenario.duration=3s",
+                         DDH_EXE, tu_model("prototype2"), path),
+                   0);
+  assert_non_null(strstr(out, "9 resumed"));
   /* the file exists: only --resume may touch it */
   assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s --vary payload.mass=1kg:2kg:2 --out %s",
                          DDH_EXE, tu_model("prototype2"), path),
@@ -145,6 +153,121 @@ static void test_resume(void **state) {
   assert_same_rows(b, nb, a, na, "resumed");
   unlink(full);
   unlink(part);
+}
+
+/* a resume must be of the same sweep (13.8): another range, --set, --seed or a changed
+ * model file is refused, not mixed in under the same run numbers; two resumes at once on
+ * one file: one is refused, every run is in the file once */
+static void test_resume_guards(void **state) {
+  (void)state;
+  char part[256], model[256];
+  tmpname(part, sizeof part, "guard");
+  snprintf(model, sizeof model, "/tmp/ddh-sweep-model-%d.yaml", (int)getpid());
+  char *text = tu_slurp(tu_model("prototype2"));
+  FILE *f = fopen(model, "w");
+  fputs(text, f);
+  fclose(f);
+  const char *args = "--vary payload.mass=100kg:200kg:6 --set scenario.duration=2s";
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s %s --out %s --jobs 2 --quiet", DDH_EXE,
+                         model, args, part),
+                   0);
+  static char a[16][2048];
+  int na = read_lines(part, a, 16);
+  assert_int_equal(na, 7);
+  /* keep the header and two rows: an interrupted sweep */
+  f = fopen(part, "w");
+  fputs(a[0], f);
+  fputs(a[1], f);
+  fputs(a[2], f);
+  fclose(f);
+  const char *other[] = {"--vary payload.mass=100kg:300kg:6 --set scenario.duration=2s",
+                         "--vary payload.mass=100kg:200kg:6 --set scenario.duration=2.5s",
+                         "--vary payload.mass=100kg:200kg:6 --set scenario.duration=2s "
+                         "--set payload.mass=120kg"};
+  for (int k = 0; k < 3; k++) {
+    assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s %s --out %s --resume --quiet", DDH_EXE,
+                           model, other[k], part),
+                     1);
+    assert_non_null(strstr(out, "another sweep"));
+  }
+  /* the same file name, another content */
+  f = fopen(model, "a");
+  fputs("# changed\n", f);
+  fclose(f);
+  assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s %s --out %s --resume --quiet", DDH_EXE,
+                         model, args, part),
+                   1);
+  assert_non_null(strstr(out, "another sweep"));
+  f = fopen(model, "w");
+  fputs(text, f);
+  fclose(f);
+  free(text);
+  /* the file is as it was: header and two rows */
+  static char b[64][2048];
+  assert_int_equal(read_lines(part, b, 64), 3);
+  /* a file locked by another writer (util-linux flock holds it for 2 s) */
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "(flock %s sleep 2 >/dev/null 2>&1 &); sleep 0.3; "
+                         "%s sweep %s %s --out %s --resume --quiet",
+                         part, DDH_EXE, model, args, part),
+                   1);
+  assert_non_null(strstr(out, "another ddh sweep is writing"));
+  assert_int_equal(tu_sh(out, sizeof out, "flock %s true", part), 0); /* wait for the lock */
+  /* two resumes at once */
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s sweep %s %s --out %s --resume --quiet & "
+                         "%s sweep %s %s --out %s --resume --quiet; wait",
+                         DDH_EXE, model, args, part, DDH_EXE, model, args, part),
+                   0);
+  int nb = read_lines(part, b, 64);
+  int seen[6] = {0};
+  for (int i = 1; i < nb; i++) {
+    int run = atoi(b[i]);
+    assert_true(run >= 0 && run < 6);
+    seen[run]++;
+  }
+  for (int r = 0; r < 6; r++) {
+    if (seen[r] != 1) {
+      fail_msg("run %d is in the file %d times (%s)", r, seen[r], out);
+    }
+  }
+  printf("# two resumes at once: %d rows, each run once%s\n", nb - 1,
+         strstr(out, "another ddh sweep is writing") ? "; one resume was refused (locked)" : "");
+  unlink(part);
+  unlink(model);
+}
+
+/* strict options (13.13): counts are whole numbers in range, nothing trails a range, a key
+ * is varied once, the seed is a number */
+static void test_strict_options(void **state) {
+  (void)state;
+  char path[256];
+  tmpname(path, sizeof path, "strict");
+  const char *bad[] = {
+      "--vary payload.mass=100kg:200kg:1e9", "--vary payload.mass=100kg:200kg:2.5",
+      "--vary payload.mass=100kg:200kg:4:7", "--vary payload.mass=100kg:200kg:0",
+      "--vary payload.mass=100kg:200kg --random 1e12",
+      "--vary payload.mass=100kg:200kg --random 3x",
+      "--vary payload.mass=100kg:200kg:4 --random 5",
+      "--vary payload.mass=100kg:200kg --random 5 --seed abc",
+      "--vary payload.mass=100kg:200kg:2 --vary payload.mass=1kg:2kg:2",
+      "--vary payload.mass=100kg:200kg:20000 --vary acc_b.precharge=1bar:2bar:20000",
+  };
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    int rc = tu_sh(out, sizeof out, "%s sweep %s %s --out %s", DDH_EXE, tu_model("prototype2"),
+                   bad[k], path);
+    if (rc != 2) {
+      fail_msg("%s: exit %d, expected a usage error: %s", bad[k], rc, out);
+    }
+    assert_int_equal(access(path, F_OK), -1); /* nothing written */
+  }
+  /* written as 1e1, a whole count is fine */
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s sweep %s --vary payload.mass=100kg:200kg --random 2e0 --seed 7 "
+                         "--set scenario.duration=1s --out %s --quiet",
+                         DDH_EXE, tu_model("prototype2"), path),
+                   0);
+  unlink(path);
 }
 
 static void test_random(void **state) {
@@ -224,6 +347,8 @@ int main(void) {
       cmocka_unit_test(test_mpi),
       cmocka_unit_test(test_grid_and_failures),
       cmocka_unit_test(test_resume),
+      cmocka_unit_test(test_resume_guards),
+      cmocka_unit_test(test_strict_options),
       cmocka_unit_test(test_random),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
