@@ -26,6 +26,11 @@ static const char help[] =
 
 #define MAXT 16
 
+static const char *const quality[] = {"determined", "at_bound", "no_effect"};
+static const char *const quality_text[] = {
+    "", "(at the end of its range: not determined)",
+    "(the matched outputs do not depend on it: not determined)"};
+
 /* a progress line on a terminal, nothing otherwise */
 static void on_progress(void *user, int iteration, double rms, long sims) {
   (void)user;
@@ -140,24 +145,41 @@ int cmd_fit(int argc, char **argv) {
     rc = cli_fail(&err);
   } else if (json) {
     printf("{\"model\": \"%s\", \"converged\": %s, \"message\": \"%s\", \"iterations\": %d, "
-           "\"simulations\": %ld, \"rms_before\": %.10g, \"rms_after\": %.10g, \"parameters\": {",
+           "\"simulations\": %ld, \"rms_before\": %.10g, \"rms_after\": %.10g, "
+           "\"samples_used\": %d, \"samples_outside\": %d, \"scenario_end_s\": %.10g, "
+           "\"parameters\": {",
            mo.model, r.converged ? "true" : "false", r.message, r.iterations, r.simulations,
-           r.rms_before, r.rms_after);
+           r.rms_before, r.rms_after, r.samples_used, r.samples_outside, r.t_end);
     for (int i = 0; i < nf; i++) {
-      printf("%s\"%s\": {\"initial\": %.10g, \"value\": %.10g, \"ci95\": %.10g, \"unit\": \"%s\"}",
-             i ? ", " : "", fitp[i], r.initial[i], r.value[i], r.ci95[i],
+      char ci[32] = "null";
+      if (isfinite(r.ci95[i])) {
+        snprintf(ci, sizeof ci, "%.10g", r.ci95[i]);
+      }
+      printf("%s\"%s\": {\"initial\": %.10g, \"value\": %.10g, \"ci95\": %s, \"quality\": "
+             "\"%s\", \"unit\": \"%s\"}",
+             i ? ", " : "", fitp[i], r.initial[i], r.value[i], ci, quality[r.quality[i]],
              ddh_model_param_unit(m, fitp[i]));
     }
     printf("}}\n");
   } else {
     printf("%s: fitted to %s (%d samples x %d channels): %s after %d iterations, %ld simulations\n",
            mo.model, measured, n, nm, r.message, r.iterations, r.simulations);
+    if (r.samples_outside > 0) {
+      printf("  %d measured samples lie outside the scenario (0 .. %g s) and were left out; "
+             "--set scenario.duration=... to compare them\n",
+             r.samples_outside, r.t_end);
+    }
     printf("  scaled residual RMS %.4g -> %.4g\n", r.rms_before, r.rms_after);
     printf("  %-32s %14s %14s %14s  %s\n", "parameter", "initial", "fitted", "+-95 %", "unit [SI]");
     for (int i = 0; i < nf; i++) {
       const char *u = ddh_model_param_unit(m, fitp[i]);
-      printf("  %-32s %14.6g %14.6g %14.3g  %s\n", fitp[i], r.initial[i], r.value[i], r.ci95[i],
-             u && u[0] ? u : "-");
+      char ci[32] = "-";
+      if (isfinite(r.ci95[i])) {
+        snprintf(ci, sizeof ci, "%.3g", r.ci95[i]);
+      }
+      printf("  %-32s %14.6g %14.6g %14s  %s%s%s\n", fitp[i], r.initial[i], r.value[i], ci,
+             u && u[0] ? u : "-", r.quality[i] ? "  " : "",
+             r.quality[i] ? quality_text[r.quality[i]] : "");
     }
   }
   for (int k = 0; k <= nm; k++) {

@@ -86,6 +86,82 @@ static void count(void *user, int iteration, double rms, long sims) {
 }
 
 /* the progress callback is told about every iteration */
+/* 13.9: data longer than the scenario are trimmed (and said so), not compared with a
+ * held last value; a parameter at the end of its range or without effect gets no interval
+ * (it was reported as +-0); the same --fit twice is refused */
+static void test_outside_and_undetermined(void **state) {
+  (void)state;
+  char path[] = "/tmp/ddh-fit-XXXXXX";
+  int fd = mkstemp(path);
+  close(fd);
+  const char *truth[] = {"scenario.duration=6s", "p1.volumetric_efficiency=0.9",
+                         "cylinder.friction_viscous=2500", NULL};
+  ddh_model *m = tu_load("prototype2", truth);
+  cap c = {fopen(path, "w"), {0}, 7};
+  assert_non_null(c.f);
+  c.col[0] = ddh_output_index(m, "line_c.p_Pa");
+  c.col[1] = ddh_output_index(m, "motor.torque_Nm");
+  c.col[2] = ddh_output_index(m, "cylinder.position_m");
+  fprintf(c.f, "t,p_bar,T,x_mm\n");
+  ddh_data *d = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  assert_int_equal(ddh_simulate(m, d, NULL, write_row, &c, &err), DDH_OK);
+  fclose(c.f);
+  ddh_data_free(d);
+  ddh_model_free(m);
+  static char out[8192];
+  /* a 4-s scenario against 6 s of data */
+  int rc = tu_sh(out, sizeof out,
+                 "%s fit %s --set scenario.duration=4s --set cylinder.friction_viscous=2500 "
+                 "--measured %s --map time=t --match line_c.p_Pa=p_bar:bar --match "
+                 "cylinder.position_m=x_mm:mm --fit p1.volumetric_efficiency --json",
+                 DDH_EXE, tu_model("prototype2"), path);
+  if (rc) {
+    fail_msg("%s", out);
+  }
+  print_message("%s", out);
+  double outside = tu_json_number(out, "\"model\"", "samples_outside");
+  double used = tu_json_number(out, "\"model\"", "samples_used");
+  assert_true(outside >= 2 * 190 && outside <= 2 * 210); /* 2 channels x 2 s of 10-ms rows */
+  assert_true(used >= 2 * 390 && used <= 2 * 410);
+  double v = tu_json_number(out, "p1.volumetric_efficiency", "value");
+  double ci = tu_json_number(out, "p1.volumetric_efficiency", "ci95");
+  assert_true(ci > 0 && ci < 0.02);
+  assert_near(v, 0.9, 3 * ci);
+  rc = tu_sh(out, sizeof out,
+             "%s fit %s --set scenario.duration=4s --measured %s --map time=t --match "
+             "line_c.p_Pa=p_bar:bar --fit p1.volumetric_efficiency",
+             DDH_EXE, tu_model("prototype2"), path);
+  assert_int_equal(rc, 0);
+  assert_non_null(strstr(out, "outside the scenario (0 .. 4 s) and were left out"));
+  /* the same parameter twice */
+  rc = tu_sh(out, sizeof out,
+             "%s fit %s --measured %s --map time=t --match line_c.p_Pa=p_bar:bar --fit "
+             "p1.volumetric_efficiency --fit p1.volumetric_efficiency",
+             DDH_EXE, tu_model("prototype2"), path);
+  assert_int_equal(rc, 1);
+  assert_non_null(strstr(out, "given twice"));
+  /* data of an ideal P1 of 3 % more displacement: the efficiency would have to exceed 1,
+   * so it ends at its upper end; the rated maximum pressure changes nothing */
+  rc = tu_sh(out, sizeof out,
+             "%s simulate %s --set scenario.duration=3s --set p1.volumetric_efficiency= --set "
+             "p1.internal_leakage=0 --set p1.external_leakage=0 --set p1.displacement=11.3cm3/rev "
+             "--every 0.02s --quiet --out %s && "
+             "%s fit %s --set scenario.duration=3s --measured %s --map time=time_s --match "
+             "cylinder.position_m=cylinder.position_m --fit p1.volumetric_efficiency --fit "
+             "p1.max_pressure --json",
+             DDH_EXE, tu_model("prototype2"), path, DDH_EXE, tu_model("prototype2"), path);
+  unlink(path);
+  if (rc) {
+    fail_msg("%s", out);
+  }
+  print_message("%s", out);
+  assert_non_null(strstr(out, "\"ci95\": null, \"quality\": \"at_bound\""));
+  assert_non_null(strstr(out, "\"ci95\": null, \"quality\": \"no_effect\""));
+  assert_near(tu_json_number(out, "p1.volumetric_efficiency", "value"), 1.0, 1e-9);
+}
+
 static void test_progress(void **state) {
   (void)state;
   const char *sets[] = {"scenario.duration=2s"};
@@ -136,6 +212,7 @@ static void test_errors(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_recovers_parameters),
+      cmocka_unit_test(test_outside_and_undetermined),
       cmocka_unit_test(test_progress),
       cmocka_unit_test(test_errors),
   };

@@ -138,10 +138,19 @@ typedef struct ddh_fit_target {
   int n;
   double sigma;       /* residual scale [SI]; 0: the RMS of y about its mean */
 } ddh_fit_target;
+/* what the data say about a fitted parameter */
+enum { DDH_FIT_DETERMINED = 0, /* an interior optimum: ci95 is its interval */
+       DDH_FIT_AT_BOUND = 1,   /* stopped at the end of its valid range: ci95 is NaN */
+       DDH_FIT_NO_EFFECT = 2   /* the targets do not depend on it: ci95 is NaN */ };
 typedef struct ddh_fit_result {
   int np;
   double initial[DDH_FIT_MAX], value[DDH_FIT_MAX]; /* [SI] */
-  double ci95[DDH_FIT_MAX];  /* half-width of the 95 % confidence interval [SI] */
+  double ci95[DDH_FIT_MAX];  /* half-width of the 95 % confidence interval [SI], NaN when
+                                the parameter is not determined (see quality) */
+  int quality[DDH_FIT_MAX];  /* DDH_FIT_* */
+  int samples_used;          /* measured samples compared (all targets) */
+  int samples_outside;       /* left out: before 0 s or after the scenario's end */
+  double t_end;              /* the scenario's end [s] */
   double rms_before, rms_after; /* scaled residual RMS [-] */
   int iterations;
   long simulations;

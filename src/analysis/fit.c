@@ -3,7 +3,10 @@
  * Jacobian). Each evaluation compiles the model with the trial values (scaled by their
  * initial values, clamped into their valid ranges) and runs its scenario; the residuals
  * are the model outputs, interpolated at the measured times, less the measurements, each
- * channel divided by its scale. 95 % intervals: 1.96 sqrt(diag(cov) chi^2/(n - p)). */
+ * channel divided by its scale. 95 % intervals: 1.96 sqrt(diag(cov) chi^2/(n - p)).
+ * Measured samples outside the scenario (before 0 s, after its end) are left out and
+ * counted, never compared with a held value; a parameter that ends at the edge of its
+ * range, or on which the targets do not depend, gets no interval (NaN) and says why. */
 #define _POSIX_C_SOURCE 200809L
 #include "internal.h"
 
@@ -135,6 +138,13 @@ ddh_status ddh_fit(const char *path, const char *const *sets, int nsets,
     return ddh_fail(err, DDH_ERR_ARG, "fit: 1..%d parameters and 1..16 targets", DDH_FIT_MAX);
   }
   gsl_set_error_handler_off();
+  for (int i = 0; i < np; i++) {
+    for (int j = 0; j < i; j++) {
+      if (strcmp(params[i], params[j]) == 0) {
+        return ddh_fail(err, DDH_ERR_ARG, "fit: %s is given twice", params[i]);
+      }
+    }
+  }
   fitctx c;
   memset(&c, 0, sizeof c);
   c.params = params;
@@ -172,6 +182,33 @@ ddh_status ddh_fit(const char *path, const char *const *sets, int nsets,
     c.lo[i] = p->lo + ((p->flags & PF_LOX) ? 1e-9 * span : 0.0);
     c.hi[i] = p->hi - ((p->flags & PF_HIX) ? 1e-9 * span : 0.0);
   }
+  /* the targets within the scenario: the samples from 0 s to its end */
+  ddh_fit_target in[16];
+  for (int k = 0; !st && k < nt; k++) {
+    in[k] = tg[k];
+    double t_end = base->scen.duration * (1 + 1e-9) + 1e-12;
+    int a = 0, b = tg[k].n;
+    while (a < b && !(tg[k].t[a] >= -1e-12)) {
+      a++;
+    }
+    while (b > a && !(tg[k].t[b - 1] <= t_end)) {
+      b--;
+    }
+    in[k].t = tg[k].t + a;
+    in[k].y = tg[k].y + a;
+    in[k].n = b - a;
+    out->samples_outside += tg[k].n - in[k].n;
+    out->samples_used += in[k].n;
+    if (in[k].n < 2 && tg[k].n >= 2) {
+      st = ddh_fail(err, DDH_ERR_ARG,
+                    "fit: target %s has %d of its %d samples within the scenario (0 .. %g s); "
+                    "set scenario.duration to the data's length",
+                    tg[k].output, in[k].n, tg[k].n, base->scen.duration);
+    }
+  }
+  out->t_end = st ? NAN : base->scen.duration;
+  tg = in;
+  c.tg = in; /* the residuals compare these */
   for (int k = 0; !st && k < nt; k++) {
     c.col[k] = ddh_output_index(base, tg[k].output);
     if (c.col[k] < 0) {
@@ -257,11 +294,29 @@ ddh_status ddh_fit(const char *path, const char *const *sets, int nsets,
     gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, cov);
     double s2 = chi2 / (double)(n - (size_t)np);
     out->np = np;
+    /* each parameter's column of the Jacobian: a zero one means no effect */
+    const gsl_matrix *J = gsl_multifit_nlinear_jac(w);
+    double colmax = 0, colnorm[DDH_FIT_MAX];
+    for (int i = 0; i < np; i++) {
+      gsl_vector_const_view col = gsl_matrix_const_column(J, (size_t)i);
+      colnorm[i] = gsl_blas_dnrm2(&col.vector);
+      colmax = colnorm[i] > colmax ? colnorm[i] : colmax;
+    }
     for (int i = 0; i < np; i++) {
       double xi = gsl_vector_get(xs, (size_t)i);
       out->value[i] = value_of(&c, i, xi);
       double sd = sqrt(gsl_matrix_get(cov, (size_t)i, (size_t)i) * s2);
       out->ci95[i] = 1.96 * sd * (c.scale[i] != 0 ? fabs(c.scale[i]) : 1.0);
+      double raw = c.scale[i] != 0 ? xi * c.scale[i] : xi;
+      if (raw <= c.lo[i] || raw >= c.hi[i]) {
+        out->quality[i] = DDH_FIT_AT_BOUND; /* clamped there: its column is zero too */
+      } else if (!(colnorm[i] > 1e-9 * colmax) || !(colnorm[i] > 0)) {
+        out->quality[i] = DDH_FIT_NO_EFFECT;
+      }
+      if (out->quality[i] != DDH_FIT_DETERMINED || !(out->ci95[i] > 0)) {
+        out->ci95[i] = NAN;
+        out->quality[i] = out->quality[i] ? out->quality[i] : DDH_FIT_NO_EFFECT;
+      }
     }
   }
   out->simulations = c.sims;
