@@ -92,6 +92,11 @@ static int sankey(const ddh_audit *a, band *b, double *input) {
   return n;
 }
 
+/* a JSON number; JSON has no NaN or infinity: null */
+static void jnum(double v) {
+  isfinite(v) ? printf("%.10g", v) : printf("null");
+}
+
 static void print_json(const char *source, const ddh_audit *a) {
   printf("{\n  \"source\": \"%s\",\n  \"phases\": {", source);
   for (int q = 0; q < DDH_PHASES; q++) {
@@ -104,22 +109,27 @@ static void print_json(const char *source, const ddh_audit *a) {
     printf("%s\n    \"%s\": {", q ? "," : "", ddh_phase_name[q]);
     for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
       printf("%s\"%s\": ", i ? ", " : "", k[i]);
-      isnan(v[i]) ? printf("null") : printf("%.10g", v[i]);
+      jnum(v[i]);
     }
     printf(", \"losses_J\": {");
     for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
       printf("%s\"%s\": ", g ? ", " : "", ddh_loss_group_name[g]);
-      isnan(p->loss[g]) ? printf("null") : printf("%.10g", p->loss[g]);
+      jnum(p->loss[g]);
     }
     printf("}}");
   }
   band b[8];
   double input;
   int n = sankey(a, b, &input);
-  printf("\n  },\n  \"sankey_lift\": {\"input_J\": %.10g, \"bands\": [", input);
+  printf("\n  },\n  \"sankey_lift\": {\"input_J\": ");
+  jnum(input);
+  printf(", \"bands\": [");
   for (int i = 0; i < n; i++) {
-    printf("%s{\"name\": \"%s\", \"J\": %.10g, \"share\": %.10g}", i ? ", " : "", b[i].name,
-           b[i].j, input != 0 ? b[i].j / input : 0.0);
+    printf("%s{\"name\": \"%s\", \"J\": ", i ? ", " : "", b[i].name);
+    jnum(b[i].j);
+    printf(", \"share\": ");
+    jnum(input != 0 ? b[i].j / input : 0.0);
+    printf("}");
   }
   printf("]}\n}\n");
 }
@@ -214,8 +224,11 @@ int cmd_energy(int argc, char **argv) {
     } else if ((v = cli_value(argc, argv, &i, "--model"))) {
       model_for_data = v;
     } else if ((v = cli_value(argc, argv, &i, "--threshold"))) {
-      if (parse_q("energy", v, "m/s", &vth) || !(vth > 0)) {
+      if (parse_q("energy", v, "m/s", &vth)) {
         return 2;
+      }
+      if (!(vth > 0)) {
+        return cli_usage_error("energy", "--threshold %s: a piston speed above 0, e.g. 1mm/s", v);
       }
     } else if ((v = cli_value(argc, argv, &i, "--mass"))) {
       if (parse_q("energy", v, "kg", &mass)) {
@@ -316,6 +329,12 @@ int cmd_energy(int argc, char **argv) {
   }
   if (col[5] && isnan(dr)) {
     return cli_usage_error("energy", "a rod-side pressure needs --rod-diameter (or --model)");
+  }
+  if (!(mass > 0) || !(dp > 0) || (!isnan(dr) && !(dr > 0 && dr < dp))) {
+    return cli_usage_error("energy",
+                           "--mass %g kg, --piston-diameter %g m, --rod-diameter %g m: the mass "
+                           "and the piston positive, the rod positive and thinner than the piston",
+                           mass, dp, dr);
   }
   const char *names[NKEYS], *units[NKEYS], *sis[NKEYS];
   int idx[NKEYS], nc = 0;

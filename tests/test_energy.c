@@ -179,11 +179,62 @@ static void test_measured_errors(void **state) {
   unlink(path);
 }
 
+/* hostile measured files and options (13.10): a BOM before the first name, a number that
+ * overflows to infinity, a speed in Hz (2 pi off as rad/s), one endless field, a negative
+ * mass, a rod wider than the piston, a zero threshold */
+static void test_measured_hostile(void **state) {
+  (void)state;
+  char path[] = "/tmp/ddh-hostile-XXXXXX";
+  int fd = mkstemp(path);
+  close(fd);
+  const char *map = "--map time=t --map torque=T --map speed=w:rpm --map position=x "
+                    "--map pressure=p:bar --mass 10kg --piston-diameter 50mm";
+  FILE *f = fopen(path, "w");
+  fprintf(f, "\xEF\xBB\xBFt,T,w,x,p\n0,1,100,0,10\n1,1,100,0.1,10\n2,1,100,0.2,10\n");
+  fclose(f);
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy --measured %s %s --json", DDH_EXE, path, map),
+                   0);
+  assert_non_null(strstr(out, "\"source\""));
+  assert_null(strstr(out, "inf"));
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s energy --measured %s --map time=t --map torque=T --map speed=w:Hz "
+                         "--map position=x --map pressure=p:bar --mass 10kg --piston-diameter 50mm",
+                         DDH_EXE, path),
+                   1);
+  assert_non_null(strstr(out, "names no angle"));
+  f = fopen(path, "w");
+  fprintf(f, "t,T,w,x,p\n0,1,100,0,10\n1,1,100,0.1,1e999\n");
+  fclose(f);
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy --measured %s %s --json", DDH_EXE, path, map),
+                   1);
+  assert_non_null(strstr(out, ":3: column \"p\": \"1e999\" is not a finite number"));
+  assert_int_equal(tu_sh(out, sizeof out, "head -c 300000 /dev/zero > %s && %s energy --measured %s %s",
+                         path, DDH_EXE, path, map),
+                   1);
+  assert_non_null(strstr(out, "a field longer than"));
+  f = fopen(path, "w");
+  fprintf(f, "t,T,w,x,p\n0,1,100,0,10\n1,1,100,0.1,10\n");
+  fclose(f);
+  const char *bad[] = {"--mass -5kg --piston-diameter 50mm",
+                       "--mass 5kg --piston-diameter 50mm --rod-diameter 60mm",
+                       "--mass 5kg --piston-diameter 50mm --threshold 0"};
+  for (int k = 0; k < 3; k++) {
+    assert_int_equal(tu_sh(out, sizeof out,
+                           "%s energy --measured %s --map time=t --map torque=T --map speed=w:rpm "
+                           "--map position=x --map pressure=p:bar %s",
+                           DDH_EXE, path, bad[k]),
+                     2);
+    assert_true(strlen(out) > 30); /* a message, not only the exit status */
+  }
+  unlink(path);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_synthetic_closed_form), cmocka_unit_test(test_simulation_as_measured),
       cmocka_unit_test(test_phase_sums_and_ledger), cmocka_unit_test(test_figure14_calibration),
       cmocka_unit_test(test_measured_errors),
+      cmocka_unit_test(test_measured_hostile),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

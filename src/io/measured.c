@@ -4,9 +4,12 @@
 #include "internal.h"
 
 #include <csv.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#define DDH_CSV_FIELD_MAX 65536 /* the longest field (a name or a number) [bytes] */
 
 typedef struct reader {
   const char *path;
@@ -30,6 +33,10 @@ static void on_field(void *s, size_t len, void *user) {
   }
   const char *text = s ? (const char *)s : "";
   int f = r->field++;
+  if (!r->header_done && f == 0 && len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) {
+    text += 3; /* a UTF-8 byte-order mark before the first name */
+    len -= 3;
+  }
   if (!r->header_done) {
     char **h = realloc(r->header, (size_t)(r->nheader + 1) * sizeof *h);
     if (!h) {
@@ -58,7 +65,14 @@ static void on_field(void *s, size_t len, void *user) {
                        r->path, r->line, r->names[k], (int)(len > 40 ? 40 : len), text);
       return;
     }
-    r->cols[k][r->rows] = r->conv_a[k] * v + r->conv_b[k];
+    double si = r->conv_a[k] * v + r->conv_b[k];
+    if (!isfinite(si)) {
+      r->st = ddh_fail(r->err, DDH_ERR_RANGE,
+                       "%s:%d: column \"%s\": \"%.*s\" is not a finite number", r->path,
+                       r->line, r->names[k], (int)(len > 40 ? 40 : len), text);
+      return;
+    }
+    r->cols[k][r->rows] = si;
   }
 }
 
@@ -143,8 +157,11 @@ ddh_status ddh_csv_read(const char *path, int ncols, const char *const *names,
     snprintf(t0, sizeof t0, "0 %s", unit);
     snprintf(t1, sizeof t1, "1 %s", unit);
     double v0, v1;
-    if (!ddh_units_to_si(u, t0, si_units[k], false, &v0, why, sizeof why) ||
-        !ddh_units_to_si(u, t1, si_units[k], false, &v1, why, sizeof why)) {
+    /* a quantity with an angle (a speed in rad/s) takes a unit that names one (rpm, rad/s,
+     * deg/s), as in model files: Hz or 1/s would be read 2 pi off */
+    bool angle = strstr(si_units[k], "rad") != NULL;
+    if (!ddh_units_to_si(u, t0, si_units[k], angle, &v0, why, sizeof why) ||
+        !ddh_units_to_si(u, t1, si_units[k], angle, &v1, why, sizeof why)) {
       st = ddh_fail(err, DDH_ERR_UNIT, "column \"%s\": %s", names[k], why);
     } else {
       r.conv_a[k] = v1 - v0;
@@ -171,6 +188,10 @@ ddh_status ddh_csv_read(const char *path, int ncols, const char *const *names,
       if (csv_parse(&p, buf, n, on_field, on_row, &r) != n) {
         r.st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: CSV: %s", path, r.line,
                         csv_strerror(csv_error(&p)));
+      } else if (p.entry_pos > DDH_CSV_FIELD_MAX) {
+        /* a field that never ends (e.g. /dev/zero) would take all memory */
+        r.st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: a field longer than %d bytes", path, r.line,
+                        DDH_CSV_FIELD_MAX);
       }
     }
     if (!r.st) {
