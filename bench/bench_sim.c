@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
+#include <unistd.h>
 
 /* The wall times of `runs` runs of a model (after `warm` runs that warm the caches) as
  * quartiles q[4] (q1, median, q3, min) [s]; its load+compile time, solver statistics,
@@ -85,7 +86,54 @@ static int zones(const char *pattern, double rtol, int runs_max) {
   return 0;
 }
 
+/* --netlist: load+compile of a chain of N hoses between N + 1 nodes (a tank at one end),
+ * N = 1000 .. 16000: the cost per element should stay flat (loading is near-linear) */
+static int netlist(void) {
+  static const int ns[] = {1000, 2000, 4000, 8000, 16000};
+  char path[64];
+  snprintf(path, sizeof path, "/tmp/ddh-bench-netlist-%d.yaml", (int)getpid());
+  printf("ddh bench: load+compile against the netlist's size (a chain of hoses)\n");
+  printf("  %7s %10s %12s\n", "hoses", "median ms", "us / hose");
+  for (size_t k = 0; k < sizeof ns / sizeof ns[0]; k++) {
+    FILE *f = fopen(path, "w");
+    if (!f) {
+      return 1;
+    }
+    fprintf(f, "name: chain\nnodes:\n");
+    for (int i = 0; i <= ns[k]; i++) {
+      fprintf(f, "  n%d: {volume: 1 L, initial_pressure: 1 MPa}\n", i);
+    }
+    fprintf(f, "components:\n  t0: {type: tank, port: n0}\n");
+    for (int i = 0; i < ns[k]; i++) {
+      fprintf(f, "  h%d: {type: hose, a: n%d, b: n%d, length: 1 m, diameter: 10 mm}\n", i, i, i + 1);
+    }
+    fprintf(f, "scenario: {duration: 1 ms}\n");
+    fclose(f);
+    double t[5];
+    for (int r = 0; r < 5; r++) {
+      ddh_error err = {0};
+      ddh_model *m = NULL;
+      double a = bench_now_s();
+      if (ddh_model_load(path, NULL, 0, &m, &err)) {
+        fprintf(stderr, "bench: %s\n", err.msg);
+        remove(path);
+        return 1;
+      }
+      t[r] = bench_now_s() - a;
+      ddh_model_free(m);
+    }
+    double q[4];
+    bench_quartiles(t, 5, q);
+    printf("  %7d %10.1f %12.1f\n", ns[k], 1e3 * q[1], 1e6 * q[1] / ns[k]);
+  }
+  remove(path);
+  return 0;
+}
+
 int main(int argc, char **argv) {
+  if (argc > 1 && strcmp(argv[1], "--netlist") == 0) {
+    return netlist();
+  }
   if (argc > 2 && strcmp(argv[1], "--zones") == 0) {
     return zones(argv[2], argc > 3 ? atof(argv[3]) : 1e-6, argc > 4 ? atoi(argv[4]) : 60);
   }

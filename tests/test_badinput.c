@@ -340,6 +340,45 @@ static void test_flat_trailing_cr(void **state) {
 /* An override with an empty value removes the key (12.16): a pump given by its efficiency
  * can be given by its leakage coefficients instead; without the removal both are there and
  * the pump refuses the pair. */
+/* big models (13.12): duplicate keys are still found in a mapping of thousands (by a hash,
+ * where libfyaml compared each key with all before it: 25 s for 20k nodes), as is a name
+ * shared by a node and a component; a model of more than DDH_MAX_ELEMENTS is refused */
+static void test_big_models(void **state) {
+  (void)state;
+  char path[] = "/tmp/ddh-big-XXXXXX";
+  int fd = mkstemp(path);
+  close(fd);
+  size_t cap = 4u << 20, n = 0;
+  char *text = malloc(cap);
+  assert_non_null(text);
+  n += (size_t)snprintf(text + n, cap - n, "name: big\nnodes:\n");
+  for (int i = 0; i < 5000; i++) {
+    n += (size_t)snprintf(text + n, cap - n, "  n%d: {volume: 1 L}\n", i);
+  }
+  n += (size_t)snprintf(text + n, cap - n, "  n17: {volume: 2 L}\ncomponents: {}\n");
+  const char *msg = refusal(path, text, n);
+  assert_non_null(strstr(msg, ":5003: duplicate key \"n17\" (first at line 20)"));
+  /* a top-level section twice */
+  msg = refusal(path, "name: a\nnodes: {}\nname: b\n", 24);
+  assert_non_null(strstr(msg, ":3: duplicate key \"name\""));
+  /* a node and a component of one name, among thousands */
+  n = (size_t)snprintf(text, cap, "name: big\nnodes:\n");
+  for (int i = 0; i < 5000; i++) {
+    n += (size_t)snprintf(text + n, cap - n, "  n%d: {volume: 1 L}\n", i);
+  }
+  n += (size_t)snprintf(text + n, cap - n, "components:\n  n4321: {type: tank, port: n0}\n");
+  msg = refusal(path, text, n);
+  assert_non_null(strstr(msg, "\"n4321\" names both a node and a component"));
+  /* more elements than a model may have */
+  n = (size_t)snprintf(text, cap, "name: big\nnodes:\n");
+  for (int i = 0; i <= DDH_MAX_ELEMENTS; i++) {
+    n += (size_t)snprintf(text + n, cap - n, "  n%d: {}\n", i);
+  }
+  msg = refusal(path, text, n);
+  assert_non_null(strstr(msg, "a model has at most 100000"));
+  free(text);
+}
+
 static void test_set_unset(void **state) {
   (void)state;
   const char *both[] = {"p1.internal_leakage=1e-13", NULL};
@@ -393,6 +432,7 @@ int main(void) {
       cmocka_unit_test(test_library_errors), cmocka_unit_test(test_domains),
       cmocka_unit_test(test_not_utf8),       cmocka_unit_test(test_flat_trailing_cr),
       cmocka_unit_test(test_set_unset),
+      cmocka_unit_test(test_big_models),
       cmocka_unit_test(test_bounds_round_trip),
       cmocka_unit_test(test_cli_errors),
   };

@@ -17,6 +17,10 @@ extern "C" {
 typedef struct ddh_spec ddh_spec;
 typedef struct ddh_model ddh_model;
 
+/* The largest model: nodes and components together (a model file is also at most 16 MiB
+ * and 1e6 YAML nodes after its aliases). Loading is near-linear up to it. */
+#define DDH_MAX_ELEMENTS 100000
+
 /* Parse a YAML model file. On failure *out is NULL and err says where and why. */
 ddh_status ddh_spec_load(const char *path, ddh_spec **out, ddh_error *err);
 /* Parse a model from a string; `name` is used in messages in place of a path. */

@@ -110,23 +110,69 @@ static ddh_status parse_real(ddh_units *u, const ddh_param *p, const spec_entry 
   return DDH_OK;
 }
 
-static int find_node(const ddh_spec *s, const char *name) {
-  for (int i = 0; i < s->nnodes; i++) {
-    if (strcmp(s->nodes[i].name, name) == 0) {
-      return i;
+/* the spec's node and component names, sorted, for lookups in O(log n) (a netlist of
+ * thousands of ports compiles in linear-logarithmic time, not quadratic) */
+typedef struct name_ix {
+  const spec_block *list;
+  int *order; /* indices into list, by name */
+  int n;
+} name_ix;
+typedef struct netlist_ix {
+  name_ix nodes, comps;
+} netlist_ix;
+
+/* ix->order sorted by name: a merge sort (qsort has no context argument in C11) */
+static bool name_ix_build(name_ix *ix, const spec_block *list, int n) {
+  ix->list = list;
+  ix->n = n;
+  ix->order = malloc(((size_t)n + 1) * sizeof *ix->order);
+  int *tmp = malloc(((size_t)n + 1) * sizeof *tmp);
+  if (!ix->order || !tmp) {
+    free(tmp);
+    return false;
+  }
+  for (int i = 0; i < n; i++) {
+    ix->order[i] = i;
+  }
+  for (int w = 1; w < n; w *= 2) {
+    for (int a = 0; a < n; a += 2 * w) {
+      int mid = a + w < n ? a + w : n, end = a + 2 * w < n ? a + 2 * w : n;
+      int i = a, j = mid, k = a;
+      while (i < mid && j < end) {
+        tmp[k++] = strcmp(list[ix->order[i]].name, list[ix->order[j]].name) <= 0 ? ix->order[i++]
+                                                                                : ix->order[j++];
+      }
+      while (i < mid) {
+        tmp[k++] = ix->order[i++];
+      }
+      while (j < end) {
+        tmp[k++] = ix->order[j++];
+      }
+    }
+    memcpy(ix->order, tmp, (size_t)n * sizeof *tmp);
+  }
+  free(tmp);
+  return true;
+}
+
+static int find_in(const name_ix *ix, const char *name) {
+  int lo = 0, hi = ix->n - 1;
+  while (lo <= hi) {
+    int mid = (lo + hi) / 2, c = strcmp(ix->list[ix->order[mid]].name, name);
+    if (c == 0) {
+      return ix->order[mid];
+    }
+    if (c < 0) {
+      lo = mid + 1;
+    } else {
+      hi = mid - 1;
     }
   }
   return -1;
 }
 
-static int find_comp(const ddh_spec *s, const char *name) {
-  for (int i = 0; i < s->ncomps; i++) {
-    if (strcmp(s->comps[i].name, name) == 0) {
-      return i;
-    }
-  }
-  return -1;
-}
+static int find_node(const netlist_ix *ix, const char *name) { return find_in(&ix->nodes, name); }
+static int find_comp(const netlist_ix *ix, const char *name) { return find_in(&ix->comps, name); }
 
 static void names_of(const spec_block *list, int n, char *buf, size_t len) {
   size_t o = 0;
@@ -156,7 +202,8 @@ static int choice_index(const char *list, const char *word) {
 
 /* Apply a block's entries to the record at base using the table; unset values get
  * their defaults; required ones must be present. skip: key handled by the caller. */
-static ddh_status apply(const ddh_spec *s, const spec_block *b, const ddh_param *tab, int n,
+static ddh_status apply(const ddh_spec *s, const netlist_ix *ix, const spec_block *b,
+                        const ddh_param *tab, int n,
                         void *base, const char *owner, const char *kind, const char *skip,
                         ddh_error *err) {
   char at[600];
@@ -204,7 +251,7 @@ static ddh_status apply(const ddh_spec *s, const spec_block *b, const ddh_param 
       }
       *(int *)((char *)base + p->off) = idx;
     } else if (p->kind == P_NODE) {
-      int idx = find_node(s, e->text);
+      int idx = find_node(ix, e->text);
       if (idx < 0) {
         char nodes[1500];
         names_of(s->nodes, s->nnodes, nodes, sizeof nodes);
@@ -213,7 +260,7 @@ static ddh_status apply(const ddh_spec *s, const spec_block *b, const ddh_param 
       }
       *(int *)((char *)base + p->off) = idx;
     } else {
-      int idx = find_comp(s, e->text);
+      int idx = find_comp(ix, e->text);
       if (idx < 0) {
         char comps[1500];
         names_of(s->comps, s->ncomps, comps, sizeof comps);
@@ -562,48 +609,101 @@ static bool order_edge(const ddh_model *m, int b, int k, int *from, int *to) {
   return true;
 }
 
+/* a binary min-heap of component indices */
+static void heap_push(int *h, int *n, int v) {
+  int i = (*n)++;
+  h[i] = v;
+  while (i > 0 && h[(i - 1) / 2] > h[i]) {
+    int p = (i - 1) / 2, t = h[p];
+    h[p] = h[i];
+    h[i] = t;
+    i = p;
+  }
+}
+
+static int heap_pop(int *h, int *n) {
+  int top = h[0];
+  h[0] = h[--*n];
+  for (int i = 0;;) {
+    int l = 2 * i + 1, r = l + 1, s = i;
+    s = l < *n && h[l] < h[s] ? l : s;
+    s = r < *n && h[r] < h[s] ? r : s;
+    if (s == i) {
+      break;
+    }
+    int t = h[s];
+    h[s] = h[i];
+    h[i] = t;
+    i = s;
+  }
+  return top;
+}
+
 static ddh_status eval_order(ddh_model *m, ddh_error *err) {
   const int n = m->ncomps;
   m->order = malloc((size_t)(n + 1) * sizeof(int));
   int *indeg = calloc((size_t)n + 1, sizeof *indeg);
-  bool *done = calloc((size_t)n + 1, sizeof *done);
-  ddh_status st =
-      m->order && indeg && done ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-  for (int b = 0; !st && b < n; b++) {
+  int *outptr = calloc((size_t)n + 2, sizeof *outptr); /* edges from each component */
+  int *heap = malloc((size_t)(n + 1) * sizeof *heap);
+  int nedges = 0;
+  for (int b = 0; b < n; b++) {
     for (int k = 0, from, to; k < m->comp[b].type->npar; k++) {
       if (order_edge(m, b, k, &from, &to)) {
-        indeg[to]++;
+        outptr[from + 1]++;
+        nedges++;
       }
     }
   }
-  /* Kahn's algorithm, the lowest index first among the ready */
-  for (int placed = 0; !st && placed < n; placed++) {
-    int next = -1;
-    for (int i = 0; i < n && next < 0; i++) {
-      next = !done[i] && indeg[i] == 0 ? i : -1;
+  int *outto = malloc(((size_t)nedges + 1) * sizeof *outto), *fill = NULL;
+  ddh_status st = m->order && indeg && outptr && heap && outto
+                      ? DDH_OK
+                      : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  if (!st) {
+    for (int i = 0; i < n; i++) {
+      outptr[i + 1] += outptr[i];
     }
-    if (next < 0) {
-      for (int i = 0; i < n && !st; i++) {
-        if (!done[i]) {
-          st = ddh_fail(err, DDH_ERR_NETLIST,
-                        "%s:%d: %s: its shaft or load references go round in a circle", m->path,
-                        m->comp[i].line, m->comp[i].name);
-        }
-      }
-      break;
-    }
-    done[next] = true;
-    m->order[placed] = next;
-    for (int b = 0; b < n; b++) { /* release what waits for it */
+    fill = malloc(((size_t)n + 1) * sizeof *fill);
+    st = fill ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  if (!st) {
+    memcpy(fill, outptr, (size_t)n * sizeof *fill);
+    for (int b = 0; b < n; b++) {
       for (int k = 0, from, to; k < m->comp[b].type->npar; k++) {
-        if (order_edge(m, b, k, &from, &to) && from == next) {
-          indeg[to]--;
+        if (order_edge(m, b, k, &from, &to)) {
+          outto[fill[from]++] = to;
+          indeg[to]++;
         }
       }
+    }
+  }
+  /* Kahn's algorithm, the lowest index first among the ready (a heap: n log n) */
+  int nheap = 0, placed = 0;
+  for (int i = 0; !st && i < n; i++) {
+    if (indeg[i] == 0) {
+      heap_push(heap, &nheap, i);
+    }
+  }
+  while (!st && nheap > 0) {
+    int next = heap_pop(heap, &nheap);
+    m->order[placed++] = next;
+    for (int z = outptr[next]; z < outptr[next + 1]; z++) { /* release what waits for it */
+      if (--indeg[outto[z]] == 0) {
+        heap_push(heap, &nheap, outto[z]);
+      }
+    }
+  }
+  for (int i = 0; !st && placed < n && i < n; i++) {
+    if (indeg[i] > 0) {
+      st = ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s:%d: %s: its shaft or load references go round in a circle", m->path,
+                    m->comp[i].line, m->comp[i].name);
     }
   }
   free(indeg);
-  free(done);
+  free(outptr);
+  free(heap);
+  free(outto);
+  free(fill);
   return st;
 }
 
@@ -709,17 +809,22 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
   snprintf(m->path, sizeof m->path, "%s", s->path);
   snprintf(m->name, sizeof m->name, "%s", s->name ? s->name : "");
   snprintf(m->description, sizeof m->description, "%s", s->description ? s->description : "");
-  ddh_status st;
+  ddh_status st = DDH_OK;
   char at[600];
+  netlist_ix ix = {{0}, {0}};
+  if (!name_ix_build(&ix.nodes, s->nodes, s->nnodes) ||
+      !name_ix_build(&ix.comps, s->comps, s->ncomps)) {
+    st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
   /* sections */
-  st = apply(s, &s->sec[SEC_FLUID], ddh_fluid_params, ddh_fluid_nparams, &m->fluid, "fluid",
+  st = st ? st : apply(s, &ix, &s->sec[SEC_FLUID], ddh_fluid_params, ddh_fluid_nparams, &m->fluid, "fluid",
              "fluid", NULL, err);
   if (!st) {
-    st = apply(s, &s->sec[SEC_ENV], ddh_env_params, ddh_env_nparams, &m->env, "environment",
+    st = apply(s, &ix, &s->sec[SEC_ENV], ddh_env_params, ddh_env_nparams, &m->env, "environment",
                "environment section", NULL, err);
   }
   if (!st) {
-    st = apply(s, &s->sec[SEC_SOLVER], ddh_solver_params, ddh_solver_nparams, &m->solver,
+    st = apply(s, &ix, &s->sec[SEC_SOLVER], ddh_solver_params, ddh_solver_nparams, &m->solver,
                "solver", "solver section", NULL, err);
   }
   if (!st && !s->sec[SEC_SCENARIO].name) {
@@ -743,7 +848,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       }
       sc.e = keep;
       sc.n = n;
-      st = apply(s, &sc, ddh_scenario_params, ddh_scenario_nparams, &m->scen, "scenario",
+      st = apply(s, &ix, &sc, ddh_scenario_params, ddh_scenario_nparams, &m->scen, "scenario",
                  "scenario section", NULL, err);
       free(keep);
     }
@@ -764,7 +869,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     ddh_node *n = &m->node[i];
     snprintf(n->name, sizeof n->name, "%s", s->nodes[i].name);
     n->line = s->nodes[i].line;
-    st = apply(s, &s->nodes[i], ddh_node_params, ddh_node_nparams, n, n->name, "node", NULL, err);
+    st = apply(s, &ix, &s->nodes[i], ddh_node_params, ddh_node_nparams, n, n->name, "node", NULL, err);
   }
   /* components */
   if (!st && s->ncomps == 0) {
@@ -804,10 +909,10 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     snprintf(c->name, sizeof c->name, "controller");
     c->type = &ddh_type_drive;
     c->line = s->sec[SEC_CONTROLLER].name ? s->sec[SEC_CONTROLLER].line : 0;
-    st = apply(s, &s->sec[SEC_CONTROLLER], ddh_controller_params, ddh_controller_nparams,
+    st = apply(s, &ix, &s->sec[SEC_CONTROLLER], ddh_controller_params, ddh_controller_nparams,
                &c->u.drive.ctrl, "controller", "controller section", NULL, err);
     if (!st) {
-      st = apply(s, &s->sec[SEC_FAULTS], ddh_faults_params, ddh_faults_nparams, &c->u.drive.faults,
+      st = apply(s, &ix, &s->sec[SEC_FAULTS], ddh_faults_params, ddh_faults_nparams, &c->u.drive.faults,
                  "faults", "faults section", NULL, err);
     }
   }
@@ -834,7 +939,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
                     where(te, b, at, sizeof at), b->name, te->text, types);
       break;
     }
-    st = apply(s, b, c->type->par, c->type->npar, &c->u, c->name, c->type->name, "type", err);
+    st = apply(s, &ix, b, c->type->par, c->type->npar, &c->u, c->name, c->type->name, "type", err);
   }
   /* the drives, each with its slot of discrete state */
   if (!st) {
@@ -1017,6 +1122,8 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       st = m->comp[i].type->check(m, &m->comp[i], err);
     }
   }
+  free(ix.nodes.order);
+  free(ix.comps.order);
   if (st) {
     ddh_model_free(m);
     return st;

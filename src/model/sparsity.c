@@ -7,23 +7,30 @@
  * through its shaft and load references, with everything those components couple (a pump
  * on a gearbox sees the motor's speed); a component's post pass reads its nodes' pressure
  * derivatives, so its rows take theirs. The pattern is a superset of the true one;
- * test_solver checks it against dense finite differences on the shipped models. */
+ * test_solver checks it against dense finite differences on the shipped models. Building
+ * it is linear in the number of entries (lists and counting sorts, no n x n array), so a
+ * model of thousands of states compiles in milliseconds. */
 #include "internal.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-/* mark in `set` the states component ci touches, following references (depth-bounded) */
-static void touch(const ddh_model *m, int ci, unsigned char *set, int depth) {
+/* the states component ci touches, following references (depth-bounded), appended to
+ * list once each (stamp[i] == mark: already there) */
+static void touch(const ddh_model *m, int ci, int *stamp, int mark, int *list, int *k,
+                  int depth) {
   const ddh_comp *c = &m->comp[ci];
-  for (int k = 0; k < c->type->nx; k++) {
-    set[c->x + k] = 1;
+  for (int s = 0; s < c->type->nx; s++) {
+    if (stamp[c->x + s] != mark) {
+      stamp[c->x + s] = mark;
+      list[(*k)++] = c->x + s;
+    }
   }
   if (depth > 8) {
     return;
   }
-  for (int k = 0; k < c->type->npar; k++) {
-    const ddh_param *p = &c->type->par[k];
+  for (int q = 0; q < c->type->npar; q++) {
+    const ddh_param *p = &c->type->par[q];
     if (p->kind != P_NODE && p->kind != P_SHAFT && p->kind != P_LOAD && p->kind != P_COMP) {
       continue;
     }
@@ -32,11 +39,13 @@ static void touch(const ddh_model *m, int ci, unsigned char *set, int depth) {
       continue;
     }
     if (p->kind == P_NODE) {
-      if (idx < m->nnodes && m->node[idx].x >= 0) {
-        set[m->node[idx].x] = 1;
+      int xn = idx < m->nnodes ? m->node[idx].x : -1;
+      if (xn >= 0 && stamp[xn] != mark) {
+        stamp[xn] = mark;
+        list[(*k)++] = xn;
       }
     } else if (idx < m->ncomps && idx != ci) {
-      touch(m, idx, set, depth + 1);
+      touch(m, idx, stamp, mark, list, k, depth + 1);
     }
   }
 }
@@ -49,6 +58,94 @@ static int find(int *parent, int i) {
   return i;
 }
 
+/* a growing list of (row, column) entries */
+typedef struct pairs {
+  int *r, *c;
+  size_t n, cap;
+  bool failed;
+} pairs;
+
+static void add(pairs *p, int r, int c) {
+  if (p->n == p->cap) {
+    size_t cap = p->cap ? 2 * p->cap : 1024;
+    int *nr = realloc(p->r, cap * sizeof *nr);
+    if (nr) {
+      p->r = nr;
+    }
+    int *nc = nr ? realloc(p->c, cap * sizeof *nc) : NULL;
+    if (!nr || !nc) {
+      p->failed = true;
+      return;
+    }
+    p->c = nc;
+    p->cap = cap;
+  }
+  p->r[p->n] = r;
+  p->c[p->n++] = c;
+}
+
+/* entries grouped by `key` (rows or columns), each group sorted by the other index and
+ * without duplicates: ptr[n + 1], idx[nnz] (counting sorts, linear in the entries) */
+static bool compress(const pairs *p, int n, bool by_row, int **ptr_out, int **idx_out, int *nnz) {
+  const int *key = by_row ? p->r : p->c, *other = by_row ? p->c : p->r;
+  int *ptr = calloc((size_t)n + 1, sizeof *ptr), *tmp = malloc((p->n + 1) * sizeof *tmp);
+  int *optr = calloc((size_t)n + 1, sizeof *optr), *byo = malloc((p->n + 1) * sizeof *byo);
+  int *seen = malloc(((size_t)n + 1) * sizeof *seen);
+  if (!ptr || !tmp || !optr || !byo || !seen) {
+    free(ptr);
+    free(tmp);
+    free(optr);
+    free(byo);
+    free(seen);
+    return false;
+  }
+  /* first by the other index, then (stably) by the key: each group comes out sorted */
+  for (size_t z = 0; z < p->n; z++) {
+    optr[other[z] + 1]++;
+  }
+  for (int i = 0; i < n; i++) {
+    optr[i + 1] += optr[i];
+  }
+  for (size_t z = 0; z < p->n; z++) {
+    byo[optr[other[z]]++] = (int)z;
+  }
+  for (size_t z = 0; z < p->n; z++) {
+    ptr[key[z] + 1]++;
+  }
+  for (int i = 0; i < n; i++) {
+    ptr[i + 1] += ptr[i];
+  }
+  int *fill = optr; /* reused: the next free slot of each key */
+  memcpy(fill, ptr, (size_t)n * sizeof *fill);
+  for (size_t q = 0; q < p->n; q++) {
+    int z = byo[q];
+    tmp[fill[key[z]]++] = other[z];
+  }
+  /* duplicates out */
+  for (int i = 0; i < n; i++) {
+    seen[i] = -1;
+  }
+  int w = 0;
+  for (int g = 0; g < n; g++) {
+    int start = w;
+    for (int z = ptr[g]; z < ptr[g + 1]; z++) {
+      if (seen[tmp[z]] != g) {
+        seen[tmp[z]] = g;
+        tmp[w++] = tmp[z];
+      }
+    }
+    ptr[g] = start;
+  }
+  ptr[n] = w;
+  free(optr);
+  free(byo);
+  free(seen);
+  *ptr_out = ptr;
+  *idx_out = tmp;
+  *nnz = w;
+  return true;
+}
+
 ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
   const int n = m->nx;
   ddh_jstruct *js = &m->jac;
@@ -56,13 +153,15 @@ ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
   if (n == 0) {
     return DDH_OK;
   }
-  /* the dense boolean pattern first (n^2 bytes: 100 zones of 10 states are 1 MB, at
-   * compile only), then compressed by columns */
-  unsigned char *pat = calloc((size_t)n * (size_t)n, 1);
-  unsigned char *set = calloc((size_t)n, 1);
+  /* the pattern as a list of entries: a clique per component, the diagonal; then sorted
+   * into rows and columns. Linear in the entries, never n^2. */
+  pairs pp = {0};
+  int *stamp = malloc((size_t)n * sizeof *stamp);
   int *list = malloc((size_t)n * sizeof *list);
   int *parent = malloc((size_t)n * sizeof *parent);
-  js->colptr = malloc((size_t)(n + 1) * sizeof *js->colptr);
+  int *rowptr = NULL, *colidx = NULL, *forbid = NULL, *bcount = NULL;
+  js->colptr = NULL;
+  js->rowidx = NULL;
   js->group = malloc((size_t)n * sizeof *js->group);
   js->block_of = malloc((size_t)n * sizeof *js->block_of);
   js->pos = malloc((size_t)n * sizeof *js->pos);
@@ -70,37 +169,36 @@ ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
   js->bstart = malloc((size_t)(n + 1) * sizeof *js->bstart);
   js->boff = malloc((size_t)(n + 1) * sizeof *js->boff);
   ddh_status st = DDH_OK;
-  if (!pat || !set || !list || !parent || !js->colptr || !js->group || !js->block_of || !js->pos ||
-      !js->bstate || !js->bstart || !js->boff) {
+  if (!stamp || !list || !parent || !js->group || !js->block_of || !js->pos || !js->bstate ||
+      !js->bstart || !js->boff) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     goto done;
   }
   for (int i = 0; i < n; i++) {
-    pat[(size_t)i * (size_t)n + (size_t)i] = 1;
+    add(&pp, i, i);
     parent[i] = i;
+    stamp[i] = -1;
   }
   for (int ci = 0; ci < m->ncomps; ci++) {
     const ddh_ctype *t = m->comp[ci].type;
     if (!t->pre && !t->eval && !t->post) {
       continue; /* no part in the derivatives (a drive acts between samples only) */
     }
-    memset(set, 0, (size_t)n);
-    touch(m, ci, set, 0);
     int k = 0;
-    for (int i = 0; i < n; i++) {
-      if (set[i]) {
-        list[k++] = i;
-      }
-    }
+    touch(m, ci, stamp, ci, list, &k, 0);
     for (int a = 0; a < k; a++) {
       for (int b = 0; b < k; b++) {
-        pat[(size_t)list[a] * (size_t)n + (size_t)list[b]] = 1;
+        add(&pp, list[a], list[b]);
       }
       int ra = find(parent, list[a]), r0 = find(parent, list[0]);
       if (ra != r0) {
         parent[ra] = r0;
       }
     }
+  }
+  if (pp.failed || !compress(&pp, n, true, &rowptr, &colidx, &js->nnz)) {
+    st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    goto done;
   }
   /* a component with a post pass (an accumulator's oil flow is its node's dp/dt times its
    * capacitance) reads the derivatives of its nodes: its rows take their rows */
@@ -109,70 +207,55 @@ ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
     if (!c->type->post || c->type->nx == 0) {
       continue;
     }
-    for (int k = 0; k < c->type->npar; k++) {
-      const ddh_param *p = &c->type->par[k];
+    for (int q = 0; q < c->type->npar; q++) {
+      const ddh_param *p = &c->type->par[q];
       int idx = p->kind == P_NODE ? *(const int *)((const char *)&c->u + p->off) : -1;
       int xn = idx >= 0 && idx < m->nnodes ? m->node[idx].x : -1;
       for (int s = 0; xn >= 0 && s < c->type->nx; s++) {
-        unsigned char *row = pat + (size_t)(c->x + s) * (size_t)n;
-        const unsigned char *from = pat + (size_t)xn * (size_t)n;
-        for (int j = 0; j < n; j++) {
-          row[j] |= from[j];
+        for (int z = rowptr[xn]; z < rowptr[xn + 1]; z++) {
+          add(&pp, c->x + s, colidx[z]);
         }
       }
     }
   }
-  /* compressed columns */
-  int nnz = 0;
-  for (int j = 0; j < n; j++) {
-    for (int i = 0; i < n; i++) {
-      nnz += pat[(size_t)i * (size_t)n + (size_t)j];
-    }
-  }
-  js->rowidx = malloc((size_t)nnz * sizeof *js->rowidx);
-  if (!js->rowidx) {
+  free(rowptr);
+  free(colidx);
+  rowptr = colidx = NULL;
+  if (pp.failed || !compress(&pp, n, true, &rowptr, &colidx, &js->nnz) ||
+      !compress(&pp, n, false, &js->colptr, &js->rowidx, &js->nnz)) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     goto done;
   }
-  js->nnz = 0;
-  for (int j = 0; j < n; j++) {
-    js->colptr[j] = js->nnz;
-    for (int i = 0; i < n; i++) {
-      if (pat[(size_t)i * (size_t)n + (size_t)j]) {
-        js->rowidx[js->nnz++] = i;
-      }
-    }
-  }
-  js->colptr[n] = js->nnz;
   /* column groups, greedy in state order: a column joins the first group none of whose
-   * columns shares a row with it (rows used by a group are marked in a per-group stamp) */
-  int *stamp = malloc((size_t)n * (size_t)n * sizeof *stamp);
-  if (!stamp) {
+   * columns shares a row with it (the groups of the columns already placed that share a
+   * row with it are forbidden) */
+  forbid = malloc((size_t)n * sizeof *forbid);
+  if (!forbid) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     goto done;
   }
-  memset(stamp, 0, (size_t)n * (size_t)n * sizeof *stamp);
+  for (int g = 0; g < n; g++) {
+    forbid[g] = -1;
+  }
   js->ngroups = 0;
   for (int j = 0; j < n; j++) {
+    for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
+      int i = js->rowidx[z];
+      for (int y = rowptr[i]; y < rowptr[i + 1]; y++) {
+        if (colidx[y] < j) {
+          forbid[js->group[colidx[y]]] = j;
+        }
+      }
+    }
     int g = 0;
-    for (;; g++) {
-      bool free_rows = true;
-      for (int z = js->colptr[j]; z < js->colptr[j + 1] && free_rows; z++) {
-        free_rows = !stamp[(size_t)g * (size_t)n + (size_t)js->rowidx[z]];
-      }
-      if (free_rows) {
-        break;
-      }
+    while (forbid[g] == j) {
+      g++;
     }
     js->group[j] = g;
-    for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
-      stamp[(size_t)g * (size_t)n + (size_t)js->rowidx[z]] = 1;
-    }
     if (g + 1 > js->ngroups) {
       js->ngroups = g + 1;
     }
   }
-  free(stamp);
   /* blocks: the connected parts, numbered by their first state; states in order within */
   js->nblocks = 0;
   for (int i = 0; i < n; i++) {
@@ -185,30 +268,42 @@ ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
     }
     js->block_of[i] = js->block_of[r];
   }
-  int at = 0;
+  bcount = calloc((size_t)js->nblocks + 1, sizeof *bcount);
+  if (!bcount) {
+    st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  for (int i = 0; i < n; i++) {
+    bcount[js->block_of[i] + 1]++;
+  }
   js->maxblock = 0;
   for (int b = 0; b < js->nblocks; b++) {
-    js->bstart[b] = at;
-    for (int i = 0; i < n; i++) {
-      if (js->block_of[i] == b) {
-        js->pos[i] = at - js->bstart[b];
-        js->bstate[at++] = i;
-      }
-    }
-    int size = at - js->bstart[b];
+    js->bstart[b] = bcount[b];
+    bcount[b + 1] += bcount[b];
+    int size = bcount[b + 1] - bcount[b];
     js->maxblock = size > js->maxblock ? size : js->maxblock;
   }
-  js->bstart[js->nblocks] = at;
+  js->bstart[js->nblocks] = n;
+  for (int i = 0; i < n; i++) {
+    int b = js->block_of[i];
+    js->pos[i] = bcount[b] - js->bstart[b];
+    js->bstate[bcount[b]++] = i;
+  }
   js->boff[0] = 0;
   for (int b = 0; b < js->nblocks; b++) {
     int size = js->bstart[b + 1] - js->bstart[b];
     js->boff[b + 1] = js->boff[b] + size * size;
   }
 done:
-  free(pat);
-  free(set);
+  free(pp.r);
+  free(pp.c);
+  free(stamp);
   free(list);
   free(parent);
+  free(rowptr);
+  free(colidx);
+  free(forbid);
+  free(bcount);
   return st;
 }
 

@@ -117,6 +117,8 @@ static ddh_status read_list(struct fy_node *map, spec_block **list, int *n, int 
   }
   void *it = NULL;
   struct fy_node_pair *pair;
+  const int n0 = *n; /* names of this mapping are unique (check_duplicates); only earlier
+                        ones are compared here */
   while ((pair = fy_node_mapping_iterate(map, &it)) != NULL) {
     struct fy_node *k = fy_node_pair_key(pair);
     char *name = k ? scalar_dup(k) : NULL;
@@ -131,7 +133,7 @@ static ddh_status read_list(struct fy_node *map, spec_block **list, int *n, int 
       ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || ch == '_' || ch == '-' ||
            (i > 0 && ch >= '0' && ch <= '9');
     }
-    for (int i = 0; ok && i < *n; i++) {
+    for (int i = 0; ok && i < n0; i++) {
       ok = strcmp((*list)[i].name, name) != 0;
     }
     if (!ok) {
@@ -279,28 +281,105 @@ ddh_status ddh_yaml_read(const char *path, const char *what, char **out, ddh_err
 }
 
 /* the number of nodes under n with aliases expanded, counting stops past limit */
-static long expanded_size(struct fy_node *n, long limit, int depth) {
+static long expanded_size(struct fy_node *n, long limit, int depth, long *aliases) {
   if (!n || depth > 64) {
     return limit + 1;
   }
   if (fy_node_is_alias(n)) {
-    return expanded_size(fy_node_resolve_alias(n), limit, depth + 1);
+    ++*aliases;
+    return expanded_size(fy_node_resolve_alias(n), limit, depth + 1, aliases);
   }
   long count = 1;
   void *it = NULL;
   if (fy_node_get_type(n) == FYNT_SEQUENCE) {
     struct fy_node *c;
     while (count <= limit && (c = fy_node_sequence_iterate(n, &it)) != NULL) {
-      count += expanded_size(c, limit - count, depth + 1);
+      count += expanded_size(c, limit - count, depth + 1, aliases);
     }
   } else if (fy_node_get_type(n) == FYNT_MAPPING) {
     struct fy_node_pair *pr;
     while (count <= limit && (pr = fy_node_mapping_iterate(n, &it)) != NULL) {
-      count += expanded_size(fy_node_pair_key(pr), limit - count, depth + 1);
-      count += expanded_size(fy_node_pair_value(pr), limit - count, depth + 1);
+      struct fy_node *key = fy_node_pair_key(pr);
+      size_t kl = 0;
+      const char *kt = key && fy_node_is_scalar(key) ? fy_node_get_scalar(key, &kl) : NULL;
+      if (kt && kl == 2 && memcmp(kt, "<<", 2) == 0) {
+        ++*aliases; /* a merge key, even of a plain mapping, needs resolving */
+      }
+      count += expanded_size(key, limit - count, depth + 1, aliases);
+      count += expanded_size(fy_node_pair_value(pr), limit - count, depth + 1, aliases);
     }
   }
   return count;
+}
+
+/* Duplicate keys, in every mapping of the document as written (aliases not followed, merge
+ * keys skipped: a key given beside a merge overrides it). libfyaml's own check compares
+ * each key with all before it, quadratic in a mapping's size; here a mapping of more than
+ * a few keys gets a hash table, so that loading stays linear. */
+static uint64_t key_hash(const char *s, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; i++) {
+    h = (h ^ (unsigned char)s[i]) * 1099511628211ull;
+  }
+  return h;
+}
+
+static ddh_status check_duplicates(struct fy_node *n, const char *path, int depth,
+                                   ddh_error *err) {
+  if (!n || fy_node_is_alias(n) || depth > 200) {
+    return DDH_OK;
+  }
+  void *it = NULL;
+  if (fy_node_get_type(n) == FYNT_SEQUENCE) {
+    struct fy_node *c;
+    while ((c = fy_node_sequence_iterate(n, &it)) != NULL) {
+      ddh_status st = check_duplicates(c, path, depth + 1, err);
+      if (st) {
+        return st;
+      }
+    }
+    return DDH_OK;
+  }
+  if (fy_node_get_type(n) != FYNT_MAPPING) {
+    return DDH_OK;
+  }
+  int count = fy_node_mapping_item_count(n);
+  size_t cap = 16;
+  while (cap < 2 * (size_t)(count > 0 ? count : 1)) {
+    cap *= 2;
+  }
+  struct fy_node **slot = calloc(cap, sizeof *slot);
+  if (!slot) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  ddh_status st = DDH_OK;
+  struct fy_node_pair *pr;
+  while (!st && (pr = fy_node_mapping_iterate(n, &it)) != NULL) {
+    struct fy_node *k = fy_node_pair_key(pr);
+    size_t kl = 0;
+    const char *kt = k && fy_node_is_scalar(k) && !fy_node_is_alias(k) ? fy_node_get_scalar(k, &kl)
+                                                                       : NULL;
+    if (kt && !(kl == 2 && memcmp(kt, "<<", 2) == 0)) {
+      size_t i = (size_t)key_hash(kt, kl) & (cap - 1);
+      for (; slot[i]; i = (i + 1) & (cap - 1)) {
+        size_t ol = 0;
+        const char *ot = fy_node_get_scalar(slot[i], &ol);
+        if (ol == kl && memcmp(ot, kt, kl) == 0) {
+          st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d: duplicate key \"%.*s\" (first at line %d)",
+                        path, node_line(k), (int)(kl > 64 ? 64 : kl), kt, node_line(slot[i]));
+          break;
+        }
+      }
+      if (!st) {
+        slot[i] = k;
+      }
+    }
+    if (!st) {
+      st = check_duplicates(fy_node_pair_value(pr), path, depth + 1, err);
+    }
+  }
+  free(slot);
+  return st;
 }
 
 /* instances.NAME: {model: FILE, prefix: P, set: {owner.key: value, ...}}: load FILE
@@ -502,7 +581,9 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
     ddh_spec_free(s);
     return st;
   }
-  struct fy_parse_cfg cfg = {.search_path = "", .flags = FYPCF_QUIET, .diag = diag};
+  /* duplicate keys are found by check_duplicates (in linear time) */
+  struct fy_parse_cfg cfg = {
+      .search_path = "", .flags = FYPCF_QUIET | FYPCF_ALLOW_DUPLICATE_KEYS, .diag = diag};
   struct fy_document *doc = fy_document_build_from_string(&cfg, text ? text : owned, FY_NT);
   if (!doc) {
     if (dt.msg[0]) {
@@ -543,14 +624,34 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
     return st;
   }
   struct fy_node *root = fy_document_root(doc);
-  if (root && expanded_size(root, DDH_YAML_MAX_NODES, 0) > DDH_YAML_MAX_NODES) {
+  long aliases = 0;
+  if (root && (st = check_duplicates(root, path, 0, err)) != DDH_OK) {
+    goto done;
+  }
+  if (root && expanded_size(root, DDH_YAML_MAX_NODES, 0, &aliases) > DDH_YAML_MAX_NODES) {
     st = ddh_fail(err, DDH_ERR_SYNTAX,
                   "%s: its YAML aliases expand to more than %ld nodes (nested aliases of "
                   "aliases?)",
                   path, DDH_YAML_MAX_NODES);
     goto done;
   }
-  if (root && fy_document_resolve(doc) != 0) {
+  /* resolving costs libfyaml time quadratic in the mapping sizes: only when there is
+   * something to resolve. Its merge keys need its own duplicate-key mode, so such a
+   * document (small: templates) is parsed again in that mode first. */
+  if (root && aliases > 0) {
+    fy_document_destroy(doc);
+    cfg.flags = FYPCF_QUIET;
+    doc = fy_document_build_from_string(&cfg, text ? text : owned, FY_NT);
+    if (!doc) {
+      st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: YAML syntax%s%s", path, dt.msg[0] ? ": " : "",
+                    dt.msg);
+      fy_diag_unref(diag);
+      free(owned);
+      ddh_spec_free(s);
+      return st;
+    }
+  }
+  if (root && aliases > 0 && fy_document_resolve(doc) != 0) {
     st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: YAML anchors and aliases could not be resolved%s%s",
                   path, dt.msg[0] ? ": " : "", dt.msg);
     goto done;
@@ -633,15 +734,50 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
       goto done;
     }
   }
-  /* node names and component names share one namespace, for --set */
-  for (int i = 0; i < s->nnodes; i++) {
-    for (int j = 0; j < s->ncomps; j++) {
-      if (strcmp(s->nodes[i].name, s->comps[j].name) == 0) {
-        st = ddh_fail(err, DDH_ERR_KEY,
-                      "%s:%d: \"%s\" names both a node and a component; names must be unique",
-                      path, s->comps[j].line, s->comps[j].name);
-        goto done;
+  if (s->nnodes + s->ncomps > DDH_MAX_ELEMENTS) {
+    st = ddh_fail(err, DDH_ERR_RANGE,
+                  "%s: %d nodes and %d components; a model has at most %d of them together",
+                  path, s->nnodes, s->ncomps, DDH_MAX_ELEMENTS);
+    goto done;
+  }
+  /* node names and component names share one namespace, for --set (a hash of the node
+   * names, so that the check is linear) */
+  {
+    size_t cap = 16;
+    while (cap < 2 * (size_t)s->nnodes + 2) {
+      cap *= 2;
+    }
+    int *slot = malloc(cap * sizeof *slot);
+    if (!slot) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      goto done;
+    }
+    for (size_t i = 0; i < cap; i++) {
+      slot[i] = -1;
+    }
+    for (int i = 0; i < s->nnodes; i++) {
+      const char *nm = s->nodes[i].name;
+      size_t h = (size_t)key_hash(nm, strlen(nm)) & (cap - 1);
+      while (slot[h] >= 0) {
+        h = (h + 1) & (cap - 1);
       }
+      slot[h] = i;
+    }
+    for (int j = 0; j < s->ncomps && !st; j++) {
+      const char *nm = s->comps[j].name;
+      for (size_t h = (size_t)key_hash(nm, strlen(nm)) & (cap - 1); slot[h] >= 0;
+           h = (h + 1) & (cap - 1)) {
+        if (strcmp(s->nodes[slot[h]].name, nm) == 0) {
+          st = ddh_fail(err, DDH_ERR_KEY,
+                        "%s:%d: \"%s\" names both a node and a component; names must be unique",
+                        path, s->comps[j].line, nm);
+          break;
+        }
+      }
+    }
+    free(slot);
+    if (st) {
+      goto done;
     }
   }
 done:
