@@ -19,7 +19,7 @@ typedef struct cli_model_opts {
 
 /* If argv[*i] is "--set" (with value) or "--set=K=V", consume it. Returns 1 if consumed,
  * 0 if not a --set, -1 on a usage error (message printed). */
-int cli_take_set(int argc, char **argv, int *i, cli_model_opts *o);
+int cli_take_set(int argc, char **argv, int *i, cli_model_opts *o, const char *cmd);
 /* value of option argv[*i] ("--opt VALUE" or "--opt=VALUE"), or NULL */
 const char *cli_value(int argc, char **argv, int *i, const char *name);
 /* The arguments all model commands share: --set, --help and the MODEL file. Returns 1 if

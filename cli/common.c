@@ -23,18 +23,18 @@ const char *cli_value(int argc, char **argv, int *i, const char *name) {
   return NULL;
 }
 
-int cli_take_set(int argc, char **argv, int *i, cli_model_opts *o) {
+int cli_take_set(int argc, char **argv, int *i, cli_model_opts *o, const char *cmd) {
   const char *a = argv[*i];
   if (strcmp(a, "--set") != 0 && strncmp(a, "--set=", 6) != 0) {
     return 0;
   }
   const char *v = cli_value(argc, argv, i, "--set");
   if (!v) {
-    cli_usage_error("simulate", "--set needs NAME.KEY=VALUE");
+    cli_usage_error(cmd, "--set needs NAME.KEY=VALUE");
     return -1;
   }
   if (o->nsets >= CLI_MAX_SETS) {
-    cli_usage_error("simulate", "at most %d --set options", CLI_MAX_SETS);
+    cli_usage_error(cmd, "at most %d --set options", CLI_MAX_SETS);
     return -1;
   }
   o->sets[o->nsets++] = v;
@@ -43,7 +43,7 @@ int cli_take_set(int argc, char **argv, int *i, cli_model_opts *o) {
 
 int cli_take_common(int argc, char **argv, int *i, cli_model_opts *o, const char *cmd,
                     const char *help, int *exit_code) {
-  int k = cli_take_set(argc, argv, i, o);
+  int k = cli_take_set(argc, argv, i, o, cmd);
   if (k != 0) {
     if (k < 0) {
       *exit_code = 2;

@@ -175,8 +175,10 @@ int cmd_simulate(int argc, char **argv) {
   if (tend && ddh_parse_quantity(tend, "s", &ro.t_end, &err)) {
     return cli_usage_error("simulate", "--t-end %s", err.msg);
   }
-  if (rtol && (ddh_parse_quantity(rtol, "", &ro.rtol, &err) || !(ro.rtol >= 1e-14 && ro.rtol <= 0.1))) {
-    return cli_usage_error("simulate", "--rtol \"%s\": expected a number in [1e-14, 0.1]", rtol);
+  if (rtol && (ddh_parse_quantity(rtol, "", &ro.rtol, &err) ||
+               !(ro.rtol >= DDH_RTOL_MIN && ro.rtol <= DDH_RTOL_MAX))) {
+    return cli_usage_error("simulate", "--rtol \"%s\": expected a number in [%g, %g] (as solver.rtol)",
+                           rtol, DDH_RTOL_MIN, DDH_RTOL_MAX);
   }
   if ((every && !(ro.every > 0)) || (tend && !(ro.t_end > 0))) {
     return cli_usage_error("simulate", "--every and --t-end must be positive");
@@ -233,7 +235,12 @@ int cmd_simulate(int argc, char **argv) {
       ddh_summary_json(m, d, so);
     } else {
       const char *desc = ddh_model_description(m);
-      fprintf(so, "%s%s%s\n", mo.model, desc[0] ? ": " : "", desc);
+      fprintf(so, "%s%s%s", mo.model, desc[0] ? ": " : "", desc);
+      /* the description is the file's: say what the overrides changed of it */
+      for (int i = 0; i < mo.nsets; i++) {
+        fprintf(so, "%s%s", i ? ", " : (desc[0] ? "\n  with --set " : " with --set "), mo.sets[i]);
+      }
+      fputc('\n', so);
       text_summary(so, m, d, &r, out);
     }
   }

@@ -61,7 +61,10 @@ int cmd_size(int argc, char **argv) {
     } else if (strcmp(argv[i], "--same-series") == 0) {
       o.same_series = 1;
     } else if ((v = cli_value(argc, argv, &i, "--speed"))) {
-      if (ddh_parse_quantity(v, "m/s", &o.speed, &err) || !(o.speed > 0)) {
+      if (ddh_parse_quantity(v, "m/s", &o.speed, &err)) {
+        return cli_usage_error("size", "--speed %s", err.msg);
+      }
+      if (!(o.speed > 0)) {
         return cli_usage_error("size", "--speed %s: expected a positive speed, e.g. 0.065m/s", v);
       }
     } else if ((v = cli_value(argc, argv, &i, "--catalog"))) {
@@ -158,6 +161,9 @@ int cmd_size(int argc, char **argv) {
            1e-6 * r.p_cap, r.torque, r.motor_speed * 30 / 3.14159265358979323846, r.rated_torque,
            r.max_torque, r.max_speed * 30 / 3.14159265358979323846);
     printf("verdict: %s\n", r.verdict);
+  }
+  if (!rc && !r.ok) {
+    rc = 3; /* the design does not meet the requirement: scripts can tell */
   }
   ddh_model_free(m);
   free(cat);

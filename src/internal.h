@@ -76,6 +76,7 @@ struct ddh_spec {
   char **origins;
   int norigins;
   ddh_units *units;
+  bool flat; /* read from the flat SI form (export.c): bare numbers are SI by design */
 };
 const spec_entry *ddh_spec_find(const spec_block *b, const char *key);
 /* spec_core.c, shared with the YAML reader */

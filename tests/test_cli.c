@@ -140,6 +140,83 @@ static void test_docs_in_sync(void **state) {
   }
 }
 
+/* the small things a user meets (13.15), each of which passed or misled before */
+static void test_small_things(void **state) {
+  (void)state;
+  char path[] = "/tmp/ddh-small-XXXXXX";
+  int fd = mkstemp(path);
+  close(fd);
+  char *model = tu_slurp(tu_model("prototype2"));
+  /* a node or component named like a section */
+  const char *renames[][2] = {{"  line_c:", "  scenario:"}, {"  payload:", "  fluid:"}};
+  for (int k = 0; k < 2; k++) {
+    char *at = strstr(model, renames[k][0]);
+    assert_non_null(at);
+    FILE *f = fopen(path, "w");
+    fwrite(model, 1, (size_t)(at - model), f);
+    fputs(renames[k][1], f);
+    fputs(at + strlen(renames[k][0]), f);
+    fclose(f);
+    assert_int_equal(tu_sh(out, sizeof out, "%s check %s", DDH_EXE, path), 1);
+    assert_non_null(strstr(out, "is the name of a section"));
+  }
+  /* more than 256 --set: the message names the command that was run */
+  char cmd[4000]; /* what tu_sh takes */
+  int n = snprintf(cmd, sizeof cmd, "%s check %s", DDH_EXE, tu_model("prototype2"));
+  for (int k = 0; k < 260; k++) {
+    n += snprintf(cmd + n, sizeof cmd - (size_t)n, " --set a.b=%d", k % 10);
+  }
+  assert_int_equal(tu_sh(out, sizeof out, "%s", cmd), 2);
+  assert_non_null(strstr(out, "ddh check: at most 256"));
+  /* --rtol and solver.rtol take one range */
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --rtol 1e-13 --quiet", DDH_EXE,
+                         tu_model("prototype2")),
+                   2);
+  assert_int_equal(tu_sh(out, sizeof out, "%s check %s --set solver.rtol=1e-13", DDH_EXE,
+                         tu_model("prototype2")),
+                   1);
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s simulate %s --rtol 1e-12 --quiet --set scenario.duration=0.1s",
+                         DDH_EXE, tu_model("prototype2")),
+                   0);
+  /* --sankey with a wrong extension is refused before the audit is printed */
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --sankey x.yaml", DDH_EXE,
+                         tu_model("prototype2")),
+                   2);
+  assert_null(strstr(out, "energy audit"));
+  /* an empty file, and a file of two documents */
+  FILE *f = fopen(path, "w");
+  fputs("# nothing but a comment\n", f);
+  fclose(f);
+  assert_int_equal(tu_sh(out, sizeof out, "%s check %s", DDH_EXE, path), 1);
+  assert_non_null(strstr(out, "empty"));
+  assert_null(strstr(out, "fy_parse"));
+  f = fopen(path, "w");
+  fputs(model, f);
+  fputs("---\nname: second\n", f);
+  fclose(f);
+  assert_int_equal(tu_sh(out, sizeof out, "%s check %s", DDH_EXE, path), 1);
+  assert_non_null(strstr(out, "a second YAML document"));
+  /* the summary says which overrides changed the described model */
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --set p1.drain=line_b", DDH_EXE,
+                         tu_model("prototype2")),
+                   0);
+  assert_non_null(strstr(out, "leakage Case I\n  with --set p1.drain=line_b"));
+  /* a speed table's values carry their unit, within the motor's limit */
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s check %s --set 'scenario.motor_speed=[[0 s, 0], [1 s, 100]]'",
+                         DDH_EXE, tu_model("prototype2")),
+                   1);
+  assert_non_null(strstr(out, "has no unit; write 100 rpm or 100 rad/s"));
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s check %s --set 'scenario.motor_speed=[[0 s, 0 rpm], [1 s, 99999 rpm]]'",
+                         DDH_EXE, tu_model("prototype2")),
+                   1);
+  assert_non_null(strstr(out, "is beyond motor.max_speed"));
+  free(model);
+  unlink(path);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_docs_in_sync),
@@ -148,6 +225,7 @@ int main(void) {
       cmocka_unit_test(test_check),
       cmocka_unit_test(test_simulate_csv_json),
       cmocka_unit_test(test_t_end_beyond),
+      cmocka_unit_test(test_small_things),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

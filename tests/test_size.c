@@ -116,11 +116,17 @@ static void test_cli(void **state) {
   assert_int_equal(tu_sh(out, sizeof out, "%s size %s --speed 0.065m/s --catalog /nonexistent",
                          DDH_EXE, tu_model("prototype2")),
                    1);
-  /* too fast for any pair: an honest no */
+  /* too fast for any pair: an honest no, and an exit status that says so (13.15: it was 0) */
   assert_int_equal(tu_sh(out, sizeof out, "%s size %s --speed 5m/s", DDH_EXE,
                          tu_model("prototype2")),
-                   0);
+                   3);
   assert_non_null(strstr(out, "no pair runs within its speed range"));
+  /* a speed in a pressure unit: the message names the unit */
+  assert_int_equal(tu_sh(out, sizeof out, "%s size %s --speed 5bar", DDH_EXE,
+                         tu_model("prototype2")),
+                   2);
+  assert_non_null(strstr(out, "bar"));
+  assert_null(strstr(out, "positive"));
 }
 
 /* A catalog that is not UTF-8 text or holds a YAML directive is refused before the YAML

@@ -41,6 +41,9 @@ typedef int (*ddh_sample_fn)(void *user, double t, const double *y, int ny);
  * DDH_MAX_ROWS samples, or of more than DDH_MAX_FIXED_STEPS fixed steps, is refused before
  * it starts (DDH_ERR_RANGE). */
 #define DDH_MAX_ROWS 1e8
+/* the relative tolerance's range, for solver.rtol, --rtol and ddh_run_opts alike */
+#define DDH_RTOL_MIN 1e-12
+#define DDH_RTOL_MAX 0.1
 #define DDH_MAX_FIXED_STEPS 1e10
 ddh_status ddh_simulate(const ddh_model *m, ddh_data *d, const ddh_run_opts *opts,
                         ddh_sample_fn fn, void *user, ddh_error *err);

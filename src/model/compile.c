@@ -341,6 +341,16 @@ static ddh_status read_table(const ddh_spec *s, const spec_entry *e, const ddh_p
     char owner[80];
     snprintf(owner, sizeof owner, "scenario.%s[%d]", e->key, r + 1);
     ddh_status st = parse_real(s->units, &tcol, e, e->cells[2 * r], at, owner, &tb->t[r], err);
+    /* a speed is written with its unit: a bare 1000 would be 1000 rad/s (9549 rpm) */
+    double bare;
+    const char *end;
+    if (!st && !s->flat && (p->flags & PF_ANGLE) &&
+        ddh_parse_number(e->cells[2 * r + 1], &bare, &end) &&
+        *end == 0 && bare != 0) {
+      st = ddh_fail(err, DDH_ERR_UNIT,
+                    "%s: scenario.%s: row %d: \"%s\" has no unit; write %s rpm or %s rad/s", at,
+                    e->key, r + 1, e->cells[2 * r + 1], e->cells[2 * r + 1], e->cells[2 * r + 1]);
+    }
     if (!st) {
       st = parse_real(s->units, p, e, e->cells[2 * r + 1], at, owner, &tb->v[r], err);
     }
@@ -451,6 +461,16 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
       return st;
     }
     ddh_pmsm *pm = &m->comp[mi].u.pmsm;
+    const ddh_table *tb = &m->tables[m->ntables - 1];
+    for (int r = 0; kind == 0 && r < tb->n; r++) {
+      if (fabs(tb->v[r]) > pm->speed_max * (1 + 1e-12)) {
+        return ddh_fail(err, DDH_ERR_RANGE,
+                        "%s: scenario.%s: row %d: %s is beyond %s.max_speed (%.6g rpm); the "
+                        "motor would run at its limit instead",
+                        at, e->key, r + 1, e->cells[2 * r + 1], m->comp[mi].name,
+                        pm->speed_max * 30 / DDH_PI);
+      }
+    }
     int *slot = kind == 0 ? &pm->table_speed : &pm->table_torque;
     if (pm->table_speed >= 0 || pm->table_torque >= 0) {
       return ddh_fail(err, DDH_ERR_KEY,

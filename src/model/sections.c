@@ -12,7 +12,7 @@ const ddh_param ddh_env_params[] = {
 const int ddh_env_nparams = (int)(sizeof ddh_env_params / sizeof ddh_env_params[0]);
 
 const ddh_param ddh_solver_params[] = {
-    PR(ddh_solver_par, rtol, "rtol", "", "", 1e-6, 1e-12, 0.1, 0,
+    PR(ddh_solver_par, rtol, "rtol", "", "", 1e-6, DDH_RTOL_MIN, DDH_RTOL_MAX, 0,
        "relative tolerance of the integrator"),
     PR(ddh_solver_par, max_step, "max_step", "s", "ms", 0.05, 0, 1e3, 0,
        "largest integrator step (0: unlimited); bounds the global error over long holds"),

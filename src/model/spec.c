@@ -136,6 +136,19 @@ static ddh_status read_list(struct fy_node *map, spec_block **list, int *n, int 
     for (int i = 0; ok && i < n0; i++) {
       ok = strcmp((*list)[i].name, name) != 0;
     }
+    /* a section's name would take the overrides meant for the section (--set
+     * scenario.duration=...): not a node's or component's (the drive of the controller
+     * section is the one component called "controller") */
+    for (int i = 0; ok && i < SEC_COUNT; i++) {
+      if (strcmp(name, ddh_spec_sec_names[i]) == 0 &&
+          !(i == SEC_CONTROLLER && strcmp(what, "component") == 0)) {
+        ddh_status s = ddh_fail(err, DDH_ERR_KEY,
+                                "%s:%d: \"%s\" is the name of a section; a %s needs another name",
+                                origin, kl, name, what);
+        free(name);
+        return s;
+      }
+    }
     if (!ok) {
       ddh_status s = ddh_fail(err, DDH_ERR_KEY,
                               "%s:%d: %s name \"%s\" is a duplicate or not a name (letters, digits, "
@@ -230,6 +243,51 @@ static ddh_status check_text(const unsigned char *b, size_t n, const char *path,
       col0 = i + 1;
     }
     i += len;
+  }
+  /* one document, not none: lines that start a document ("---") or end one ("...") at
+   * column 0 (block content is indented, so nothing else starts so), and lines of content
+   * (not blank, not a comment, not a directive) */
+  int docs = 0, content_line = 0;
+  bool doc_has_content = false;
+  line = 1;
+  for (size_t i = 0; i < n; line++) {
+    size_t e = i;
+    while (e < n && b[e] != '\n' && b[e] != '\r') {
+      e++;
+    }
+    size_t k = i;
+    while (k < e && (b[k] == ' ' || b[k] == '\t')) {
+      k++;
+    }
+    bool marker = e - i >= 3 && (memcmp(b + i, "---", 3) == 0 || memcmp(b + i, "...", 3) == 0) &&
+                  (e - i == 3 || b[i + 3] == ' ' || b[i + 3] == '\t');
+    bool start = marker && b[i] == '-';
+    size_t r = i + 3; /* after a marker: "--- value" is content too */
+    while (marker && r < e && (b[r] == ' ' || b[r] == '\t')) {
+      r++;
+    }
+    bool content = marker ? (start && r < e && b[r] != '#')
+                          : (k < e && b[k] != '#' && b[i] != '%');
+    if (start) {
+      doc_has_content = false; /* "---" opens the next document */
+    }
+    if (content) {
+      if (!doc_has_content) {
+        if (++docs == 2) {
+          return ddh_fail(err, DDH_ERR_SYNTAX,
+                          "%s:%d: a second YAML document (after the first, ending at or before "
+                          "line %d); a ddh file holds one",
+                          path, line, content_line);
+        }
+        doc_has_content = true;
+      }
+      content_line = line;
+    }
+    i = e < n && b[e] == '\r' && e + 1 < n && b[e + 1] == '\n' ? e + 2 : e + 1;
+  }
+  if (docs == 0) {
+    return ddh_fail(err, DDH_ERR_SYNTAX, "%s: empty: no YAML content (a model needs its nodes, "
+                    "components and scenario)", path);
   }
   return DDH_OK;
 }

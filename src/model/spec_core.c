@@ -343,6 +343,7 @@ ddh_status ddh_spec_load_flat(const char *text, const char *name, ddh_spec **out
   }
   const char *nm = name ? name : "model";
   s->path = ddh_spec_dupn(nm, strlen(nm));
+  s->flat = true;
   ddh_status st = s->path ? ddh_units_create(&s->units, err)
                           : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   int line = 0;

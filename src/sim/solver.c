@@ -379,8 +379,9 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   d->every = o->every > 0 ? o->every : m->scen.output_interval;
   d->t_end = o->t_end > 0 ? o->t_end : m->scen.duration;
   d->max_step = o->max_step > 0 ? o->max_step : m->solver.max_step;
-  if (!(d->rtol >= 1e-14 && d->rtol <= 0.1)) {
-    return ddh_fail(err, DDH_ERR_RANGE, "rtol %g is out of range [1e-14, 0.1]", d->rtol);
+  if (!(d->rtol >= DDH_RTOL_MIN && d->rtol <= DDH_RTOL_MAX)) {
+    return ddh_fail(err, DDH_ERR_RANGE, "rtol %g is out of range [%g, %g]", d->rtol, DDH_RTOL_MIN,
+                    DDH_RTOL_MAX);
   }
   memcpy(d->x, m->x0, (size_t)m->nx * sizeof(double));
   memset(d->xq, 0, (size_t)(m->nq + 1) * sizeof(double));
