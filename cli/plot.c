@@ -17,6 +17,8 @@ static const char help[] =
     "  --panel COLS       one panel, comma-separated columns (repeatable)\n"
     "  -o, --out FIG      .png, .svg or .pdf\n"
     "  --measured FILE    overlay the same columns from a measured CSV (dashed)\n"
+    "  --map KEY=COLUMN[:UNIT]  which measured column is KEY: time=t:ms, or a panel's column,\n"
+    "                     line_b.p_MPa=pB:bar (repeatable; unmapped ones go by name)\n"
     "  --title TEXT       a title\n"
     "  --size WxH         pixels (default 900x220 per panel)\n";
 
@@ -82,9 +84,34 @@ static int resolve(const char *want, char names[][128], int n, char *col, char *
   return 1;
 }
 
-/* read the time and the wanted columns of one file, in the wanted units */
+/* --map KEY=COLUMN[:UNIT] of the measured file */
+typedef struct colmap {
+  char key[128], col[128], unit[64];
+} colmap;
+
+static const colmap *mapped(const colmap *map, int nmap, const char *key) {
+  for (int i = 0; i < nmap; i++) {
+    if (strcmp(map[i].key, key) == 0) {
+      return &map[i];
+    }
+  }
+  return NULL;
+}
+
+/* the unit a column name asks for, from its suffix: "line_b.p_MPa" -> MPa, "x_m_s" -> m/s */
+static void suffix_unit(const char *want, char *to, size_t n) {
+  const char *dot = strrchr(want, '.');
+  const char *us = strchr(dot ? dot : want, '_');
+  snprintf(to, n, "%s", !us ? "" : strcmp(us + 1, "Nm") == 0 ? "N.m" : us + 1);
+  for (char *p = to; *p; p++) {
+    *p = *p == '_' ? '/' : *p;
+  }
+}
+
+/* read the time and the wanted columns of one file, in the wanted units; map (the
+ * measured file's --map) names columns and their units */
 static int load(const char *path, const char *const *want, int nw, double **cols, int *nrows,
-                int optional, int *present) {
+                int optional, int *present, const colmap *map, int nmap) {
   char (*names)[128] = malloc(MAXC * 4 * sizeof *names);
   int n = names ? header(path, names, MAXC * 4) : -1;
   if (n <= 0) {
@@ -98,13 +125,29 @@ static int load(const char *path, const char *const *want, int nw, double **cols
   cn[0] = "time_s";
   fu[0] = "";
   tu[0] = "";
-  if (resolve("time_s", names, n, colname[0], from[0], to[0])) {
-    fprintf(stderr, "ddh plot: %s has no time_s column\n", path);
+  const colmap *mt = mapped(map, nmap, "time");
+  if (mt) {
+    cn[0] = mt->col;
+    fu[0] = mt->unit;
+    tu[0] = mt->unit[0] ? "s" : "";
+  } else if (resolve("time_s", names, n, colname[0], from[0], to[0])) {
+    fprintf(stderr, "ddh plot: %s has no time_s column (name another with --map time=COLUMN)\n",
+            path);
     free(names);
     return 1;
   }
   for (int i = 0; i < nw; i++) {
     idx[i] = -1;
+    const colmap *mc = mapped(map, nmap, want[i]);
+    if (mc) {
+      /* the column as mapped, converted from its unit into the one the panel asks for */
+      cn[k] = mc->col;
+      fu[k] = mc->unit;
+      suffix_unit(want[i], to[k], sizeof to[k]);
+      tu[k] = mc->unit[0] ? to[k] : "";
+      idx[i] = k++;
+      continue;
+    }
     if (resolve(want[i], names, n, colname[k], from[k], to[k])) {
       if (optional) {
         continue;
@@ -139,6 +182,8 @@ static int load(const char *path, const char *const *want, int nw, double **cols
 int cmd_plot(int argc, char **argv) {
   const char *run = NULL, *out = NULL, *measured = NULL, *title = NULL;
   char panelbuf[MAXP][1024];
+  static colmap map[MAXC];
+  int nmap = 0;
   int np = 0, width = 900, height = 0;
   for (int i = 1; i < argc; i++) {
     const char *v;
@@ -154,6 +199,20 @@ int cmd_plot(int argc, char **argv) {
       out = v;
     } else if ((v = cli_value(argc, argv, &i, "--measured"))) {
       measured = v;
+    } else if ((v = cli_value(argc, argv, &i, "--map"))) {
+      const char *eq = strchr(v, '=');
+      if (nmap == MAXC || !eq || eq == v || !eq[1] || (size_t)(eq - v) >= sizeof map[0].key) {
+        return cli_usage_error("plot", "--map %s: expected KEY=COLUMN[:UNIT]", v);
+      }
+      colmap *c = &map[nmap++];
+      snprintf(c->key, sizeof c->key, "%.*s", (int)(eq - v), v);
+      snprintf(c->col, sizeof c->col, "%s", eq + 1);
+      char *colon = strrchr(c->col, ':');
+      c->unit[0] = 0;
+      if (colon) {
+        *colon = 0;
+        snprintf(c->unit, sizeof c->unit, "%s", colon + 1);
+      }
     } else if ((v = cli_value(argc, argv, &i, "--title"))) {
       title = v;
     } else if ((v = cli_value(argc, argv, &i, "--size"))) {
@@ -190,10 +249,26 @@ int cmd_plot(int argc, char **argv) {
   }
   double *sim[MAXC + 1] = {0}, *mes[MAXC + 1] = {0};
   int ns = 0, nm = 0, present[MAXC] = {0};
-  if (load(run, want, nw, sim, &ns, 0, NULL)) {
+  for (int i = 0; i < nmap; i++) {
+    if (strcmp(map[i].key, "time") == 0) {
+      continue;
+    }
+    int used = 0;
+    for (int j = 0; j < nw; j++) {
+      used |= strcmp(want[j], map[i].key) == 0;
+    }
+    if (!used) {
+      return cli_usage_error("plot", "--map %s: not a column of any --panel (nor time)",
+                             map[i].key);
+    }
+  }
+  if (nmap && !measured) {
+    return cli_usage_error("plot", "--map names columns of the --measured file");
+  }
+  if (load(run, want, nw, sim, &ns, 0, NULL, NULL, 0)) {
     return 1;
   }
-  if (measured && load(measured, want, nw, mes, &nm, 1, present)) {
+  if (measured && load(measured, want, nw, mes, &nm, 1, present, map, nmap)) {
     for (int i = 0; i <= nw; i++) {
       free(sim[i]);
     }

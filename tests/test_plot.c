@@ -192,6 +192,41 @@ static void test_cli(void **state) {
                          tu_model("prototype1-fig14"), png),
                    0);
   assert_true(ink(png, &w, &h) > 0.05);
+  /* measurements of other names and units (13.17): the columns the energy audit and the fit
+   * read, mapped with --map as they do; a time in ms and a pressure in bar */
+  const char *mes = "/tmp/ddh-test-plot-measured.csv", *svg = "/tmp/ddh-test-plot-measured.png";
+  FILE *f = fopen(mes, "w");
+  assert_non_null(f);
+  fprintf(f, "t_ms,pB_bar,T\n");
+  for (int k = 0; k <= 140; k++) {
+    fprintf(f, "%d,%.4f,%.3f\n", 100 * k, 9.3 + 0.01 * k, 0.5);
+  }
+  fclose(f);
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s plot %s --panel line_b.p_MPa --panel motor.torque_Nm -o %s", DDH_EXE,
+                         csv, svg),
+                   0);
+  double alone = ink(svg, &w, &h);
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s plot %s --panel line_b.p_MPa --panel motor.torque_Nm --measured %s "
+                         "--map time=t_ms:ms --map line_b.p_MPa=pB_bar:bar --map "
+                         "motor.torque_Nm=T -o %s",
+                         DDH_EXE, csv, mes, svg),
+                   0);
+  double with = ink(svg, &w, &h);
+  print_message("plot ink: %.4f alone, %.4f with the measured overlay\n", alone, with);
+  assert_true(with > alone * 1.05); /* two dashed lines and their legend entries */
+  /* without the map the measured file's time is not found; a map of no panel's column */
+  assert_int_equal(tu_sh(out, sizeof out, "%s plot %s --panel line_b.p_MPa --measured %s -o %s",
+                         DDH_EXE, csv, mes, svg),
+                   1);
+  assert_non_null(strstr(out, "--map time=COLUMN"));
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s plot %s --panel line_b.p_MPa --measured %s --map line_a.p_MPa=x -o %s",
+                         DDH_EXE, csv, mes, svg),
+                   2);
+  unlink(mes);
+  unlink(svg);
   unlink(csv);
   unlink(png);
 }
