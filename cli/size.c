@@ -24,7 +24,8 @@ static const char help[] =
     "  --a-band LO:HI      line A pressure band, absolute (default 0.18MPa:0.38MPa)\n"
     "  --b-band LO:HI      rod-side pressure band, absolute (default 0.93MPa:1.0MPa)\n"
     "  --polytropic N      gas index (default 1.4)\n"
-    "  --efficiency E      pumps' hydro-mechanical efficiency for the torque (default 0.9)\n"
+    "  --efficiency E      pumps' hydro-mechanical efficiency for the torque (default: the\n"
+    "                      model's pumps' hydromechanical_efficiency, else 0.9)\n"
     "  --top N             pairs to list (default 5)\n"
     "  --same-series       only pairs of one series (a tandem unit)\n"
     "  --set NAME.KEY=VALUE, --json\n";
@@ -43,7 +44,7 @@ int cmd_size(int argc, char **argv) {
   cli_model_opts mo = {0};
   const char *catalog = DDH_DATA_DIR "/pumps.yaml";
   ddh_size_opts o = {.speed = NAN, .a_lo = 0.18e6, .a_hi = 0.38e6, .b_lo = 0.93e6, .b_hi = 1.0e6,
-                     .index = 1.4, .eta_hm = 0.9};
+                     .index = 1.4, .eta_hm = NAN};
   int top = 5;
   bool json = false;
   for (int i = 1; i < argc; i++) {

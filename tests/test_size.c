@@ -55,7 +55,21 @@ static void test_prototype2_by_hand(void **state) {
   double pb = 0.965e6, pa = 0.28e6;
   double pc = (150 * 9.81 + pb * a3 + 101325 * AR) / A1;
   assert_near(r.p_cap, pc, 1e-6);
-  assert_near(r.torque, (d1 * (pc - pa) - d2 * (pb - pa)) / 0.9, 1e-9);
+  /* per unit (12.4): P1 pumps, its torque / eta; P2 motors, its torque * eta. The net
+   * torque / eta (0.956 N m) was 16 % low. */
+  double t_unit = d1 * (pc - pa) / 0.9 - d2 * (pb - pa) * 0.9;
+  assert_near(r.torque, t_unit, 1e-9);
+  print_message("lifting torque of the 11/8 pair: %.3f N m per unit (net / eta: %.3f N m)\n",
+                r.torque, (d1 * (pc - pa) - d2 * (pb - pa)) / 0.9);
+  assert_true(r.torque > 1.1 && r.torque < 1.2); /* the 1.140 N m */
+  /* without --efficiency: the model's pumps' datasheet value (0.88) */
+  ddh_size_opts o2 = o;
+  o2.eta_hm = NAN;
+  ddh_size_result r2;
+  assert_int_equal(ddh_size(m, cat, n, &o2, &r2, &err), DDH_OK);
+  assert_near(r2.eta_hm, 0.88, 0);
+  assert_near(r2.torque, d1 * (pc - pa) / 0.88 - d2 * (pb - pa) * 0.88, 1e-9);
+  print_message("at the model's 0.88: %.3f N m (the issue's 1.201 N m)\n", r2.torque);
   assert_true(r.ok);
   assert_string_equal(r.verdict, "ok");
   assert_near(ddh_standard_accumulator(vb), 0.75e-3, 0); /* 0.549 L: the next standard size */

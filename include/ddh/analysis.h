@@ -184,7 +184,8 @@ typedef struct ddh_size_opts {
   double a_lo, a_hi;   /* pressure band of line A (absolute) [Pa] */
   double b_lo, b_hi;   /* pressure band of the rod side (absolute) [Pa] */
   double index;        /* polytropic index of the accumulators' gas [-] */
-  double eta_hm;       /* pumps' hydro-mechanical efficiency for the torque [-] */
+  double eta_hm;       /* pumps' hydro-mechanical efficiency for the torque [-]; NaN: the
+                          model's pumps' hydromechanical_efficiency, else 0.9 */
   int same_series;     /* 1: only pairs of one series (a tandem unit) */
 } ddh_size_opts;
 
@@ -206,6 +207,7 @@ typedef struct ddh_size_result {
   double dv_b, acc_b_volume, acc_b_precharge; /* rod side: stroke volume, accumulator [m^3, Pa] */
   double dv_a, acc_a_volume, acc_a_precharge; /* line A likewise */
   double torque, motor_speed;     /* required [N m], [rad/s] */
+  double eta_hm;                  /* the hydro-mechanical efficiency used [-] */
   double rated_torque, max_torque, max_speed; /* the model's motor (NaN if not given) */
   int ok;
   char verdict[512];

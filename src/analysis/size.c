@@ -136,8 +136,18 @@ ddh_status ddh_size(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
   if (ci < 0) {
     return ddh_fail(err, DDH_ERR_NETLIST, "%s: sizing needs a cylinder", m->path);
   }
+  /* the efficiency: as given, or the model's pumps' datasheet value (the first that states
+   * one), or 0.9 */
+  double eta = o->eta_hm;
+  for (int i = 0; isnan(eta) && i < m->ncomps; i++) {
+    if (m->comp[i].type == &ddh_type_pump && !isnan(m->comp[i].u.pump.eta_hm)) {
+      eta = m->comp[i].u.pump.eta_hm;
+    }
+  }
+  eta = isnan(eta) ? 0.9 : eta;
+  r->eta_hm = eta;
   if (!(o->speed > 0) || !(o->a_lo > 0 && o->a_hi > o->a_lo) || !(o->b_lo > 0 && o->b_hi > o->b_lo) ||
-      !(o->index >= 1) || !(o->eta_hm > 0 && o->eta_hm <= 1)) {
+      !(o->index >= 1) || !(eta > 0 && eta <= 1)) {
     return ddh_fail(err, DDH_ERR_ARG, "sizing: speed > 0, bands lo < hi, index >= 1, 0 < eta <= 1");
   }
   const ddh_cylinder *cy = &m->comp[ci].u.cylinder;
@@ -190,7 +200,10 @@ ddh_status ddh_size(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
   double pa = 0.5 * (o->a_lo + o->a_hi), pb = 0.5 * (o->b_lo + o->b_hi);
   double pamb = m->env.ambient_pressure;
   r->p_cap = (r->load_force + pb * cy->a3 + pamb * cy->arod) / cy->a1;
-  r->torque = (p1->displacement * (r->p_cap - pa) - p2->displacement * (pb - pa)) / o->eta_hm;
+  /* per unit: a pumping unit's shaft torque is its ideal torque / eta, a motoring unit's is
+   * its ideal torque * eta (P1 pumps into the cap side, P2 motors from the rod side) */
+  double t1 = p1->displacement * (r->p_cap - pa), t2 = -p2->displacement * (pb - pa);
+  r->torque = (t1 > 0 ? t1 / eta : t1 * eta) + (t2 > 0 ? t2 / eta : t2 * eta);
   r->motor_speed = b->speed;
   r->rated_torque = r->max_torque = r->max_speed = NAN;
   if (mi >= 0) {
