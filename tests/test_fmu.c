@@ -679,6 +679,43 @@ static void corrupt_states(void **state) {
   close_pkg(&p);
 }
 
+/* every declared min and max of a parameter or input is a value setFloat64 accepts (12.11:
+ * FMI bounds are inclusive; 62 of prototype2's were open and refused) */
+static void declared_bounds(void **state) {
+  (void)state;
+  pkg p;
+  export_and_open(&p, "prototype2", 3, NULL);
+  md *m = parse_md(p.md);
+  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("b", p.token, p.res, 0, 0, 0, 0, NULL, 0,
+                                                         NULL, log_cb3, NULL);
+  assert_non_null(in);
+  int tried = 0, refused = 0;
+  for (int i = 0; i < m->n; i++) {
+    const mdvar *x = &m->v[i];
+    if (strcmp(x->causality, "parameter") != 0 && strcmp(x->causality, "input") != 0) {
+      continue;
+    }
+    const double b[2] = {x->min, x->max};
+    for (int k = 0; k < 2; k++) {
+      if (!isfinite(b[k])) {
+        continue;
+      }
+      tried++;
+      fmi3ValueReference vr = x->vr;
+      if (SYM(&p, fmi3SetFloat64)(in, &vr, 1, &b[k], 1) != fmi3OK) {
+        refused++;
+        print_message("refused: %s = %.17g (%s)\n", x->name, b[k], lastlog);
+      }
+    }
+  }
+  printf("# declared bounds: %d set, %d refused\n", tried, refused);
+  assert_true(tried > 100);
+  assert_int_equal(refused, 0);
+  SYM(&p, fmi3FreeInstance)(in);
+  free(m);
+  close_pkg(&p);
+}
+
 /* modelDescription.xml against the binary and the parameter tables */
 static const char *const fmi3_functions[] = {
     "fmi3GetVersion", "fmi3SetDebugLogging", "fmi3InstantiateModelExchange",
@@ -914,6 +951,7 @@ int main(void) {
       cmocka_unit_test(reproduce_simulate), cmocka_unit_test(misuse),
       cmocka_unit_test(two_instances),      cmocka_unit_test(states),
       cmocka_unit_test(corrupt_states),
+      cmocka_unit_test(declared_bounds),
       cmocka_unit_test(consistency),        cmocka_unit_test(with_controller),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

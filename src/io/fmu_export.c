@@ -257,9 +257,12 @@ ddh_status ddh_fmu_model_description(const ddh_model *m, const char *identifier,
       fputc('"', f);
     }
     if (valued) {
+      /* FMI bounds are inclusive: an open one is declared as the nearest value inside it,
+       * which the FMU accepts (payload.mass > 0: min 4.9e-324; air_fraction < 0.5: max
+       * 0.49999999999999994) */
       attr_num(f, "start", x->start);
-      attr_num(f, "min", x->lo);
-      attr_num(f, "max", x->hi);
+      attr_num(f, "min", x->lo_open ? nextafter(x->lo, INFINITY) : x->lo);
+      attr_num(f, "max", x->hi_open ? nextafter(x->hi, -INFINITY) : x->hi);
     }
     fputs(fmi == 3 ? "/>\n" : "/></ScalarVariable>\n", f);
   }
