@@ -716,6 +716,106 @@ static void declared_bounds(void **state) {
   close_pkg(&p);
 }
 
+/* does the modelDescription declare that output o depends on input i? */
+static bool declares(const char *xml, unsigned o, unsigned i) {
+  char key[64];
+  snprintf(key, sizeof key, "<Output valueReference=\"%u\" dependencies=\"", o);
+  const char *at = strstr(xml, key);
+  if (!at) {
+    fail_msg("output %u has no dependencies attribute", o);
+  }
+  at += strlen(key);
+  while (*at && *at != '"') {
+    char *end;
+    unsigned long v = strtoul(at, &end, 10);
+    if (end == at) {
+      break;
+    }
+    if (v == i) {
+      return true;
+    }
+    at = end;
+    while (*at == ' ') {
+      at++;
+    }
+  }
+  return false;
+}
+
+/* outputs declare their direct dependencies on inputs (12.13): a probe changes each input
+ * at a moving state and reads every output back without a step; whatever changes must be
+ * declared, and most outputs depend on no input */
+static void probe_dependencies(const char *model, const char *extra, double t) {
+  pkg p;
+  export_and_open(&p, model, 3, extra);
+  md *m = parse_md(p.md);
+  char *xml = tu_slurp(p.md);
+  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("d", p.token, p.res, 0, 0, 0, 0, NULL, 0,
+                                                         NULL, log_cb3, NULL);
+  assert_non_null(in);
+  assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 0, 0), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
+  fmi3Boolean ev, term, early;
+  double last;
+  for (int s = 0; s < (int)(t / 0.01 + 0.5); s++) {
+    assert_int_equal(SYM(&p, fmi3DoStep)(in, s * 0.01, 0.01, 0, &ev, &term, &early, &last), fmi3OK);
+  }
+  int nout = 0, free_of_inputs = 0, changed = 0, ninputs = 0;
+  static fmi3ValueReference outs[MAXV];
+  static double y0[MAXV], y1[MAXV];
+  for (int k = 0; k < m->n; k++) {
+    if (strcmp(m->v[k].causality, "output") == 0) {
+      outs[nout++] = m->v[k].vr;
+    }
+  }
+  for (int o = 0; o < nout; o++) {
+    char key[64];
+    snprintf(key, sizeof key, "<Output valueReference=\"%u\" dependencies=\"\"", outs[o]);
+    free_of_inputs += strstr(xml, key) != NULL;
+  }
+  for (int k = 0; k < m->n; k++) {
+    if (strcmp(m->v[k].causality, "input") != 0) {
+      continue;
+    }
+    ninputs++;
+    fmi3ValueReference vr = m->v[k].vr;
+    double was, now;
+    assert_int_equal(SYM(&p, fmi3GetFloat64)(in, &vr, 1, &was, 1), fmi3OK);
+    now = was * 0.9 + 0.1 * (isfinite(m->v[k].max) && m->v[k].max > was ? m->v[k].max : was + 1);
+    now = now == was ? was + 1 : now;
+    /* the baseline with the input set to its present value (setting it pins it) */
+    assert_int_equal(SYM(&p, fmi3SetFloat64)(in, &vr, 1, &was, 1), fmi3OK);
+    assert_int_equal(SYM(&p, fmi3GetFloat64)(in, outs, (size_t)nout, y0, (size_t)nout), fmi3OK);
+    assert_int_equal(SYM(&p, fmi3SetFloat64)(in, &vr, 1, &now, 1), fmi3OK);
+    assert_int_equal(SYM(&p, fmi3GetFloat64)(in, outs, (size_t)nout, y1, (size_t)nout), fmi3OK);
+    for (int o = 0; o < nout; o++) {
+      if (fabs(y1[o] - y0[o]) > 1e-12 * (fabs(y0[o]) + 1e-9)) {
+        changed++;
+        if (!declares(xml, outs[o], vr)) {
+          fail_msg("%s: output %u changed with input %s but does not declare it", model,
+                   outs[o], m->v[k].name);
+        }
+      }
+    }
+    assert_int_equal(SYM(&p, fmi3SetFloat64)(in, &vr, 1, &was, 1), fmi3OK);
+  }
+  printf("# output dependencies of %s%s%s: %d of %d outputs depend on no input; %d inputs, %d "
+         "direct changes seen, all declared\n",
+         model, extra ? " " : "", extra ? extra : "", free_of_inputs, nout, ninputs, changed);
+  assert_true(2 * free_of_inputs > nout); /* most */
+  free(xml);
+  SYM(&p, fmi3FreeInstance)(in);
+  free(m);
+  close_pkg(&p);
+}
+
+static void output_dependencies(void **state) {
+  (void)state;
+  probe_dependencies("prototype2", NULL, 3.0);
+  probe_dependencies("prototype1", NULL, 3.0);
+  probe_dependencies("prototype2-position", "--with-controller", 2.0);
+}
+
 /* modelDescription.xml against the binary and the parameter tables */
 static const char *const fmi3_functions[] = {
     "fmi3GetVersion", "fmi3SetDebugLogging", "fmi3InstantiateModelExchange",
@@ -952,6 +1052,7 @@ int main(void) {
       cmocka_unit_test(two_instances),      cmocka_unit_test(states),
       cmocka_unit_test(corrupt_states),
       cmocka_unit_test(declared_bounds),
+      cmocka_unit_test(output_dependencies),
       cmocka_unit_test(consistency),        cmocka_unit_test(with_controller),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -123,6 +123,57 @@ static void xml_text(FILE *f, const char *s) {
   }
 }
 
+/* the component a variable belongs to (its name's prefix), or -1 (a node, the time) */
+static int owner_of(const ddh_model *m, const char *name) {
+  const char *dot = strchr(name, '.');
+  for (int i = 0; dot && i < m->ncomps; i++) {
+    if (strlen(m->comp[i].name) == (size_t)(dot - name) &&
+        strncmp(m->comp[i].name, name, (size_t)(dot - name)) == 0) {
+      return i;
+    }
+  }
+  return -1;
+}
+
+/* Does output variable o depend directly on input variable i (within one evaluation, not
+ * through a state)? A component's outputs come from the states and its own work values,
+ * which only its own inputs set (a motor's speed reference; test_fmu probes every input of
+ * the shipped models at a moving state and finds no other path). The energies are integrals, but the stored
+ * energy (and so the balance's residual) counts a payload's mass as it is now: they depend
+ * on a mass input. Node pressures and the drives' values (sampled) depend on no input
+ * directly; a drive's set-points act at its next sample. */
+static bool feeds_through(const ddh_model *m, const ddh_var *o, const ddh_var *i) {
+  if (i->kind != DDH_VAR_INPUT) {
+    return false;
+  }
+  if (o->kind == DDH_VAR_ENERGY) {
+    size_t kl = strlen(i->key);
+    return kl > 5 && strcmp(i->key + kl - 5, ".mass") == 0 &&
+           (strcmp(o->name, "energy.stored_change") == 0 || strcmp(o->name, "energy.residual") == 0);
+  }
+  if (o->kind != DDH_VAR_OUTPUT) {
+    return false;
+  }
+  int co = owner_of(m, o->name), ci = owner_of(m, i->name);
+  if (co < 0 || ci < 0 || m->comp[ci].type == &ddh_type_drive ||
+      m->comp[co].type == &ddh_type_drive) {
+    return false;
+  }
+  return co == ci;
+}
+
+static void dependencies(FILE *f, const ddh_model *m, const ddh_var *v, int n, int o, int base) {
+  fputs(" dependencies=\"", f);
+  bool first = true;
+  for (int i = 0; i < n; i++) {
+    if (feeds_through(m, &v[o], &v[i])) {
+      fprintf(f, "%s%d", first ? "" : " ", i + base);
+      first = false;
+    }
+  }
+  fputc('"', f);
+}
+
 static void num(FILE *f, double v) {
   char b[48];
   ddh_format_number(b, sizeof b, v, 17);
@@ -270,7 +321,9 @@ ddh_status ddh_fmu_model_description(const ddh_model *m, const char *identifier,
   if (fmi == 3) {
     for (int i = 0; i < n; i++) {
       if (v[i].kind == DDH_VAR_OUTPUT || v[i].kind == DDH_VAR_ENERGY) {
-        fprintf(f, "    <Output valueReference=\"%d\"/>\n", i);
+        fprintf(f, "    <Output valueReference=\"%d\"", i);
+        dependencies(f, m, v, n, i, 0);
+        fputs("/>\n", f);
       }
     }
     for (int i = 0; i < n; i++) {
@@ -282,7 +335,9 @@ ddh_status ddh_fmu_model_description(const ddh_model *m, const char *identifier,
     fputs("    <Outputs>\n", f);
     for (int i = 0; i < n; i++) {
       if (v[i].kind == DDH_VAR_OUTPUT || v[i].kind == DDH_VAR_ENERGY) {
-        fprintf(f, "      <Unknown index=\"%d\"/>\n", i + 1);
+        fprintf(f, "      <Unknown index=\"%d\"", i + 1);
+        dependencies(f, m, v, n, i, 1);
+        fputs("/>\n", f);
       }
     }
     fputs("    </Outputs>\n    <InitialUnknowns>\n", f);
