@@ -50,6 +50,8 @@ typedef struct fmu_state {
   size_t size; /* of snapshot */
   double t;
   int state;
+  double t0, t_stop; /* the experiment: start and stop times */
+  int stop_defined;
   unsigned char *snap;
   double *pval;
   unsigned char *pset;

@@ -520,7 +520,9 @@ static fmu_state *state_new(fmu *f, size_t size, const char *function) {
   return s;
 }
 int fmu_get_state(fmu *f, fmu_state **out) {
-  if (!fmu_in(f, (1u << ST_INIT) | (1u << ST_STEP) | (1u << ST_TERMINATED), "getFMUState")) {
+  /* every mode but error: right after instantiation the state is the values set so far */
+  if (!fmu_in(f, (1u << ST_INSTANTIATED) | (1u << ST_INIT) | (1u << ST_STEP) | (1u << ST_TERMINATED),
+              "getFMUState")) {
     return FMU_ERROR;
   }
   if (!out) {
@@ -541,37 +543,81 @@ int fmu_get_state(fmu *f, fmu_state **out) {
   memcpy(s->pset, f->pset, (size_t)f->nvars);
   s->t = f->t;
   s->state = f->state;
+  s->t0 = f->t0;
+  s->t_stop = f->t_stop;
+  s->stop_defined = f->stop_defined;
   *out = s;
   return FMU_OK;
 }
 
 int fmu_set_state(fmu *f, const fmu_state *s) {
-  if (!fmu_in(f, (1u << ST_INIT) | (1u << ST_STEP) | (1u << ST_TERMINATED), "setFMUState")) {
+  if (!fmu_in(f, (1u << ST_INSTANTIATED) | (1u << ST_INIT) | (1u << ST_STEP) | (1u << ST_TERMINATED),
+              "setFMUState")) {
     return FMU_ERROR;
   }
   if (!s || s->magic != STATE_MAGIC || s->size != ddh_state_size(f->m)) {
     fmu_log(f, FMU_ERROR, CAT_ERROR, "setFMUState: not a state of this FMU");
     return FMU_ERROR;
   }
-  for (int i = 0; i < f->nvars; i++) {
-    if (f->vars[i].kind == DDH_VAR_PARAM && (s->pset[i] != f->pset[i] ||
-                                             (s->pset[i] && s->pval[i] != f->pval[i]))) {
-      fmu_log(f, FMU_ERROR, CAT_ERROR,
-              "setFMUState: the state was taken with other parameter values (%s)",
-              f->vars[i].name);
-      return FMU_ERROR;
-    }
-  }
   ddh_error err = {0};
-  if (ddh_state_restore(f->m, f->d, s->snap, s->size, &err)) {
+  if (s->state != ST_INSTANTIATED && ddh_state_check(f->m, s->snap, s->size, &err)) {
     fmu_log(f, FMU_ERROR, CAT_ERROR, "setFMUState: %s", err.msg);
     return FMU_ERROR;
   }
+  /* the state is the whole state: the parameters it was taken with too. An instance whose
+   * parameters were set otherwise is compiled again with the state's. */
+  bool rebuild = false;
+  for (int i = 0; i < f->nvars; i++) {
+    if (f->vars[i].kind == DDH_VAR_PARAM && ((s->pset[i] != 0) != (f->pset[i] != 0) ||
+                                             (s->pset[i] && s->pval[i] != f->pval[i]))) {
+      rebuild = true;
+    }
+  }
+  double *pval = malloc(((size_t)f->nvars + 1) * sizeof *pval);
+  unsigned char *pset = malloc((size_t)f->nvars + 1);
+  if (!pval || !pset) {
+    free(pval);
+    free(pset);
+    fmu_log(f, FMU_ERROR, CAT_ERROR, "setFMUState: out of memory");
+    return FMU_ERROR;
+  }
+  memcpy(pval, f->pval, (size_t)f->nvars * sizeof *pval); /* to go back to on failure */
+  memcpy(pset, f->pset, (size_t)f->nvars);
   memcpy(f->pval, s->pval, (size_t)f->nvars * sizeof *f->pval);
   memcpy(f->pset, s->pset, (size_t)f->nvars);
-  f->t = s->t;
-  f->state = s->state;
-  return FMU_OK;
+  int rc = FMU_OK;
+  if (rebuild && build(f) != FMU_OK) {
+    rc = FMU_ERROR;
+  }
+  if (!rc && s->state != ST_INSTANTIATED) {
+    /* the run's settings (its end) come from the experiment; a fresh or rebuilt instance
+     * starts one, then takes the saved state */
+    bool restart = rebuild || f->state == ST_INSTANTIATED || f->t0 != s->t0 ||
+                   (f->stop_defined != 0) != (s->stop_defined != 0) || f->t_stop != s->t_stop;
+    f->t0 = s->t0;
+    f->t_stop = s->t_stop;
+    f->stop_defined = s->stop_defined != 0;
+    if (restart && reset_sim(f) != FMU_OK) {
+      rc = FMU_ERROR;
+    }
+    if (!rc && ddh_state_restore(f->m, f->d, s->snap, s->size, &err)) {
+      fmu_log(f, FMU_ERROR, CAT_ERROR, "setFMUState: %s", err.msg);
+      rc = FMU_ERROR;
+    }
+  }
+  if (rc) {
+    memcpy(f->pval, pval, (size_t)f->nvars * sizeof *pval);
+    memcpy(f->pset, pset, (size_t)f->nvars);
+    if (rebuild && build(f) != FMU_OK) {
+      f->state = ST_ERROR;
+    }
+  } else {
+    f->t = s->t;
+    f->state = s->state;
+  }
+  free(pval);
+  free(pset);
+  return rc;
 }
 
 int fmu_free_state(fmu *f, fmu_state **s) {
@@ -599,13 +645,19 @@ typedef struct ser_head {
   size_t size;
   double t;
   int state;
-  uint64_t check; /* FNV-1a of the serialized bytes after the header */
+  int stop_defined;
+  double t0, t_stop;
+  uint64_t check; /* FNV-1a of all the serialized bytes, this field read as zero */
 } ser_head;
 
-static uint64_t ser_check(const unsigned char *p, size_t n) {
+static uint64_t ser_check(const unsigned char *buf, size_t n) {
+  ser_head hd;
+  memcpy(&hd, buf, sizeof hd);
+  hd.check = 0;
   uint64_t h = 1469598103934665603ull;
+  const unsigned char *p = (const unsigned char *)&hd;
   for (size_t i = 0; i < n; i++) {
-    h = (h ^ p[i]) * 1099511628211ull;
+    h = (h ^ (i < sizeof hd ? p[i] : buf[i])) * 1099511628211ull;
   }
   return h;
 }
@@ -637,13 +689,17 @@ int fmu_serialize(fmu *f, const fmu_state *s, unsigned char *buf, size_t n) {
   h.size = s->size;
   h.t = s->t;
   h.state = s->state;
+  h.t0 = s->t0;
+  h.t_stop = s->t_stop;
+  h.stop_defined = s->stop_defined;
   unsigned char *p = buf + sizeof h;
   memcpy(p, s->snap, s->size);
   p += s->size;
   memcpy(p, s->pval, (size_t)f->nvars * sizeof(double));
   p += (size_t)f->nvars * sizeof(double);
   memcpy(p, s->pset, (size_t)f->nvars);
-  h.check = ser_check(buf + sizeof h, need - sizeof h);
+  memcpy(buf, &h, sizeof h);
+  h.check = ser_check(buf, need);
   memcpy(buf, &h, sizeof h);
   return FMU_OK;
 }
@@ -661,7 +717,7 @@ int fmu_deserialize(fmu *f, const unsigned char *buf, size_t n, fmu_state **out)
   }
   memcpy(&h, buf, sizeof h);
   if (h.magic != STATE_MAGIC || h.nvars != (unsigned)f->nvars || h.size != size ||
-      h.state < ST_INIT || h.state > ST_TERMINATED) {
+      h.state < ST_INSTANTIATED || h.state > ST_TERMINATED) {
     fmu_log(f, FMU_ERROR, CAT_ERROR, "deserializeFMUState: not a state of this FMU");
     return FMU_ERROR;
   }
@@ -669,8 +725,11 @@ int fmu_deserialize(fmu *f, const unsigned char *buf, size_t n, fmu_state **out)
    * indices, flags, numbers), the time, and the values the importer had set */
   ddh_error err = {0};
   const unsigned char *pv = buf + sizeof h + size, *ps = pv + (size_t)f->nvars * sizeof(double);
-  bool ok = h.check == ser_check(buf + sizeof h, need - sizeof h) && isfinite(h.t) &&
-            ddh_state_check(f->m, buf + sizeof h, size, &err) == DDH_OK;
+  bool ok = h.check == ser_check(buf, need) && isfinite(h.t) &&
+            fabs(h.t0) <= FMU_TIME_MAX && (h.stop_defined == 0 || h.stop_defined == 1) &&
+            (!h.stop_defined || (h.t_stop > h.t0 && h.t_stop - h.t0 <= FMU_TIME_MAX)) &&
+            (h.state == ST_INSTANTIATED ||
+             ddh_state_check(f->m, buf + sizeof h, size, &err) == DDH_OK);
   for (int i = 0; ok && i < f->nvars; i++) {
     double v;
     memcpy(&v, pv + (size_t)i * sizeof v, sizeof v);
@@ -693,6 +752,9 @@ int fmu_deserialize(fmu *f, const unsigned char *buf, size_t n, fmu_state **out)
   memcpy(s->pset, p, (size_t)f->nvars);
   s->t = h.t;
   s->state = h.state;
+  s->t0 = h.t0;
+  s->t_stop = h.t_stop;
+  s->stop_defined = h.stop_defined;
   if (*out) {
     fmu_free_state(f, out);
   }

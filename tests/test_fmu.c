@@ -625,6 +625,72 @@ static void states(void **state) {
   close_pkg(&p);
 }
 
+/* states right after instantiation, and a state restored into an instance whose
+ * parameters were set otherwise (12.12: both were refused): the state is the whole state */
+static void states_anywhere(void **state) {
+  (void)state;
+  pkg p;
+  export_and_open(&p, "prototype2", 3, NULL);
+  md *m = parse_md(p.md);
+  fmi3ValueReference pos = (fmi3ValueReference)find_var(m, "cylinder.position");
+  fmi3ValueReference mass = (fmi3ValueReference)find_var(m, "payload.mass");
+  fmi3Instance a = SYM(&p, fmi3InstantiateCoSimulation)("a", p.token, p.res, 0, 0, 0, 0, NULL, 0,
+                                                        NULL, log_cb3, NULL);
+  fmi3Instance b = SYM(&p, fmi3InstantiateCoSimulation)("b", p.token, p.res, 0, 0, 0, 0, NULL, 0,
+                                                        NULL, log_cb3, NULL);
+  assert_non_null(a);
+  assert_non_null(b);
+  /* in the instantiated state: get, and set into the other fresh instance */
+  double m200 = 200.0;
+  assert_int_equal(SYM(&p, fmi3SetFloat64)(a, &mass, 1, &m200, 1), fmi3OK);
+  fmi3FMUState s0 = NULL;
+  assert_int_equal(SYM(&p, fmi3GetFMUState)(a, &s0), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3SetFMUState)(b, s0), fmi3OK);
+  double got = 0;
+  assert_int_equal(SYM(&p, fmi3GetFloat64)(b, &mass, 1, &got, 1), fmi3OK);
+  assert_true(got == 200.0); /* the parameter came with the state */
+  /* A runs with 200 kg to 2 s; its state goes into a fresh instance C (150 kg, never
+   * initialized) through serialization; both run on to 3 s */
+  assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(a, 0, 0, 0, 1, 8.0), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(a), fmi3OK);
+  fmi3Boolean ev, term, early;
+  double last, xa, xc;
+  for (int s = 0; s < 200; s++) {
+    assert_int_equal(SYM(&p, fmi3DoStep)(a, s * 0.01, 0.01, 0, &ev, &term, &early, &last), fmi3OK);
+  }
+  fmi3FMUState s2 = NULL;
+  assert_int_equal(SYM(&p, fmi3GetFMUState)(a, &s2), fmi3OK);
+  size_t n = 0;
+  assert_int_equal(SYM(&p, fmi3SerializedFMUStateSize)(a, s2, &n), fmi3OK);
+  unsigned char *buf = malloc(n);
+  assert_int_equal(SYM(&p, fmi3SerializeFMUState)(a, s2, buf, n), fmi3OK);
+  fmi3Instance c = SYM(&p, fmi3InstantiateCoSimulation)("c", p.token, p.res, 0, 0, 0, 0, NULL, 0,
+                                                        NULL, log_cb3, NULL);
+  fmi3FMUState sc = NULL;
+  assert_int_equal(SYM(&p, fmi3DeserializeFMUState)(c, buf, n, &sc), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3SetFMUState)(c, sc), fmi3OK);
+  for (int s = 200; s < 300; s++) {
+    assert_int_equal(SYM(&p, fmi3DoStep)(a, s * 0.01, 0.01, 0, &ev, &term, &early, &last), fmi3OK);
+    assert_int_equal(SYM(&p, fmi3DoStep)(c, s * 0.01, 0.01, 0, &ev, &term, &early, &last), fmi3OK);
+  }
+  assert_int_equal(SYM(&p, fmi3GetFloat64)(a, &pos, 1, &xa, 1), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3GetFloat64)(c, &pos, 1, &xc, 1), fmi3OK);
+  printf("# a state into a fresh instance of other parameters: %.9f m and %.9f m at 3 s\n", xa,
+         xc);
+  assert_near(xc, xa, 1e-6);
+  assert_int_equal(SYM(&p, fmi3GetFloat64)(c, &mass, 1, &got, 1), fmi3OK);
+  assert_true(got == 200.0);
+  SYM(&p, fmi3FreeFMUState)(a, &s0);
+  SYM(&p, fmi3FreeFMUState)(a, &s2);
+  SYM(&p, fmi3FreeFMUState)(c, &sc);
+  free(buf);
+  SYM(&p, fmi3FreeInstance)(a);
+  SYM(&p, fmi3FreeInstance)(b);
+  SYM(&p, fmi3FreeInstance)(c);
+  free(m);
+  close_pkg(&p);
+}
+
 /* a corrupted serialized state (the controller FMU's, with a drive in SAFE or running) is
  * refused by fmi3DeserializeFMUState, whichever byte is changed, and the instance runs on;
  * before the checks, such a state segfaulted the next doStep (13.5) */
@@ -1051,6 +1117,7 @@ int main(void) {
       cmocka_unit_test(reproduce_simulate), cmocka_unit_test(misuse),
       cmocka_unit_test(two_instances),      cmocka_unit_test(states),
       cmocka_unit_test(corrupt_states),
+      cmocka_unit_test(states_anywhere),
       cmocka_unit_test(declared_bounds),
       cmocka_unit_test(output_dependencies),
       cmocka_unit_test(consistency),        cmocka_unit_test(with_controller),
