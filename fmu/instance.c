@@ -464,6 +464,13 @@ int fmu_set_real(fmu *f, const unsigned *vr, size_t n, const double *v) {
               x->name);
       return FMU_ERROR;
     }
+    if (x->kind == DDH_VAR_PARAM && x->calculated) {
+      fmu_log(f, FMU_ERROR, CAT_ERROR,
+              "setFloat64: %s is calculated from other parameters (a calculatedParameter); set "
+              "those",
+              x->name);
+      return FMU_ERROR;
+    }
     if (x->kind == DDH_VAR_PARAM && f->state == ST_STEP) {
       fmu_log(f, FMU_ERROR, CAT_ERROR,
               "setFloat64: parameter %s is fixed: set it before initialization ends", x->name);

@@ -11,6 +11,7 @@
 #include <stdint.h>
 
 #define DDH_NAME_MAX 48
+#define DDH_PAR_MAX 96 /* the most parameters a type has (the drive: 68) */
 #define DDH_PI 3.14159265358979323846
 
 /* ---------- errors (src/util/error.c) ---------- */
@@ -263,6 +264,7 @@ typedef struct ddh_node {
   int nports;          /* how many component ports name this node */
   int x;               /* state index of the pressure, -1 if fixed */
   int q;               /* quadrature index of its compression energy */
+  unsigned char given[16]; /* per node parameter: given in the file (see ddh_comp.given) */
 } ddh_node;
 
 /* ---------- components ---------- */
@@ -362,6 +364,8 @@ typedef struct ddh_var {
   double start;       /* inputs and parameters */
   double lo, hi;      /* allowed range */
   bool lo_open, hi_open;
+  bool calculated;    /* parameters: derived from others (a datasheet efficiency's leakage
+                         coefficients, an equilibrium pressure): shown, not set */
 } ddh_var;
 /* The variable list of a model (value reference = position). Returns the count, or -1 if
  * out of memory; *out is malloc'd. with_ctrl: the drive's controller takes the inputs. */
@@ -402,6 +406,8 @@ struct ddh_comp {
     ddh_dc_source dcsrc;
     ddh_drive drive;
   } u;
+  unsigned char given[DDH_PAR_MAX]; /* per parameter: 1 if the model file (or --set) gave it,
+                                       0 if it has its default or is derived (compile.c) */
 };
 
 /* The structure of the Jacobian df/dx (sparsity.c): a symmetric superset of its pattern,

@@ -745,6 +745,69 @@ static void corrupt_states(void **state) {
   close_pkg(&p);
 }
 
+/* an importer that writes back every start value (Simulink, SSP tools) initializes the FMU
+ * (12.10): parameters derived from others (a datasheet efficiency's leakage coefficients,
+ * the equilibrium pressure, the controller's defaults) are calculatedParameters without a
+ * start, which setFloat64 refuses; writing the rest back pins and breaks nothing */
+static void write_back_starts(const char *model, const char *extra) {
+  pkg p;
+  export_and_open(&p, model, 3, extra);
+  md *m = parse_md(p.md);
+  char *xml = tu_slurp(p.md);
+  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("w", p.token, p.res, 0, 0, 0, 0, NULL, 0,
+                                                         NULL, log_cb3, NULL);
+  assert_non_null(in);
+  int written = 0;
+  for (int i = 0; i < m->n; i++) {
+    const mdvar *x = &m->v[i];
+    if ((strcmp(x->causality, "parameter") == 0 || strcmp(x->causality, "input") == 0) &&
+        x->has_start) {
+      fmi3ValueReference vr = x->vr;
+      if (SYM(&p, fmi3SetFloat64)(in, &vr, 1, &x->start, 1) != fmi3OK) {
+        fail_msg("%s: its start value %.17g is refused: %s", x->name, x->start, lastlog);
+      }
+      written++;
+    }
+  }
+  int calculated = 0;
+  for (const char *q = xml; (q = strstr(q, "causality=\"calculatedParameter\"")); q++) {
+    calculated++;
+  }
+  if (SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 0, 0) != fmi3OK) {
+    fail_msg("%s: with every start value written back, initialization fails: %s", model, lastlog);
+  }
+  assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
+  fmi3Boolean ev, term, early;
+  double last;
+  assert_int_equal(SYM(&p, fmi3DoStep)(in, 0, 0.01, 0, &ev, &term, &early, &last), fmi3OK);
+  printf("# %s: %d start values written back, %d calculated parameters\n", model, written,
+         calculated);
+  assert_true(calculated > 0);
+  SYM(&p, fmi3FreeInstance)(in);
+  free(xml);
+  free(m);
+  close_pkg(&p);
+}
+
+static void start_values(void **state) {
+  (void)state;
+  write_back_starts("prototype2", NULL);
+  write_back_starts("prototype2-position", "--with-controller");
+  /* a calculated parameter is refused with a message */
+  pkg p;
+  export_and_open(&p, "prototype2", 3, NULL);
+  md *m = parse_md(p.md);
+  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("c", p.token, p.res, 0, 0, 0, 0, NULL, 0,
+                                                         NULL, log_cb3, NULL);
+  fmi3ValueReference vr = (fmi3ValueReference)find_var(m, "p1.internal_leakage");
+  double v = 9.62500000000001e-13;
+  assert_int_equal(SYM(&p, fmi3SetFloat64)(in, &vr, 1, &v, 1), fmi3Error);
+  assert_non_null(strstr(lastlog, "calculated from other parameters"));
+  SYM(&p, fmi3FreeInstance)(in);
+  free(m);
+  close_pkg(&p);
+}
+
 /* every declared min and max of a parameter or input is a value setFloat64 accepts (12.11:
  * FMI bounds are inclusive; 62 of prototype2's were open and refused) */
 static void declared_bounds(void **state) {
@@ -1119,6 +1182,7 @@ int main(void) {
       cmocka_unit_test(corrupt_states),
       cmocka_unit_test(states_anywhere),
       cmocka_unit_test(declared_bounds),
+      cmocka_unit_test(start_values),
       cmocka_unit_test(output_dependencies),
       cmocka_unit_test(consistency),        cmocka_unit_test(with_controller),
   };

@@ -288,13 +288,15 @@ ddh_status ddh_fmu_model_description(const ddh_model *m, const char *identifier,
   for (int i = 0; i < n; i++) {
     const ddh_var *x = &v[i];
     bool out = x->kind == DDH_VAR_OUTPUT || x->kind == DDH_VAR_ENERGY;
-    bool valued = x->kind == DDH_VAR_PARAM || x->kind == DDH_VAR_INPUT;
+    bool calc = x->kind == DDH_VAR_PARAM && x->calculated;
+    bool valued = (x->kind == DDH_VAR_PARAM && !calc) || x->kind == DDH_VAR_INPUT;
     /* FMI 3: <Float64 name .../>; FMI 2: <ScalarVariable name ...><Real .../></ScalarVariable> */
     fputs(fmi == 3 ? "    <Float64 name=\"" : "    <ScalarVariable name=\"", f);
     xml_text(f, x->name);
     fprintf(f, "\" valueReference=\"%d\" causality=\"%s\" variability=\"%s\"", i,
-            causality(x->kind), x->kind == DDH_VAR_PARAM ? "fixed" : "continuous");
-    if (out) {
+            calc ? "calculatedParameter" : causality(x->kind),
+            x->kind == DDH_VAR_PARAM ? "fixed" : "continuous");
+    if (out || calc) {
       fputs(" initial=\"calculated\"", f);
     } else if (fmi == 2 && x->kind == DDH_VAR_PARAM) {
       fputs(" initial=\"exact\"", f);
@@ -367,7 +369,7 @@ ddh_status ddh_fmu_variables_markdown(const ddh_model *m, bool with_ctrl, FILE *
     if (v[i].kind == DDH_VAR_PARAM || v[i].kind == DDH_VAR_INPUT) {
       ddh_format_number(st, sizeof st, v[i].start, 6);
     }
-    fprintf(f, "| %d | `%s` | %s | %s | %s | %s |\n", i, v[i].name, causality(v[i].kind),
+    fprintf(f, "| %d | `%s` | %s | %s | %s | %s |\n", i, v[i].name, v[i].kind == DDH_VAR_PARAM && v[i].calculated ? "calculatedParameter" : causality(v[i].kind),
             declared(v[i].unit) ? v[i].unit : "-", st, v[i].doc);
   }
   free(v);

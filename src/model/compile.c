@@ -205,7 +205,7 @@ static int choice_index(const char *list, const char *word) {
 static ddh_status apply(const ddh_spec *s, const netlist_ix *ix, const spec_block *b,
                         const ddh_param *tab, int n,
                         void *base, const char *owner, const char *kind, const char *skip,
-                        ddh_error *err) {
+                        unsigned char *given, ddh_error *err) {
   char at[600];
   bool *seen = calloc((size_t)n + 1, sizeof *seen);
   if (!seen) {
@@ -233,6 +233,9 @@ static ddh_status apply(const ddh_spec *s, const netlist_ix *ix, const spec_bloc
     }
     const ddh_param *p = &tab[pi];
     seen[pi] = true;
+    if (given) {
+      given[pi] = 1;
+    }
     if (p->kind == P_TABLE) {
       continue; /* tables are the scenario's, read by the caller */
     }
@@ -838,14 +841,14 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
   }
   /* sections */
   st = st ? st : apply(s, &ix, &s->sec[SEC_FLUID], ddh_fluid_params, ddh_fluid_nparams, &m->fluid, "fluid",
-             "fluid", NULL, err);
+             "fluid", NULL, NULL, err);
   if (!st) {
     st = apply(s, &ix, &s->sec[SEC_ENV], ddh_env_params, ddh_env_nparams, &m->env, "environment",
-               "environment section", NULL, err);
+               "environment section", NULL, NULL, err);
   }
   if (!st) {
     st = apply(s, &ix, &s->sec[SEC_SOLVER], ddh_solver_params, ddh_solver_nparams, &m->solver,
-               "solver", "solver section", NULL, err);
+               "solver", "solver section", NULL, NULL, err);
   }
   if (!st && !s->sec[SEC_SCENARIO].name) {
     st = ddh_fail(err, DDH_ERR_KEY, "%s: missing section \"scenario\" (duration and references)",
@@ -869,7 +872,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       sc.e = keep;
       sc.n = n;
       st = apply(s, &ix, &sc, ddh_scenario_params, ddh_scenario_nparams, &m->scen, "scenario",
-                 "scenario section", NULL, err);
+                 "scenario section", NULL, NULL, err);
       free(keep);
     }
   }
@@ -889,7 +892,8 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     ddh_node *n = &m->node[i];
     snprintf(n->name, sizeof n->name, "%s", s->nodes[i].name);
     n->line = s->nodes[i].line;
-    st = apply(s, &ix, &s->nodes[i], ddh_node_params, ddh_node_nparams, n, n->name, "node", NULL, err);
+    st = apply(s, &ix, &s->nodes[i], ddh_node_params, ddh_node_nparams, n, n->name, "node", NULL, n->given,
+               err);
   }
   /* components */
   if (!st && s->ncomps == 0) {
@@ -930,10 +934,15 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     c->type = &ddh_type_drive;
     c->line = s->sec[SEC_CONTROLLER].name ? s->sec[SEC_CONTROLLER].line : 0;
     st = apply(s, &ix, &s->sec[SEC_CONTROLLER], ddh_controller_params, ddh_controller_nparams,
-               &c->u.drive.ctrl, "controller", "controller section", NULL, err);
+               &c->u.drive.ctrl, "controller", "controller section", NULL, NULL, err);
     if (!st) {
       st = apply(s, &ix, &s->sec[SEC_FAULTS], ddh_faults_params, ddh_faults_nparams, &c->u.drive.faults,
-                 "faults", "faults section", NULL, err);
+                 "faults", "faults section", NULL, NULL, err);
+    }
+    /* which of the drive's parameters the two sections gave, by name */
+    for (int k = 0; !st && k < c->type->npar && k < DDH_PAR_MAX; k++) {
+      const char *pn = c->type->par[k].name;
+      c->given[k] = ddh_spec_find(&s->sec[SEC_CONTROLLER], pn) || ddh_spec_find(&s->sec[SEC_FAULTS], pn);
     }
   }
   for (int i = 0; !st && i < s->ncomps; i++) {
@@ -959,7 +968,11 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
                     where(te, b, at, sizeof at), b->name, te->text, types);
       break;
     }
-    st = apply(s, &ix, b, c->type->par, c->type->npar, &c->u, c->name, c->type->name, "type", err);
+    st = c->type->npar > DDH_PAR_MAX
+             ? ddh_fail(err, DDH_ERR_ARG, "internal: %s has more than %d parameters", c->type->name,
+                        DDH_PAR_MAX)
+             : apply(s, &ix, b, c->type->par, c->type->npar, &c->u, c->name, c->type->name, "type",
+                     c->given, err);
   }
   /* the drives, each with its slot of discrete state */
   if (!st) {

@@ -52,8 +52,10 @@ static ddh_var *add(builder *b) {
 }
 
 /* a channel unit column suffix ("m3_s", "Nm") as a unit ("m3/s", "N.m") */
+/* given: which parameters the model file gave (NULL: all count as given); one it did not
+ * give whose table default is NaN was derived from others: a calculated parameter */
 static int params_of(builder *b, const ddh_model *m, const char *owner, const ddh_param *tab,
-                     int n, const void *base) {
+                     int n, const void *base, const unsigned char *given) {
   for (int i = 0; i < n; i++) {
     const ddh_param *p = &tab[i];
     if (p->kind != P_REAL) {
@@ -76,6 +78,7 @@ static int params_of(builder *b, const ddh_model *m, const char *owner, const dd
     x->hi = p->hi;
     x->lo_open = (p->flags & PF_LOX) != 0;
     x->hi_open = (p->flags & PF_HIX) != 0;
+    x->calculated = given && !given[i] && isnan(p->def);
   }
   (void)m;
   return 0;
@@ -199,18 +202,19 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
     v->index = k;
   }
   /* parameters */
-  if (params_of(&b, m, "fluid", ddh_fluid_params, ddh_fluid_nparams, &m->fluid) ||
-      params_of(&b, m, "environment", ddh_env_params, ddh_env_nparams, &m->env)) {
+  if (params_of(&b, m, "fluid", ddh_fluid_params, ddh_fluid_nparams, &m->fluid, NULL) ||
+      params_of(&b, m, "environment", ddh_env_params, ddh_env_nparams, &m->env, NULL)) {
     goto oom;
   }
   for (int i = 0; i < m->nnodes; i++) {
-    if (params_of(&b, m, m->node[i].name, ddh_node_params, ddh_node_nparams, &m->node[i])) {
+    if (params_of(&b, m, m->node[i].name, ddh_node_params, ddh_node_nparams, &m->node[i],
+                  m->node[i].given)) {
       goto oom;
     }
   }
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];
-    if (params_of(&b, m, c->name, c->type->par, c->type->npar, &c->u)) {
+    if (params_of(&b, m, c->name, c->type->par, c->type->npar, &c->u, c->given)) {
       goto oom;
     }
   }
