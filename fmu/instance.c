@@ -25,6 +25,26 @@ static const char *const state_names[] = {"instantiated", "initialization mode",
 
 bool fmu_valid(const fmu *f) { return f && f->magic == FMU_MAGIC; }
 
+/* the functions as an FMI 2 importer knows them: messages name the function it called */
+static const char *const fmi2_names[][2] = {
+    {"instantiate", "fmi2Instantiate"},
+    {"setupExperiment", "fmi2SetupExperiment"},
+    {"enterInitializationMode", "fmi2EnterInitializationMode"},
+    {"exitInitializationMode", "fmi2ExitInitializationMode"},
+    {"doStep", "fmi2DoStep"},
+    {"terminate", "fmi2Terminate"},
+    {"reset", "fmi2Reset"},
+    {"getFloat64", "fmi2GetReal"},
+    {"setFloat64", "fmi2SetReal"},
+    {"getFMUState", "fmi2GetFMUstate"},
+    {"setFMUState", "fmi2SetFMUstate"},
+    {"freeFMUState", "fmi2FreeFMUstate"},
+    {"serializedFMUStateSize", "fmi2SerializedFMUstateSize"},
+    {"serializeFMUState", "fmi2SerializeFMUstate"},
+    {"deserializeFMUState", "fmi2DeSerializeFMUstate"},
+    {"setDebugLogging", "fmi2SetDebugLogging"},
+};
+
 void fmu_log(fmu *f, int status, int cat, const char *fmt, ...) {
   if (!f || !f->log) {
     return;
@@ -33,12 +53,21 @@ void fmu_log(fmu *f, int status, int cat, const char *fmt, ...) {
   if (cat >= CAT_CALLS && (!f->logging || !f->cat_on[cat])) {
     return;
   }
-  char msg[1024];
+  char msg[1024], named[1100];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  f->log(f->log_ctx, status, fmu_categories[cat], msg);
+  const char *out = msg;
+  for (size_t k = 0; f->fmi == 2 && k < sizeof fmi2_names / sizeof fmi2_names[0]; k++) {
+    size_t n = strlen(fmi2_names[k][0]);
+    if (strncmp(msg, fmi2_names[k][0], n) == 0 && (msg[n] == ':' || msg[n] == 0)) {
+      snprintf(named, sizeof named, "%s%s", fmi2_names[k][1], msg + n);
+      out = named;
+      break;
+    }
+  }
+  f->log(f->log_ctx, status, fmu_categories[cat], out);
 }
 
 bool fmu_in(fmu *f, unsigned allowed, const char *function) {
@@ -127,6 +156,17 @@ static int build(fmu *f) {
   ddh_model_free(f->m);
   f->m = m;
   f->d = d;
+  /* an input not set follows the model as compiled now (payload.mass_in is the mass
+   * parameter that was set, not the file's) */
+  ddh_var *nv = NULL;
+  if (f->vars && ddh_vars_build(m, f->with_ctrl, &nv) == f->nvars) {
+    for (int i = 0; i < f->nvars; i++) {
+      if (f->vars[i].kind == DDH_VAR_INPUT) {
+        f->vars[i].start = nv[i].start;
+      }
+    }
+  }
+  free(nv);
   return FMU_OK;
 }
 

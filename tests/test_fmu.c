@@ -523,6 +523,13 @@ static void misuse(void **state) {
   nlog = 0;
   assert_int_equal(SYM(&q, fmi2DoStep)(c, 0, 0.001, 1), fmi2Error);
   assert_int_equal(nlog, 1);
+  /* an FMI 2 importer reads the names of FMI 2's functions (12.14) */
+  assert_int_equal(strncmp(lastlog, "fmi2DoStep: ", 12), 0);
+  nlog = 0;
+  double r = 0;
+  fmi2ValueReference bad_vr = 100000;
+  assert_int_equal(SYM(&q, fmi2GetReal)(c, &bad_vr, 1, &r), fmi2Error);
+  assert_true(nlog == 1 && strncmp(lastlog, "fmi2GetReal", 11) == 0);
   SYM(&q, fmi2FreeInstance)(c);
   free(m);
   close_pkg(&p);
@@ -653,6 +660,10 @@ static void states_anywhere(void **state) {
    * initialized) through serialization; both run on to 3 s */
   assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(a, 0, 0, 0, 1, 8.0), fmi3OK);
   assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(a), fmi3OK);
+  /* the mass input, not set, follows the mass parameter that was (12.14: it read 150 kg) */
+  fmi3ValueReference mass_in = (fmi3ValueReference)find_var(m, "payload.mass_in");
+  assert_int_equal(SYM(&p, fmi3GetFloat64)(a, &mass_in, 1, &got, 1), fmi3OK);
+  assert_true(got == 200.0);
   fmi3Boolean ev, term, early;
   double last, xa, xc;
   for (int s = 0; s < 200; s++) {
@@ -1074,11 +1085,16 @@ static void with_controller(void **state) {
   assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
   double target = 0.15, x = 0;
   assert_int_equal(SYM(&p, fmi3SetFloat64)(in, &ref, 1, &target, 1), fmi3OK);
+  fmi3ValueReference wref = (fmi3ValueReference)find_var(m, "motor.speed_ref");
+  int finite_refs = 0;
   for (int s = 0; s < 600; s++) {
     fmi3Boolean ev, term, early;
-    double last;
+    double last, w;
     assert_int_equal(SYM(&p, fmi3DoStep)(in, s * 0.01, 0.01, 1, &ev, &term, &early, &last), fmi3OK);
+    assert_int_equal(SYM(&p, fmi3GetFloat64)(in, &wref, 1, &w, 1), fmi3OK);
+    finite_refs += isfinite(w); /* the drive's speed reference (12.14: NaN at every step) */
   }
+  assert_int_equal(finite_refs, 600);
   assert_int_equal(SYM(&p, fmi3GetFloat64)(in, &pos, 1, &x, 1), fmi3OK);
   printf("# FMU with the controller: position input 150 mm, reached %.2f mm after 6 s\n", 1e3 * x);
   assert_near(x, 0.15, 0.5e-3);
@@ -1168,6 +1184,30 @@ static void inputs(void **state) {
   printf("# input payload.force_in = 300 N: position at 8 s %.6f m (without: %.6f m), external "
          "work %.1f J, residual %.2e of the input\n", y[0], ref.x_final, y[3], y[1] / y[2]);
   assert_true(y[0] < ref.x_final - 1e-4); /* more load, the same motor speed: more leakage */
+  assert_true(fabs(y[1]) < 1e-3 * y[2]);
+  /* a mass step while lifting (3 s: the rod moves): the kinetic energy the added mass
+   * brings is booked across the boundary, the balance still closes (12.14: -0.103 J) */
+  assert_int_equal(SYM(&p, fmi3Reset)(in), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 1, 8.0), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
+  fmi3ValueReference mi = (fmi3ValueReference)find_var(m, "payload.mass_in");
+  double r_before = 0, r_after = 0;
+  for (int s = 0; s < 400; s++) {
+    fmi3Boolean ev, term, early;
+    double last;
+    if (s == 300) {
+      assert_int_equal(SYM(&p, fmi3GetFloat64)(in, &vr[1], 1, &r_before, 1), fmi3OK);
+      double heavier = 1500.0;
+      assert_int_equal(SYM(&p, fmi3SetFloat64)(in, &mi, 1, &heavier, 1), fmi3OK);
+      assert_int_equal(SYM(&p, fmi3GetFloat64)(in, &vr[1], 1, &r_after, 1), fmi3OK);
+    }
+    assert_int_equal(SYM(&p, fmi3DoStep)(in, s * 0.01, 0.01, 1, &ev, &term, &early, &last), fmi3OK);
+  }
+  assert_int_equal(SYM(&p, fmi3GetFloat64)(in, vr, 4, y, 4), fmi3OK);
+  printf("# a mass step 150 -> 1500 kg at 3 s: residual %.3g J before, %.3g J just after, %.3g J "
+         "at 4 s\n",
+         r_before, r_after, y[1]);
+  assert_true(fabs(r_after - r_before) < 1e-9);
   assert_true(fabs(y[1]) < 1e-3 * y[2]);
   SYM(&p, fmi3FreeInstance)(in);
   free(m);

@@ -85,7 +85,10 @@ typedef struct ddh_energy {
   double potential_change; /* change of the loads' potential energy */
   double stored_change;    /* change of all stored energy (potential, kinetic, gas,
                               magnetic, fluid compression, ambient) */
-  double boundary;         /* energy that left through tanks (p*Q) */
+  double boundary;         /* energy that left across the model's boundary: through tanks
+                              (p*Q), as work against external forces and extra mass on a
+                              payload, and the kinetic energy of mass taken off a moving rod
+                              (negative: brought in) */
   double losses;           /* sum of all losses */
   double residual;         /* electrical_in - regenerated - losses - stored_change -
                               boundary */

@@ -74,7 +74,7 @@ static const ddh_equant quants[] = {
 };
 static const ddh_chan chans[] = {
     {"speed", "rad_s", "shaft speed"},
-    {"speed_ref", "rad_s", "speed reference after clamping"},
+    {"speed_ref", "rad_s", "speed reference after clamping (torque mode: the drive's, if one drives it)"},
     {"torque", "Nm", "electromagnetic torque kt*i"},
     {"shaft_torque", "Nm", "torque drawn by the pumps / gearbox"},
     {"current", "A", "torque-producing current"},
@@ -181,7 +181,9 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   q[7] = te * om;
   q[8] = u * i;
   double *s = w->sc + c->s;
-  s[0] = d.torque_mode ? NAN : d.wref;
+  /* in torque mode: the speed reference of whoever commands the torque (a drive's speed
+   * loop), NaN if nobody gives one (a torque table) */
+  s[0] = d.torque_mode ? w->in_speed[ci] : d.wref;
   s[1] = te;
   s[2] = tload;
   s[3] = u;

@@ -138,9 +138,10 @@ static int owner_of(const ddh_model *m, const char *name) {
 /* Does output variable o depend directly on input variable i (within one evaluation, not
  * through a state)? A component's outputs come from the states and its own work values,
  * which only its own inputs set (a motor's speed reference; test_fmu probes every input of
- * the shipped models at a moving state and finds no other path). The energies are integrals, but the stored
- * energy (and so the balance's residual) counts a payload's mass as it is now: they depend
- * on a mass input. Node pressures and the drives' values (sampled) depend on no input
+ * the shipped models at a moving state and finds no other path). The energies are
+ * integrals, but the stored energy counts the moving mass as it is now, and a mass step's
+ * kinetic energy is booked across the boundary at once: they (and the residual) depend on
+ * a mass input. Node pressures and the drives' values (sampled) depend on no input
  * directly; a drive's set-points act at its next sample. */
 static bool feeds_through(const ddh_model *m, const ddh_var *o, const ddh_var *i) {
   if (i->kind != DDH_VAR_INPUT) {
@@ -149,7 +150,8 @@ static bool feeds_through(const ddh_model *m, const ddh_var *o, const ddh_var *i
   if (o->kind == DDH_VAR_ENERGY) {
     size_t kl = strlen(i->key);
     return kl > 5 && strcmp(i->key + kl - 5, ".mass") == 0 &&
-           (strcmp(o->name, "energy.stored_change") == 0 || strcmp(o->name, "energy.residual") == 0);
+           (strcmp(o->name, "energy.stored_change") == 0 || strcmp(o->name, "energy.residual") == 0 ||
+            strcmp(o->name, "energy.boundary") == 0);
   }
   if (o->kind != DDH_VAR_OUTPUT) {
     return false;

@@ -18,7 +18,7 @@ static const char *const energy_docs[] = {
     "energy drawn from the DC bus",       "energy returned to the DC bus",
     "net work of the motors on their shafts", "net hydraulic work on the pistons",
     "change of the loads' potential energy", "change of all stored energy",
-    "energy that left through tanks",      "sum of all losses",
+    "energy across the boundary: into tanks, as work on external forces and mass", "sum of all losses",
     "ledger residual (in - out - stored)"};
 
 double ddh_var_energy(const ddh_energy *e, int k) {

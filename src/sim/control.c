@@ -59,6 +59,7 @@ void ddh_ctrl_reset(const ddh_model *m, ddh_data *d) {
     ds->t_detect = NAN;
     ds->x_detect = NAN;
     d->w.in_torque[c->motor] = torque0;
+    d->w.in_speed[c->motor] = 0.0;
     if (c->valve >= 0) {
       d->w.in_cmd[c->valve] = 1.0;
     }
@@ -140,6 +141,9 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   }
   /* the plant: no torque and a de-energized (closed) valve without supply */
   d->w.in_torque[c->motor] = powered ? (double)ds->out.torque_ref : 0.0;
+  /* what the drive's speed loop aims at, for the motor's speed_ref channel (the motor runs
+   * in torque mode: the torque input takes precedence) */
+  d->w.in_speed[c->motor] = powered ? (double)ds->out.speed_ref : 0.0;
   if (c->valve >= 0) {
     d->w.in_cmd[c->valve] = powered && ds->out.valve_open ? 1.0 : 0.0;
   }

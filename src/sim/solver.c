@@ -705,6 +705,15 @@ ddh_status ddh_set_input(const ddh_model *m, ddh_data *d, const char *key, doubl
       if (!isnan(value) && !(value > 0.0)) {
         return DDH_ERR_RANGE;
       }
+      /* mass that joins (or leaves) the moving rod brings its kinetic energy with it: the
+       * ledger books it across the boundary, so the balance still closes */
+      const ddh_comp *mc = &m->comp[ci];
+      double before = isnan(d->w.in_mass[ci]) ? mc->u.mass.mass : d->w.in_mass[ci];
+      double after = isnan(value) ? mc->u.mass.mass : value;
+      double v = d->x[m->comp[mc->u.mass.cyl].x + 1];
+      if (mc->q >= 0) {
+        d->xq[mc->q] -= 0.5 * (after - before) * v * v;
+      }
       d->w.in_mass[ci] = value;
       return DDH_OK;
     }
