@@ -810,6 +810,12 @@ static void start_values(void **state) {
   md *m = parse_md(p.md);
   fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("c", p.token, p.res, 0, 0, 0, 0, NULL, 0,
                                                          NULL, log_cb3, NULL);
+  /* a displacement per radian says so (12.14: it was declared m3, 2 pi off a datasheet's) */
+  for (int i = 0; i < m->n; i++) {
+    if (strcmp(m->v[i].name, "p1.displacement") == 0) {
+      assert_string_equal(m->v[i].unit, "m3/rad");
+    }
+  }
   fmi3ValueReference vr = (fmi3ValueReference)find_var(m, "p1.internal_leakage");
   double v = 9.62500000000001e-13;
   assert_int_equal(SYM(&p, fmi3SetFloat64)(in, &vr, 1, &v, 1), fmi3Error);

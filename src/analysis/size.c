@@ -27,7 +27,7 @@ static const struct {
   bool angle;
   size_t off;
 } fields[] = {
-    {"displacement", "m3", true, offsetof(ddh_catalog_pump, displacement)},
+    {"displacement", "m3/rad", true, offsetof(ddh_catalog_pump, displacement)},
     {"min_speed", "rad/s", true, offsetof(ddh_catalog_pump, min_speed)},
     {"max_speed", "rad/s", true, offsetof(ddh_catalog_pump, max_speed)},
     {"max_pressure", "Pa", false, offsetof(ddh_catalog_pump, max_pressure)},

@@ -22,7 +22,7 @@ static const ddh_param params[] = {
      "port b: delivery side when the shaft turns forward"},
     {"drain", P_NODE, offsetof(S, drain), "", "", NAN, 0, 0, PF_REQ,
      "external leakage (case drain) port"},
-    PR(displacement, "displacement", "m3", "cm3/rev", NAN, 0, 1e-2, PF_REQ | PF_LOX | PF_ANGLE,
+    PR(displacement, "displacement", "m3/rad", "cm3/rev", NAN, 0, 1e-2, PF_REQ | PF_LOX | PF_ANGLE,
        "geometric displacement"),
     PR(leak_internal, "internal_leakage", "m3/(s.Pa)", "m3/(s.Pa)", NAN, 0, 1e-6, PF_OPT,
        "laminar leakage coefficient a<->b at viscosity_ref"),
