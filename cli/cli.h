@@ -31,6 +31,8 @@ int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format
 int cli_fail(const ddh_error *err);
 /* 0 if `out` may be written; a usage error (2) if it is the same file as in1 or in2 */
 int cli_check_output(const char *cmd, const char *out, const char *in1, const char *in2);
+/* v with `decimals` decimals, and never "-0.0" (a table's zero that rounding made negative) */
+const char *cli_fixed(char buf[48], double v, int decimals);
 /* SIGINT, SIGTERM and SIGHUP remove the temporaries in flight, then end the process */
 void cli_signals(void);
 /* load, override and compile; prints the error and returns NULL on failure */

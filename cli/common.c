@@ -92,6 +92,14 @@ ddh_model *cli_load(const cli_model_opts *o) {
   return m;
 }
 
+const char *cli_fixed(char buf[48], double v, int decimals) {
+  snprintf(buf, 48, "%.*f", decimals, v);
+  if (buf[0] == '-' && strspn(buf + 1, "0.") == strlen(buf + 1)) {
+    memmove(buf, buf + 1, strlen(buf)); /* -0.00 is 0.00 */
+  }
+  return buf;
+}
+
 int cli_check_output(const char *cmd, const char *out, const char *in1, const char *in2) {
   const char *in[2] = {in1, in2};
   for (int k = 0; out && k < 2; k++) {

@@ -35,11 +35,8 @@ static void row(const char *label, const ddh_audit *a, double (*get)(const ddh_a
   printf("  %-28s", label);
   for (int q = 0; q < DDH_PHASES; q++) {
     double v = get(&a->ph[q]);
-    if (isnan(v)) {
-      printf(" %10s", "-");
-    } else {
-      printf(" %10.2f", scale * v);
-    }
+    char b[48];
+    printf(" %10s", isnan(v) ? "-" : cli_fixed(b, scale * v, 2));
   }
   printf("\n");
 }
@@ -163,7 +160,9 @@ static void print_text(const char *what, const ddh_audit *a, double vth) {
   int n = sankey(a, b, &input);
   printf("lift, as the paper's Sankey (share of the %s input %.1f J):", isnan(a->ph[0].e_electrical) ? "mechanical" : "electrical", input);
   for (int i = 0; i < n; i++) {
-    printf("%s %s %.1f %%", i ? "," : "", b[i].name, input != 0 ? 100 * b[i].j / input : 0.0);
+    char pc[48];
+    printf("%s %s %s %%", i ? "," : "", b[i].name,
+           cli_fixed(pc, input != 0 ? 100 * b[i].j / input : 0.0, 1));
   }
   printf("\n");
 }

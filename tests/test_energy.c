@@ -133,6 +133,24 @@ static void test_phase_sums_and_ledger(void **state) {
 }
 
 /* prototype1-fig14: the lift's Sankey as measured in the paper (Fig 14) */
+/* a table's zero is 0.00, not -0.00 (12.19: prototype2-position's accumulator row) */
+static void test_no_negative_zero(void **state) {
+  (void)state;
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s", DDH_EXE,
+                         tu_model("prototype2-position")),
+                   0);
+  assert_non_null(strstr(out, "accumulator"));
+  for (const char *p = out; (p = strstr(p, "-0.0")); p++) {
+    const char *q = p + 4;
+    while (*q == '0') {
+      q++;
+    }
+    if (!(*q >= '1' && *q <= '9')) {
+      fail_msg("a negative zero in the table: %.40s", p);
+    }
+  }
+}
+
 static void test_figure14_calibration(void **state) {
   (void)state;
   ddh_model *m = tu_load("prototype1-fig14", NULL);
@@ -235,6 +253,7 @@ int main(void) {
       cmocka_unit_test(test_phase_sums_and_ledger), cmocka_unit_test(test_figure14_calibration),
       cmocka_unit_test(test_measured_errors),
       cmocka_unit_test(test_measured_hostile),
+      cmocka_unit_test(test_no_negative_zero),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

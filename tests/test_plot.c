@@ -108,6 +108,41 @@ static double ink(const char *png, int *w, int *h) {
   return (double)dark / ((double)*w * *h);
 }
 
+/* the height of the band's blue (0.20, 0.45, 0.75) in column x of a PNG [pixels] */
+static int blue_height(const char *png, int x) {
+  cairo_surface_t *s = cairo_image_surface_create_from_png(png);
+  assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(s);
+  const unsigned char *d = cairo_image_surface_get_data(s);
+  int stride = cairo_image_surface_get_stride(s), h = cairo_image_surface_get_height(s), n = 0;
+  for (int y = 0; y < h; y++) {
+    uint32_t px = ((const uint32_t *)(d + (size_t)y * (size_t)stride))[x];
+    int r = (int)(px >> 16 & 0xff), g = (int)(px >> 8 & 0xff), b = (int)(px & 0xff);
+    n += abs(r - 51) < 8 && abs(g - 115) < 8 && abs(b - 191) < 8;
+  }
+  cairo_surface_destroy(s);
+  return n;
+}
+
+/* the Sankey is one band (12.19): as wide as the input where it starts, narrowed by each
+ * loss, widened by energy coming back from storage, and as wide as the output where it
+ * ends; the input block, the band and the output block had three different heights */
+static void test_sankey_band(void **state) {
+  (void)state;
+  const char *png = "/tmp/ddh-test-sankey-band.png";
+  ddh_error err = {0};
+  ddh_sankey_band b[] = {{"machine", 10}, {"hydro-mechanical", 25}, {"stored", -5}};
+  assert_int_equal(ddh_plot_sankey(png, "Sankey", "in", 100, b, 3, "out", 70, 900, 520, &err),
+                   DDH_OK);
+  /* layout: the input stub ends at x = 170, the band at x = 900 - 190 */
+  int hin = blue_height(png, 160), hout = blue_height(png, 700);
+  print_message("Sankey band: %d px at the input, %d px at the output (70 %% expected)\n", hin,
+                hout);
+  assert_true(hin > 100);
+  assert_true(abs(hout - (int)(0.70 * hin + 0.5)) <= 2);
+  unlink(png);
+}
+
 static void test_render(void **state) {
   (void)state;
   enum { N = 500 };
@@ -308,6 +343,7 @@ int main(void) {
       cmocka_unit_test(test_figures),
       cmocka_unit_test(test_ticks),
       cmocka_unit_test(test_render),
+      cmocka_unit_test(test_sankey_band),
       cmocka_unit_test(test_cli),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

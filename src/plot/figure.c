@@ -267,81 +267,104 @@ ddh_status ddh_plot_sankey(const char *path, const char *title, const char *inpu
     return st;
   }
   cairo_t *cr = cv.cr;
-  const double top = title ? 50 : 20, left = 150, right = 170;
-  double scale = 0.38 * h / input; /* pixels per joule */
-  double band = input * scale, y = top + 10, x = left, xend = w - right;
+  /* One band, its width the energy at every point (top edge straight): it starts as wide
+   * as the input, narrows where each loss leaves it (downwards), widens where energy comes
+   * back into it (a negative loss: taken from storage, from below), and ends as wide as
+   * what is left, the output. The labels stand outside the band. */
+  const double top = title ? 50 : 20, left = 170, right = 190;
+  double total_in = input;
+  for (int i = 0; i < nl; i++) {
+    total_in += loss[i].value < 0 ? -loss[i].value : 0.0;
+  }
+  double scale = 0.38 * h / total_in; /* pixels per joule */
+  double y = top + 10, x = left, xend = w - right;
   int shown = 0;
   for (int i = 0; i < nl; i++) {
-    shown += loss[i].value > 0;
+    shown += loss[i].value != 0;
   }
   double stepx = (xend - left) / (shown + 1);
-  char lab[160], num[40];
+  char lab[160], num[40], j[40];
   cairo_set_source_rgb(cr, 0, 0, 0);
   if (title) {
     text(cr, w / 2.0, 26, title, 15, 0.5, 0.0);
   }
-  /* the input */
-  cairo_set_source_rgb(cr, 0.20, 0.45, 0.75);
-  cairo_rectangle(cr, 20, y, left - 20, band);
+  static const double blue[3] = {0.20, 0.45, 0.75};
+  double flow = input * scale;
+  /* the input: a short stub of the band, its label to the left */
+  cairo_set_source_rgb(cr, blue[0], blue[1], blue[2]);
+  cairo_rectangle(cr, left - 30, y, 30, flow);
   cairo_fill(cr);
-  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_set_source_rgb(cr, 0, 0, 0);
   ddh_format_fixed(num, sizeof num, input, 0);
-  snprintf(lab, sizeof lab, "%s", input_label ? input_label : "input");
-  text(cr, 26, y + band / 2 - 8, lab, 11, 0.0, 0.5);
+  text(cr, left - 36, y + flow / 2 - 8, input_label ? input_label : "input", 11, 1.0, 0.5);
   snprintf(lab, sizeof lab, "%s J (100 %%)", num);
-  text(cr, 26, y + band / 2 + 8, lab, 11, 0.0, 0.5);
-  /* the flow goes right; each loss leaves it downwards */
-  double flow = band;
+  text(cr, left - 36, y + flow / 2 + 8, lab, 11, 1.0, 0.5);
+  const double below = h - 90; /* where the branches end; labels in two staggered rows */
   int k = 0;
   for (int i = 0; i < nl; i++) {
-    double t = loss[i].value * scale;
-    if (!(loss[i].value > 0)) {
+    if (loss[i].value == 0) {
       continue;
     }
+    double t = fabs(loss[i].value) * scale;
     double xa = x, xb = left + stepx * (k + 1);
-    /* the through-flow */
-    cairo_set_source_rgb(cr, 0.20, 0.45, 0.75);
-    cairo_rectangle(cr, xa, y, xb - xa, flow - t);
+    bool gain = loss[i].value < 0;
+    /* the band up to the next event: narrowed from where a loss peels off (xa), widened
+     * where a gain has joined (xb) */
+    double after = gain ? flow + t : flow - t;
+    double seg = gain ? flow : after;
+    cairo_set_source_rgb(cr, blue[0], blue[1], blue[2]);
+    cairo_rectangle(cr, xa, y, xb - xa + (gain ? 0.5 : 0), seg > 0 ? seg : 0);
     cairo_fill(cr);
-    /* the loss: a band bending down from the bottom of the flow */
     const double *c = palette[(k + 1) % 8];
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    double y0 = y + flow - t, y1 = y + flow, drop = h - 60 - y1;
-    /* turning down to the right: the upper edge is the outer one, it ends at xb */
     double bend = xb - xa;
-    cairo_move_to(cr, xa, y0);
-    cairo_curve_to(cr, xa + 0.55 * bend, y0, xb, y0 + 0.45 * (y1 + drop - y0), xb, y1 + drop);
-    cairo_line_to(cr, xb - t, y1 + drop);
-    cairo_curve_to(cr, xb - t, y1 + 0.45 * drop, xa + 0.55 * (bend - t), y1, xa, y1);
-    cairo_close_path(cr);
+    if (!gain) {
+      /* a loss leaves the bottom of the band, bending down to the right */
+      double y0 = y + flow - t, y1 = y + flow, drop = below - y1;
+      cairo_move_to(cr, xa, y0);
+      cairo_curve_to(cr, xa + 0.55 * bend, y0, xb, y0 + 0.45 * (y1 + drop - y0), xb, y1 + drop);
+      cairo_line_to(cr, xb - t, y1 + drop);
+      cairo_curve_to(cr, xb - t, y1 + 0.45 * drop, xa + 0.55 * (bend - t), y1, xa, y1);
+      cairo_close_path(cr);
+    } else {
+      /* energy coming back rises from below (at mid-segment) and joins the bottom of the
+       * band at xb, bending right */
+      double y0 = y + flow, y1 = y + flow + t, rise = below - y1;
+      double xm = xa + 0.5 * bend - 0.5 * t, run = xb - xm;
+      cairo_move_to(cr, xm, y1 + rise);
+      cairo_line_to(cr, xm + t, y1 + rise);
+      cairo_curve_to(cr, xm + t, y1 + 0.45 * rise, xb - 0.55 * (run - t), y0, xb, y0);
+      cairo_line_to(cr, xb, y1);
+      cairo_curve_to(cr, xb - 0.55 * run, y1, xm, y1 + 0.45 * rise, xm, y1 + rise);
+      cairo_close_path(cr);
+    }
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
+    double lx = gain ? xa + 0.5 * bend : xb - t / 2, ly = below + (k % 2 ? 44 : 14);
     ddh_format_fixed(num, sizeof num, 100.0 * loss[i].value / input, 1);
-    snprintf(lab, sizeof lab, "%s", loss[i].label);
-    text(cr, xb - t / 2, y1 + drop + 14, lab, 10, 0.5, 0.5);
-    char j[40];
+    text(cr, lx, ly, loss[i].label, 10, 0.5, 0.5);
     ddh_format_fixed(j, sizeof j, loss[i].value, 0);
     snprintf(lab, sizeof lab, "%s J (%s %%)", j, num);
-    text(cr, xb - t / 2, y1 + drop + 28, lab, 10, 0.5, 0.5);
-    flow -= t;
+    text(cr, lx, ly + 14, lab, 10, 0.5, 0.5);
+    flow = after > 0 ? after : 0;
     x = xb;
     k++;
   }
-  /* the output */
-  double out = output * scale;
-  cairo_set_source_rgb(cr, 0.20, 0.45, 0.75);
+  /* what is left runs out to the right: the output, its label beside it */
+  cairo_set_source_rgb(cr, blue[0], blue[1], blue[2]);
   cairo_rectangle(cr, x, y, xend - x, flow);
   cairo_fill(cr);
   cairo_set_source_rgb(cr, 0.15, 0.55, 0.25);
-  cairo_rectangle(cr, xend, y, right - 20, out > 0 ? out : 0);
+  cairo_move_to(cr, xend, y);
+  cairo_line_to(cr, xend + 24, y + flow / 2);
+  cairo_line_to(cr, xend, y + flow);
+  cairo_close_path(cr);
   cairo_fill(cr);
   cairo_set_source_rgb(cr, 0, 0, 0);
   ddh_format_fixed(num, sizeof num, 100.0 * output / input, 1);
-  char j[40];
   ddh_format_fixed(j, sizeof j, output, 0);
-  text(cr, xend + 6, y + (out > 0 ? out : 0) + 14, output_label ? output_label : "output", 11,
-       0.0, 0.5);
+  text(cr, xend + 30, y + flow / 2 - 8, output_label ? output_label : "output", 11, 0.0, 0.5);
   snprintf(lab, sizeof lab, "%s J (%s %%)", j, num);
-  text(cr, xend + 6, y + (out > 0 ? out : 0) + 30, lab, 11, 0.0, 0.5);
+  text(cr, xend + 30, y + flow / 2 + 8, lab, 11, 0.0, 0.5);
   return canvas_close(&cv, path, err);
 }

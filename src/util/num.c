@@ -7,6 +7,7 @@
 #include <locale.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 bool ddh_parse_number(const char *s, double *v, const char **end) {
   locale_t c = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
@@ -52,4 +53,8 @@ void ddh_format_number(char *buf, size_t n, double v, int digits) {
 
 void ddh_format_fixed(char *buf, size_t n, double v, int decimals) {
   format_c(buf, n, "%.*f", decimals, v);
+  /* a value that rounds to zero is "0.0", not "-0.0" */
+  if (buf[0] == '-' && strspn(buf + 1, "0.") == strlen(buf + 1)) {
+    memmove(buf, buf + 1, strlen(buf));
+  }
 }
