@@ -5,7 +5,7 @@
 # secant search on `ddh energy`'s lift Sankey: the motor's winding resistance (which sets the
 # copper loss, the machine's dominant loss at 400 rpm: 4.0 -> 1.33 ohm line to line) and the
 # pumps' hydro-mechanical efficiency (0.95 -> 0.795 at 1500 rpm, 10 MPa; friction and
-# leakage are otherwise prototype1's). Result: 20.5 % / 33.5 % / 45.2 % (+0.8 % stored).
+# leakage are otherwise prototype1's). Result: 20.4 % / 33.4 % / 45.4 % (+0.8 % stored).
 # The paper's Figure 5 torque (~7 Nm) and Figure 14 losses pull in opposite directions: with
 # these losses the lifting torque is higher than 7 Nm, so prototype1.yaml keeps the lighter
 # losses that reproduce Figure 5 and this file the ones that reproduce Figure 14.

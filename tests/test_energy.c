@@ -44,19 +44,38 @@ static void test_synthetic_closed_form(void **state) {
     fail_msg("%s", out);
   }
   const double a1 = DDH_PI * 0.06 * 0.06 / 4, g = 9.81;
-  assert_near(tu_json_number(out, "\"lift\"", "E_mech_J"), 1000, 1e-6);   /* 5 N m x 100 rad/s x 2 s */
-  assert_near(tu_json_number(out, "\"hold\"", "E_mech_J"), 0, 1e-6);      /* the ramp through zero */
+  /* the phases follow the shaft (12.6): the lift lasts while it still turns forward (to
+   * 2.25 s, decelerating: 5 N m x (100 x 2 + 100 x 0.25 - 200 x 0.25^2) rad), the reversed
+   * shaft before the piston moves is holding, the lowering starts with the piston */
+  assert_near(tu_json_number(out, "\"lift\"", "E_mech_J"), 1062.5, 1e-6);
+  assert_near(tu_json_number(out, "\"hold\"", "E_mech_J"), -62.5, 1e-6);
   assert_near(tu_json_number(out, "\"lower\"", "E_mech_J"), -1000, 1e-6);
   assert_near(tu_json_number(out, "\"lift\"", "E_hydr_J"), 2e6 * a1 * 0.1, 1e-6);
   assert_near(tu_json_number(out, "\"lower\"", "E_hydr_J"), -2e6 * a1 * 0.1, 1e-6);
   assert_near(tu_json_number(out, "\"lift\"", "E_pot_J"), 150 * g * 0.1, 1e-6);
   assert_near(tu_json_number(out, "\"lower\"", "E_pot_J"), -150 * g * 0.1, 1e-6);
-  assert_near(tu_json_number(out, "\"lift\"", "electrical_J"), 400, 1e-6);
-  assert_near(tu_json_number(out, "\"hold\"", "electrical_J"), 100, 1e-6);
-  assert_near(tu_json_number(out, "\"lift\"", "duration_s"), 2, 1e-9);
-  assert_near(tu_json_number(out, "\"hold\"", "duration_s"), 0.5, 1e-9);
+  assert_near(tu_json_number(out, "\"lift\"", "electrical_J"), 450, 1e-6);
+  assert_near(tu_json_number(out, "\"hold\"", "electrical_J"), 50, 1e-6);
+  assert_near(tu_json_number(out, "\"lift\"", "duration_s"), 2.25, 1e-9);
+  assert_near(tu_json_number(out, "\"hold\"", "duration_s"), 0.25, 1e-9);
   assert_near(tu_json_number(out, "\"total\"", "E_mech_J"), 0, 1e-6);
-  assert_near(tu_json_number(out, "\"lift\"", "efficiency"), 150 * g * 0.1 / 400, 1e-9);
+  assert_near(tu_json_number(out, "\"lift\"", "efficiency"), 150 * g * 0.1 / 450, 1e-9);
+}
+
+/* a load that creeps while the shaft stands still is holding, not lowering (12.6):
+ * prototype1-fig14's unheld load creeps at 1.07 mm/s with the shaft stopped; by the piston's
+ * speed the lowering lasted 7.77 s at 56.4 %, by the shaft it lasts 5.37 s at 61.8 % */
+static void test_creep_is_holding(void **state) {
+  (void)state;
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --json", DDH_EXE,
+                         tu_model("prototype1-fig14")),
+                   0);
+  double d = tu_json_number(out, "\"lower\"", "duration_s");
+  double eff = tu_json_number(out, "\"lower\"", "efficiency");
+  print_message("prototype1-fig14 lowering: %.2f s, efficiency %.1f %%\n", d, 100 * eff);
+  assert_between(d, 5.2, 5.5);
+  assert_between(eff, 0.610, 0.625);
+  assert_between(tu_json_number(out, "\"lift\"", "efficiency"), 0.450, 0.458);
 }
 
 /* The audit of a simulation, and the same run exported as CSV and audited as measurements. */
@@ -254,6 +273,7 @@ int main(void) {
       cmocka_unit_test(test_measured_errors),
       cmocka_unit_test(test_measured_hostile),
       cmocka_unit_test(test_no_negative_zero),
+      cmocka_unit_test(test_creep_is_holding),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

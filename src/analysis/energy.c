@@ -34,9 +34,107 @@ static void efficiencies(ddh_audit_phase *p) {
   }
 }
 
-static int phase_of(double dx, double dt, double vth) {
-  double v = dt > 0 ? dx / dt : 0.0;
-  return v > vth ? DDH_PHASE_LIFT : (v < -vth ? DDH_PHASE_LOWER : DDH_PHASE_HOLD);
+/* One interval of the record: its duration, piston travel, shaft speed and energies. The
+ * phases are decided afterwards, from the whole record (two passes). */
+typedef struct interval {
+  double dt, dx, w; /* [s], [m], shaft speed [rad/s] (NaN: not known) */
+  double el, dc, regen, mech, hydr, pot, other;
+  double loss[DDH_LOSS_GROUPS];
+} interval;
+
+typedef struct record {
+  interval *iv;
+  int n, cap;
+} record;
+
+static interval *record_add(record *r) {
+  if (r->n == r->cap) {
+    int cap = r->cap ? 2 * r->cap : 1024;
+    interval *iv = realloc(r->iv, (size_t)cap * sizeof *iv);
+    if (!iv) {
+      return NULL;
+    }
+    r->iv = iv;
+    r->cap = cap;
+  }
+  interval *x = &r->iv[r->n++];
+  memset(x, 0, sizeof *x);
+  return x;
+}
+
+/* Phases by what drives them: the shaft. While the shaft turns (|speed| above 2 % of the
+ * record's largest, and until it falls below 1 %: hysteresis) an interval is a lift or a
+ * lowering by the piston's direction (faster than vth), and keeps its motion's phase while
+ * the piston is slower (pressurizing, decelerating); with the shaft at rest it is holding,
+ * however the load creeps, and a shaft that reverses starts a new motion. Without a shaft
+ * speed the piston's speed alone decides. */
+static void classify(const record *r, double vth, int *phase) {
+  double wmax = 0.0;
+  bool have_w = r->n > 0;
+  for (int i = 0; i < r->n; i++) {
+    have_w = have_w && !isnan(r->iv[i].w);
+    wmax = fabs(r->iv[i].w) > wmax ? fabs(r->iv[i].w) : wmax;
+  }
+  have_w = have_w && wmax > 0;
+  bool moving = false;
+  int cur = DDH_PHASE_HOLD;
+  double wprev = 0.0;
+  for (int i = 0; i < r->n; i++) {
+    const interval *x = &r->iv[i];
+    double v = x->dt > 0 ? x->dx / x->dt : 0.0;
+    int by_v = v > vth ? DDH_PHASE_LIFT : (v < -vth ? DDH_PHASE_LOWER : DDH_PHASE_HOLD);
+    if (!have_w) {
+      phase[i] = by_v;
+      continue;
+    }
+    double aw = fabs(x->w);
+    moving = moving ? aw >= 0.01 * wmax : aw > 0.02 * wmax;
+    if (x->w * wprev < 0) {
+      cur = DDH_PHASE_HOLD; /* reversed: whatever comes next is a new motion */
+    }
+    wprev = x->w;
+    if (!moving) {
+      cur = DDH_PHASE_HOLD;
+    } else if (by_v != DDH_PHASE_HOLD) {
+      cur = by_v;
+    }
+    phase[i] = cur;
+  }
+}
+
+/* the record's intervals summed into the phases and the total */
+static ddh_status accumulate(const record *r, double vth, bool ledger, ddh_audit *a,
+                             ddh_error *err) {
+  int *phase = malloc(((size_t)r->n + 1) * sizeof *phase);
+  if (!phase) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  classify(r, vth, phase);
+  for (int i = 0; i < r->n; i++) {
+    const interval *x = &r->iv[i];
+    for (int q = 0; q < 2; q++) {
+      ddh_audit_phase *p = &a->ph[q ? DDH_PHASE_TOTAL : phase[i]];
+      p->duration += x->dt;
+      p->travel += x->dx;
+      p->e_electrical += x->el;
+      p->e_mech += x->mech;
+      p->e_hydr += x->hydr;
+      p->e_pot += x->pot;
+      if (ledger) { /* what only a simulation's ledger knows */
+        p->e_dc_in += x->dc;
+        p->e_regen += x->regen;
+        p->other += x->other;
+        for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+          p->loss[g] += x->loss[g];
+        }
+      }
+    }
+  }
+  free(phase);
+  for (int q = 0; q < DDH_PHASES; q++) {
+    efficiencies(&a->ph[q]);
+  }
+  return DDH_OK;
 }
 
 /* cumulative audit quantities of a simulation at its current time */
@@ -80,12 +178,16 @@ ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, doub
                               ddh_audit *a, ddh_error *err) {
   memset(a, 0, sizeof *a);
   a->simulated = 1;
-  int cyl = -1;
+  int cyl = -1, mi = -1;
   for (int i = 0; i < m->ncomps; i++) {
     if (m->comp[i].type == &ddh_type_cylinder) {
       cyl = cyl < 0 ? i : -2;
     }
+    if (m->comp[i].type == &ddh_type_pmsm && mi < 0) {
+      mi = i;
+    }
   }
+  record rec = {0};
   if (cyl < 0) {
     return ddh_fail(err, DDH_ERR_NETLIST, "%s: the energy audit needs exactly one cylinder",
                     m->path);
@@ -121,36 +223,37 @@ ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, doub
       break;
     }
     cur.x = y[m->comp[cyl].y];
-    double dx = cur.x - prev.x;
-    int ph = phase_of(dx, t1 - t0, vth);
-    for (int q = 0; q < 2; q++) {
-      ddh_audit_phase *p = &a->ph[q ? DDH_PHASE_TOTAL : ph];
-      p->duration += t1 - t0;
-      p->travel += dx;
-      p->e_electrical += cur.el - prev.el;
-      p->e_dc_in += cur.dc - prev.dc;
-      p->e_regen += cur.regen - prev.regen;
-      p->e_mech += cur.mech - prev.mech;
-      /* gauge: the ambient pressure's share of (p1 A1 - p3 A3) v is p_amb A_rod v */
-      p->e_hydr += (cur.hydr - prev.hydr) - pamb_rod * dx;
-      p->e_pot += cur.pot - prev.pot;
-      double lsum = 0.0;
-      for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
-        p->loss[g] += cur.loss[g] - prev.loss[g];
-        lsum += cur.loss[g] - prev.loss[g];
-      }
-      /* stored meanwhile, other than potential energy: what closes the balance */
-      double dc_net = (cur.dc - prev.dc) - (cur.regen - prev.regen);
-      p->other += dc_net - lsum - (cur.pot - prev.pot);
+    interval *x = record_add(&rec);
+    if (!x) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      break;
     }
+    x->dt = t1 - t0;
+    x->dx = cur.x - prev.x;
+    x->w = mi >= 0 ? y[m->comp[mi].y] : NAN; /* the motor's first channel: its speed */
+    x->el = cur.el - prev.el;
+    x->dc = cur.dc - prev.dc;
+    x->regen = cur.regen - prev.regen;
+    x->mech = cur.mech - prev.mech;
+    /* gauge: the ambient pressure's share of (p1 A1 - p3 A3) v is p_amb A_rod v */
+    x->hydr = (cur.hydr - prev.hydr) - pamb_rod * x->dx;
+    x->pot = cur.pot - prev.pot;
+    double lsum = 0.0;
+    for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+      x->loss[g] = cur.loss[g] - prev.loss[g];
+      lsum += x->loss[g];
+    }
+    /* stored meanwhile, other than potential energy: what closes the balance */
+    x->other = (x->dc - x->regen) - lsum - x->pot;
     prev = cur;
     if (t1 >= tend) {
       break;
     }
   }
-  for (int q = 0; q < DDH_PHASES; q++) {
-    efficiencies(&a->ph[q]);
+  if (!st) {
+    st = accumulate(&rec, vth, true, a, err);
   }
+  free(rec.iv);
   ddh_data_free(d);
   free(y);
   return st;
@@ -167,6 +270,7 @@ ddh_status ddh_audit_series(const ddh_series *s, double vth, ddh_audit *a, ddh_e
     return ddh_fail(err, DDH_ERR_ARG, "measured audit: a rod pressure needs the rod area");
   }
   bool el = s->voltage && s->current;
+  record rec = {0};
   for (int q = 0; q < DDH_PHASES; q++) {
     ddh_audit_phase *p = &a->ph[q];
     p->e_electrical = el ? 0.0 : NAN;
@@ -179,6 +283,7 @@ ddh_status ddh_audit_series(const ddh_series *s, double vth, ddh_audit *a, ddh_e
   for (int k = 1; k < s->n; k++) {
     double dt = s->t[k] - s->t[k - 1];
     if (!(dt > 0)) {
+      free(rec.iv);
       return ddh_fail(err, DDH_ERR_RANGE, "measured audit: time must increase (row %d: %g s "
                       "after %g s)", k + 2, s->t[k], s->t[k - 1]);
     }
@@ -193,21 +298,20 @@ ddh_status ddh_audit_series(const ddh_series *s, double vth, ddh_audit *a, ddh_e
     }
     double pe0 = el ? s->voltage[k - 1] * s->current[k - 1] : 0.0;
     double pe1 = el ? s->voltage[k] * s->current[k] : 0.0;
-    int ph = phase_of(dx, dt, vth);
-    for (int q = 0; q < 2; q++) {
-      ddh_audit_phase *p = &a->ph[q ? DDH_PHASE_TOTAL : ph];
-      p->duration += dt;
-      p->travel += dx;
-      p->e_mech += 0.5 * (pm0 + pm1) * dt;
-      p->e_hydr += 0.5 * (f0 + f1) * v * dt;
-      p->e_pot += s->mass * s->gravity * dx;
-      if (el) {
-        p->e_electrical += 0.5 * (pe0 + pe1) * dt;
-      }
+    interval *x = record_add(&rec);
+    if (!x) {
+      free(rec.iv);
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     }
+    x->dt = dt;
+    x->dx = dx;
+    x->w = 0.5 * (s->speed[k - 1] + s->speed[k]);
+    x->mech = 0.5 * (pm0 + pm1) * dt;
+    x->hydr = 0.5 * (f0 + f1) * v * dt;
+    x->pot = s->mass * s->gravity * dx;
+    x->el = el ? 0.5 * (pe0 + pe1) * dt : 0.0;
   }
-  for (int q = 0; q < DDH_PHASES; q++) {
-    efficiencies(&a->ph[q]);
-  }
-  return DDH_OK;
+  ddh_status st = accumulate(&rec, vth, false, a, err);
+  free(rec.iv);
+  return st;
 }
