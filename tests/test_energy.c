@@ -89,7 +89,7 @@ static void test_simulation_as_measured(void **state) {
                    0);
   char meas[1 << 14];
   int rc = tu_sh(meas, sizeof meas,
-                 "%s energy --measured %s --map time=time_s --map torque=motor.torque_Nm --map "
+                 "%s energy --measured %s --map time=time_s --map torque=motor.shaft_torque_Nm --map "
                  "speed=motor.speed_rad_s --map position=cylinder.position_m --map "
                  "pressure=line_c.p_Pa --map pressure_rod=line_b.p_Pa --map "
                  "voltage=motor.voltage_V --map current=motor.current_A --model %s --absolute "
@@ -113,6 +113,20 @@ static void test_simulation_as_measured(void **state) {
       double scale = p < 2 ? fabs(sim) : fabs(tu_json_number(out, "\"lift\"", keys[k]));
       assert_near(mes, sim, 5e-3 * scale);
     }
+  }
+  /* one boundary for the electrical machine (12.5): E_mech is the shaft's work, so the
+   * machine's efficiency and its loss band add up to the whole input (less the rotor's
+   * kinetic energy, which the lift ends without), in both modes; measured data report the
+   * machine's loss as electrical in less E_mech (it was null) */
+  for (int k = 0; k < 2; k++) {
+    const char *o = k ? meas : out;
+    double el = tu_json_number(o, "\"lift\"", "electrical_J");
+    double eff = tu_json_number(o, "\"lift\"", "efficiency_machine");
+    double band = tu_json_number(o, "\"lift\"", "electrical_machine");
+    print_message("%s: efficiency_machine %.1f %%, machine band %.1f %% (sum %.2f %%)\n",
+                  k ? "measured" : "simulated", 100 * eff, 100 * band / el,
+                  100 * (eff + band / el));
+    assert_near(eff + band / el, 1.0, 2e-3);
   }
 }
 

@@ -162,8 +162,8 @@ static ddh_status take(const ddh_model *m, ddh_data *d, int cyl, snap *s) {
       const char *qn = c->type->q[j].name;
       if (c->type->q[j].kind == EQ_LOSS) {
         s->loss[loss_group(c, j)] += v;
-      } else if (c->type == &ddh_type_pmsm && strcmp(qn, "electromagnetic") == 0) {
-        s->mech += v;
+      } else if (c->type == &ddh_type_pmsm && strcmp(qn, "shaft") == 0) {
+        s->mech += v; /* E_mech at the shaft, as a torque sensor measures it (the paper's) */
       } else if (c->type == &ddh_type_pmsm && strcmp(qn, "terminal") == 0) {
         s->el += v;
       } else if (c == cy && strcmp(qn, "hydraulic_work") == 0) {
@@ -313,5 +313,10 @@ ddh_status ddh_audit_series(const ddh_series *s, double vth, ddh_audit *a, ddh_e
   }
   ddh_status st = accumulate(&rec, vth, false, a, err);
   free(rec.iv);
+  /* what measurements tell of the losses: the electrical machine's (and its converter's,
+   * when the electrical power is the converter's input), electrical in less E_mech */
+  for (int q = 0; st == DDH_OK && el && q < DDH_PHASES; q++) {
+    a->ph[q].loss[DDH_LOSS_MACHINE] = a->ph[q].e_electrical - a->ph[q].e_mech;
+  }
   return st;
 }
