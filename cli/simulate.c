@@ -93,8 +93,26 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
       ndc++;
       continue;
     }
-    fprintf(so, "  %-14s %9.4f %9.4f %9.4f%s\n", ddh_model_node_name(m, i), pmin * 1e-6, pmax * 1e-6,
-           pfin * 1e-6, cav > 0 ? "  (cavitating)" : "");
+    double air = ddh_node_air_release_s(m, d, i);
+    char note[96] = "";
+    if (cav > 0) {
+      snprintf(note, sizeof note, "  (cavitating %.3g s)", cav);
+    } else if (air > 0) {
+      snprintf(note, sizeof note, "  (below air release %.3g s)", air);
+    }
+    fprintf(so, "  %-14s %9.4f %9.4f %9.4f%s\n", ddh_model_node_name(m, i), pmin * 1e-6,
+            pmax * 1e-6, pfin * 1e-6, note);
+  }
+  /* every datasheet rating exceeded: when, for how long, how far */
+  for (int k = 0; k < ddh_rating_count(m); k++) {
+    ddh_rating_stat rs;
+    if (ddh_rating_get(m, d, k, &rs) == DDH_OK && rs.time_beyond > 0) {
+      bool pa = strcmp(rs.unit, "Pa") == 0;
+      fprintf(so, "  RATING %s.%s %s %.4g%s for %.3g s from %.4g s (%s %.4g%s)\n", rs.component,
+              rs.name, rs.above ? "exceeded: above" : "exceeded: below",
+              pa ? 1e-6 * rs.limit : rs.limit, pa ? " MPa" : "", rs.time_beyond, rs.first,
+              rs.above ? "highest" : "lowest", pa ? 1e-6 * rs.worst : rs.worst, pa ? " MPa" : "");
+    }
   }
   if (ndc > 0) {
     fprintf(so, "  %-14s %9s %9s %9s\n", "DC bus", "min", "max", "final  [V]");

@@ -136,6 +136,7 @@ typedef struct ddh_fluid {
   double viscosity;      /* kinematic viscosity [m^2/s] */
   double ref_pressure;   /* reference (absolute) pressure of density/air fraction [Pa] */
   double vapour_pressure; /* below this a node counts as cavitating [Pa] */
+  double air_release;    /* below this dissolved air comes out of the oil [Pa] */
   double air_ratio;      /* derived: air_fraction/(1-air_fraction) [-] */
 } ddh_fluid;
 
@@ -291,6 +292,16 @@ typedef struct ddh_equant {
 } ddh_equant;
 #define DDH_LG(g) ((g) + 1)
 
+/* A rating a component declares (a datasheet limit): its value must stay at or below
+ * (above = 1) or at or above (above = 0) the limit; the run tracks the time beyond it, when
+ * it first was, and the worst value (ddh_rating_get). */
+typedef struct ddh_rating {
+  const char *name; /* "max_pressure" */
+  int above;        /* 1: exceeded above the limit, 0: below */
+  const char *unit; /* SI */
+  const char *doc;
+} ddh_rating;
+
 typedef struct ddh_ctype {
   const char *name, *summary;
   const ddh_param *par;
@@ -330,6 +341,11 @@ typedef struct ddh_ctype {
   /* this instance's ledger kinds, where they depend on its connections (kind[nq], filled
    * from q[] before the call) */
   void (*kinds)(const ddh_model *m, const ddh_comp *c, int *kind);
+  /* its ratings (nrat of them) and their values and limits now (NaN limit: not rated) */
+  int nrat;
+  const ddh_rating *rat;
+  void (*rate)(const ddh_model *m, const ddh_comp *c, const double *x, double *value,
+               double *limit);
 } ddh_ctype;
 
 extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
@@ -390,6 +406,7 @@ struct ddh_comp {
   const ddh_ctype *type;
   int line;
   int x, q, y, s, r; /* offsets: state, quadrature, output, scratch, root */
+  int rt;            /* offset of its ratings */
   union {
     ddh_pmsm pmsm;
     ddh_pump pump;
@@ -443,6 +460,7 @@ struct ddh_model {
   ddh_comp *comp;
   int *order;             /* component indices in evaluation order (from the netlist: compile.c) */
   int nx, nq, ny, ns, nr; /* states, quadratures, component outputs, scratch, roots */
+  int nrat;               /* ratings of all components */
   int nyall;              /* outputs incl. node channels */
   double *x0;             /* initial state */
   double *xnom;           /* nominal magnitude per state */
@@ -507,5 +525,10 @@ void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, con
 /* smooth sign and magnitude (regularizations, documented per component) */
 static inline double ddh_ssign(double v, double eps) { return tanh(v / eps); }
 static inline double ddh_sabs(double v, double eps) { return sqrt(v * v + eps * eps) - eps; }
+
+/* the absolute pressure of node i in state x (a tank's node: its fixed pressure) */
+static inline double ddh_node_p(const ddh_model *m, int i, const double *x) {
+  return m->node[i].fixed ? m->node[i].p_fixed : x[m->node[i].x];
+}
 
 #endif

@@ -140,6 +140,36 @@ static void test_docs_in_sync(void **state) {
   }
 }
 
+/* low pressures and ratings exceeded are reported (12.8): prototype1's P2 line at 17 kPa
+ * and the A-only rod side at 19 kPa were above the 2 kPa cavitation count, and 30.8 MPa
+ * against a 25 MPa pump passed without a word */
+static void test_ratings_reported(void **state) {
+  (void)state;
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --json", DDH_EXE, tu_model("prototype1")),
+                   0);
+  assert_true(tu_json_number(out, "\"line_p2\"", "below_air_release_s") > 5.0);
+  assert_true(tu_json_number(out, "\"p2.min_inlet_pressure\"", "time_beyond_s") > 5.0);
+  assert_near(tu_json_number(out, "\"p2.min_inlet_pressure\"", "worst"), 16.7e3, 0.5e3);
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s", DDH_EXE, tu_model("prototype2-acc-a-only")),
+                   0);
+  assert_non_null(strstr(out, "line_b            0.0193"));
+  assert_non_null(strstr(out, "(below air release"));
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s simulate %s --json --set p1.volumetric_efficiency=1 --set "
+                         "p2.volumetric_efficiency=1 --set p1.hydromechanical_efficiency=1 --set "
+                         "p2.hydromechanical_efficiency=1",
+                         DDH_EXE, tu_model("prototype2-acc-a-only")),
+                   0);
+  double worst = tu_json_number(out, "\"p2.max_pressure\"", "worst");
+  print_message("A-only with ideal pumps: line B up to %.2f MPa against 25 MPa for %.2f s\n",
+                1e-6 * worst, tu_json_number(out, "\"p2.max_pressure\"", "time_beyond_s"));
+  assert_true(worst > 30e6);
+  assert_true(tu_json_number(out, "\"p2.max_pressure\"", "first_beyond_s") > 0);
+  /* the shipped prototype2 stays within every rating */
+  assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s", DDH_EXE, tu_model("prototype2")), 0);
+  assert_null(strstr(out, "RATING"));
+}
+
 /* the small things a user meets (13.15), each of which passed or misled before */
 static void test_small_things(void **state) {
   (void)state;
@@ -226,6 +256,7 @@ int main(void) {
       cmocka_unit_test(test_simulate_csv_json),
       cmocka_unit_test(test_t_end_beyond),
       cmocka_unit_test(test_small_things),
+      cmocka_unit_test(test_ratings_reported),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -72,6 +72,20 @@ ddh_status ddh_solver_stats_get(const ddh_data *d, ddh_solver_stats *s);
 /* Pressure statistics of node i over the run so far (taken at every internal step). */
 ddh_status ddh_node_stats(const ddh_model *m, const ddh_data *d, int i, double *p_min,
                           double *p_max, double *p_final, double *cavitation_s);
+/* Time node i spent below the fluid's air_release_pressure [s] (NaN: no such node). */
+double ddh_node_air_release_s(const ddh_model *m, const ddh_data *d, int i);
+/* The components' datasheet ratings (a pump's max_pressure and min_inlet_pressure, an
+ * accumulator's or cylinder's max_pressure when given), watched at every internal step. */
+typedef struct ddh_rating_stat {
+  const char *component, *name, *unit; /* "p1", "max_pressure", "Pa" */
+  int above;          /* 1: exceeded above the limit, 0: below it */
+  double limit;       /* NaN: not rated */
+  double worst;       /* the highest (above) or lowest value of the run */
+  double time_beyond; /* [s] */
+  double first;       /* first time beyond [s], NaN: never */
+} ddh_rating_stat;
+int ddh_rating_count(const ddh_model *m);
+ddh_status ddh_rating_get(const ddh_model *m, const ddh_data *d, int k, ddh_rating_stat *out);
 /* Total oil mass in the circuit [kg] (nodes, chambers, accumulators, minus what left
  * through tanks), at the current state. Conserved by construction of the equations. */
 double ddh_oil_mass(const ddh_model *m, ddh_data *d);

@@ -17,6 +17,8 @@
 static const ddh_param params[] = {
     {"port", P_NODE, offsetof(S, port), "", "", NAN, 0, 0, PF_REQ, "the node it sits on"},
     PR(volume, "volume", "m3", "L", NAN, 0, 10, PF_REQ | PF_LOX, "nominal (gas) volume"),
+    PR(max_pressure, "max_pressure", "Pa", "MPa", NAN, 0, 1e9, PF_OPT | PF_LOX,
+       "rated maximum pressure (datasheet); time above it is reported. Default: not rated"),
     PR(precharge, "precharge", "Pa", "MPa", NAN, 0, 1e9, PF_REQ | PF_LOX,
        "gas precharge pressure (absolute)"),
     PR(index, "polytropic_index", "", "", 1.4, 1.0, 2.0, 0,
@@ -146,6 +148,15 @@ static double stored(const ddh_model *m, const ddh_comp *c, const double *x, con
   return energy_of(a, p0, &g);
 }
 
+static const ddh_rating ratings[] = {
+    {"max_pressure", 1, "Pa", "pressure at its port against its rating"}};
+
+static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double *value,
+                 double *limit) {
+  value[0] = ddh_node_p(m, c->u.acc.port, x);
+  limit[0] = c->u.acc.max_pressure;
+}
+
 const ddh_ctype ddh_type_accumulator = {
     .name = "accumulator",
     .summary = "gas-charged diaphragm accumulator (polytropic, smooth when empty)",
@@ -154,4 +165,5 @@ const ddh_ctype ddh_type_accumulator = {
     .ny = 4, .y = chans,
     .nscratch = 7,
     .eval = eval, .post = post, .out = out, .stored = stored,
+    .nrat = 1, .rat = ratings, .rate = rate,
 };

@@ -54,6 +54,7 @@ typedef struct ddh_pump {
   double viscosity_ref;     /* viscosity the leakage coefficients refer to [m^2/s] */
   double inertia;           /* [kg m^2] */
   double max_pressure;      /* datasheet limit [Pa] */
+  double min_inlet;         /* datasheet minimum inlet (suction) pressure, absolute [Pa] */
   double drain_limit;       /* leakage-line pressure limit, continuous, gauge [Pa] */
   double drain_limit_short; /* leakage-line pressure limit, short-term, gauge [Pa] */
   double min_speed, max_speed; /* datasheet speed range [rad/s] */
@@ -84,6 +85,7 @@ typedef struct ddh_cylinder {
   double k_stop;            /* end-stop stiffness [N/m] */
   double c_stop;            /* end-stop Hunt-Crossley damping [N s/m^2] */
   double a1, a3, arod;      /* derived areas: piston, annulus, rod [m^2] */
+  double max_pressure;      /* rated chamber pressure [Pa], NaN: not rated */
 } ddh_cylinder;
 
 /* Gas-charged diaphragm accumulator (accumulator.c) */
@@ -96,6 +98,7 @@ typedef struct ddh_accumulator {
   double gas_loss_at;   /* the gas starts to leak at this time [s], NaN: never */
   double gas_loss_fraction; /* share of the gas lost in the end [-] */
   double gas_loss_time; /* time constant of the leak [s] */
+  double max_pressure;  /* rated pressure [Pa], NaN: not rated */
 } ddh_accumulator;
 
 /* Loads: a mass on the rod (mass.c) and a planar boom with a tip load (boom.c) */

@@ -17,6 +17,8 @@ static const ddh_param params[] = {
     PR(piston_d, "piston_diameter", "m", "mm", NAN, 0, 10, PF_REQ | PF_LOX, "bore"),
     PR(rod_d, "rod_diameter", "m", "mm", NAN, 0, 10, PF_REQ | PF_LOX, "rod diameter"),
     PR(stroke, "stroke", "m", "mm", NAN, 0, 100, PF_REQ | PF_LOX, "stroke length"),
+    PR(max_pressure, "max_pressure", "Pa", "MPa", NAN, 0, 1e9, PF_OPT | PF_LOX,
+       "rated maximum chamber pressure; time above it is reported. Default: not rated"),
     PR(dead_cap, "dead_volume_cap", "m3", "cm3", 20e-6, 0, 1, PF_LOX,
        "cap chamber volume at zero extension"),
     PR(dead_rod, "dead_volume_rod", "m3", "cm3", 20e-6, 0, 1, PF_LOX,
@@ -172,6 +174,16 @@ static void roots(const ddh_model *m, const ddh_comp *c, const double *x, double
   g[1] = x[c->x] - c->u.cylinder.stroke;
 }
 
+static const ddh_rating ratings[] = {
+    {"max_pressure", 1, "Pa", "the higher chamber pressure against its rating"}};
+
+static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double *value,
+                 double *limit) {
+  double pc = ddh_node_p(m, c->u.cylinder.cap, x), pr = ddh_node_p(m, c->u.cylinder.rod, x);
+  value[0] = pc > pr ? pc : pr;
+  limit[0] = c->u.cylinder.max_pressure;
+}
+
 const ddh_ctype ddh_type_cylinder = {
     .name = "cylinder",
     .summary = "asymmetric double-acting cylinder with seal friction and end stops",
@@ -182,4 +194,5 @@ const ddh_ctype ddh_type_cylinder = {
     .nscratch = 3,
     .nroots = 2,
     .setup = setup, .init = init, .eval = eval, .out = out, .stored = stored, .roots = roots,
+    .nrat = 1, .rat = ratings, .rate = rate,
 };

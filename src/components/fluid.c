@@ -23,6 +23,8 @@ const ddh_param ddh_fluid_params[] = {
        "absolute pressure at which density and air fraction are given"),
     PR(vapour_pressure, "cavitation_pressure", "Pa", "kPa", 2e3, 1, 1e5, 0,
        "absolute pressure below which a node is counted as cavitating"),
+    PR(air_release, "air_release_pressure", "Pa", "kPa", 80e3, 1, 1e6, 0,
+       "absolute pressure below which dissolved air comes out of the oil (reported per node)"),
 };
 const int ddh_fluid_nparams = (int)(sizeof ddh_fluid_params / sizeof ddh_fluid_params[0]);
 #undef PR

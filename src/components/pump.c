@@ -48,6 +48,9 @@ static const ddh_param params[] = {
     PR(viscosity_ref, "viscosity_ref", "m2/s", "cSt", NAN, 0, 1, PF_OPT | PF_LOX,
        "viscosity the leakage coefficients refer to (default: the fluid's)"),
     PR(inertia, "inertia", "kg.m2", "kg.m2", 0, 0, 10, 0, "rotating inertia"),
+    PR(min_inlet, "min_inlet_pressure", "Pa", "MPa", 0.08e6, 0, 1e7, 0,
+       "datasheet minimum inlet pressure, absolute (gear pumps: about 0.08 MPa); time below it "
+       "on the suction side is reported"),
     PR(max_pressure, "max_pressure", "Pa", "MPa", 25e6, 0, 1e9, PF_LOX,
        "datasheet maximum pressure (reported)"),
     PR(drain_limit, "drain_limit", "Pa", "MPa", 0.3e6, 0, 1e8, PF_LOX,
@@ -181,6 +184,23 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   s[5] = dp;
 }
 
+/* the datasheet limits, watched over the run: the higher port pressure against
+ * max_pressure, the lower (the suction side, whichever way it turns) against the minimum
+ * inlet pressure */
+static const ddh_rating ratings[] = {
+    {"max_pressure", 1, "Pa", "higher port pressure against the datasheet maximum"},
+    {"min_inlet_pressure", 0, "Pa", "suction-side pressure against the datasheet minimum"},
+};
+
+static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double *value,
+                 double *limit) {
+  const S *p = &c->u.pump;
+  double pa = ddh_node_p(m, p->a, x), pb = ddh_node_p(m, p->b, x);
+  value[0] = pa > pb ? pa : pb;
+  limit[0] = p->max_pressure;
+  value[1] = pa < pb ? pa : pb;
+  limit[1] = p->min_inlet;
+}
 
 const ddh_ctype ddh_type_pump = {
     .name = "pump",
@@ -190,4 +210,5 @@ const ddh_ctype ddh_type_pump = {
     .ny = 6, .y = chans,
     .nscratch = 6,
     .setup = setup, .eval = eval, .out = ddh_out_scratch,
+    .nrat = 2, .rat = ratings, .rate = rate,
 };

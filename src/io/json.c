@@ -104,8 +104,24 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
     kv(f, "p_min_Pa", pmin, true);
     kv(f, "p_max_Pa", pmax, true);
     kv(f, "p_final_Pa", pfin, true);
-    kv(f, "cavitation_s", cav, false);
+    kv(f, "cavitation_s", cav, true);
+    kv(f, "below_air_release_s", d->air[i], false);
     fputs("}", f);
+  }
+  /* every rating of every component: its limit, the worst value, the time beyond it */
+  fputs("\n  },\n  \"ratings\": {", f);
+  for (int k = 0; k < ddh_rating_count(m); k++) {
+    ddh_rating_stat r;
+    if (ddh_rating_get(m, d, k, &r)) {
+      continue;
+    }
+    fprintf(f, "%s\n    \"%s.%s\": {\"unit\": \"%s\", ", k ? "," : "", r.component, r.name,
+            r.unit);
+    kv(f, "limit", r.limit, true);
+    kv(f, "worst", r.worst, true);
+    kv(f, "time_beyond_s", r.time_beyond, true);
+    kv(f, "first_beyond_s", r.first, true);
+    fprintf(f, "\"exceeded\": %s}", r.time_beyond > 0 ? "true" : "false");
   }
   fputs("\n  },\n  \"energy_J\": {\n    ", f);
   kv(f, "electrical_in", e.electrical_in, true);

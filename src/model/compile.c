@@ -744,7 +744,7 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   if (st) {
     return st;
   }
-  int nx = 0, nq = 0, ny = 0, ns = 0, nr = 0;
+  int nx = 0, nq = 0, ny = 0, ns = 0, nr = 0, nrat = 0;
   for (int i = 0; i < m->nnodes; i++) {
     m->node[i].x = m->node[i].fixed ? -1 : nx++;
     m->node[i].q = m->node[i].fixed ? -1 : nq++;
@@ -764,7 +764,10 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     ns += c->type->nscratch;
     c->r = nr;
     nr += c->type->nroots;
+    c->rt = nrat;
+    nrat += c->type->nrat;
   }
+  m->nrat = nrat;
   m->nx = nx;
   m->nq = nq;
   m->nyall = ny;

@@ -43,6 +43,9 @@ struct ddh_data {
   double *yout; /* outputs [nyall] */
   double *e0;   /* stored energy of each component at reset [ncomps] */
   double *pmin, *pmax, *cav; /* per node */
+  double *air;               /* per node: time below the fluid's air-release pressure [s] */
+  double *rat_t, *rat_peak, *rat_first; /* per rating: time beyond [s], worst value, first
+                                           time beyond [s] (NaN: never) */
   double mass0; /* oil mass at reset [kg] */
   double t_last_stats;
   ddh_work w;

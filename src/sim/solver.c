@@ -90,7 +90,7 @@ void ddh_data_free(ddh_data *d) {
 /* The lengths the data's arrays are made of. nx is at least 1 (a circuit whose nodes are
  * all held by tanks integrates one inert state); mx is the model's own count (snapshots). */
 typedef struct data_lens {
-  size_t nx, mx, nq, nn, nc, ns, nr, ny, njac, ninv;
+  size_t nx, mx, nq, nn, nc, ns, nr, ny, njac, ninv, nrat;
 } data_lens;
 
 static data_lens lens_of(const ddh_model *m) {
@@ -102,6 +102,7 @@ static data_lens lens_of(const ddh_model *m) {
   z.nc = (size_t)m->ncomps;
   z.ns = (size_t)m->ns;
   z.nr = (size_t)m->nr;
+  z.nrat = (size_t)m->nrat;
   z.ny = (size_t)m->nyall;
   z.njac = (size_t)m->jac.nnz + 1; /* the Jacobian by the model's pattern */
   z.ninv = (m->jac.boff ? (size_t)m->jac.boff[m->jac.nblocks] : 0) + 1; /* inverse by blocks */
@@ -125,6 +126,10 @@ static data_lens lens_of(const ddh_model *m) {
   X(pmin, z.nn, z.nn, V_NOTNAN)                                                            \
   X(pmax, z.nn, z.nn, V_NOTNAN)                                                            \
   X(cav, z.nn, z.nn, V_FINITE)                                                             \
+  X(air, z.nn, z.nn, V_FINITE)  /* per node: time below the air-release pressure */        \
+  X(rat_t, z.nrat, z.nrat, V_FINITE) /* per rating: time beyond, worst, first */           \
+  X(rat_peak, z.nrat, z.nrat, V_NOTNAN)                                                    \
+  X(rat_first, z.nrat, z.nrat, V_NOTINF)                                                   \
   X(w.p, z.nn, 0, V_NONE) /* the work area of one evaluation */                            \
   X(w.rho, z.nn, 0, V_NONE)                                                                \
   X(w.drho, z.nn, 0, V_NONE)                                                               \
@@ -364,6 +369,29 @@ static void track(ddh_data *d, double t_prev, double t) {
     if (p < m->fluid.vapour_pressure && m->node[i].domain == DDH_DOMAIN_HYDRAULIC) {
       d->cav[i] += t - t_prev;
     }
+    if (p < m->fluid.air_release && m->node[i].domain == DDH_DOMAIN_HYDRAULIC) {
+      d->air[i] += t - t_prev;
+    }
+  }
+  /* the components' ratings: the time beyond, when first, how far */
+  for (int ci = 0; ci < m->ncomps; ci++) {
+    const ddh_comp *c = &m->comp[ci];
+    double v[8], lim[8];
+    if (!c->type->rate || c->type->nrat > 8) {
+      continue;
+    }
+    c->type->rate(m, c, d->x, v, lim);
+    for (int k = 0; k < c->type->nrat; k++) {
+      int r = c->rt + k;
+      bool above = c->type->rat[k].above != 0;
+      d->rat_peak[r] = above ? fmax(d->rat_peak[r], v[k]) : fmin(d->rat_peak[r], v[k]);
+      if (!isnan(lim[k]) && (above ? v[k] > lim[k] : v[k] < lim[k])) {
+        d->rat_t[r] += t - t_prev;
+        if (isnan(d->rat_first[r])) {
+          d->rat_first[r] = t;
+        }
+      }
+    }
   }
 }
 
@@ -455,6 +483,15 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
     d->pmin[i] = INFINITY;
     d->pmax[i] = -INFINITY;
     d->cav[i] = 0.0;
+    d->air[i] = 0.0;
+  }
+  for (int ci = 0; ci < m->ncomps; ci++) {
+    const ddh_comp *c = &m->comp[ci];
+    for (int k = 0; k < c->type->nrat; k++) {
+      d->rat_t[c->rt + k] = 0.0;
+      d->rat_peak[c->rt + k] = c->type->rat[k].above ? -INFINITY : INFINITY;
+      d->rat_first[c->rt + k] = NAN;
+    }
   }
   track(d, 0.0, 0.0);
   d->ready = true;
@@ -766,6 +803,36 @@ ddh_status ddh_node_stats(const ddh_model *m, const ddh_data *d, int i, double *
     *cav = d->cav[i];
   }
   return DDH_OK;
+}
+
+double ddh_node_air_release_s(const ddh_model *m, const ddh_data *d, int i) {
+  return m && d && d->m == m && i >= 0 && i < m->nnodes ? d->air[i] : NAN;
+}
+
+int ddh_rating_count(const ddh_model *m) { return m ? m->nrat : 0; }
+
+ddh_status ddh_rating_get(const ddh_model *m, const ddh_data *d, int k, ddh_rating_stat *out) {
+  if (!m || !d || d->m != m || !out || k < 0 || k >= m->nrat) {
+    return DDH_ERR_ARG;
+  }
+  for (int ci = 0; ci < m->ncomps; ci++) {
+    const ddh_comp *c = &m->comp[ci];
+    if (k >= c->rt && k < c->rt + c->type->nrat) {
+      const ddh_rating *r = &c->type->rat[k - c->rt];
+      double v[8], lim[8];
+      c->type->rate(m, c, d->x, v, lim);
+      out->component = c->name;
+      out->name = r->name;
+      out->unit = r->unit;
+      out->above = r->above;
+      out->limit = lim[k - c->rt];
+      out->worst = d->rat_peak[k];
+      out->time_beyond = d->rat_t[k];
+      out->first = d->rat_first[k];
+      return DDH_OK;
+    }
+  }
+  return DDH_ERR_ARG;
 }
 
 /* ---------- energy ledger ---------- */
