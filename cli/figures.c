@@ -179,9 +179,13 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
     ddh_plot_panel p[3] = {panel("speed [rpm]", &s, lm, 0, 1, 0),
                            panel("torque [N m]", &s, lm, 1, 1, 0),
                            panel("pressure [MPa]", &s, lp, 2, 3, 0)};
-    rc |= ddh_plot_panels(figure(path, sizeof path, dir, "fig05-speed-torque-pressure", fmt),
-                          "motor speed, torque and pressures (Fig. 5)", "time [s]", p, 3, 900,
-                          720, &err) != DDH_OK;
+    /* named after the model: the paper's Fig. 5 is prototype 1 at 400 rpm, this one is
+     * whatever the model runs */
+    char t5[200];
+    snprintf(t5, sizeof t5, "%s: motor speed, torque and pressures (as the paper's Fig. 5)",
+             ddh_model_name(m)[0] ? ddh_model_name(m) : mo->model);
+    rc |= ddh_plot_panels(figure(path, sizeof path, dir, "fig05-speed-torque-pressure", fmt), t5,
+                          "time [s]", p, 3, 900, 720, &err) != DDH_OK;
     made += !rc;
   }
   series_free(&s);

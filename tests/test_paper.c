@@ -50,11 +50,19 @@ static void test_figure5(void **state) {
   tu_run r;
   tu_simulate(&r, "prototype1", NULL, NULL, cols);
   double p1_start = tu_mean(&r, 0, 1.4, 1.8), p1_end = tu_max(&r, 0, 1.2, 7);
-  double p2_start = tu_min(&r, 1, 1.2, 2.0), p2_end = tu_max(&r, 1, 1.2, 7);
+  /* the lift runs at 400 rpm from 1.2 s to 6.8 s; P2's 2.42 MPa at 6.87 s is a spike as it
+   * stops, not the lift's pressure (12.9: docs/models.md quoted it) */
+  double p2_start = tu_min(&r, 1, 1.2, 2.0), p2_end = tu_max(&r, 1, 1.2, 6.8);
+  double p2_spike = tu_max(&r, 1, 6.8, 7.2);
   double t_lift = tu_mean(&r, 2, 1.5, 6.5), t_lower = tu_mean(&r, 2, 7.7, 12);
   print_message("P1 line %.2f -> %.2f MPa (paper ~2 -> 4), P2 line %.2f -> %.2f MPa (paper ~0.1 "
-                "-> 2.6), torque lifting %.1f Nm (paper 7), lowering %.1f Nm (paper 1)\n",
-                p1_start * 1e-6, p1_end * 1e-6, p2_start * 1e-6, p2_end * 1e-6, t_lift, t_lower);
+                "-> 2.6; %.2f MPa as the lift stops), torque lifting %.1f Nm (paper 7), lowering "
+                "%.1f Nm (paper 1)\n",
+                p1_start * 1e-6, p1_end * 1e-6, p2_start * 1e-6, p2_end * 1e-6, p2_spike * 1e-6,
+                t_lift, t_lower);
+  /* the figures docs/models.md quotes */
+  assert_near(p2_end, 2.20e6, 0.01e6);
+  assert_near(p2_spike, 2.42e6, 0.01e6);
   assert_between(p1_start, 1.7e6, 2.4e6);
   assert_between(p1_end, 3.4e6, 4.6e6);
   assert_between(p2_start, 0.0, 0.3e6);
