@@ -293,6 +293,48 @@ static void faults(void **state) {
   one_fault("accumulator B gas loss", "prototype2-position", "acc_b.gas_loss_at=3s", 3.0, 4, 1.0);
 }
 
+/* an encoder dropout is safe for the motor too (12.3): before the fault latches the speed
+ * loop closes on the back-EMF speed (the shaft reached 212 rad/s, twice its command), and
+ * in the safe state, with the valve holding the load, the motor holds zero current (it
+ * chattered at +-13 N m, 10.3 N m RMS, drawing 9 100 J instead of some 800 J) */
+static void encoder_dropout_safe(void **state) {
+  (void)state;
+  static const char *const c2[] = {"motor.torque_Nm", "motor.speed_rad_s", "cylinder.position_m",
+                                   NULL};
+  const char *feedback[] = {"controller.feedback=wire", "controller.feedback=sensorless"};
+  for (int k = 0; k < 2; k++) {
+    const char *sets[] = {"faults.encoder_dropout=3s", feedback[k], NULL};
+    tu_run r;
+    ddh_run_opts o = {.every = 1e-3};
+    tu_simulate(&r, "prototype2-position", sets, &o, c2);
+    ddh_ctrl_status s = status_of(&r);
+    ddh_energy e;
+    assert_int_equal(ddh_energy_get(r.m, r.d, &e), DDH_OK);
+    double w_before = tu_max(&r, 1, 0.0, 3.0), w_between = tu_max(&r, 1, 3.0, s.t_detect + 0.01);
+    double sq = 0, xlo = INFINITY, xhi = -INFINITY;
+    int n = 0;
+    for (int i = 0; i < r.n; i++) {
+      if (r.t[i] > s.t_detect + 0.1) {
+        sq += r.y[0][i] * r.y[0][i];
+        n++;
+        xlo = fmin(xlo, r.y[2][i]);
+        xhi = fmax(xhi, r.y[2][i]);
+      }
+    }
+    double rms = sqrt(sq / n);
+    printf("# encoder dropout (%s): detected after %.1f ms; shaft %.0f rad/s before the fault, "
+           "%.0f rad/s until detected; then %.2g N m RMS, the load moves %.3f mm; %.0f J drawn\n",
+           feedback[k] + 20, 1e3 * (s.t_detect - 3.0), w_before, w_between, rms,
+           1e3 * (xhi - xlo), e.electrical_in);
+    assert_int_equal(s.fault, 8);
+    assert_true(w_between < 1.25 * w_before);
+    assert_true(rms < 0.05);
+    assert_true(xhi - xlo < 0.1e-3);
+    assert_true(e.electrical_in < 2000);
+    tu_free(&r);
+  }
+}
+
 /* settings the controller refuses: each with a message naming the key and the reason */
 static void bad_settings(void **state) {
   (void)state;
@@ -414,6 +456,7 @@ int main(int argc, char **argv) {
       cmocka_unit_test(case1_drain_limit),
       cmocka_unit_test(balance_valve_stuck),
       cmocka_unit_test(faults),
+      cmocka_unit_test(encoder_dropout_safe),
   };
   enum { NT = sizeof all / sizeof all[0] };
   struct CMUnitTest tests[NT];

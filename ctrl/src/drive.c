@@ -479,13 +479,21 @@ void ddhc_drive_step(ddhc_drive *d, const ddhc_drive_in *in, ddhc_drive_out *out
   }
   d->tick = (d->tick + 1) % c->pos_divider;
   monitor(d, in, w_fb);
-  w_fb = encoder_bad(d) ? d->w_emf : d->enc.speed;
+  /* the speed loop closes on the back-EMF speed as soon as the encoder disagrees with it
+   * (before the fault latches, emf_time later): a frozen encoder would otherwise let the
+   * loop drive the shaft to twice its command in those milliseconds */
+  int implausible = RFABS(d->enc.speed - d->w_emf) > c->emf_tolerance;
+  w_fb = encoder_bad(d) || implausible ? d->w_emf : d->enc.speed;
   int powerless = (d->out.faults & FAULT_BIT(DDHC_FAULT_POWER_LOSS)) != 0u;
   if (d->mode == DDHC_MODE_SAFE && (c->has_holding_valve || encoder_bad(d))) {
     d->w_pos = R(0.0);
   }
   ddhc_real torque;
-  if (d->mode == DDHC_MODE_OFF || powerless) {
+  /* safe with the encoder lost and the load held by the valve or the brake: no speed is
+   * observable at standstill (the back-EMF vanishes), so the motor holds zero current
+   * rather than chatter at its torque limit on an estimate */
+  int held = c->has_holding_valve || c->has_brake;
+  if (d->mode == DDHC_MODE_OFF || powerless || (d->mode == DDHC_MODE_SAFE && held && encoder_bad(d))) {
     ddhc_pi_reset(&d->spd, R(0.0));
     d->out.speed_ref = R(0.0);
     torque = R(0.0);
