@@ -18,6 +18,10 @@ static const char help[] =
     "  --simulate            also run each case over the model's scenario and check each\n"
     "                        drain line against the pump's limits (drain_limit continuous,\n"
     "                        on the time average; drain_limit_short on the peak)\n"
+    "  --cycles N            repeat the scenario N times (default 5: enough to see whether\n"
+    "                        lines A and B settle from cycle to cycle), 1..50\n"
+    "  --max-over S          longest stretch a drain may stay above its continuous limit\n"
+    "                        (default 5 s, the drive monitor's allowance)\n"
     "  --set NAME.KEY=VALUE  override a parameter (repeatable)\n"
     "  --json | --csv        machine-readable output instead of the text tables\n"
     "  --help                this text\n";
@@ -34,6 +38,8 @@ int cmd_leakage(int argc, char **argv) {
   cli_model_opts mo = {0};
   const char *eta_s = NULL, *sweep_s = NULL;
   bool simulate = false, json = false, csv = false;
+  int cycles = 5;
+  double max_over = 5.0;
   for (int i = 1; i < argc; i++) {
     const char *v;
     int rc = -1;
@@ -53,6 +59,19 @@ int cmd_leakage(int argc, char **argv) {
       eta_s = v;
     } else if ((v = cli_value(argc, argv, &i, "--sweep"))) {
       sweep_s = v;
+    } else if ((v = cli_value(argc, argv, &i, "--cycles"))) {
+      char *end = NULL;
+      long n = strtol(v, &end, 10);
+      if (end == v || *end || n < 1 || n > DDH_LEAKAGE_MAX_CYCLES) {
+        return cli_usage_error("leakage", "--cycles %s: expected a whole number 1..%d", v,
+                               DDH_LEAKAGE_MAX_CYCLES);
+      }
+      cycles = (int)n;
+    } else if ((v = cli_value(argc, argv, &i, "--max-over"))) {
+      ddh_error e2 = {0};
+      if (ddh_parse_quantity(v, "s", &max_over, &e2) || !(max_over > 0)) {
+        return cli_usage_error("leakage", "--max-over %s: expected a positive time, e.g. 5s", v);
+      }
     } else {
       return cli_usage_error("leakage", "unknown or incomplete option \"%s\"", argv[i]);
     }
@@ -100,7 +119,8 @@ int cmd_leakage(int argc, char **argv) {
   ddh_leakage_run run[DDH_LEAKAGE_CASES];
   int rc = 0;
   for (int k = 0; simulate && k < DDH_LEAKAGE_CASES; k++) {
-    if (ddh_leakage_simulate(mo.model, mo.sets, mo.nsets, k, &run[k], &err)) {
+    if (ddh_leakage_simulate_cycles(mo.model, mo.sets, mo.nsets, k, cycles, max_over, &run[k],
+                                    &err)) {
       ddh_model_free(m);
       return cli_fail(&err);
     }
@@ -122,12 +142,23 @@ int cmd_leakage(int argc, char **argv) {
         for (int i = 0; i < 2; i++) {
           const ddh_leakage_pump *p = &r->pump[i];
           printf("%s\"%s\": {\"drain_peak_Pa\": %.10g, \"drain_mean_Pa\": %.10g, "
-                 "\"time_above_limit_s\": %.10g, \"time_above_short_limit_s\": %.10g, "
+                 "\"time_above_limit_s\": %.10g, \"longest_above_limit_s\": %.10g, "
+                 "\"time_above_short_limit_s\": %.10g, "
                  "\"limit_Pa\": %.10g, \"short_limit_Pa\": %.10g}",
-                 i ? ", " : "", i ? p2 : p1, p->p_peak, p->p_mean, p->t_above, p->t_above_short,
-                 p->limit, p->limit_short);
+                 i ? ", " : "", i ? p2 : p1, p->p_peak, p->p_mean, p->t_above,
+                 p->t_above_longest, p->t_above_short, p->limit, p->limit_short);
         }
-        printf("}, \"drift_Pa\": {\"%s\": %.10g, \"%s\": %.10g}, \"dV_up_m3\": %.10g, "
+        printf("}, \"cycles\": %d, \"drift_per_cycle_Pa\": {\"%s\": [", r->cycles, na);
+        for (int c = 0; c < r->cycles; c++) {
+          printf("%s%.10g", c ? ", " : "", r->drift_a_cycle[c]);
+        }
+        printf("], \"%s\": [", nb);
+        for (int c = 0; c < r->cycles; c++) {
+          printf("%s%.10g", c ? ", " : "", r->drift_b_cycle[c]);
+        }
+        printf("]}, \"cycle_stable\": %s",
+               r->stable < 0 ? "null" : (r->stable ? "true" : "false"));
+        printf(", \"drift_Pa\": {\"%s\": %.10g, \"%s\": %.10g}, \"dV_up_m3\": %.10g, "
                "\"dV_down_m3\": %.10g, \"stroke_up_m\": %.10g, \"stroke_down_m\": %.10g, "
                "\"verdict\": \"%s\", \"reason\": \"%s\"}",
                na, r->drift_a, nb, r->drift_b, r->dv_up, r->dv_down, r->stroke_up,
@@ -220,8 +251,24 @@ int cmd_leakage(int argc, char **argv) {
                1e-6 * r->pump[1].p_mean, r->pump[1].t_above, 1e-6 * r->drift_a,
                1e-6 * r->drift_b, r->ok ? "ok" : "fails");
       }
-      printf("  limits (gauge): continuous %.3g MPa on the mean, short-term %.3g MPa on the peak\n",
-             1e-6 * run[0].pump[0].limit, 1e-6 * run[0].pump[0].limit_short);
+      printf("  limits (gauge): continuous %.3g MPa on the mean and at most %.3g s in one stretch "
+             "above it, short-term %.3g MPa on the peak\n",
+             1e-6 * run[0].pump[0].limit, max_over, 1e-6 * run[0].pump[0].limit_short);
+      printf("\ndurable operation over %d cycle%s: longest stretch above the continuous limit, "
+             "drift of lines A and B per cycle (first -> last) [MPa]\n",
+             cycles, cycles == 1 ? "" : "s");
+      for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
+        const ddh_leakage_run *r = &run[k];
+        int c = r->cycles - 1;
+        printf("  %-4s  %s %5.2f s  %s %5.2f s   A %+7.4f -> %+7.4f   B %+7.4f -> %+7.4f   %s\n",
+               ddh_leakage_case_name[k], p1, r->pump[0].t_above_longest, p2,
+               r->pump[1].t_above_longest, 1e-6 * r->drift_a_cycle[0], 1e-6 * r->drift_a_cycle[c],
+               1e-6 * r->drift_b_cycle[0], 1e-6 * r->drift_b_cycle[c],
+               r->stable < 0 ? "one cycle: --cycles N to judge"
+                             : (r->stable ? "cycle-stable" : "not cycle-stable: the lines climb"));
+      }
+      printf("  (with the laminar pump model P2's drain flow always comes from one of its own\n"
+             "  ports, so Cases I/IV and II/III differ only in which node is judged)\n");
       for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
         if (!run[k].ok) {
           printf("  case %s: %s\n", ddh_leakage_case_name[k], run[k].reason);

@@ -5,6 +5,7 @@
 #include "testutil.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 static ddh_ddh_topology topology(void) {
@@ -135,12 +136,29 @@ static void test_cli(void **state) {
     lines += *p == '\n';
   }
   assert_int_equal(lines, 32); /* header + 31 points */
+  /* one cycle: the paper's conclusion, only Case I within the limits */
   assert_int_equal(tu_sh(out, sizeof out,
-                         "%s leakage %s --simulate --json | python3 -c 'import json,sys; d=json.load("
-                         "sys.stdin); print([c[\"simulated\"][\"verdict\"] for c in d[\"cases\"]])'",
+                         "%s leakage %s --simulate --cycles 1 --json | python3 -c 'import json,sys; "
+                         "d=json.load(sys.stdin); print([c[\"simulated\"][\"verdict\"] for c in "
+                         "d[\"cases\"]])'",
                          DDH_EXE, tu_model("prototype2")),
                    0);
   assert_non_null(strstr(out, "['ok', 'fails', 'fails', 'fails']"));
+  /* durable operation (12.7, the default five cycles): Case I's drain stays above 0.3 MPa
+   * longer than 5 s in one stretch and line A climbs every cycle: not cycle-stable */
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s leakage %s --simulate --json | python3 -c 'import json,sys; "
+                         "c=json.load(sys.stdin)[\"cases\"][0][\"simulated\"]; "
+                         "print(c[\"verdict\"], c[\"cycles\"], c[\"cycle_stable\"], "
+                         "round(c[\"pumps\"][\"p1\"][\"longest_above_limit_s\"], 1), "
+                         "all(d > 0 for d in c[\"drift_per_cycle_Pa\"][\"line_a\"]))'",
+                         DDH_EXE, tu_model("prototype2")),
+                   0);
+  print_message("Case I over 5 cycles: %s", out);
+  assert_non_null(strstr(out, "fails 5 False"));
+  assert_non_null(strstr(out, "True")); /* line A rises in every cycle */
+  double longest = atof(strstr(out, "False") + 6);
+  assert_true(longest > 5.0);
   assert_int_equal(tu_sh(out, sizeof out, "%s leakage %s --eta 1.5", DDH_EXE, tu_model("prototype2")),
                    2);
   assert_int_equal(tu_sh(out, sizeof out, "%s leakage %s --sweep 1:0.5:0.1", DDH_EXE,

@@ -41,20 +41,37 @@ typedef struct ddh_leakage_pump {
   double p_mean;        /* time-averaged drain-line pressure above ambient [Pa] */
   double t_above;       /* time above drain_limit [s] */
   double t_above_short; /* time above drain_limit_short [s] */
+  double t_above_longest; /* longest stretch above drain_limit [s] */
   double limit, limit_short; /* the pump's limits (gauge) [Pa] */
 } ddh_leakage_pump;
+#define DDH_LEAKAGE_MAX_CYCLES 50
 typedef struct ddh_leakage_run {
   ddh_leakage_pump pump[2];  /* P1, P2 */
   double drift_a, drift_b;   /* pressure change of lines A and B over the cycle [Pa] */
   double dv_up, dv_down;     /* oil gained by line B (its accumulator and lines, not the rod
                                 chamber) while lifting, lowering [m^3]: the paper's dV */
-  double stroke_up, stroke_down; /* [m] */
+  double stroke_up, stroke_down; /* [m], of the first cycle */
+  int cycles;                /* the scenario repeated this many times */
+  double drift_a_cycle[DDH_LEAKAGE_MAX_CYCLES]; /* line A's pressure change per cycle [Pa] */
+  double drift_b_cycle[DDH_LEAKAGE_MAX_CYCLES];
+  int stable;                /* 1: the last cycle's drifts are small (within 2 kPa, or 30 %
+                                of the first cycle's), 0: the lines still climb, -1: one
+                                cycle cannot tell */
   int ok;                    /* 1: both drains within their limits */
   char reason[200];          /* why not, or "within limits" */
 } ddh_leakage_run;
-/* Load `path` with the overrides, re-route the drains as in `which_case` and simulate. */
+/* Load `path` with the overrides, re-route the drains as in `which_case` and simulate
+ * (one cycle of the scenario; a drain above its continuous limit for more than 5 s in one
+ * stretch fails as its mean above the limit does). */
 ddh_status ddh_leakage_simulate(const char *path, const char *const *sets, int nsets,
                                 int which_case, ddh_leakage_run *out, ddh_error *err);
+/* The same over `cycles` repetitions of the scenario (its speed, torque and command tables
+ * repeated, the state carried on), judging durable operation: the mean over all cycles,
+ * the short-term peak, no stretch above the continuous limit longer than max_over [s], and
+ * the per-cycle drift of lines A and B. */
+ddh_status ddh_leakage_simulate_cycles(const char *path, const char *const *sets, int nsets,
+                                       int which_case, int cycles, double max_over,
+                                       ddh_leakage_run *out, ddh_error *err);
 
 /* --- Energy audit (the paper's section 6, eqs 26-29, and its Sankey diagram, Fig 14) --- */
 enum { DDH_PHASE_LIFT, DDH_PHASE_LOWER, DDH_PHASE_HOLD, DDH_PHASE_TOTAL, DDH_PHASES };

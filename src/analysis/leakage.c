@@ -104,6 +104,10 @@ typedef struct rec {
   double amb, t_prev, first_pa, first_pb, last_pa, last_pb;
   double mb0, x0, x_top, mb_top, t_top, last_mb, last_x;
   double sum[2], tmax;
+  double run_above[2]; /* the current stretch above the continuous limit [s] */
+  double dur;          /* one cycle [s] */
+  int cycle;           /* the cycle the last sample was in */
+  double cyc_pa, cyc_pb; /* lines A and B at the start of the current cycle */
   ddh_leakage_run *out;
   int n;
 } rec;
@@ -119,14 +123,27 @@ static int sample(void *user, double t, const double *y, int ny) {
     r->sum[k] += g * dt;
     p->t_above += g > p->limit ? dt : 0.0;
     p->t_above_short += g > p->limit_short ? dt : 0.0;
+    r->run_above[k] = g > p->limit ? r->run_above[k] + dt : 0.0;
+    p->t_above_longest = fmax(p->t_above_longest, r->run_above[k]);
+  }
+  /* the end of a cycle: its drift of lines A and B */
+  int c = (int)(t / r->dur * (1 - 1e-12));
+  if (r->n > 0 && c > r->cycle && r->cycle < DDH_LEAKAGE_MAX_CYCLES) {
+    r->out->drift_a_cycle[r->cycle] = r->last_pa - r->cyc_pa;
+    r->out->drift_b_cycle[r->cycle] = r->last_pb - r->cyc_pb;
+    r->cyc_pa = r->last_pa;
+    r->cyc_pb = r->last_pb;
+    r->cycle = c;
   }
   if (r->n == 0) {
     r->first_pa = y[r->col_pa];
     r->first_pb = y[r->col_pb];
+    r->cyc_pa = r->first_pa;
+    r->cyc_pb = r->first_pb;
     r->mb0 = y[r->col_mb];
     r->x0 = y[r->col_x];
   }
-  if (r->n == 0 || y[r->col_x] > r->x_top) {
+  if (r->n == 0 || (y[r->col_x] > r->x_top && r->cycle == 0)) {
     r->x_top = y[r->col_x];
     r->mb_top = y[r->col_mb];
     r->t_top = t;
@@ -141,11 +158,89 @@ static int sample(void *user, double t, const double *y, int ny) {
   return 0;
 }
 
+/* the scenario's tables repeated `cycles` times, its duration with them */
+static ddh_status repeat_scenario(ddh_spec *s, int cycles, double *dur, ddh_error *err) {
+  spec_block *b = &s->sec[SEC_SCENARIO];
+  const spec_entry *de = ddh_spec_find(b, "duration");
+  if (!de || !de->text || ddh_parse_quantity(de->text, "s", dur, err) || !(*dur > 0)) {
+    return ddh_fail(err, DDH_ERR_KEY, "%s: the scenario needs a duration to repeat", s->path);
+  }
+  if (cycles <= 1) {
+    return DDH_OK;
+  }
+  int n = b->n;
+  char **keys = calloc((size_t)n + 1, sizeof *keys);
+  ddh_status st = keys ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  for (int i = 0; !st && i < n; i++) {
+    if (!b->e[i].text && b->e[i].nrows > 0) {
+      keys[i] = ddh_spec_dupn(b->e[i].key, strlen(b->e[i].key));
+      st = keys[i] ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+  }
+  for (int i = 0; !st && i < n; i++) {
+    if (!keys[i]) {
+      continue;
+    }
+    const spec_entry *e = ddh_spec_find(b, keys[i]);
+    size_t cap = 64 + (size_t)e->nrows * (size_t)cycles * 200, len = 0;
+    char *set = malloc(cap);
+    if (!set) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      break;
+    }
+    len += (size_t)snprintf(set + len, cap - len, "scenario.%s=[", keys[i]);
+    double last = -INFINITY;
+    int rows = 0;
+    for (int c = 0; !st && c < cycles; c++) {
+      for (int r = 0; r < e->nrows; r++) {
+        double t;
+        if (ddh_parse_quantity(e->cells[2 * r], "s", &t, err)) {
+          st = err ? err->status : DDH_ERR_UNIT;
+          break;
+        }
+        t += c * *dur;
+        if (!(t > last)) {
+          continue; /* a row at the cycle's end is the next one's start */
+        }
+        last = t;
+        len += (size_t)snprintf(set + len, cap - len, "%s[%.17g s, %.150s]", rows++ ? ", " : "", t,
+                                e->cells[2 * r + 1]);
+      }
+    }
+    snprintf(set + len, cap - len, "]");
+    if (!st) {
+      st = ddh_spec_set(s, set, err);
+    }
+    free(set);
+  }
+  for (int i = 0; keys && i < n; i++) {
+    free(keys[i]);
+  }
+  free(keys);
+  if (!st) {
+    char set[80];
+    snprintf(set, sizeof set, "scenario.duration=%.17g s", cycles * *dur);
+    st = ddh_spec_set(s, set, err);
+  }
+  return st;
+}
+
 ddh_status ddh_leakage_simulate(const char *path, const char *const *sets, int nsets, int k,
                                 ddh_leakage_run *out, ddh_error *err) {
+  return ddh_leakage_simulate_cycles(path, sets, nsets, k, 1, 5.0, out, err);
+}
+
+ddh_status ddh_leakage_simulate_cycles(const char *path, const char *const *sets, int nsets,
+                                       int k, int cycles, double max_over, ddh_leakage_run *out,
+                                       ddh_error *err) {
   memset(out, 0, sizeof *out);
   if (k < 0 || k >= DDH_LEAKAGE_CASES) {
     return ddh_fail(err, DDH_ERR_ARG, "leakage case %d: cases are 0..3 (I..IV)", k);
+  }
+  if (cycles < 1 || cycles > DDH_LEAKAGE_MAX_CYCLES || !(max_over > 0)) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "leakage: %d cycles (1..%d) and a continuous-exceedance limit %g s (> 0)",
+                    cycles, DDH_LEAKAGE_MAX_CYCLES, max_over);
   }
   /* the model as given, to find its DDH */
   ddh_model *m = NULL;
@@ -178,12 +273,26 @@ ddh_status ddh_leakage_simulate(const char *path, const char *const *sets, int n
   all[nsets + 1] = s2;
   ddh_model_free(m);
   m = NULL;
-  st = ddh_model_load(path, all, nsets + 2, &m, err);
+  ddh_spec *spec = NULL;
+  double dur = 0;
+  st = ddh_spec_load(path, &spec, err);
+  for (int i = 0; !st && i < nsets + 2; i++) {
+    st = ddh_spec_set(spec, all[i], err);
+  }
+  if (!st) {
+    st = repeat_scenario(spec, cycles, &dur, err);
+  }
+  if (!st) {
+    st = ddh_model_compile(spec, &m, err);
+  }
+  ddh_spec_free(spec);
   free(all);
   if (st) {
     return st;
   }
   rec r = {0};
+  r.dur = dur;
+  out->cycles = cycles;
   r.m = m;
   r.topo = topo;
   r.out = out;
@@ -223,6 +332,17 @@ ddh_status ddh_leakage_simulate(const char *path, const char *const *sets, int n
     out->dv_down = (r.last_mb - r.mb_top) / rho - a3 * (r.x_top - r.last_x);
     out->stroke_up = r.x_top - r.x0;
     out->stroke_down = r.x_top - r.last_x;
+    if (r.cycle < DDH_LEAKAGE_MAX_CYCLES) { /* the last cycle ends with the run */
+      out->drift_a_cycle[r.cycle] = r.last_pa - r.cyc_pa;
+      out->drift_b_cycle[r.cycle] = r.last_pb - r.cyc_pb;
+    }
+    if (cycles == 1) {
+      out->stable = -1;
+    } else {
+      int c = cycles - 1;
+      out->stable = fabs(out->drift_a_cycle[c]) <= fmax(2e3, 0.3 * fabs(out->drift_a_cycle[0])) &&
+                    fabs(out->drift_b_cycle[c]) <= fmax(2e3, 0.3 * fabs(out->drift_b_cycle[0]));
+    }
     /* verdict: the mean within the continuous limit, the peak within the short-term one */
     out->ok = 1;
     snprintf(out->reason, sizeof out->reason, "within limits");
@@ -239,6 +359,12 @@ ddh_status ddh_leakage_simulate(const char *path, const char *const *sets, int n
         snprintf(out->reason, sizeof out->reason,
                  "%s drain averages %.3g MPa, above the continuous limit %.3g MPa", name,
                  1e-6 * p->p_mean, 1e-6 * p->limit);
+      } else if (p->t_above_longest > max_over) {
+        out->ok = 0;
+        snprintf(out->reason, sizeof out->reason,
+                 "%s drain above the continuous limit %.3g MPa for %.3g s in one stretch (at most "
+                 "%.3g s)",
+                 name, 1e-6 * p->limit, p->t_above_longest, max_over);
       }
     }
   }
