@@ -33,15 +33,13 @@ static int write_row(void *user, double t, const double *y, int ny) {
   return 0;
 }
 
-static void test_recovers_parameters(void **state) {
-  (void)state;
-  char path[] = "/tmp/ddh-fit-XXXXXX";
-  int fd = mkstemp(path);
-  close(fd);
+/* 6 s of data made with p1.volumetric_efficiency = 0.9, cylinder.friction_viscous = 2500
+ * and noise of the given seed: t, p_bar, T, x_mm */
+static void write_data(const char *path, uint64_t seed) {
   const char *truth[] = {"scenario.duration=6s", "p1.volumetric_efficiency=0.9",
                          "cylinder.friction_viscous=2500", NULL};
   ddh_model *m = tu_load("prototype2", truth);
-  cap c = {fopen(path, "w"), {0}, 42};
+  cap c = {fopen(path, "w"), {0}, seed};
   assert_non_null(c.f);
   c.col[0] = ddh_output_index(m, "line_c.p_Pa");
   c.col[1] = ddh_output_index(m, "motor.torque_Nm");
@@ -54,6 +52,14 @@ static void test_recovers_parameters(void **state) {
   fclose(c.f);
   ddh_data_free(d);
   ddh_model_free(m);
+}
+
+static void test_recovers_parameters(void **state) {
+  (void)state;
+  char path[] = "/tmp/ddh-fit-XXXXXX";
+  int fd = mkstemp(path);
+  close(fd);
+  write_data(path, 42);
   char out[8192];
   int rc = tu_sh(out, sizeof out,
                  "%s fit %s --set scenario.duration=6s --measured %s --map time=t --match "
@@ -94,22 +100,7 @@ static void test_outside_and_undetermined(void **state) {
   char path[] = "/tmp/ddh-fit-XXXXXX";
   int fd = mkstemp(path);
   close(fd);
-  const char *truth[] = {"scenario.duration=6s", "p1.volumetric_efficiency=0.9",
-                         "cylinder.friction_viscous=2500", NULL};
-  ddh_model *m = tu_load("prototype2", truth);
-  cap c = {fopen(path, "w"), {0}, 7};
-  assert_non_null(c.f);
-  c.col[0] = ddh_output_index(m, "line_c.p_Pa");
-  c.col[1] = ddh_output_index(m, "motor.torque_Nm");
-  c.col[2] = ddh_output_index(m, "cylinder.position_m");
-  fprintf(c.f, "t,p_bar,T,x_mm\n");
-  ddh_data *d = NULL;
-  ddh_error err = {0};
-  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
-  assert_int_equal(ddh_simulate(m, d, NULL, write_row, &c, &err), DDH_OK);
-  fclose(c.f);
-  ddh_data_free(d);
-  ddh_model_free(m);
+  write_data(path, 7);
   static char out[8192];
   /* a 4-s scenario against 6 s of data */
   int rc = tu_sh(out, sizeof out,

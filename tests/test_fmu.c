@@ -272,6 +272,12 @@ static int find_var(const md *m, const char *name) {
   return -1;
 }
 
+/* a co-simulation instance of the package's FMU with the test's logger */
+static fmi3Instance cosim(pkg *p, const char *name) {
+  return SYM(p, fmi3InstantiateCoSimulation)(name, p->token, p->res, 0, 0, 0, 0, NULL, 0, NULL,
+                                             log_cb3, NULL);
+}
+
 /* ---------- a run through the FMI 3 call sequence ---------- */
 typedef struct result {
   double x_final, p_max[3];
@@ -433,8 +439,7 @@ static void misuse(void **state) {
   assert_null(SYM(&p, fmi3InstantiateCoSimulation)("x", p.token, "/nonexistent/", 0, 0, 0, 0,
                                                    NULL, 0, NULL, log_cb3, NULL));
   assert_true(nlog > 0);
-  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("x", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                         NULL, log_cb3, NULL);
+  fmi3Instance in = cosim(&p, "x");
   assert_non_null(in);
   fmi3Boolean ev, term, early;
   double last, y;
@@ -587,8 +592,7 @@ static void states(void **state) {
   export_and_open(&p, "prototype2", 3, NULL);
   md *m = parse_md(p.md);
   fmi3ValueReference pos = (fmi3ValueReference)find_var(m, "cylinder.position");
-  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("s", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                         NULL, log_cb3, NULL);
+  fmi3Instance in = cosim(&p, "s");
   assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 0, 0), fmi3OK);
   assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
   fmi3Boolean ev, term, early;
@@ -641,10 +645,8 @@ static void states_anywhere(void **state) {
   md *m = parse_md(p.md);
   fmi3ValueReference pos = (fmi3ValueReference)find_var(m, "cylinder.position");
   fmi3ValueReference mass = (fmi3ValueReference)find_var(m, "payload.mass");
-  fmi3Instance a = SYM(&p, fmi3InstantiateCoSimulation)("a", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                        NULL, log_cb3, NULL);
-  fmi3Instance b = SYM(&p, fmi3InstantiateCoSimulation)("b", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                        NULL, log_cb3, NULL);
+  fmi3Instance a = cosim(&p, "a");
+  fmi3Instance b = cosim(&p, "b");
   assert_non_null(a);
   assert_non_null(b);
   /* in the instantiated state: get, and set into the other fresh instance */
@@ -675,8 +677,7 @@ static void states_anywhere(void **state) {
   assert_int_equal(SYM(&p, fmi3SerializedFMUStateSize)(a, s2, &n), fmi3OK);
   unsigned char *buf = malloc(n);
   assert_int_equal(SYM(&p, fmi3SerializeFMUState)(a, s2, buf, n), fmi3OK);
-  fmi3Instance c = SYM(&p, fmi3InstantiateCoSimulation)("c", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                        NULL, log_cb3, NULL);
+  fmi3Instance c = cosim(&p, "c");
   fmi3FMUState sc = NULL;
   assert_int_equal(SYM(&p, fmi3DeserializeFMUState)(c, buf, n, &sc), fmi3OK);
   assert_int_equal(SYM(&p, fmi3SetFMUState)(c, sc), fmi3OK);
@@ -709,8 +710,7 @@ static void corrupt_states(void **state) {
   (void)state;
   pkg p;
   export_and_open(&p, "prototype2-position", 3, "--with-controller");
-  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("c", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                         NULL, log_cb3, NULL);
+  fmi3Instance in = cosim(&p, "c");
   assert_non_null(in);
   assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 0, 0), fmi3OK);
   assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
@@ -765,8 +765,7 @@ static void write_back_starts(const char *model, const char *extra) {
   export_and_open(&p, model, 3, extra);
   md *m = parse_md(p.md);
   char *xml = tu_slurp(p.md);
-  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("w", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                         NULL, log_cb3, NULL);
+  fmi3Instance in = cosim(&p, "w");
   assert_non_null(in);
   int written = 0;
   for (int i = 0; i < m->n; i++) {
@@ -808,8 +807,7 @@ static void start_values(void **state) {
   pkg p;
   export_and_open(&p, "prototype2", 3, NULL);
   md *m = parse_md(p.md);
-  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("c", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                         NULL, log_cb3, NULL);
+  fmi3Instance in = cosim(&p, "c");
   /* a displacement per radian says so (12.14: it was declared m3, 2 pi off a datasheet's) */
   for (int i = 0; i < m->n; i++) {
     if (strcmp(m->v[i].name, "p1.displacement") == 0) {
@@ -832,8 +830,7 @@ static void declared_bounds(void **state) {
   pkg p;
   export_and_open(&p, "prototype2", 3, NULL);
   md *m = parse_md(p.md);
-  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("b", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                         NULL, log_cb3, NULL);
+  fmi3Instance in = cosim(&p, "b");
   assert_non_null(in);
   int tried = 0, refused = 0;
   for (int i = 0; i < m->n; i++) {
@@ -896,8 +893,7 @@ static void probe_dependencies(const char *model, const char *extra, double t) {
   export_and_open(&p, model, 3, extra);
   md *m = parse_md(p.md);
   char *xml = tu_slurp(p.md);
-  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("d", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                         NULL, log_cb3, NULL);
+  fmi3Instance in = cosim(&p, "d");
   assert_non_null(in);
   assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 0, 0), fmi3OK);
   assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
@@ -1082,8 +1078,7 @@ static void with_controller(void **state) {
   pkg p;
   export_and_open(&p, "prototype2-position", 3, "--with-controller");
   md *m = parse_md(p.md);
-  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("w", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                         NULL, log_cb3, NULL);
+  fmi3Instance in = cosim(&p, "w");
   assert_non_null(in);
   fmi3ValueReference ref = (fmi3ValueReference)find_var(m, "controller.position");
   fmi3ValueReference pos = (fmi3ValueReference)find_var(m, "cylinder.position");
@@ -1167,8 +1162,7 @@ static void inputs(void **state) {
   pkg p;
   export_and_open(&p, "prototype2", 3, NULL);
   md *m = parse_md(p.md);
-  fmi3Instance in = SYM(&p, fmi3InstantiateCoSimulation)("i", p.token, p.res, 0, 0, 0, 0, NULL, 0,
-                                                         NULL, log_cb3, NULL);
+  fmi3Instance in = cosim(&p, "i");
   assert_non_null(in);
   assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 1, 8.0), fmi3OK);
   assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
