@@ -182,8 +182,7 @@ static void test_resume_guards(void **state) {
   fclose(f);
   const char *other[] = {"--vary payload.mass=100kg:300kg:6 --set scenario.duration=2s",
                          "--vary payload.mass=100kg:200kg:6 --set scenario.duration=2.5s",
-                         "--vary payload.mass=100kg:200kg:6 --set scenario.duration=2s "
-                         "--set payload.mass=120kg"};
+                         "--vary payload.mass=100kg:200kg:6 --set scenario.duration=2s --set payload.mass=120kg"};
   for (int k = 0; k < 3; k++) {
     assert_int_equal(tu_sh(out, sizeof out, "%s sweep %s %s --out %s --resume --quiet", DDH_EXE,
                            model, other[k], part),
