@@ -53,10 +53,9 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
   ddh_solver_stats s;
   ddh_solver_stats_get(d, &s);
   double dur = ddh_time(d);
-  static const char *const method[] = {"", "bdf", "sdirk", "esdirk"};
   fprintf(so, "  %.4g s simulated in %.3g ms (%.0fx real time), %ld %s steps, %ld RHS evaluations\n",
          dur, 1e3 * s.wall_s, s.wall_s > 0 ? dur / s.wall_s : 0.0, s.steps,
-         s.method >= 1 && s.method <= 3 ? method[s.method] : "?",
+         ddh_method_name(s.method),
          s.rhs_evals + s.lin_rhs_evals);
   for (int i = 0; i < r->ncyl; i++) {
     const char *name = ddh_output_name(m, r->pos[i]);

@@ -149,7 +149,7 @@ typedef struct ddh_solver_par {
   double rtol;     /* relative tolerance [-] */
   double max_step; /* [s], 0 = unlimited */
   double atol_pressure; /* absolute tolerance scale of pressures per unit rtol [Pa] */
-  int method;           /* 0 auto, 1 bdf (CVODE), 2 sdirk (fixed step) */
+  int method;           /* 0 auto, else DDH_METHOD_* (the choice's index) */
   int linear;           /* Newton matrices: 0 auto, 1 dense inverse, 2 KLU (per block) */
   double fixed_step;    /* step of the fixed-step method [s] */
 } ddh_solver_par;
@@ -389,9 +389,10 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out);
 typedef struct ddh_energy ddh_energy;
 double ddh_var_energy(const ddh_energy *e, int k);
 
-/* what a drive reads off a pmsm's converter: current [A], voltage [V], DC voltage [V] */
-void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                       double *current, double *voltage, double *v_dc);
+/* what a drive reads off a pmsm's converter at (t, x) under the inputs in w: current [A],
+ * voltage [V], DC voltage [V]; from the motor's own states, no evaluation of the network */
+void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const double *x,
+                       const ddh_work *w, double *current, double *voltage, double *v_dc);
 
 /* force a load (mass or boom) puts on its cylinder's rod at extension x [N] (compile.c) */
 double ddh_load_force(const ddh_model *m, int load, double x);

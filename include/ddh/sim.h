@@ -68,6 +68,8 @@ typedef struct ddh_solver_stats {
   int method; /* the integrator of this run: DDH_METHOD_* */
 } ddh_solver_stats;
 enum { DDH_METHOD_BDF = 1, DDH_METHOD_SDIRK = 2, DDH_METHOD_ESDIRK = 3 };
+/* the name of a DDH_METHOD_* as solver.method spells it ("?" for another value) */
+const char *ddh_method_name(int method);
 ddh_status ddh_solver_stats_get(const ddh_data *d, ddh_solver_stats *s);
 /* Pressure statistics of node i over the run so far (taken at every internal step). */
 ddh_status ddh_node_stats(const ddh_model *m, const ddh_data *d, int i, double *p_min,

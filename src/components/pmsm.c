@@ -127,6 +127,18 @@ static drive_cmd command(const ddh_model *m, const ddh_comp *c, double t, const 
   return d;
 }
 
+/* the current loop's voltage command: PI on the current error + back-EMF feed-forward,
+ * limited by the DC voltage (vnode: the bus node's, when there is one); the error, the
+ * unlimited command and the DC voltage on the side */
+static double voltage(const ddh_comp *c, const drive_cmd *d, const double *x, double vnode,
+                      double *ei, double *uraw, double *vbus) {
+  const S *p = &c->u.pmsm;
+  *ei = d->tref / p->kt - x[c->x + 2];
+  *uraw = p->kp_i * *ei + x[c->x + 4] + p->kt * x[c->x];
+  *vbus = p->bus >= 0 ? vnode : p->dc_voltage;
+  return clampd(*uraw, p->bus >= 0 ? sqrt(1.5) * (*vbus > 0.0 ? *vbus : 0.0) : p->u_max);
+}
+
 static void init(const ddh_model *m, const ddh_comp *c, double *x) {
   (void)m;
   for (int i = 0; i < 5; i++) {
@@ -142,18 +154,15 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
                  ddh_work *w) {
   const S *p = &c->u.pmsm;
   int ci = (int)(c - m->comp);
-  double om = x[c->x], i = x[c->x + 2], zi = x[c->x + 4];
+  double om = x[c->x], i = x[c->x + 2];
   drive_cmd d = command(m, c, t, x, w);
   /* speed loop integrator with back-calculation anti-windup */
   dx[c->x + 3] = d.torque_mode ? 0.0
                                : p->speed_ki * (d.wref - om) +
                                      (d.tref - d.traw) * (p->speed_ki / p->speed_kp);
   /* current loop: PI + back-EMF feed-forward, voltage-limited */
-  double iref = d.tref / p->kt;
-  double ei = iref - i;
-  double uraw = p->kp_i * ei + zi + p->kt * om;
-  double vbus = p->bus >= 0 ? w->p[p->bus] : p->dc_voltage;
-  double u = clampd(uraw, p->bus >= 0 ? sqrt(1.5) * (vbus > 0.0 ? vbus : 0.0) : p->u_max);
+  double ei, uraw, vbus;
+  double u = voltage(c, &d, x, p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, &vbus);
   dx[c->x + 4] = p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i);
   dx[c->x + 2] = (u - p->r_eq * i - p->kt * om) / p->l_eq;
   /* mechanics of the whole rotor group */
@@ -216,13 +225,13 @@ static void settle(const ddh_model *m, const ddh_comp *c, double *x, const ddh_w
 
 /* what a drive's program reads off the converter after an evaluation: current [A], voltage
  * [V], and the DC voltage it sees: the bus node's, or the ideal supply's [V] */
-void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
-                       double *current, double *voltage, double *v_dc) {
-  (void)m;
+void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const double *x,
+                       const ddh_work *w, double *current, double *voltage_out, double *v_dc) {
   const S *p = &c->u.pmsm;
+  drive_cmd d = command(m, c, t, x, w);
+  double ei, uraw;
   *current = x[c->x + 2];
-  *voltage = w->sc[c->s + 3];
-  *v_dc = p->bus >= 0 ? w->p[p->bus] : p->dc_voltage;
+  *voltage_out = voltage(c, &d, x, p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, v_dc);
 }
 
 /* on a bus node, the motor's DC power is a transfer within the model, not its supply */

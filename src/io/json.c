@@ -190,8 +190,7 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   }
   fputs("},\n  \"solver\": {", f);
   kv(f, "method", s.method, true);
-  static const char *const integrator[] = {"?", "bdf", "sdirk", "esdirk"};
-  fprintf(f, "\"integrator\": \"%s\", ", integrator[s.method >= 1 && s.method <= 3 ? s.method : 0]);
+  fprintf(f, "\"integrator\": \"%s\", ", ddh_method_name(s.method));
   kv(f, "rtol", d->rtol, true);
   kv(f, "steps", (double)s.steps, true);
   kv(f, "rhs_evals", (double)(s.rhs_evals + s.lin_rhs_evals), true);

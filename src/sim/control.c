@@ -71,8 +71,9 @@ void ddh_ctrl_reset(const ddh_model *m, ddh_data *d) {
   }
 }
 
-/* One sample of drive k at time t: read its sensors off the state (d->w holds the
- * evaluation at t), step its program, apply its outputs to the plant. */
+/* One sample of drive k at time t: read its sensors off the state (no evaluation of the
+ * network: pressures and the converter's readings come from the states and held inputs),
+ * step its program, apply its outputs to the plant. */
 void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   const ddh_comp *dc = &m->comp[m->drives[k]];
   const ddh_drive *dr = &dc->u.drive;
@@ -94,7 +95,7 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   const int nodes[4] = {c->cap, c->rod, c->low, c->drain};
   double pv[4];
   for (int i = 0; i < 4; i++) {
-    pv[i] = transducer(m, c, ds, d->w.p[nodes[i]]);
+    pv[i] = transducer(m, c, ds, ddh_node_p(m, nodes[i], d->x));
   }
   if (!isnan(f->pressure_stuck) && t >= f->pressure_stuck) {
     pv[f->stuck_sensor] = ds->stuck[f->stuck_sensor];
@@ -106,7 +107,7 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   in.p_drain = (ddhc_real)pv[3];
   /* the converter's current and voltage; its DC voltage: the bus node's, or the ideal one */
   double cur, volt, vdc;
-  ddh_pmsm_readings(m, mo, d->x, &d->w, &cur, &volt, &vdc);
+  ddh_pmsm_readings(m, mo, t, d->x, &d->w, &cur, &volt, &vdc);
   in.current = (ddhc_real)cur;
   in.voltage = (ddhc_real)volt;
   in.v_dc = (ddhc_real)vdc;

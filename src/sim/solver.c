@@ -287,6 +287,11 @@ static void add_counters(ddh_data *d) {
   }
 }
 
+const char *ddh_method_name(int method) {
+  static const char *const name[] = {"?", "bdf", "sdirk", "esdirk"};
+  return method >= 1 && method <= 3 ? name[method] : name[0];
+}
+
 ddh_status ddh_solver_stats_get(const ddh_data *d, ddh_solver_stats *s) {
   if (!d || !s) {
     return DDH_ERR_ARG;
@@ -573,16 +578,10 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
     double tstop = t;
     if (m->has_ctrl) {
       /* each drive samples on its own grid; its outputs are held in between */
-      bool evaluated = false;
       for (int k = 0; k < m->ndrives; k++) {
         double ts = m->comp[m->drives[k]].u.drive.ts;
         double tk = (double)d->drv[k].k * ts;
         if (tk <= d->t + eps) {
-          if (!evaluated && ddh_rhs_eval(m, &d->w, d->t, d->x, d->dx)) {
-            return ddh_fail(err, DDH_ERR_SOLVER, "%s: drive sample failed at t = %g s", m->path,
-                            d->t);
-          }
-          evaluated = true;
           ddh_ctrl_sample(m, d, k, d->t);
           d->es_fsal = false; /* a new torque reference */
           tk = (double)d->drv[k].k * ts;
