@@ -302,6 +302,22 @@ typedef struct ddh_rating {
   const char *doc;
 } ddh_rating;
 
+/* An input a component takes while it runs: ddh_set_input's "NAME.key", and the FMU's
+ * input variables. Declared in the component's table; its value lives in the work arrays
+ * (ddh_work.in_*) or the component's discrete state, where its input hook puts it. */
+typedef struct ddh_input {
+  const char *key;  /* after "NAME." */
+  const char *var;  /* its co-simulation variable after "NAME." (NULL: not one) */
+  const char *unit; /* SI, UDUNITS syntax */
+  const char *doc;
+  int flags;        /* DDH_IN_* */
+} ddh_input;
+enum {
+  DDH_IN_OPEN_LOOP = 1, /* a variable only when no drive runs in the loop */
+  DDH_IN_DRIVE = 2,     /* a variable only when the drives run in the loop */
+  DDH_IN_LO_OPEN = 4,   /* the variable's lower bound is excluded */
+};
+
 typedef struct ddh_ctype {
   const char *name, *summary;
   const ddh_param *par;
@@ -346,6 +362,16 @@ typedef struct ddh_ctype {
   const ddh_rating *rat;
   void (*rate)(const ddh_model *m, const ddh_comp *c, const double *x, double *value,
                double *limit);
+  /* its inputs (nin of them): take input k's value (DDH_OK, DDH_ERR_RANGE, or DDH_ERR_KEY
+   * when this instance has no such input), booking into the ledger xq what the change
+   * brings along; and input k's start value and range as a co-simulation variable (false:
+   * this instance has none) */
+  int nin;
+  const ddh_input *in;
+  ddh_status (*input)(const ddh_model *m, const ddh_comp *c, int k, double value,
+                      const double *x, double *xq, ddh_work *w);
+  bool (*input_range)(const ddh_model *m, const ddh_comp *c, int k, double *start, double *lo,
+                      double *hi);
 } ddh_ctype;
 
 extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
@@ -501,7 +527,8 @@ struct ddh_work {
   double *in_speed, *in_torque; /* per component inputs, NaN = scenario */
   double *in_cmd; /* per component command (valve opening 0..1), NaN = default */
   double *in_force, *in_mass; /* per mass: external force [N], mass [kg]; NaN = none */
-  const ddh_drive_state *drv; /* the drives' discrete states [ndrives] (read by outputs) */
+  ddh_drive_state *drv; /* the drives' discrete states [ndrives] (outputs read them, the
+                           drives' inputs set their commands) */
 };
 
 /* mass/volume flow Q [m^3/s] from node a to node b, by the average port density */

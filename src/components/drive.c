@@ -374,6 +374,33 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
   y[10] = o->balance_open;
 }
 
+static const ddh_input inputs[] = {
+    {"position", "position", "m",
+     "cylinder position set-point of the drive (until set: the scenario's)", DDH_IN_DRIVE},
+    {"velocity", NULL, "m/s", "cylinder velocity set-point of the drive (until set: the scenario's)",
+     0},
+};
+
+static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double value,
+                        const double *x, double *xq, ddh_work *w) {
+  (void)m;
+  (void)x;
+  (void)xq;
+  ddh_drive_state *ds = &w->drv[c->u.drive.slot];
+  *(k == 0 ? &ds->cmd_pos : &ds->cmd_vel) = value;
+  return DDH_OK;
+}
+
+static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *start, double *lo,
+                        double *hi) {
+  const ddh_drive *dr = &c->u.drive;
+  const ddh_cylinder *cy = &m->comp[dr->ctrl.cylinder].u.cylinder;
+  *start = dr->table_pos >= 0 ? ddh_table_eval(&m->tables[dr->table_pos], 0.0) : cy->x0;
+  *lo = 0.0;
+  *hi = cy->stroke;
+  return k == 0;
+}
+
 const ddh_ctype ddh_type_drive = {
     .name = "drive",
     .summary = "the drive's control program of one axis: position, velocity, pQ, homing, "
@@ -384,4 +411,8 @@ const ddh_ctype ddh_type_drive = {
     .y = ddh_ctrl_chans,
     .check = check,
     .out = out,
+    .nin = 2,
+    .in = inputs,
+    .input = input,
+    .input_range = input_range,
 };

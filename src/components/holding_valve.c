@@ -63,6 +63,18 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   w->sc[c->s + 1] = s;
 }
 
+static const ddh_input inputs[] = {
+    {"command", NULL, "1", "coil command 0..1 (until set: default_command, or its drive's)", 0}};
+
+static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double value,
+                        const double *x, double *xq, ddh_work *w) {
+  (void)k;
+  (void)x;
+  (void)xq;
+  w->in_cmd[c - m->comp] = value;
+  return DDH_OK;
+}
+
 const ddh_ctype ddh_type_holding_valve = {
     .name = "holding_valve",
     .summary = "load-holding valve: solenoid poppet, closed when de-energized",
@@ -72,4 +84,5 @@ const ddh_ctype ddh_type_holding_valve = {
     .ny = 2, .y = chans,
     .nscratch = 2,
     .setup = setup, .init = init, .eval = eval, .out = ddh_out_scratch,
+    .nin = 1, .in = inputs, .input = input,
 };

@@ -65,6 +65,47 @@ static double stored(const ddh_model *m, const ddh_comp *c, const double *x, con
   return c->u.mass.mass * m->env.gravity * height(m, c, x);
 }
 
+static const ddh_input inputs[] = {
+    {"force", "force_in", "N", "external force on the payload, against extension", 0},
+    {"mass", "mass_in", "kg", "payload mass now (until set: the parameter)", DDH_IN_LO_OPEN},
+};
+
+/* the inputs act on a rod-borne mass only */
+static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double value,
+                        const double *x, double *xq, ddh_work *w) {
+  const S *p = &c->u.mass;
+  int ci = (int)(c - m->comp);
+  if (p->cyl < 0) {
+    return DDH_ERR_KEY;
+  }
+  if (k == 0) {
+    w->in_force[ci] = value;
+    return DDH_OK;
+  }
+  if (!isnan(value) && !(value > 0.0)) {
+    return DDH_ERR_RANGE;
+  }
+  /* mass that joins (or leaves) the moving rod brings its kinetic energy with it: the
+   * ledger books it across the boundary, so the balance still closes */
+  double before = isnan(w->in_mass[ci]) ? p->mass : w->in_mass[ci];
+  double after = isnan(value) ? p->mass : value;
+  double v = x[m->comp[p->cyl].x + 1];
+  if (c->q >= 0) {
+    xq[c->q] -= 0.5 * (after - before) * v * v;
+  }
+  w->in_mass[ci] = value;
+  return DDH_OK;
+}
+
+static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *start, double *lo,
+                        double *hi) {
+  (void)m;
+  *start = k ? c->u.mass.mass : 0.0;
+  *lo = k ? 0.0 : -1e9;
+  *hi = k ? 1e7 : 1e9;
+  return c->u.mass.cyl >= 0;
+}
+
 const ddh_ctype ddh_type_mass = {
     .name = "mass",
     .summary = "payload mass on a cylinder rod (inclined) or at a boom tip",
@@ -72,4 +113,5 @@ const ddh_ctype ddh_type_mass = {
     .nq = 1, .q = quants,
     .ny = 1, .y = chans,
     .setup = setup, .eval = eval, .out = out, .stored = stored,
+    .nin = 2, .in = inputs, .input = input, .input_range = input_range,
 };

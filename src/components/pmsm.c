@@ -251,6 +251,31 @@ static double stored(const ddh_model *m, const ddh_comp *c, const double *x, con
   return 0.5 * p->j_total * om * om + 0.5 * p->l_eq * i * i;
 }
 
+static const ddh_input inputs[] = {
+    {"speed_ref", "speed_input", "rad/s", "motor speed reference (until set: the scenario's)",
+     DDH_IN_OPEN_LOOP},
+    {"torque_ref", NULL, "N.m", "torque reference: the motor runs in torque mode once it is set",
+     0},
+};
+
+static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double value,
+                        const double *x, double *xq, ddh_work *w) {
+  (void)x;
+  (void)xq;
+  double *slot = k == 0 ? w->in_speed : w->in_torque;
+  slot[c - m->comp] = value;
+  return DDH_OK;
+}
+
+static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *start, double *lo,
+                        double *hi) {
+  const S *p = &c->u.pmsm;
+  *start = p->table_speed >= 0 ? ddh_table_eval(&m->tables[p->table_speed], 0.0) : 0.0;
+  *lo = -p->speed_max;
+  *hi = p->speed_max;
+  return k == 0;
+}
+
 const ddh_ctype ddh_type_pmsm = {
     .name = "pmsm",
     .summary = "PMSM servo motor + frequency converter + drive speed loop (one shaft)",
@@ -272,4 +297,8 @@ const ddh_ctype ddh_type_pmsm = {
     .stored = stored,
     .settle = settle,
     .kinds = kinds,
+    .nin = 2,
+    .in = inputs,
+    .input = input,
+    .input_range = input_range,
 };

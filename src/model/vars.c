@@ -96,66 +96,34 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
   snprintf(v->unit, sizeof v->unit, "s");
   v->doc = "simulation time";
   /* inputs */
-  for (int k = 0; with_ctrl && k < m->ndrives; k++) { /* each drive's set-point */
-    const ddh_comp *dc = &m->comp[m->drives[k]];
-    const ddh_drive *dr = &dc->u.drive;
-    const ddh_comp *cy = &m->comp[dr->ctrl.cylinder];
-    v = add(&b);
-    if (!v) {
-      goto oom;
-    }
-    v->kind = DDH_VAR_INPUT;
-    snprintf(v->name, sizeof v->name, "%s.position", dc->name);
-    snprintf(v->key, sizeof v->key, "%s.position", dc->name);
-    snprintf(v->unit, sizeof v->unit, "m");
-    v->doc = "cylinder position set-point of the drive (until set: the scenario's)";
-    v->start =
-        dr->table_pos >= 0 ? ddh_table_eval(&m->tables[dr->table_pos], 0.0) : cy->u.cylinder.x0;
-    v->lo = 0;
-    v->hi = cy->u.cylinder.stroke;
-  }
-  if (!with_ctrl) {
+  /* the components' inputs that are variables: the drives' set-points first, then the
+   * open-loop inputs, then the others, each pass in component order */
+  for (int pass = 0; pass < 3; pass++) {
+    const int want = pass == 0 ? DDH_IN_DRIVE : (pass == 1 ? DDH_IN_OPEN_LOOP : 0);
     for (int i = 0; i < m->ncomps; i++) {
       const ddh_comp *c = &m->comp[i];
-      if (c->type != &ddh_type_pmsm) {
-        continue;
+      for (int k = 0; c->type->input_range && k < c->type->nin; k++) {
+        const ddh_input *in = &c->type->in[k];
+        double start, lo, hi;
+        if (!in->var || (in->flags & (DDH_IN_DRIVE | DDH_IN_OPEN_LOOP)) != want ||
+            (want == DDH_IN_DRIVE && !with_ctrl) || (want == DDH_IN_OPEN_LOOP && with_ctrl) ||
+            !c->type->input_range(m, c, k, &start, &lo, &hi)) {
+          continue;
+        }
+        v = add(&b);
+        if (!v) {
+          goto oom;
+        }
+        v->kind = DDH_VAR_INPUT;
+        snprintf(v->name, sizeof v->name, "%s.%s", c->name, in->var);
+        snprintf(v->key, sizeof v->key, "%s.%s", c->name, in->key);
+        snprintf(v->unit, sizeof v->unit, "%s", in->unit);
+        v->doc = in->doc;
+        v->start = start;
+        v->lo = lo;
+        v->hi = hi;
+        v->lo_open = (in->flags & DDH_IN_LO_OPEN) != 0;
       }
-      v = add(&b);
-      if (!v) {
-        goto oom;
-      }
-      v->kind = DDH_VAR_INPUT;
-      snprintf(v->name, sizeof v->name, "%s.speed_input", c->name);
-      snprintf(v->key, sizeof v->key, "%s.speed_ref", c->name);
-      snprintf(v->unit, sizeof v->unit, "rad/s");
-      v->doc = "motor speed reference (until set: the scenario's)";
-      v->start = c->u.pmsm.table_speed >= 0
-                     ? ddh_table_eval(&m->tables[c->u.pmsm.table_speed], 0.0)
-                     : 0.0;
-      v->lo = -c->u.pmsm.speed_max;
-      v->hi = c->u.pmsm.speed_max;
-    }
-  }
-  for (int i = 0; i < m->ncomps; i++) {
-    const ddh_comp *c = &m->comp[i];
-    if (c->type != &ddh_type_mass || c->u.mass.cyl < 0) {
-      continue;
-    }
-    for (int k = 0; k < 2; k++) {
-      v = add(&b);
-      if (!v) {
-        goto oom;
-      }
-      v->kind = DDH_VAR_INPUT;
-      snprintf(v->name, sizeof v->name, "%s.%s", c->name, k ? "mass_in" : "force_in");
-      snprintf(v->key, sizeof v->key, "%s.%s", c->name, k ? "mass" : "force");
-      snprintf(v->unit, sizeof v->unit, "%s", k ? "kg" : "N");
-      v->doc = k ? "payload mass now (until set: the parameter)"
-                 : "external force on the payload, against extension";
-      v->start = k ? c->u.mass.mass : 0.0;
-      v->lo = k ? 0.0 : -1e9;
-      v->hi = k ? 1e7 : 1e9;
-      v->lo_open = k;
     }
   }
   /* outputs: the channels */

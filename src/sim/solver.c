@@ -716,55 +716,13 @@ ddh_status ddh_set_input(const ddh_model *m, ddh_data *d, const char *key, doubl
     return DDH_ERR_KEY;
   }
   int ci = ddh_model_component_index(m, name);
-  if (ci >= 0 && m->comp[ci].type == &ddh_type_drive) { /* NAME.position, NAME.velocity */
-    ddh_drive_state *ds = &d->drv[m->comp[ci].u.drive.slot];
-    if (strcmp(k, "position") == 0) {
-      ds->cmd_pos = value;
-      return DDH_OK;
-    }
-    if (strcmp(k, "velocity") == 0) {
-      ds->cmd_vel = value;
-      return DDH_OK;
-    }
-    return DDH_ERR_KEY;
-  }
-  if (ci >= 0 && m->comp[ci].type == &ddh_type_holding_valve && strcmp(k, "command") == 0) {
-    d->w.in_cmd[ci] = value;
-    return DDH_OK;
-  }
-  if (ci >= 0 && m->comp[ci].type == &ddh_type_mass && m->comp[ci].u.mass.cyl >= 0) {
-    if (strcmp(k, "force") == 0) {
-      d->w.in_force[ci] = value;
-      return DDH_OK;
-    }
-    if (strcmp(k, "mass") == 0) {
-      if (!isnan(value) && !(value > 0.0)) {
-        return DDH_ERR_RANGE;
-      }
-      /* mass that joins (or leaves) the moving rod brings its kinetic energy with it: the
-       * ledger books it across the boundary, so the balance still closes */
-      const ddh_comp *mc = &m->comp[ci];
-      double before = isnan(d->w.in_mass[ci]) ? mc->u.mass.mass : d->w.in_mass[ci];
-      double after = isnan(value) ? mc->u.mass.mass : value;
-      double v = d->x[m->comp[mc->u.mass.cyl].x + 1];
-      if (mc->q >= 0) {
-        d->xq[mc->q] -= 0.5 * (after - before) * v * v;
-      }
-      d->w.in_mass[ci] = value;
-      return DDH_OK;
+  const ddh_ctype *t = ci >= 0 ? m->comp[ci].type : NULL;
+  for (int j = 0; t && t->input && j < t->nin; j++) {
+    if (strcmp(k, t->in[j].key) == 0) {
+      return t->input(m, &m->comp[ci], j, value, d->x, d->xq, &d->w);
     }
   }
-  if (ci < 0 || m->comp[ci].type != &ddh_type_pmsm) {
-    return DDH_ERR_KEY;
-  }
-  if (strcmp(k, "speed_ref") == 0) {
-    d->w.in_speed[ci] = value;
-  } else if (strcmp(k, "torque_ref") == 0) {
-    d->w.in_torque[ci] = value;
-  } else {
-    return DDH_ERR_KEY;
-  }
-  return DDH_OK;
+  return DDH_ERR_KEY;
 }
 
 int ddh_output_count(const ddh_model *m) { return m->nyall; }
