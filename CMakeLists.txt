@@ -54,7 +54,7 @@ find_library(KLU_LIB klu REQUIRED)
 set(DDH_CORE_SOURCES
   src/util/error.c src/util/num.c
   src/model/spec_core.c src/model/compile.c src/model/sections.c
-  src/model/export.c src/model/vars.c src/model/sparsity.c
+  src/model/export.c src/model/vars.c src/model/sparsity.c src/model/zones.c
   src/components/fluid.c src/components/node.c src/components/pmsm.c src/components/pump.c
   src/components/gearbox.c src/components/cylinder.c src/components/accumulator.c
   src/components/mass.c src/components/boom.c src/components/check_valve.c

@@ -9,11 +9,15 @@
 #include <string.h>
 
 static const char help[] =
-    "usage: ddh energy MODEL [--set NAME.KEY=VALUE]... [--threshold 1mm/s] [--json]\n"
+    "usage: ddh energy MODEL [--set NAME.KEY=VALUE]... [--cylinder NAME] [--threshold 1mm/s]\n"
+    "                  [--json]\n"
     "       ddh energy --measured FILE.csv --map KEY=COLUMN[:UNIT]... [--mass 150kg]\n"
     "                  [--piston-diameter 60mm] [--rod-diameter 30mm] [--model MODEL]\n"
     "                  [--absolute] [--threshold 1mm/s] [--json]\n"
-    "  --sankey FIG.png|svg|pdf   also draw the lift's Sankey diagram (the paper's Fig 14)\n\n"
+    "  --sankey FIG.png|svg|pdf   also draw the lift's Sankey diagram (the paper's Fig 14)\n"
+    "  --cylinder NAME            a machine's zone: the cylinder whose motion sets the phases;\n"
+    "                             the ledger is its zone's, fed by the DC power its drives\n"
+    "                             draw from the bus (needed where the model has several)\n\n"
     "The energy audit of the paper's section 6 per phase (lift, lower, hold: by the piston's\n"
     "speed) and in total: E_pot = m g dH, E_mech = integral of T Omega, E_hydr = integral\n"
     "of p v A, the electrical input, efficiencies, and the losses as in the Sankey diagram.\n\n"
@@ -94,8 +98,13 @@ static void jnum(double v) {
   isfinite(v) ? printf("%.10g", v) : printf("null");
 }
 
-static void print_json(const char *source, const ddh_audit *a) {
-  printf("{\n  \"source\": \"%s\",\n  \"phases\": {", source);
+static void print_json(const char *source, const ddh_audit *a, const char *cylinder) {
+  printf("{\n  \"source\": \"%s\",\n", source);
+  if (cylinder) { /* a simulation: the cylinder that sets the phases, and its zone */
+    printf("  \"cylinder\": \"%s\",\n  \"zone\": %d,\n", cylinder, a->zone); /* names are
+                                                                            identifiers */
+  }
+  printf("  \"phases\": {");
   for (int q = 0; q < DDH_PHASES; q++) {
     const ddh_audit_phase *p = &a->ph[q];
     double v[] = {p->duration, p->travel, p->e_electrical, p->e_dc_in, p->e_regen, p->e_mech,
@@ -197,6 +206,7 @@ static int parse_q(const char *cmd, const char *text, const char *unit, double *
 }
 
 int cmd_energy(int argc, char **argv) {
+  const char *cylinder = NULL;
   cli_model_opts mo = {0};
   const char *measured = NULL, *model_for_data = NULL, *sankey_path = NULL;
   const char *col[NKEYS] = {0}, *unit[NKEYS] = {0};
@@ -222,6 +232,8 @@ int cmd_energy(int argc, char **argv) {
       sankey_path = v;
     } else if ((v = cli_value(argc, argv, &i, "--model"))) {
       model_for_data = v;
+    } else if ((v = cli_value(argc, argv, &i, "--cylinder"))) {
+      cylinder = v;
     } else if ((v = cli_value(argc, argv, &i, "--threshold"))) {
       if (parse_q("energy", v, "m/s", &vth)) {
         return 2;
@@ -282,12 +294,26 @@ int cmd_energy(int argc, char **argv) {
     if (!m) {
       return 1;
     }
-    ddh_status st = ddh_audit_simulate(m, NULL, vth, &a, &err);
+    ddh_status st = ddh_audit_simulate_zone(m, NULL, vth, cylinder, &a, &err);
+    char what[1200];
+    if (!st && a.zone >= 0) {
+      snprintf(what, sizeof what, "%s, the zone of %s", mo.model,
+               ddh_model_component_name(m, a.cylinder));
+    } else {
+      snprintf(what, sizeof what, "%s", mo.model);
+    }
+    const char *cname = st ? "" : ddh_model_component_name(m, a.cylinder);
+    char cbuf[200];
+    snprintf(cbuf, sizeof cbuf, "%s", cname ? cname : "");
     ddh_model_free(m);
     if (st) {
       return cli_fail(&err);
     }
-    json ? print_json("simulation", &a) : print_text(mo.model, &a, vth);
+    if (json) {
+      print_json("simulation", &a, cbuf);
+    } else {
+      print_text(what, &a, vth);
+    }
     return sankey_path ? draw_sankey(sankey_path, &a, mo.model) : 0;
   }
   /* measured data */
@@ -368,7 +394,7 @@ int cmd_energy(int argc, char **argv) {
   if (ddh_audit_series(&s, vth, &a, &err)) {
     rc = cli_fail(&err);
   } else {
-    json ? print_json("measured", &a) : print_text(measured, &a, vth);
+    json ? print_json("measured", &a, NULL) : print_text(measured, &a, vth);
     rc = sankey_path ? draw_sankey(sankey_path, &a, measured) : 0;
   }
   for (int k = 0; k < nc; k++) {

@@ -22,6 +22,8 @@ static const char help[] =
     "                        lines A and B settle from cycle to cycle), 1..50\n"
     "  --max-over S          longest stretch a drain may stay above its continuous limit\n"
     "                        (default 5 s, the drive monitor's allowance)\n"
+    "  --cylinder NAME       a machine's DDH unit: the one that moves this cylinder (needed\n"
+    "                        where the model has several; only its drains are re-routed)\n"
     "  --set NAME.KEY=VALUE  override a parameter (repeatable)\n"
     "  --json | --csv        machine-readable output instead of the text tables\n"
     "  --help                this text\n";
@@ -35,6 +37,7 @@ static double cm3(double v) {
 }
 
 int cmd_leakage(int argc, char **argv) {
+  const char *cylinder = NULL;
   cli_model_opts mo = {0};
   const char *eta_s = NULL, *sweep_s = NULL;
   bool simulate = false, json = false, csv = false;
@@ -67,6 +70,8 @@ int cmd_leakage(int argc, char **argv) {
                                DDH_LEAKAGE_MAX_CYCLES);
       }
       cycles = (int)n;
+    } else if ((v = cli_value(argc, argv, &i, "--cylinder"))) {
+      cylinder = v;
     } else if ((v = cli_value(argc, argv, &i, "--max-over"))) {
       ddh_error e2 = {0};
       if (ddh_parse_quantity(v, "s", &max_over, &e2) || !(max_over > 0)) {
@@ -106,7 +111,7 @@ int cmd_leakage(int argc, char **argv) {
     return 1;
   }
   ddh_ddh_topology t;
-  if (ddh_ddh_find(m, &t, &err)) {
+  if (ddh_ddh_find_cylinder(m, cylinder, &t, &err)) {
     ddh_model_free(m);
     return cli_fail(&err);
   }
@@ -119,17 +124,18 @@ int cmd_leakage(int argc, char **argv) {
   ddh_leakage_run run[DDH_LEAKAGE_CASES];
   int rc = 0;
   for (int k = 0; simulate && k < DDH_LEAKAGE_CASES; k++) {
-    if (ddh_leakage_simulate_cycles(mo.model, mo.sets, mo.nsets, k, cycles, max_over, &run[k],
-                                    &err)) {
+    if (ddh_leakage_simulate_unit(mo.model, mo.sets, mo.nsets, cylinder, k, cycles, max_over,
+                                  &run[k], &err)) {
       ddh_model_free(m);
       return cli_fail(&err);
     }
   }
   if (json) {
-    printf("{\n  \"model\": \"%s\",\n  \"geometry\": {\"stroke_m\": %.10g, \"A1_m2\": %.10g, "
-           "\"R_A\": %.10g, \"R_Q\": %.10g, \"p1\": \"%s\", \"p2\": \"%s\", \"line_a\": \"%s\", "
-           "\"line_b\": \"%s\"},\n  \"eta_v\": %.10g,\n  \"cases\": [",
-           mo.model, t.stroke, t.a1, t.ra, t.rq, p1, p2, na, nb, eta);
+    printf("{\n  \"model\": \"%s\",\n  \"geometry\": {\"cylinder\": \"%s\", \"stroke_m\": %.10g, "
+           "\"A1_m2\": %.10g, \"R_A\": %.10g, \"R_Q\": %.10g, \"p1\": \"%s\", \"p2\": \"%s\", "
+           "\"line_a\": \"%s\", \"line_b\": \"%s\"},\n  \"eta_v\": %.10g,\n  \"cases\": [",
+           mo.model, ddh_model_component_name(m, t.cylinder), t.stroke, t.a1, t.ra, t.rq, p1, p2,
+           na, nb, eta);
     for (int k = 0; k < DDH_LEAKAGE_CASES; k++) {
       printf("%s\n    {\"case\": \"%s\", \"drains\": {\"%s\": \"%s\", \"%s\": \"%s\"}, "
              "\"dV_up_m3\": %.10g, \"dV_down_m3\": %.10g, \"dV_total_m3\": %.10g",
@@ -210,8 +216,8 @@ int cmd_leakage(int argc, char **argv) {
       }
     }
   } else {
-    printf("%s: l = %.4g m, A1 = %.4g cm2, R_A = %.4f, R_Q = %.4f\n", mo.model, t.stroke,
-           t.a1 * 1e4, t.ra, t.rq);
+    printf("%s, %s: l = %.4g m, A1 = %.4g cm2, R_A = %.4f, R_Q = %.4f\n", mo.model,
+           ddh_model_component_name(m, t.cylinder), t.stroke, t.a1 * 1e4, t.ra, t.rq);
     printf("P1 = %s (line A %s <-> cap side), P2 = %s (rod side %s <-> line A)\n\n", p1, na, p2,
            nb);
     printf("oil gained by line B over a full-stroke lift and lowering, eta_v = %.3g "

@@ -28,6 +28,8 @@ static const char help[] =
     "                      model's pumps' hydromechanical_efficiency, else 0.9)\n"
     "  --top N             pairs to list (default 5)\n"
     "  --same-series       only pairs of one series (a tandem unit)\n"
+    "  --cylinder NAME     the cylinder to size for, where the model has several (a machine's\n"
+    "                      zone: its own pumps and motor are checked)\n"
     "  --set NAME.KEY=VALUE, --json\n";
 
 static int band(const char *text, double *lo, double *hi) {
@@ -70,6 +72,8 @@ int cmd_size(int argc, char **argv) {
       }
     } else if ((v = cli_value(argc, argv, &i, "--catalog"))) {
       catalog = v;
+    } else if ((v = cli_value(argc, argv, &i, "--cylinder"))) {
+      o.cylinder = v;
     } else if ((v = cli_value(argc, argv, &i, "--a-band"))) {
       if (band(v, &o.a_lo, &o.a_hi)) {
         return cli_usage_error("size", "--a-band %s: expected LO:HI pressures, LO < HI", v);
@@ -116,8 +120,9 @@ int cmd_size(int argc, char **argv) {
   if (ddh_size(m, cat, ncat, &o, &r, &err)) {
     rc = cli_fail(&err);
   } else if (json) {
-    printf("{\"model\": \"%s\", \"R_A\": %.10g, \"load_force_N\": %.10g, \"pairs\": [", mo.model,
-           r.ra, r.load_force);
+    printf("{\"model\": \"%s\", \"cylinder\": \"%s\", \"R_A\": %.10g, \"load_force_N\": %.10g, "
+           "\"pairs\": [",
+           mo.model, ddh_model_component_name(m, r.cylinder), r.ra, r.load_force);
     int n = r.npairs < top ? r.npairs : top;
     for (int i = 0; i < n; i++) {
       const ddh_size_pair *p = &r.pair[i];
@@ -136,8 +141,10 @@ int cmd_size(int argc, char **argv) {
            r.acc_a_volume, ddh_standard_accumulator(r.acc_a_volume), r.acc_a_precharge,
            r.ok ? "true" : "false", r.verdict);
   } else {
-    printf("%s: A1 = %.4g cm2, A3 = %.4g cm2, R_A = %.4f, stroke %.4g m, load up to %.4g N\n",
-           mo.model, 1e4 * r.a1, 1e4 * r.a3, r.ra, r.stroke, r.load_force);
+    printf("%s, %s: A1 = %.4g cm2, A3 = %.4g cm2, R_A = %.4f, stroke %.4g m, load up to %.4g "
+           "N\n",
+           mo.model, ddh_model_component_name(m, r.cylinder), 1e4 * r.a1, 1e4 * r.a3, r.ra,
+           r.stroke, r.load_force);
     printf("pump pairs on one shaft (%s), for %.4g m/s:\n", catalog, o.speed);
     printf("  %-3s %-12s %-12s %8s %9s %9s  %s\n", "", "P1 (cap)", "P2 (rod)", "R_Q", "|dR|",
            "rpm", "speed range");

@@ -284,13 +284,26 @@ void ddh_chan_unit(const char *suffix, char *out, size_t n);
 extern const int ddh_ctrl_nchans;
 
 enum { EQ_LOSS, EQ_STORE, EQ_SUPPLY, EQ_RETURN, EQ_BOUNDARY, EQ_INFO, EQ_MASS };
+/* What a ledger item means to the energy audit, besides its kind: a loss's group,
+ * DDH_LG(DDH_LOSS_...), or one of the roles below; 0: nothing in particular. */
+#define DDH_LG(g) ((g) + 1)
+enum {
+  DDH_QR_DC_IN = 64, /* drawn from the DC supply or bus */
+  DDH_QR_DC_OUT,     /* returned to the DC supply or bus */
+  DDH_QR_TERMINAL,   /* electrical energy at a machine's terminals */
+  DDH_QR_SHAFT,      /* mechanical work delivered to a shaft (the paper's E_mech) */
+  DDH_QR_HYDRAULIC,  /* hydraulic work on an actuator (the paper's E_hydr, absolute) */
+};
 typedef struct ddh_equant {
   const char *name;
   int kind;
   const char *doc;
-  int group; /* a loss's group in the energy audit, DDH_LG(DDH_LOSS_...); 0: not a loss */
+  int role; /* DDH_LG(group) or DDH_QR_* (0: none) */
 } ddh_equant;
-#define DDH_LG(g) ((g) + 1)
+/* a ledger item's loss group (DDH_LOSS_*), or -1 */
+static inline int ddh_equant_group(const ddh_equant *q) {
+  return q->role >= 1 && q->role <= DDH_LG(DDH_LOSS_GROUPS - 1) ? q->role - 1 : -1;
+}
 
 /* A rating a component declares (a datasheet limit): its value must stay at or below
  * (above = 1) or at or above (above = 0) the limit; the run tracks the time beyond it, when
@@ -318,8 +331,20 @@ enum {
   DDH_IN_LO_OPEN = 4,   /* the variable's lower bound is excluded */
 };
 
+/* What a component is to the analyses (ddh_ctype.roles), and which part of the union
+ * holds its data then: the analyses ask for a role, never for a type. */
+enum {
+  DDH_ROLE_CYLINDER = 1u,  /* a linear actuator; its data a ddh_cylinder (u.cylinder), its
+                              states position and velocity, its first channel the position */
+  DDH_ROLE_MOTOR = 2u,     /* an electrical machine on a shaft; its data a ddh_pmsm (u.pmsm),
+                              its first states speed and angle, its first channel the speed */
+  DDH_ROLE_PUMP = 4u,      /* a displacement machine; its data a ddh_pump (u.pump) */
+  DDH_ROLE_POTENTIAL = 8u, /* its stored energy is potential energy (a payload) */
+};
+
 typedef struct ddh_ctype {
   const char *name, *summary;
+  unsigned roles; /* DDH_ROLE_* */
   const ddh_param *par;
   int npar;
   int nx;
@@ -471,6 +496,17 @@ typedef struct ddh_jstruct {
   int *boff;     /* offset of block b's dense b x b matrix in a packed array [nblocks + 1] */
 } ddh_jstruct;
 ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err);
+/* zones.c: the zones of the netlist; whether component comp counts in zone (-1: every
+ * one; a model of one zone counts its zone-less components, the bus and its sources, in) */
+ddh_status ddh_model_zones(ddh_model *m, ddh_error *err);
+/* solver.c: component i's stored energy now less at the start [J], after an evaluation at
+ * the current state */
+double ddh_comp_stored_change(const ddh_model *m, const ddh_data *d, int i);
+bool ddh_comp_in_zone(const ddh_model *m, int comp, int zone);
+/* the cylinder an analysis works on: the one named (NULL: the model's only one), as a
+ * component index; `what` names the analysis in the message */
+ddh_status ddh_find_cylinder(const ddh_model *m, const char *name, const char *what, int *ci,
+                             ddh_error *err);
 void ddh_jstruct_free(ddh_jstruct *js);
 
 struct ddh_model {
@@ -504,6 +540,9 @@ struct ddh_model {
   int ndrives;
   int *drives;   /* their component indices [ndrives] */
   bool has_ctrl; /* ndrives > 0 */
+  /* the zones (zones.c): each component's, -1 for one on DC nodes alone [ncomps] */
+  int nzones;
+  int *zone;
 };
 
 /* ---------- the work area of one evaluation (part of ddh_data) ---------- */

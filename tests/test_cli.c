@@ -247,6 +247,40 @@ static void test_small_things(void **state) {
   unlink(path);
 }
 
+/* a machine's analyses take its zone: --cylinder NAME, asked for where there are several */
+static void test_zone_option(void **state) {
+  (void)state;
+  const char *two = tu_model("two-zones-bus");
+  const char *cmds[] = {"energy %s", "leakage %s", "size %s --speed 0.06m/s"};
+  for (int k = 0; k < 3; k++) {
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, cmds[k], two);
+    assert_int_equal(tu_sh(out, sizeof out, "%s %s", DDH_EXE, cmd), 1);
+    assert_non_null(strstr(out, "the model has 2 cylinders; name one (--cylinder NAME)"));
+    assert_int_equal(tu_sh(out, sizeof out, "%s %s --cylinder z1_motor", DDH_EXE, cmd), 1);
+    assert_non_null(strstr(out, "\"z1_motor\" is not a cylinder of the model"));
+    assert_int_equal(tu_sh(out, sizeof out, "%s %s --cylinder z2_cylinder", DDH_EXE, cmd), 0);
+    assert_non_null(strstr(out, "z2_cylinder"));
+  }
+  /* each zone's own pumps: the leakage analysis names zone 2's */
+  assert_int_equal(tu_sh(out, sizeof out, "%s leakage %s --cylinder z2_cylinder --json", DDH_EXE,
+                         two),
+                   0);
+  assert_non_null(strstr(out, "\"p1\": \"z2_p1\", \"p2\": \"z2_p2\""));
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --cylinder z1_cylinder --json", DDH_EXE,
+                         two),
+                   0);
+  assert_non_null(strstr(out, "\"cylinder\": \"z1_cylinder\",\n  \"zone\": 0"));
+  /* a model of one zone: the same audit with or without the option */
+  char a[1 << 14];
+  assert_int_equal(tu_sh(a, sizeof a, "%s energy %s --json", DDH_EXE, tu_model("prototype2")), 0);
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --json --cylinder cylinder", DDH_EXE,
+                         tu_model("prototype2")),
+                   0);
+  assert_string_equal(a, out);
+  assert_non_null(strstr(out, "\"zone\": -1"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_docs_in_sync),
@@ -257,6 +291,7 @@ int main(void) {
       cmocka_unit_test(test_t_end_beyond),
       cmocka_unit_test(test_small_things),
       cmocka_unit_test(test_ratings_reported),
+      cmocka_unit_test(test_zone_option),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -320,14 +320,17 @@ static void test_dc_bus(void **state) {
   }
   print_message("source 20 A into a 550-V bus; motor P_dc %.2f W draws %.4f A\n", pdc, pdc / 550.0);
   rig_free(&r);
-  /* every loss item of every type names its group; no other item has one */
+  /* every loss item of every type names its group; no other item has one, and the roles
+   * sit on the items the audit reads them from */
   for (int t = 0; t < ddh_nctypes; t++) {
     const ddh_ctype *ct = ddh_ctypes[t];
     for (int k = 0; k < ct->nq; k++) {
+      int g = ddh_equant_group(&ct->q[k]), role = ct->q[k].role;
       if (ct->q[k].kind == EQ_LOSS) {
-        assert_true(ct->q[k].group >= 1 && ct->q[k].group <= DDH_LOSS_GROUPS);
+        assert_true(g >= 0 && g < DDH_LOSS_GROUPS);
       } else {
-        assert_int_equal(ct->q[k].group, 0);
+        assert_int_equal(g, -1);
+        assert_true(role == 0 || (role >= DDH_QR_DC_IN && role <= DDH_QR_HYDRAULIC));
       }
     }
   }

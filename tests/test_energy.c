@@ -165,6 +165,65 @@ static void test_phase_sums_and_ledger(void **state) {
   ddh_model_free(m);
 }
 
+/* the item of the run's ledger by name */
+static double item(const ddh_model *m, const ddh_data *d, const char *name) {
+  for (int i = 0; i < ddh_energy_item_count(m); i++) {
+    if (strcmp(ddh_energy_item_name(m, i), name) == 0) {
+      return ddh_energy_item_value(m, d, i);
+    }
+  }
+  fail_msg("no ledger item %s", name);
+  return NAN;
+}
+
+/* two-zones-bus: each zone audited on its own, fed by what its converter draws from the bus;
+ * the bus balances: what the source delivers is what the zones take, what its resistance
+ * loses and what the bus capacitor stores */
+static void test_zone_audits(void **state) {
+  (void)state;
+  ddh_model *m = tu_load("two-zones-bus", NULL);
+  assert_int_equal(ddh_zone_count(m), 2);
+  assert_int_equal(ddh_component_zone(m, ddh_model_component_index(m, "supply")), -1);
+  assert_int_equal(ddh_component_zone(m, ddh_model_component_index(m, "z1_motor")), 0);
+  assert_int_equal(ddh_component_zone(m, ddh_model_component_index(m, "z1_payload")), 0);
+  assert_int_equal(ddh_component_zone(m, ddh_model_component_index(m, "z2_cylinder")), 1);
+  ddh_audit a[2];
+  ddh_error err = {0};
+  assert_int_equal(ddh_audit_simulate(m, NULL, 1e-3, &a[0], &err), DDH_ERR_NETLIST);
+  assert_non_null(strstr(err.msg, "--cylinder"));
+  assert_int_equal(ddh_audit_simulate_zone(m, NULL, 1e-3, "z1_acc_a", &a[0], &err), DDH_ERR_KEY);
+  assert_int_equal(ddh_audit_simulate_zone(m, NULL, 1e-3, "z1_cylinder", &a[0], &err), DDH_OK);
+  assert_int_equal(ddh_audit_simulate_zone(m, NULL, 1e-3, "z2_cylinder", &a[1], &err), DDH_OK);
+  assert_int_equal(a[0].zone, 0);
+  assert_int_equal(a[1].zone, 1);
+  double zones_net = 0.0;
+  for (int z = 0; z < 2; z++) {
+    const ddh_audit_phase *t = &a[z].ph[DDH_PHASE_TOTAL];
+    zones_net += t->e_dc_in - t->e_regen;
+    assert_true(t->loss[DDH_LOSS_SUPPLY] == 0.0); /* the source is the bus's, no zone's */
+    /* each zone lifts and lowers its 150 kg by its own phases */
+    assert_true(a[z].ph[DDH_PHASE_LIFT].e_pot > 400 && a[z].ph[DDH_PHASE_LOWER].e_pot < -400);
+    assert_true(a[z].ph[DDH_PHASE_LOWER].e_regen > 100);
+  }
+  ddh_data *d = NULL;
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  assert_int_equal(ddh_simulate(m, d, NULL, NULL, NULL, &err), DDH_OK);
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(m, d, &e), DDH_OK);
+  double source_net = item(m, d, "supply.supplied") - item(m, d, "supply.absorbed");
+  double bus = source_net - item(m, d, "supply.resistance") - item(m, d, "bus.capacitor");
+  double motors = item(m, d, "z1_motor.electrical_in") - item(m, d, "z1_motor.regenerated") +
+                  item(m, d, "z2_motor.electrical_in") - item(m, d, "z2_motor.regenerated");
+  print_message("two-zones-bus: source %.3f J net; to the zones %.3f J, their audits %.3f J; "
+                "bus balance %.2e J\n",
+                source_net, bus, zones_net, bus - motors);
+  assert_true(fabs(bus - motors) < 1e-9 * item(m, d, "supply.supplied"));
+  /* the audits sample the same run every 10 ms (their steps end there) */
+  assert_true(fabs(zones_net - motors) < 1e-5 * item(m, d, "supply.supplied"));
+  ddh_data_free(d);
+  ddh_model_free(m);
+}
+
 /* prototype1-fig14: the lift's Sankey as measured in the paper (Fig 14) */
 /* a table's zero is 0.00, not -0.00 (12.19: prototype2-position's accumulator row) */
 static void test_no_negative_zero(void **state) {
@@ -288,6 +347,7 @@ int main(void) {
       cmocka_unit_test(test_measured_hostile),
       cmocka_unit_test(test_no_negative_zero),
       cmocka_unit_test(test_creep_is_holding),
+      cmocka_unit_test(test_zone_audits),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -22,6 +22,9 @@ typedef struct ddh_ddh_topology {
   double rq;                       /* R_Q = D2/D1 [-] */
 } ddh_ddh_topology;
 ddh_status ddh_ddh_find(const ddh_model *m, ddh_ddh_topology *t, ddh_error *err);
+/* The same for the named cylinder of a machine (NULL: the model's only one): its DDH unit. */
+ddh_status ddh_ddh_find_cylinder(const ddh_model *m, const char *cylinder, ddh_ddh_topology *t,
+                                 ddh_error *err);
 
 /* The four cases: which line each pump's drain goes to (0 = line A, 1 = line B). */
 #define DDH_LEAKAGE_CASES 4
@@ -72,6 +75,11 @@ ddh_status ddh_leakage_simulate(const char *path, const char *const *sets, int n
 ddh_status ddh_leakage_simulate_cycles(const char *path, const char *const *sets, int nsets,
                                        int which_case, int cycles, double max_over,
                                        ddh_leakage_run *out, ddh_error *err);
+/* The same for the DDH unit of the named cylinder of a machine (NULL: the model's only one);
+ * only that unit's drains are re-routed. */
+ddh_status ddh_leakage_simulate_unit(const char *path, const char *const *sets, int nsets,
+                                     const char *cylinder, int which_case, int cycles,
+                                     double max_over, ddh_leakage_run *out, ddh_error *err);
 
 /* --- Energy audit (the paper's section 6, eqs 26-29, and its Sankey diagram, Fig 14) --- */
 enum { DDH_PHASE_LIFT, DDH_PHASE_LOWER, DDH_PHASE_HOLD, DDH_PHASE_TOTAL, DDH_PHASES };
@@ -109,12 +117,21 @@ typedef struct ddh_audit_phase {
 typedef struct ddh_audit {
   ddh_audit_phase ph[DDH_PHASES];
   int simulated; /* 1: from a simulation's ledger, 0: from a measured series */
+  int cylinder;  /* simulated: the cylinder whose motion sets the phases (component index) */
+  int zone;      /* simulated: the zone audited (ddh_component_zone), -1: the whole model */
 } ddh_audit;
 
 /* Simulate the model's scenario and audit it, phase by phase: a sample interval belongs to
  * lift or lower when the piston moves faster than v_threshold [m/s] up or down. */
 ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, double v_threshold,
                               ddh_audit *out, ddh_error *err);
+/* The same for one zone of a machine: the cylinder named (NULL: the model's only one) sets
+ * the phases, and the ledger is that of its zone's components, supplied by the DC power
+ * its converters draw from the bus and return to it. A model of one zone is audited whole
+ * (its source and bus included), as ddh_audit_simulate does. */
+ddh_status ddh_audit_simulate_zone(const ddh_model *m, const ddh_run_opts *opts,
+                                   double v_threshold, const char *cylinder, ddh_audit *out,
+                                   ddh_error *err);
 
 /* A measured series, SI, absolute time [s]; pointers may be NULL where not measured
  * (torque and speed, position and p_cap are required). */
@@ -204,6 +221,8 @@ typedef struct ddh_size_opts {
   double eta_hm;       /* pumps' hydro-mechanical efficiency for the torque [-]; NaN: the
                           model's pumps' hydromechanical_efficiency, else 0.9 */
   int same_series;     /* 1: only pairs of one series (a tandem unit) */
+  const char *cylinder; /* the cylinder to size for (NULL: the model's only one); its zone's
+                           pumps and motor are the ones checked */
 } ddh_size_opts;
 
 #define DDH_SIZE_PAIRS 32
@@ -215,6 +234,7 @@ typedef struct ddh_size_pair {
 } ddh_size_pair;
 
 typedef struct ddh_size_result {
+  int cylinder;                   /* the cylinder sized for (component index) */
   double ra, a1, a3, stroke;      /* [-], [m^2], [m^2], [m] */
   double load_force;              /* largest force of the load over the stroke [N] */
   int npairs;

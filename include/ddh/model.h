@@ -57,6 +57,11 @@ int ddh_model_component_count(const ddh_model *m);
 const char *ddh_model_component_name(const ddh_model *m, int i);
 const char *ddh_model_component_type(const ddh_model *m, int i);
 int ddh_model_component_index(const ddh_model *m, const char *name); /* -1 if absent */
+/* The zones of a machine: the parts of its netlist joined by hydraulic nodes, shafts,
+ * loads and references (a DDH unit with its drive), not by DC nodes. A component's zone,
+ * 0 .. ddh_zone_count - 1, or -1 for one on DC nodes alone (a source on the bus). */
+int ddh_zone_count(const ddh_model *m);
+int ddh_component_zone(const ddh_model *m, int i);
 /* The node (or component, for shaft and load ports) a component's port names: "line_a" for
  * ("acc_a", "port"); NULL if the component has no such port or it is unset. */
 const char *ddh_model_component_port(const ddh_model *m, int i, const char *port);

@@ -17,7 +17,8 @@ const char *const ddh_loss_group_name[DDH_LOSS_GROUPS] = {
 
 /* which loss group a ledger item belongs to: its component type says (DDH_LG) */
 static int loss_group(const ddh_comp *c, int item) {
-  return c->type->q[item].group - 1;
+  int g = ddh_equant_group(&c->type->q[item]);
+  return g >= 0 ? g : DDH_LOSS_THROTTLING;
 }
 
 static void efficiencies(ddh_audit_phase *p) {
@@ -143,31 +144,48 @@ typedef struct snap {
   double loss[DDH_LOSS_GROUPS];
 } snap;
 
-static ddh_status take(const ddh_model *m, ddh_data *d, int cyl, snap *s) {
+/* cumulative audit quantities of cylinder cyl's zone (-1: the whole model) now */
+static ddh_status take(const ddh_model *m, ddh_data *d, int cyl, int zone, snap *s) {
   memset(s, 0, sizeof *s);
   ddh_energy e;
   ddh_status st = ddh_energy_get(m, d, &e);
   if (st) {
     return st;
   }
-  const ddh_comp *cy = &m->comp[cyl];
-  s->pot = e.potential_change;
-  s->stored = e.stored_change;
-  s->dc = e.electrical_in;
-  s->regen = e.regenerated;
+  /* a model of one zone is audited whole: its supply, bus and sources included */
+  const bool whole = zone < 0 || m->nzones == 1;
+  if (whole) {
+    s->pot = e.potential_change;
+    s->stored = e.stored_change;
+    s->dc = e.electrical_in;
+    s->regen = e.regenerated;
+  }
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];
+    if (!ddh_comp_in_zone(m, i, whole ? -1 : zone)) {
+      continue;
+    }
+    if (!whole) {
+      double de = ddh_comp_stored_change(m, d, i);
+      s->stored += de;
+      s->pot += (c->type->roles & DDH_ROLE_POTENTIAL) ? de : 0.0;
+    }
     for (int j = 0; j < c->type->nq; j++) {
       double v = ddh_energy_item_value(m, d, c->q + j);
-      const char *qn = c->type->q[j].name;
+      int role = c->type->q[j].role;
       if (c->type->q[j].kind == EQ_LOSS) {
         s->loss[loss_group(c, j)] += v;
-      } else if (c->type == &ddh_type_pmsm && strcmp(qn, "shaft") == 0) {
+      } else if (role == DDH_QR_SHAFT) {
         s->mech += v; /* E_mech at the shaft, as a torque sensor measures it (the paper's) */
-      } else if (c->type == &ddh_type_pmsm && strcmp(qn, "terminal") == 0) {
+      } else if (role == DDH_QR_TERMINAL) {
         s->el += v;
-      } else if (c == cy && strcmp(qn, "hydraulic_work") == 0) {
+      } else if (role == DDH_QR_HYDRAULIC && i == cyl) {
         s->hydr += v;
+      }
+      if (!whole && role == DDH_QR_DC_IN) { /* the zone's converters on the bus */
+        s->dc += v;
+      } else if (!whole && role == DDH_QR_DC_OUT) {
+        s->regen += v;
       }
     }
   }
@@ -176,22 +194,27 @@ static ddh_status take(const ddh_model *m, ddh_data *d, int cyl, snap *s) {
 
 ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, double vth,
                               ddh_audit *a, ddh_error *err) {
+  return ddh_audit_simulate_zone(m, opts, vth, NULL, a, err);
+}
+
+ddh_status ddh_audit_simulate_zone(const ddh_model *m, const ddh_run_opts *opts, double vth,
+                                   const char *cylinder, ddh_audit *a, ddh_error *err) {
   memset(a, 0, sizeof *a);
   a->simulated = 1;
   int cyl = -1, mi = -1;
-  for (int i = 0; i < m->ncomps; i++) {
-    if (m->comp[i].type == &ddh_type_cylinder) {
-      cyl = cyl < 0 ? i : -2;
-    }
-    if (m->comp[i].type == &ddh_type_pmsm && mi < 0) {
+  ddh_status st0 = ddh_find_cylinder(m, cylinder, "the energy audit", &cyl, err);
+  if (st0) {
+    return st0;
+  }
+  const int zone = m->zone[cyl];
+  a->cylinder = cyl;
+  a->zone = m->nzones == 1 ? -1 : zone;
+  for (int i = 0; i < m->ncomps && mi < 0; i++) {
+    if ((m->comp[i].type->roles & DDH_ROLE_MOTOR) && ddh_comp_in_zone(m, i, zone)) {
       mi = i;
     }
   }
   record rec = {0};
-  if (cyl < 0) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s: the energy audit needs exactly one cylinder",
-                    m->path);
-  }
   ddh_data *d = NULL;
   double *y = malloc((size_t)ddh_output_count(m) * sizeof(double));
   ddh_status st = y ? ddh_data_create(m, &d, err) : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
@@ -204,7 +227,7 @@ ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, doub
   const double pamb_rod = m->env.ambient_pressure * cy->arod;
   snap prev, cur;
   if (!st) {
-    st = take(m, d, cyl, &prev);
+    st = take(m, d, cyl, zone, &prev);
   }
   prev.x = st ? 0 : cy->x0;
   for (long k = 1; !st; k++) {
@@ -213,7 +236,7 @@ ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, doub
     double t0 = ddh_time(d);
     st = ddh_advance(m, d, t1, err);
     if (!st) {
-      st = take(m, d, cyl, &cur);
+      st = take(m, d, cyl, zone, &cur);
     }
     if (st) {
       break;

@@ -15,19 +15,15 @@ const char *const ddh_leakage_case_name[DDH_LEAKAGE_CASES] = {"I", "II", "III", 
 const int ddh_leakage_case_drain[DDH_LEAKAGE_CASES][2] = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
 
 ddh_status ddh_ddh_find(const ddh_model *m, ddh_ddh_topology *t, ddh_error *err) {
+  return ddh_ddh_find_cylinder(m, NULL, t, err);
+}
+
+ddh_status ddh_ddh_find_cylinder(const ddh_model *m, const char *cylinder, ddh_ddh_topology *t,
+                                 ddh_error *err) {
   memset(t, 0, sizeof *t);
-  t->cylinder = -1;
-  for (int i = 0; i < m->ncomps; i++) {
-    if (m->comp[i].type == &ddh_type_cylinder) {
-      if (t->cylinder >= 0) {
-        return ddh_fail(err, DDH_ERR_NETLIST, "%s: the leakage analysis needs one cylinder, "
-                        "the model has more", m->path);
-      }
-      t->cylinder = i;
-    }
-  }
-  if (t->cylinder < 0) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s: the leakage analysis needs a cylinder", m->path);
+  ddh_status st = ddh_find_cylinder(m, cylinder, "the leakage analysis", &t->cylinder, err);
+  if (st) {
+    return st;
   }
   const ddh_cylinder *cy = &m->comp[t->cylinder].u.cylinder;
   t->node_c = cy->cap;
@@ -35,7 +31,7 @@ ddh_status ddh_ddh_find(const ddh_model *m, ddh_ddh_topology *t, ddh_error *err)
   t->p1 = t->p2 = -1;
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];
-    if (c->type != &ddh_type_pump) {
+    if (!(c->type->roles & DDH_ROLE_PUMP)) {
       continue;
     }
     const ddh_pump *p = &c->u.pump;
@@ -233,6 +229,12 @@ ddh_status ddh_leakage_simulate(const char *path, const char *const *sets, int n
 ddh_status ddh_leakage_simulate_cycles(const char *path, const char *const *sets, int nsets,
                                        int k, int cycles, double max_over, ddh_leakage_run *out,
                                        ddh_error *err) {
+  return ddh_leakage_simulate_unit(path, sets, nsets, NULL, k, cycles, max_over, out, err);
+}
+
+ddh_status ddh_leakage_simulate_unit(const char *path, const char *const *sets, int nsets,
+                                     const char *cylinder, int k, int cycles, double max_over,
+                                     ddh_leakage_run *out, ddh_error *err) {
   memset(out, 0, sizeof *out);
   if (k < 0 || k >= DDH_LEAKAGE_CASES) {
     return ddh_fail(err, DDH_ERR_ARG, "leakage case %d: cases are 0..3 (I..IV)", k);
@@ -249,7 +251,7 @@ ddh_status ddh_leakage_simulate_cycles(const char *path, const char *const *sets
     return st;
   }
   ddh_ddh_topology topo;
-  st = ddh_ddh_find(m, &topo, err);
+  st = ddh_ddh_find_cylinder(m, cylinder, &topo, err);
   if (st) {
     ddh_model_free(m);
     return st;

@@ -125,22 +125,23 @@ ddh_status ddh_size(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
   memset(r, 0, sizeof *r);
   r->best = -1;
   int ci = -1, mi = -1;
-  for (int i = 0; i < m->ncomps; i++) {
-    if (m->comp[i].type == &ddh_type_cylinder && ci < 0) {
-      ci = i;
-    }
-    if (m->comp[i].type == &ddh_type_pmsm && mi < 0) {
+  ddh_status st = ddh_find_cylinder(m, o->cylinder, "sizing", &ci, err);
+  if (st) {
+    return st;
+  }
+  const int zone = m->zone[ci];
+  r->cylinder = ci;
+  for (int i = 0; i < m->ncomps && mi < 0; i++) {
+    if ((m->comp[i].type->roles & DDH_ROLE_MOTOR) && ddh_comp_in_zone(m, i, zone)) {
       mi = i;
     }
   }
-  if (ci < 0) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s: sizing needs a cylinder", m->path);
-  }
-  /* the efficiency: as given, or the model's pumps' datasheet value (the first that states
+  /* the efficiency: as given, or the zone's pumps' datasheet value (the first that states
    * one), or 0.9 */
   double eta = o->eta_hm;
   for (int i = 0; isnan(eta) && i < m->ncomps; i++) {
-    if (m->comp[i].type == &ddh_type_pump && !isnan(m->comp[i].u.pump.eta_hm)) {
+    if ((m->comp[i].type->roles & DDH_ROLE_PUMP) && ddh_comp_in_zone(m, i, zone) &&
+        !isnan(m->comp[i].u.pump.eta_hm)) {
       eta = m->comp[i].u.pump.eta_hm;
     }
   }

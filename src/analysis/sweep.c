@@ -40,7 +40,7 @@ void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_swe
   track k = {-1, -INFINITY};
   int cyl = -1;
   for (int i = 0; !st && i < m->ncomps && cyl < 0; i++) {
-    if (m->comp[i].type == &ddh_type_cylinder) {
+    if (m->comp[i].type->roles & DDH_ROLE_CYLINDER) {
       cyl = i;
       k.col = m->comp[i].y;
     }

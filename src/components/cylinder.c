@@ -47,7 +47,7 @@ static const ddh_equant quants[] = {
     {"friction", EQ_LOSS, "seal friction", DDH_LG(DDH_LOSS_CYLINDER)},
     {"leakage", EQ_LOSS, "leakage across the piston", DDH_LG(DDH_LOSS_CYLINDER)},
     {"end_stop", EQ_LOSS, "energy absorbed by the end stops", DDH_LG(DDH_LOSS_CYLINDER)},
-    {"hydraulic_work", EQ_INFO, "hydraulic work on the piston, integral of (p1 A1 - p3 A3) v", 0},
+    {"hydraulic_work", EQ_INFO, "hydraulic work on the piston, integral of (p1 A1 - p3 A3) v", DDH_QR_HYDRAULIC},
 };
 static const ddh_chan chans[] = {
     {"position", "m", "extension"},
@@ -186,6 +186,7 @@ static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double 
 
 const ddh_ctype ddh_type_cylinder = {
     .name = "cylinder",
+    .roles = DDH_ROLE_CYLINDER,
     .summary = "asymmetric double-acting cylinder with seal friction and end stops",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .nx = 2, .xname = xname, .xnom = xnom,

@@ -15,8 +15,8 @@ static const ddh_param params[] = {
 };
 
 static const ddh_equant quants[] = {
-    {"supplied", EQ_SUPPLY, "energy the source delivers, V_0 i while i > 0", 0},
-    {"absorbed", EQ_RETURN, "energy the source takes back, -V_0 i while i < 0", 0},
+    {"supplied", EQ_SUPPLY, "energy the source delivers, V_0 i while i > 0", DDH_QR_DC_IN},
+    {"absorbed", EQ_RETURN, "energy the source takes back, -V_0 i while i < 0", DDH_QR_DC_OUT},
     {"resistance", EQ_LOSS, "loss in its series resistance R i^2", DDH_LG(DDH_LOSS_SUPPLY)},
 };
 static const ddh_chan chans[] = {

@@ -61,16 +61,16 @@ static const char *const xname[] = {"speed", "angle", "current", "speed_integral
                                     "current_integral"};
 static const double xnom[] = {10.0, 100.0, 1.0, 1.0, 10.0}; /* rad/s, rad, A, N m, V */
 static const ddh_equant quants[] = {
-    {"electrical_in", EQ_SUPPLY, "energy drawn from the DC bus", 0},
-    {"regenerated", EQ_RETURN, "energy returned to the DC bus", 0},
+    {"electrical_in", EQ_SUPPLY, "energy drawn from the DC bus", DDH_QR_DC_IN},
+    {"regenerated", EQ_RETURN, "energy returned to the DC bus", DDH_QR_DC_OUT},
     {"copper", EQ_LOSS, "winding resistance loss R i^2", DDH_LG(DDH_LOSS_MACHINE)},
     {"iron", EQ_LOSS, "iron loss (hysteresis and eddy currents)", DDH_LG(DDH_LOSS_MACHINE)},
     {"friction", EQ_LOSS, "bearing friction", DDH_LG(DDH_LOSS_MACHINE)},
     {"converter", EQ_LOSS, "frequency converter loss", DDH_LG(DDH_LOSS_CONVERTER)},
-    {"shaft", EQ_INFO, "mechanical work delivered to the shaft load", 0},
+    {"shaft", EQ_INFO, "mechanical work delivered to the shaft load", DDH_QR_SHAFT},
     {"electromagnetic", EQ_INFO, "integral of kt i w: the paper's E_mech from the drive's torque",
      0},
-    {"terminal", EQ_INFO, "integral of u i: electrical energy at the motor terminals", 0},
+    {"terminal", EQ_INFO, "integral of u i: electrical energy at the motor terminals", DDH_QR_TERMINAL},
 };
 static const ddh_chan chans[] = {
     {"speed", "rad_s", "shaft speed"},
@@ -278,6 +278,7 @@ static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *st
 
 const ddh_ctype ddh_type_pmsm = {
     .name = "pmsm",
+    .roles = DDH_ROLE_MOTOR,
     .summary = "PMSM servo motor + frequency converter + drive speed loop (one shaft)",
     .par = params,
     .npar = (int)(sizeof params / sizeof params[0]),

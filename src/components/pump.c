@@ -204,6 +204,7 @@ static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double 
 
 const ddh_ctype ddh_type_pump = {
     .name = "pump",
+    .roles = DDH_ROLE_PUMP,
     .summary = "external gear pump/motor: displacement, laminar leakage, torque losses",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .nq = 2, .q = quants,

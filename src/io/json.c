@@ -66,7 +66,7 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   int first = 1;
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *cy = &m->comp[i];
-    if (cy->type == &ddh_type_cylinder && first) {
+    if ((cy->type->roles & DDH_ROLE_CYLINDER) && first) {
       kv(f, "position_m", d->x[cy->x], true);
       kv(f, "velocity_m_s", d->x[cy->x + 1], true);
       first = 0;
@@ -76,12 +76,12 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   int n = 0;
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *cc = &m->comp[i];
-    if (cc->type == &ddh_type_cylinder) {
+    if (cc->type->roles & DDH_ROLE_CYLINDER) {
       fprintf(f, "%s\"%s\": {", n++ ? ", " : "", cc->name);
       kv(f, "position_m", d->x[cc->x], true);
       kv(f, "velocity_m_s", d->x[cc->x + 1], false);
       fputs("}", f);
-    } else if (cc->type == &ddh_type_pmsm) {
+    } else if (cc->type->roles & DDH_ROLE_MOTOR) {
       fprintf(f, "%s\"%s\": {", n++ ? ", " : "", cc->name);
       kv(f, "speed_rad_s", d->x[cc->x], true);
       kv(f, "angle_rad", d->x[cc->x + 1], false);

@@ -308,6 +308,7 @@ void ddh_model_free(ddh_model *m) {
   free(m->node);
   free(m->comp);
   free(m->drives);
+  free(m->zone);
   free(m->order);
   free(m->x0);
   free(m->xnom);
@@ -1141,6 +1142,9 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
   }
   if (!st) {
     st = ddh_model_sparsity(m, err);
+  }
+  if (!st) {
+    st = ddh_model_zones(m, err);
   }
   if (!st) {
     st = initial_pressures(m, err);

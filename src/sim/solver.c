@@ -347,6 +347,13 @@ static double stored_of(ddh_data *d, int i) {
   return c->type->stored ? c->type->stored(d->m, c, d->x, &d->w) : 0.0;
 }
 
+/* after an evaluation at the current state (ddh_energy_get makes one) */
+double ddh_comp_stored_change(const ddh_model *m, const ddh_data *d, int i) {
+  const ddh_comp *c = &m->comp[i];
+  double e = c->type->stored ? c->type->stored(m, c, d->x, &d->w) : 0.0;
+  return e - d->e0[i];
+}
+
 double ddh_oil_mass(const ddh_model *m, ddh_data *d) {
   if (ddh_rhs_eval(m, &d->w, d->t, d->x, d->dx)) {
     return NAN;
@@ -827,14 +834,13 @@ ddh_status ddh_energy_get(const ddh_model *m, ddh_data *d, ddh_energy *e) {
     const ddh_comp *c = &m->comp[i];
     double de = stored_of(d, i) - d->e0[i];
     e->stored_change += de;
-    if (c->type == &ddh_type_mass || c->type == &ddh_type_boom) {
+    if (c->type->roles & DDH_ROLE_POTENTIAL) {
       e->potential_change += de;
     }
-    if (c->type == &ddh_type_pmsm) {
-      e->shaft += d->xq[c->q + 6];
-    }
-    if (c->type == &ddh_type_cylinder) {
-      e->hydraulic += d->xq[c->q + 3];
+    for (int j = 0; j < c->type->nq; j++) {
+      int role = c->type->q[j].role;
+      e->shaft += role == DDH_QR_SHAFT ? d->xq[c->q + j] : 0.0;
+      e->hydraulic += role == DDH_QR_HYDRAULIC ? d->xq[c->q + j] : 0.0;
     }
   }
   e->residual = e->electrical_in - e->regenerated - e->losses - e->stored_change - e->boundary;

@@ -1,0 +1,122 @@
+/* zones.c - the zones of a machine: the parts of its netlist that hang together through
+ * hydraulic nodes, shafts, loads and component references (a drive with its motor and
+ * cylinder), read off the components' parameter tables like the Jacobian's pattern. DC
+ * nodes join no zones: one bus feeds them all. A component on DC nodes alone (a source,
+ * later a battery or genset) belongs to no zone (-1). Zones are numbered in the order of
+ * their first component. Analyses of one actuator (energy, leakage, size) take its zone. */
+#include "internal.h"
+
+#include <stdlib.h>
+
+static int find(int *parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+static void join(int *parent, int a, int b) {
+  a = find(parent, a);
+  b = find(parent, b);
+  if (a != b) {
+    parent[a > b ? a : b] = a < b ? a : b;
+  }
+}
+
+ddh_status ddh_model_zones(ddh_model *m, ddh_error *err) {
+  const int nc = m->ncomps, nn = m->nnodes;
+  /* the union-find runs over components [0, nc) and nodes [nc, nc + nn) */
+  int *parent = malloc(((size_t)nc + (size_t)nn + 1) * sizeof *parent);
+  int *linked = calloc((size_t)nc + 1, sizeof *linked);
+  int *root_zone = malloc(((size_t)nc + (size_t)nn + 1) * sizeof *root_zone);
+  m->zone = malloc(((size_t)nc + 1) * sizeof *m->zone);
+  if (!parent || !linked || !root_zone || !m->zone) {
+    free(parent);
+    free(linked);
+    free(root_zone);
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  for (int i = 0; i < nc + nn; i++) {
+    parent[i] = i;
+    root_zone[i] = -1;
+  }
+  for (int ci = 0; ci < nc; ci++) {
+    const ddh_comp *c = &m->comp[ci];
+    for (int q = 0; q < c->type->npar; q++) {
+      const ddh_param *p = &c->type->par[q];
+      if (p->kind != P_NODE && p->kind != P_SHAFT && p->kind != P_LOAD && p->kind != P_COMP) {
+        continue;
+      }
+      int idx = *(const int *)((const char *)&c->u + p->off);
+      if (idx < 0) {
+        continue;
+      }
+      if (p->kind == P_NODE) {
+        if (idx < nn && m->node[idx].domain != DDH_DOMAIN_DC) {
+          join(parent, ci, nc + idx);
+          linked[ci] = 1;
+        }
+      } else if (idx < nc && idx != ci) {
+        join(parent, ci, idx);
+        linked[ci] = linked[idx] = 1;
+      }
+    }
+  }
+  m->nzones = 0;
+  for (int ci = 0; ci < nc; ci++) {
+    if (!linked[ci]) {
+      m->zone[ci] = -1;
+      continue;
+    }
+    int r = find(parent, ci);
+    if (root_zone[r] < 0) {
+      root_zone[r] = m->nzones++;
+    }
+    m->zone[ci] = root_zone[r];
+  }
+  free(parent);
+  free(linked);
+  free(root_zone);
+  return DDH_OK;
+}
+
+int ddh_zone_count(const ddh_model *m) { return m ? m->nzones : 0; }
+
+int ddh_component_zone(const ddh_model *m, int comp) {
+  return m && comp >= 0 && comp < m->ncomps ? m->zone[comp] : -1;
+}
+
+bool ddh_comp_in_zone(const ddh_model *m, int comp, int zone) {
+  return zone < 0 || m->zone[comp] == zone || (m->nzones == 1 && m->zone[comp] < 0);
+}
+
+ddh_status ddh_find_cylinder(const ddh_model *m, const char *name, const char *what, int *ci,
+                             ddh_error *err) {
+  *ci = -1;
+  if (name) {
+    int i = ddh_model_component_index(m, name);
+    if (i < 0 || !(m->comp[i].type->roles & DDH_ROLE_CYLINDER)) {
+      return ddh_fail(err, DDH_ERR_KEY, "%s: %s: \"%s\" is not a cylinder of the model", m->path,
+                      what, name);
+    }
+    *ci = i;
+    return DDH_OK;
+  }
+  int n = 0;
+  for (int i = 0; i < m->ncomps; i++) {
+    if (m->comp[i].type->roles & DDH_ROLE_CYLINDER) {
+      *ci = n++ ? *ci : i;
+    }
+  }
+  if (n == 0) {
+    return ddh_fail(err, DDH_ERR_NETLIST, "%s: %s needs a cylinder", m->path, what);
+  }
+  if (n > 1) {
+    *ci = -1;
+    return ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s: %s: the model has %d cylinders; name one (--cylinder NAME)", m->path,
+                    what, n);
+  }
+  return DDH_OK;
+}
