@@ -329,6 +329,8 @@ enum {
   DDH_IN_OPEN_LOOP = 1, /* a variable only when no drive runs in the loop */
   DDH_IN_DRIVE = 2,     /* a variable only when the drives run in the loop */
   DDH_IN_LO_OPEN = 4,   /* the variable's lower bound is excluded */
+  DDH_IN_SAMPLED = 8,   /* taken at the component's next sample (a drive's set-point): no
+                           output depends on it directly */
 };
 
 /* What a component is to the analyses (ddh_ctype.roles), and which part of the union
@@ -340,6 +342,10 @@ enum {
                               its first states speed and angle, its first channel the speed */
   DDH_ROLE_PUMP = 4u,      /* a displacement machine; its data a ddh_pump (u.pump) */
   DDH_ROLE_POTENTIAL = 8u, /* its stored energy is potential energy (a payload) */
+  DDH_ROLE_SHAFT = 16u,    /* a shaft others attach to (P_SHAFT): its first states speed and
+                              angle; the torques on it in ddh_work.tq */
+  DDH_ROLE_LOAD = 32u,     /* rides on a load port (P_LOAD): its mass and force in lm, lf */
+  DDH_ROLE_DRIVE = 64u,    /* a drive's control program; its data a ddh_drive (u.drive) */
 };
 
 typedef struct ddh_ctype {
@@ -397,7 +403,15 @@ typedef struct ddh_ctype {
                       const double *x, double *xq, ddh_work *w);
   bool (*input_range)(const ddh_model *m, const ddh_comp *c, int k, double *start, double *lo,
                       double *hi);
+  /* the times where its equations jump (a fault's onset): up to DDH_BREAKS_MAX of them in
+   * t, their count returned (NaN entries are skipped); the integrators stop there */
+  int (*breaks)(const ddh_model *m, const ddh_comp *c, double *t);
+  /* the initial pressures its nodes take from it, before the run (compile.c): pass 0 sets
+   * what static equilibrium gives (a cylinder carrying its load), pass 1 what follows from
+   * that (an open valve joins its nodes) */
+  ddh_status (*equilibrium)(ddh_model *m, const ddh_comp *c, int pass, ddh_error *err);
 } ddh_ctype;
+#define DDH_BREAKS_MAX 2
 
 extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
     ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve, ddh_type_relief_valve,
@@ -431,6 +445,7 @@ typedef struct ddh_var {
   double start;       /* inputs and parameters */
   double lo, hi;      /* allowed range */
   bool lo_open, hi_open;
+  bool sampled; /* inputs: DDH_IN_SAMPLED */
   bool calculated;    /* parameters: derived from others (a datasheet efficiency's leakage
                          coefficients, an equilibrium pressure): shown, not set */
 } ddh_var;

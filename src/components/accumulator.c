@@ -157,6 +157,12 @@ static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double 
   limit[0] = c->u.acc.max_pressure;
 }
 
+static int breaks(const ddh_model *m, const ddh_comp *c, double *t) {
+  (void)m;
+  t[0] = c->u.acc.gas_loss_at;
+  return 1;
+}
+
 const ddh_ctype ddh_type_accumulator = {
     .name = "accumulator",
     .summary = "gas-charged diaphragm accumulator (polytropic, smooth when empty)",
@@ -166,4 +172,5 @@ const ddh_ctype ddh_type_accumulator = {
     .nscratch = 7,
     .eval = eval, .post = post, .out = out, .stored = stored,
     .nrat = 1, .rat = ratings, .rate = rate,
+    .breaks = breaks,
 };

@@ -135,7 +135,7 @@ static double stored(const ddh_model *m, const ddh_comp *c, const double *x, con
 
 const ddh_ctype ddh_type_boom = {
     .name = "boom",
-    .roles = DDH_ROLE_POTENTIAL,
+    .roles = DDH_ROLE_POTENTIAL | DDH_ROLE_LOAD,
     .summary = "planar boom turned by the cylinder, with a mass at the tip (test crane)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .ny = 3, .y = chans,

@@ -184,6 +184,37 @@ static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double 
   limit[0] = c->u.cylinder.max_pressure;
 }
 
+/* the chamber pressure not given follows from the load's static equilibrium at x0 */
+static ddh_status equilibrium(ddh_model *m, const ddh_comp *c, int pass, ddh_error *err) {
+  if (pass != 0) {
+    return DDH_OK;
+  }
+  const S *cy = &c->u.cylinder;
+  ddh_node *nc = &m->node[cy->cap], *nr = &m->node[cy->rod];
+  double fl = ddh_load_force(m, cy->load, cy->x0);
+  if (isnan(fl)) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  double pamb = m->env.ambient_pressure * cy->arod;
+  if (isnan(nc->p0) && !isnan(nr->p0)) {
+    nc->p0 = (nr->p0 * cy->a3 + pamb + fl) / cy->a1;
+  } else if (isnan(nr->p0) && !isnan(nc->p0)) {
+    nr->p0 = (nc->p0 * cy->a1 - pamb - fl) / cy->a3;
+  } else if (isnan(nr->p0) && isnan(nc->p0)) {
+    return ddh_fail(err, DDH_ERR_KEY,
+                    "%s:%d: %s: give initial_pressure of node \"%s\" or \"%s\"; the other "
+                    "follows from static equilibrium",
+                    m->path, c->line, c->name, nc->name, nr->name);
+  }
+  if (nc->p0 <= 0 || nr->p0 <= 0) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s:%d: %s: static equilibrium needs a non-positive chamber pressure "
+                    "(cap %.4g Pa, rod %.4g Pa); raise the given initial_pressure",
+                    m->path, c->line, c->name, nc->p0, nr->p0);
+  }
+  return DDH_OK;
+}
+
 const ddh_ctype ddh_type_cylinder = {
     .name = "cylinder",
     .roles = DDH_ROLE_CYLINDER,
@@ -196,4 +227,5 @@ const ddh_ctype ddh_type_cylinder = {
     .nroots = 2,
     .setup = setup, .init = init, .eval = eval, .out = out, .stored = stored, .roots = roots,
     .nrat = 1, .rat = ratings, .rate = rate,
+    .equilibrium = equilibrium,
 };

@@ -376,9 +376,10 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
 
 static const ddh_input inputs[] = {
     {"position", "position", "m",
-     "cylinder position set-point of the drive (until set: the scenario's)", DDH_IN_DRIVE},
+     "cylinder position set-point of the drive (until set: the scenario's)",
+     DDH_IN_DRIVE | DDH_IN_SAMPLED},
     {"velocity", NULL, "m/s", "cylinder velocity set-point of the drive (until set: the scenario's)",
-     0},
+     DDH_IN_SAMPLED},
 };
 
 static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double value,
@@ -403,6 +404,7 @@ static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *st
 
 const ddh_ctype ddh_type_drive = {
     .name = "drive",
+    .roles = DDH_ROLE_DRIVE,
     .summary = "the drive's control program of one axis: position, velocity, pQ, homing, "
                "balancing, safety (ctrl/)",
     .par = params,

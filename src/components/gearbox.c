@@ -56,6 +56,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
 
 const ddh_ctype ddh_type_gearbox = {
     .name = "gearbox",
+    .roles = DDH_ROLE_SHAFT,
     .summary = "gear stage between a motor and its pumps (ratio, efficiency)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .nq = 1, .q = quants,

@@ -75,6 +75,22 @@ static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double val
   return DDH_OK;
 }
 
+/* open at rest, it joins its two nodes: the side not given takes the other's pressure */
+static ddh_status equilibrium(ddh_model *m, const ddh_comp *c, int pass, ddh_error *err) {
+  (void)err;
+  const S *v = &c->u.hvalve;
+  if (pass != 1 || v->cmd0 < 0.5) {
+    return DDH_OK;
+  }
+  ddh_node *a = &m->node[v->a], *b = &m->node[v->b];
+  if (isnan(a->p0) && !isnan(b->p0)) {
+    a->p0 = b->p0;
+  } else if (isnan(b->p0) && !isnan(a->p0)) {
+    b->p0 = a->p0;
+  }
+  return DDH_OK;
+}
+
 const ddh_ctype ddh_type_holding_valve = {
     .name = "holding_valve",
     .summary = "load-holding valve: solenoid poppet, closed when de-energized",
@@ -85,4 +101,5 @@ const ddh_ctype ddh_type_holding_valve = {
     .nscratch = 2,
     .setup = setup, .init = init, .eval = eval, .out = ddh_out_scratch,
     .nin = 1, .in = inputs, .input = input,
+    .equilibrium = equilibrium,
 };

@@ -108,7 +108,7 @@ static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *st
 
 const ddh_ctype ddh_type_mass = {
     .name = "mass",
-    .roles = DDH_ROLE_POTENTIAL,
+    .roles = DDH_ROLE_POTENTIAL | DDH_ROLE_LOAD,
     .summary = "payload mass on a cylinder rod (inclined) or at a boom tip",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .nq = 1, .q = quants,

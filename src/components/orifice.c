@@ -47,6 +47,13 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
 }
 
 
+static int breaks(const ddh_model *m, const ddh_comp *c, double *t) {
+  (void)m;
+  t[0] = c->u.orifice.opens_at;
+  t[1] = t[0] + c->u.orifice.opening_time;
+  return 2;
+}
+
 const ddh_ctype ddh_type_orifice = {
     .name = "orifice",
     .summary = "fixed orifice (turbulent, laminar near zero flow)",
@@ -55,4 +62,5 @@ const ddh_ctype ddh_type_orifice = {
     .ny = 1, .y = chans,
     .nscratch = 1,
     .setup = setup, .eval = eval, .out = ddh_out_scratch,
+    .breaks = breaks,
 };

@@ -278,7 +278,7 @@ static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *st
 
 const ddh_ctype ddh_type_pmsm = {
     .name = "pmsm",
-    .roles = DDH_ROLE_MOTOR,
+    .roles = DDH_ROLE_MOTOR | DDH_ROLE_SHAFT,
     .summary = "PMSM servo motor + frequency converter + drive speed loop (one shaft)",
     .par = params,
     .npar = (int)(sizeof params / sizeof params[0]),

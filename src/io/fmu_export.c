@@ -157,11 +157,7 @@ static bool feeds_through(const ddh_model *m, const ddh_var *o, const ddh_var *i
     return false;
   }
   int co = owner_of(m, o->name), ci = owner_of(m, i->name);
-  if (co < 0 || ci < 0 || m->comp[ci].type == &ddh_type_drive ||
-      m->comp[co].type == &ddh_type_drive) {
-    return false;
-  }
-  return co == ci;
+  return co >= 0 && ci >= 0 && !i->sampled && co == ci;
 }
 
 static void dependencies(FILE *f, const ddh_model *m, const ddh_var *v, int n, int o, int base) {

@@ -374,7 +374,7 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
   const spec_block *b = &s->sec[SEC_SCENARIO];
   int nmotors = 0, only = -1;
   for (int i = 0; i < m->ncomps; i++) {
-    if (m->comp[i].type == &ddh_type_pmsm) {
+    if (m->comp[i].type->roles & DDH_ROLE_MOTOR) {
       nmotors++;
       only = i;
       m->comp[i].u.pmsm.table_speed = -1;
@@ -408,7 +408,7 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
         int di = -1;
         if (e->key[kl] == '.') {
           di = ddh_model_component_index(m, e->key + kl + 1);
-          if (di < 0 || m->comp[di].type != &ddh_type_drive) {
+          if (di < 0 || !(m->comp[di].type->roles & DDH_ROLE_DRIVE)) {
             return ddh_fail(err, DDH_ERR_KEY, "%s: scenario.%s: \"%s\" is not a drive", at, e->key,
                             e->key + kl + 1);
           }
@@ -451,7 +451,7 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
       mi = only;
     } else if (rest[0] == '.') {
       mi = ddh_model_component_index(m, rest + 1);
-      if (mi < 0 || m->comp[mi].type != &ddh_type_pmsm) {
+      if (mi < 0 || !(m->comp[mi].type->roles & DDH_ROLE_MOTOR)) {
         return ddh_fail(err, DDH_ERR_KEY, "%s: scenario.%s: \"%s\" is not a pmsm component", at,
                         e->key, rest + 1);
       }
@@ -484,7 +484,7 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
     *slot = m->ntables - 1;
   }
   /* breakpoints: every table time inside the run, and the onsets of physical faults */
-  int nb = 2 * m->ncomps;
+  int nb = DDH_BREAKS_MAX * m->ncomps;
   for (int i = 0; i < m->ntables; i++) {
     nb += m->tables[i].n;
   }
@@ -502,18 +502,12 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
   }
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];
-    double t0 = NAN, t1 = NAN;
-    if (c->type == &ddh_type_orifice) {
-      t0 = c->u.orifice.opens_at;
-      t1 = t0 + c->u.orifice.opening_time;
-    } else if (c->type == &ddh_type_accumulator) {
-      t0 = c->u.acc.gas_loss_at;
-    }
-    if (t0 > 0 && t0 < m->scen.duration) {
-      m->breaks[m->nbreaks++] = t0;
-    }
-    if (t1 > 0 && t1 < m->scen.duration) {
-      m->breaks[m->nbreaks++] = t1;
+    double tb[DDH_BREAKS_MAX];
+    int n = c->type->breaks ? c->type->breaks(m, c, tb) : 0;
+    for (int k = 0; k < n && k < DDH_BREAKS_MAX; k++) {
+      if (tb[k] > 0 && tb[k] < m->scen.duration) { /* NaN: no fault */
+        m->breaks[m->nbreaks++] = tb[k];
+      }
     }
   }
   qsort(m->breaks, (size_t)m->nbreaks, sizeof(double), cmp_double);
@@ -559,44 +553,13 @@ static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
       m->node[i].p0 = m->node[i].p_fixed;
     }
   }
-  for (int i = 0; i < m->ncomps; i++) {
-    const ddh_comp *c = &m->comp[i];
-    if (c->type != &ddh_type_cylinder) {
-      continue;
-    }
-    const ddh_cylinder *cy = &c->u.cylinder;
-    ddh_node *nc = &m->node[cy->cap], *nr = &m->node[cy->rod];
-    double fl = ddh_load_force(m, cy->load, cy->x0);
-    if (isnan(fl)) {
-      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
-    }
-    double pamb = m->env.ambient_pressure * cy->arod;
-    if (isnan(nc->p0) && !isnan(nr->p0)) {
-      nc->p0 = (nr->p0 * cy->a3 + pamb + fl) / cy->a1;
-    } else if (isnan(nr->p0) && !isnan(nc->p0)) {
-      nr->p0 = (nc->p0 * cy->a1 - pamb - fl) / cy->a3;
-    } else if (isnan(nr->p0) && isnan(nc->p0)) {
-      return ddh_fail(err, DDH_ERR_KEY,
-                      "%s:%d: %s: give initial_pressure of node \"%s\" or \"%s\"; the other "
-                      "follows from static equilibrium",
-                      m->path, c->line, c->name, nc->name, nr->name);
-    }
-    if (nc->p0 <= 0 || nr->p0 <= 0) {
-      return ddh_fail(err, DDH_ERR_RANGE,
-                      "%s:%d: %s: static equilibrium needs a non-positive chamber pressure "
-                      "(cap %.4g Pa, rod %.4g Pa); raise the given initial_pressure",
-                      m->path, c->line, c->name, nc->p0, nr->p0);
-    }
-  }
-  /* an open holding valve joins its two nodes at rest: the unknown side takes the other's */
-  for (int i = 0; i < m->ncomps; i++) {
-    const ddh_comp *c = &m->comp[i];
-    if (c->type == &ddh_type_holding_valve && c->u.hvalve.cmd0 >= 0.5) {
-      ddh_node *a = &m->node[c->u.hvalve.a], *b = &m->node[c->u.hvalve.b];
-      if (isnan(a->p0) && !isnan(b->p0)) {
-        a->p0 = b->p0;
-      } else if (isnan(b->p0) && !isnan(a->p0)) {
-        b->p0 = a->p0;
+  /* static equilibrium first (cylinders carrying their loads), then what follows from it */
+  for (int pass = 0; pass < 2; pass++) {
+    for (int i = 0; i < m->ncomps; i++) {
+      const ddh_comp *c = &m->comp[i];
+      ddh_status st = c->type->equilibrium ? c->type->equilibrium(m, c, pass, err) : DDH_OK;
+      if (st) {
+        return st;
       }
     }
   }
@@ -935,7 +898,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
   if (!st && legacy) {
     ddh_comp *c = &m->comp[s->ncomps];
     snprintf(c->name, sizeof c->name, "controller");
-    c->type = &ddh_type_drive;
+    c->type = ddh_ctype_find("drive");
     c->line = s->sec[SEC_CONTROLLER].name ? s->sec[SEC_CONTROLLER].line : 0;
     st = apply(s, &ix, &s->sec[SEC_CONTROLLER], ddh_controller_params, ddh_controller_nparams,
                &c->u.drive.ctrl, "controller", "controller section", NULL, NULL, err);
@@ -984,7 +947,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     st = m->drives ? DDH_OK : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   for (int i = 0; !st && i < m->ncomps; i++) {
-    if (m->comp[i].type == &ddh_type_drive) {
+    if (m->comp[i].type->roles & DDH_ROLE_DRIVE) {
       m->comp[i].u.drive.slot = m->ndrives;
       m->comp[i].u.drive.table_pos = m->comp[i].u.drive.table_vel = -1;
       m->comp[i].u.drive.table_home = -1;
@@ -1016,14 +979,14 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
         }
       } else if (p->kind == P_SHAFT) {
         const ddh_ctype *t = m->comp[idx].type;
-        if (t != &ddh_type_pmsm && t != &ddh_type_gearbox) {
+        if (!(t->roles & DDH_ROLE_SHAFT)) {
           st = ddh_fail(err, DDH_ERR_NETLIST,
                         "%s:%d: %s.%s: \"%s\" is a %s; a shaft is a pmsm or a gearbox", m->path,
                         c->line, c->name, p->name, m->comp[idx].name, t->name);
         }
-      } else if (p->kind == P_LOAD && c->type == &ddh_type_cylinder) {
+      } else if (p->kind == P_LOAD) {
         ddh_comp *l = &m->comp[idx];
-        if (l->type != &ddh_type_mass && l->type != &ddh_type_boom) {
+        if (!(l->type->roles & DDH_ROLE_LOAD)) {
           st = ddh_fail(err, DDH_ERR_NETLIST,
                         "%s:%d: %s.load: \"%s\" is a %s; a load is a mass or a boom", m->path,
                         c->line, c->name, l->name, l->type->name);

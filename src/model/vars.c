@@ -123,6 +123,7 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
         v->lo = lo;
         v->hi = hi;
         v->lo_open = (in->flags & DDH_IN_LO_OPEN) != 0;
+        v->sampled = (in->flags & DDH_IN_SAMPLED) != 0;
       }
     }
   }
