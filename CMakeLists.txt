@@ -62,7 +62,7 @@ set(DDH_CORE_SOURCES
   src/components/tank.c src/components/holding_valve.c src/components/dc_source.c
   src/components/drive.c
   src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c
-  src/sim/newton.c src/sim/esdirk.c)
+  src/sim/newton.c src/sim/esdirk.c src/sim/cvode.c)
 set(DDH_SOURCES ${DDH_CORE_SOURCES}
   src/model/spec.c src/model/compose.c src/model/units.c src/sim/sparse_lu.c
   src/io/csv.c src/io/json.c src/util/outfile.c

@@ -14,9 +14,35 @@
 
 typedef struct ddh_klu ddh_klu;
 
+/* An integrator behind one interface: esdirk.c (the default), sdirk.c (fixed step, with
+ * drives in the loop), cvode.c (BDF). The run loop (solver.c) stops every integrator at
+ * each breakpoint, drive sample, output time it cannot interpolate and the end. */
+typedef struct ddh_integrator {
+  int method; /* DDH_METHOD_* */
+  /* its workspace, at ddh_data_create (NULL: it needs none beyond the data's arrays) */
+  ddh_status (*create)(ddh_data *d, ddh_error *err);
+  void (*destroy)(ddh_data *d);
+  /* its start at (0, x0), after the run's common reset */
+  ddh_status (*reset)(ddh_data *d, ddh_error *err);
+  /* one step from (d->t, d->x) toward tstop, ending on it when it gets there; the ledger
+   * d->xq integrated with it. at_break: the inputs may jump at tstop */
+  ddh_status (*step)(ddh_data *d, double tstop, bool at_break, ddh_error *err);
+  /* the state at ts within the last step */
+  ddh_status (*interp)(ddh_data *d, double ts, double *out, ddh_error *err);
+  /* the inputs may have changed at d->t (a drive's sample, the caller); NULL: nothing kept */
+  void (*inputs_changed)(ddh_data *d);
+  /* after a snapshot restored (t, x): forget what is not part of it */
+  ddh_status (*restart)(ddh_data *d, ddh_error *err);
+  /* counters it keeps itself, added into s (NULL: d->acc has them all) */
+  void (*stats)(const ddh_data *d, ddh_solver_stats *s);
+} ddh_integrator;
+extern const ddh_integrator ddh_integrator_esdirk, ddh_integrator_sdirk, ddh_integrator_cvode;
+const ddh_integrator *ddh_integrator_of(const ddh_model *m);
+
 struct ddh_data {
   const ddh_model *m;
-  /* integrator */
+  const ddh_integrator *ig; /* this run's integrator, from the model's solver section */
+  /* CVODE's workspace (cvode.c): made only when the model's method is bdf */
   SUNContext ctx;
   void *cv;
   N_Vector y, atol, ytmp;
@@ -24,6 +50,7 @@ struct ddh_data {
   SUNLinearSolver LS;
   bool ready;        /* reset done */
   char cverr[512];   /* last integrator message */
+  bool cv_reinit;    /* the last step ended on a breakpoint: restart before the next */
   /* run */
   double t, t_end, every, rtol, max_step;
   long next_k;       /* next output sample is next_k * every */
@@ -52,7 +79,6 @@ struct ddh_data {
   /* the drives' control programs in the loop (control.c) */
   ddh_drive_state *drv; /* one per drive [m->ndrives] */
   /* the fixed-step integrator (sdirk.c) */
-  bool sdirk;           /* this run uses it */
   double h_fixed;       /* its step [s] */
   ddh_klu **klu;        /* per block: its sparse LU, or NULL (dense inverse) [nblocks] */
   bool use_klu;         /* some block is factored by KLU */
@@ -69,7 +95,6 @@ struct ddh_data {
   long sd_jac_age;      /* steps since the Jacobian was made */
   double sd_tprev;      /* start of the last step [s] */
   /* the variable-step integrator (esdirk.c); shares sd_J, sd_Mi and scratch */
-  bool esdirk;          /* this run uses it */
   bool es_prev;         /* sd_xprev, es_f0 hold a step that ended at (t, x) */
   bool es_fsal;         /* es_K row 0 and es_Q row 0 hold f and the ledger at (t, x) */
   double *es_K;         /* stage derivatives [6 nx] */
@@ -101,10 +126,8 @@ int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0);
 int ddh_nw_invert(int n, double gh, const double *J, double *inv, int *piv);
 int ddh_nw_factor(ddh_data *d, double gh);
 void ddh_nw_solve(const ddh_data *d, double *b);
-ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err);
-void ddh_sdirk_interp(const ddh_data *d, double ts, double *out);
-ddh_status ddh_esdirk_step(ddh_data *d, double tstop, ddh_error *err);
-void ddh_esdirk_interp(const ddh_data *d, double ts, double *out);
+/* the Newton machinery's state, forgotten (a reset, a restored snapshot) */
+void ddh_nw_forget(ddh_data *d);
 void ddh_esdirk_tableau(const double **c, const double **a, const double **b,
                         const double **bhat, int *stages);
 void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t);

@@ -281,7 +281,7 @@ static double first_step(const ddh_data *d) {
   return h < 1e-3 ? h : 1e-3;
 }
 
-ddh_status ddh_esdirk_step(ddh_data *d, double tstop, ddh_error *err) {
+static ddh_status step_to(ddh_data *d, double tstop, ddh_error *err) {
   const ddh_model *m = d->m;
   double span = tstop - d->t;
   if (!(span > 0.0)) {
@@ -382,9 +382,50 @@ ddh_status ddh_esdirk_step(ddh_data *d, double tstop, ddh_error *err) {
                   m->path, d->t, h, TRIES_MAX);
 }
 
-void ddh_esdirk_interp(const ddh_data *d, double ts, double *out) {
+static ddh_status interp(ddh_data *d, double ts, double *out, ddh_error *err) {
+  (void)err;
   const int n = d->m->nx;
   double h = d->t - d->sd_tprev;
   double th = h > 0 ? (ts - d->sd_tprev) / h : 1.0;
   hermite(n, h, th, d->sd_xprev, d->es_f0, d->x, d->es_K, out);
+  return DDH_OK;
 }
+
+static ddh_status reset(ddh_data *d, ddh_error *err) {
+  (void)err;
+  ddh_nw_forget(d);
+  d->es_fsal = false;
+  d->es_prev = false;
+  d->es_h = 0.0;
+  d->es_eprev = 1e-4;
+  d->sd_tprev = 0.0;
+  return DDH_OK;
+}
+
+static ddh_status step(ddh_data *d, double tstop, bool at_break, ddh_error *err) {
+  ddh_status st = step_to(d, tstop, err);
+  if (!st && at_break && d->t >= tstop) {
+    d->es_fsal = false; /* the inputs may jump here: f from the right */
+  }
+  return st;
+}
+
+/* a new torque reference, or the caller's: the derivative at (t, x) is made anew */
+static void inputs_changed(ddh_data *d) { d->es_fsal = false; }
+
+static ddh_status restart(ddh_data *d, ddh_error *err) {
+  (void)err;
+  ddh_nw_forget(d);
+  d->es_fsal = false;
+  d->es_prev = false;
+  return DDH_OK;
+}
+
+const ddh_integrator ddh_integrator_esdirk = {
+    .method = DDH_METHOD_ESDIRK,
+    .reset = reset,
+    .step = step,
+    .interp = interp,
+    .inputs_changed = inputs_changed,
+    .restart = restart,
+};

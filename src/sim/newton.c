@@ -6,6 +6,13 @@
 
 #include <string.h>
 
+void ddh_nw_forget(ddh_data *d) {
+  d->sd_jac_ok = false;
+  d->sd_fprev_ok = false;
+  d->sd_gh = NAN;
+  d->es_rate = 1.0;
+}
+
 int ddh_nw_rhs(ddh_data *d, double t, const double *x, double *f, double *q) {
   d->w.qd = q ? q : d->qds;
   int r = ddh_rhs_eval(d->m, &d->w, t, x, f);

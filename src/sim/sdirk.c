@@ -95,7 +95,7 @@ static int try_step(ddh_data *d, double h) {
   return 0;
 }
 
-ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
+static ddh_status step_of(ddh_data *d, double h, ddh_error *err) {
   const ddh_model *m = d->m;
   if (m->nx == 0) { /* every node held by a tank: only the ledger moves (trapezoid) */
     if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, d->sd_q1) ||
@@ -149,11 +149,58 @@ ddh_status ddh_sdirk_step(ddh_data *d, double h, ddh_error *err) {
 }
 
 /* state at time ts within the last step, linear between its ends */
-void ddh_sdirk_interp(const ddh_data *d, double ts, double *out) {
+static ddh_status interp(ddh_data *d, double ts, double *out, ddh_error *err) {
+  (void)err;
   const int n = d->m->nx;
   double span = d->t - d->sd_tprev;
   double f = span > 0 ? (ts - d->sd_tprev) / span : 1.0;
   for (int i = 0; i < n; i++) {
     out[i] = d->sd_xprev[i] + f * (d->x[i] - d->sd_xprev[i]);
   }
+  return DDH_OK;
 }
+
+/* the step: solver.fixed_step, or with drives the largest at most that long that divides
+ * the fastest one's sample (the others' samples end steps where they fall) */
+static ddh_status reset(ddh_data *d, ddh_error *err) {
+  (void)err;
+  const ddh_model *m = d->m;
+  d->h_fixed = m->solver.fixed_step;
+  for (int k = 0; k < m->ndrives; k++) {
+    double ts = m->comp[m->drives[k]].u.drive.ts;
+    double h = ts / ceil(ts / m->solver.fixed_step - 1e-9);
+    d->h_fixed = k == 0 || h < d->h_fixed ? h : d->h_fixed;
+  }
+  ddh_nw_forget(d);
+  d->sd_tprev = 0.0;
+  return DDH_OK;
+}
+
+static ddh_status step(ddh_data *d, double tstop, bool at_break, ddh_error *err) {
+  (void)at_break;
+  /* the step that reaches a sample is h_fixed itself, not h_fixed give or take a rounding
+   * (which would make the Newton matrix anew at every sample) */
+  double rest = tstop - d->t;
+  double h = fabs(rest - d->h_fixed) <= 1e-9 * d->h_fixed ? d->h_fixed
+             : rest < d->h_fixed                          ? rest
+                                                          : d->h_fixed;
+  ddh_status st = step_of(d, h, err);
+  if (!st && fabs(d->t - tstop) < 1e-12 * (fabs(tstop) > 1 ? fabs(tstop) : 1)) {
+    d->t = tstop; /* land exactly on sample, break and output times */
+  }
+  return st;
+}
+
+static ddh_status restart(ddh_data *d, ddh_error *err) {
+  (void)err;
+  ddh_nw_forget(d);
+  return DDH_OK;
+}
+
+const ddh_integrator ddh_integrator_sdirk = {
+    .method = DDH_METHOD_SDIRK,
+    .reset = reset,
+    .step = step,
+    .interp = interp,
+    .restart = restart,
+};

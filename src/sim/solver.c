@@ -1,14 +1,7 @@
-/* solver.c - the simulation data, the run loop over the three integrators (esdirk.c,
- * the default; sdirk.c with a controller in the loop; CVODE here), outputs, statistics
- * and snapshots. Every integrator stops at each scenario breakpoint, controller sample and
- * the end. The CVODE driver: BDF with a dense direct linear solver and difference-quotient
- * Jacobian, BDF stability-limit detection, vector absolute tolerances from the nominal
- * magnitude of each state, re-initialization at every breakpoint (the reference has a
- * kink there), root functions for the end stops. With CVODE the energy ledger is
- * integrated alongside with Simpson's rule over every accepted internal step, the
- * midpoint state taken from CVODE's interpolating polynomial: 4th order like the states,
- * at a fraction of the cost of CVODES quadratures (which predict and correct every
- * ledger item at every step). */
+/* solver.c - the simulation data, the run loop over the integrators (ddh_integrator:
+ * esdirk.c, the default; sdirk.c with a drive's controller in the loop; cvode.c), the
+ * drives' samples, outputs, statistics and snapshots. Every integrator stops at each
+ * scenario breakpoint, controller sample and the end. */
 #define _POSIX_C_SOURCE 200809L
 #include "sim/data.h"
 
@@ -22,58 +15,12 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
-  ddh_data *d = ud;
-  d->w.qd = d->qds;
-  double *dy = N_VGetArrayPointer(ydot);
-  dy[0] = 0.0; /* the inert state of a model without states */
-  return ddh_rhs_eval(d->m, &d->w, t, N_VGetArrayPointer(y), dy);
-}
-
-static int f_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *ud) {
-  (void)t;
-  ddh_data *d = ud;
-  const ddh_model *m = d->m;
-  const double *x = N_VGetArrayPointer(y);
-  for (int i = 0; i < m->ncomps; i++) {
-    const ddh_comp *c = &m->comp[i];
-    if (c->type->roots) {
-      c->type->roots(m, c, x, g + c->r);
-    }
-  }
-  return 0;
-}
-
-static void err_handler(int code, const char *module, const char *function, char *msg,
-                        void *ud) {
-  ddh_data *d = ud;
-  snprintf(d->cverr, sizeof d->cverr, "%s %s (%d): %s", module, function, code, msg);
-}
-
 void ddh_data_free(ddh_data *d) {
   if (!d) {
     return;
   }
-  if (d->cv) {
-    CVodeFree(&d->cv);
-  }
-  if (d->LS) {
-    SUNLinSolFree(d->LS);
-  }
-  if (d->A) {
-    SUNMatDestroy(d->A);
-  }
-  if (d->y) {
-    N_VDestroy(d->y);
-  }
-  if (d->atol) {
-    N_VDestroy(d->atol);
-  }
-  if (d->ytmp) {
-    N_VDestroy(d->ytmp);
-  }
-  if (d->ctx) {
-    SUNContext_Free(&d->ctx);
+  if (d->ig && d->ig->destroy) {
+    d->ig->destroy(d);
   }
 #ifndef DDH_NO_KLU
   for (int b = 0; d->klu && b < d->m->jac.nblocks; b++) {
@@ -203,7 +150,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   }
   ddh_work *w = &d->w;
   w->drv = d->drv;
-  const size_t nc = z.nc, nx = z.nx;
+  const size_t nc = z.nc;
   w->qd = d->qds;
   for (size_t i = 0; i < nc; i++) {
     w->in_speed[i] = NAN;
@@ -231,32 +178,13 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
     }
   }
 #endif
-  if (SUNContext_Create(NULL, &d->ctx)) {
-    st = ddh_fail(err, DDH_ERR_NOMEM, "cannot create the SUNDIALS context");
-    goto fail;
-  }
-  d->y = N_VMake_Serial((sunindextype)nx, d->x, d->ctx);
-  d->atol = N_VNew_Serial((sunindextype)nx, d->ctx);
-  d->ytmp = N_VMake_Serial((sunindextype)nx, d->xs, d->ctx);
-  d->A = d->y ? SUNDenseMatrix((sunindextype)nx, (sunindextype)nx, d->ctx) : NULL;
-  d->LS = d->A ? SUNLinSol_Dense(d->y, d->A, d->ctx) : NULL;
-  d->cv = CVodeCreate(CV_BDF, d->ctx);
-  if (!d->y || !d->atol || !d->ytmp || !d->A || !d->LS || !d->cv) {
-    st = ddh_fail(err, DDH_ERR_NOMEM, "cannot allocate the integrator");
-    goto fail;
-  }
   memcpy(d->x, m->x0, (size_t)m->nx * sizeof(double));
-  if (CVodeInit(d->cv, f_rhs, 0.0, d->y) || CVodeSetUserData(d->cv, d) ||
-      CVodeSetErrHandlerFn(d->cv, err_handler, d) || CVodeSetLinearSolver(d->cv, d->LS, d->A) ||
-      CVodeSetMaxNumSteps(d->cv, 500000) ||
-      CVodeSetMaxHnilWarns(d->cv, -1) ||
-      /* BDF orders 3-5 are not stable near the imaginary axis; the load on its oil column is
-       * a lightly damped mode, so let CVODE detect that and lower the order (it otherwise
-       * sustains a spurious ripple at the tolerance level and spends steps tracking it) */
-      CVodeSetStabLimDet(d->cv, SUNTRUE) ||
-      (m->nr > 0 && CVodeRootInit(d->cv, m->nr, f_roots))) {
-    st = ddh_fail(err, DDH_ERR_SOLVER, "cannot set up CVODE: %s", d->cverr);
-    goto fail;
+  d->ig = ddh_integrator_of(m);
+  if (d->ig->create) {
+    st = d->ig->create(d, err);
+    if (st) {
+      goto fail;
+    }
   }
   *out = d;
   return DDH_OK;
@@ -265,25 +193,18 @@ fail:
   return st;
 }
 
-static void add_counters(ddh_data *d) {
-  long v;
-  if (CVodeGetNumSteps(d->cv, &v) == CV_SUCCESS) {
-    d->acc.steps += v;
-  }
-  if (CVodeGetNumRhsEvals(d->cv, &v) == CV_SUCCESS) {
-    d->acc.rhs_evals += v;
-  }
-  if (CVodeGetNumJacEvals(d->cv, &v) == CV_SUCCESS) {
-    d->acc.jac_evals += v;
-  }
-  if (CVodeGetNumLinRhsEvals(d->cv, &v) == CV_SUCCESS) {
-    d->acc.lin_rhs_evals += v;
-  }
-  if (CVodeGetNumErrTestFails(d->cv, &v) == CV_SUCCESS) {
-    d->acc.err_test_fails += v;
-  }
-  if (CVodeGetNumNonlinSolvConvFails(d->cv, &v) == CV_SUCCESS) {
-    d->acc.nonlin_fails += v;
+/* the integrator the model's solver section asks for: auto is sdirk with drives in the
+ * loop, else esdirk */
+const ddh_integrator *ddh_integrator_of(const ddh_model *m) {
+  switch (m->solver.method) {
+  case DDH_METHOD_BDF:
+    return &ddh_integrator_cvode;
+  case DDH_METHOD_SDIRK:
+    return &ddh_integrator_sdirk;
+  case DDH_METHOD_ESDIRK:
+    return &ddh_integrator_esdirk;
+  default:
+    return m->has_ctrl ? &ddh_integrator_sdirk : &ddh_integrator_esdirk;
   }
 }
 
@@ -297,19 +218,10 @@ ddh_status ddh_solver_stats_get(const ddh_data *d, ddh_solver_stats *s) {
     return DDH_ERR_ARG;
   }
   *s = d->acc;
-  s->method = d->esdirk ? DDH_METHOD_ESDIRK : (d->sdirk ? DDH_METHOD_SDIRK : DDH_METHOD_BDF);
-  if (d->sdirk || d->esdirk) {
-    return DDH_OK;
+  s->method = d->ig->method;
+  if (d->ig->stats) {
+    d->ig->stats(d, s);
   }
-  ddh_data tmp = *d;
-  memset(&tmp.acc, 0, sizeof tmp.acc);
-  add_counters(&tmp);
-  s->steps += tmp.acc.steps;
-  s->rhs_evals += tmp.acc.rhs_evals;
-  s->jac_evals += tmp.acc.jac_evals;
-  s->lin_rhs_evals += tmp.acc.lin_rhs_evals;
-  s->err_test_fails += tmp.acc.err_test_fails;
-  s->nonlin_fails += tmp.acc.nonlin_fails;
   return DDH_OK;
 }
 
@@ -450,44 +362,12 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   for (int i = 0; i < m->ncomps; i++) {
     d->e0[i] = stored_of(d, i);
   }
-  double *at = N_VGetArrayPointer(d->atol);
-  at[0] = 1.0; /* the inert state, if there are none */
-  for (int i = 0; i < m->nx; i++) {
-    at[i] = d->rtol * m->xnom[i];
-  }
-  d->cverr[0] = 0;
-  /* ledger powers at t = 0 start the first Simpson panel */
-  d->w.qd = d->qprev;
-  int r0 = ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx);
-  d->w.qd = d->qds;
-  if (r0) {
-    return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model", m->path);
-  }
-  if (CVodeReInit(d->cv, 0.0, d->y) || CVodeSVtolerances(d->cv, d->rtol, d->atol) ||
-      CVodeSetMaxStep(d->cv, d->max_step) ||
-      CVodeSetStopTime(d->cv, d->t_end)) {
-    return ddh_fail(err, DDH_ERR_SOLVER, "cannot initialize CVODE: %s", d->cverr);
-  }
   memset(&d->acc, 0, sizeof d->acc);
-  d->sdirk = m->solver.method == 2 || (m->solver.method == 0 && m->has_ctrl);
-  d->h_fixed = m->solver.fixed_step;
-  /* with drives: the largest step at most fixed_step that divides the fastest one's sample
-   * (the others' samples end steps where they fall) */
-  for (int k = 0; k < m->ndrives; k++) {
-    double ts = m->comp[m->drives[k]].u.drive.ts;
-    double h = ts / ceil(ts / m->solver.fixed_step - 1e-9);
-    d->h_fixed = k == 0 || h < d->h_fixed ? h : d->h_fixed;
+  d->t = 0.0;
+  ddh_status st = d->ig->reset(d, err);
+  if (st) {
+    return st;
   }
-  d->esdirk = m->solver.method == 3 || (m->solver.method == 0 && !m->has_ctrl);
-  d->es_fsal = false;
-  d->es_prev = false;
-  d->es_h = 0.0;
-  d->es_eprev = 1e-4;
-  d->es_rate = 1.0;
-  d->sd_jac_ok = false;
-  d->sd_fprev_ok = false;
-  d->sd_gh = NAN;
-  d->sd_tprev = 0.0;
   d->t = 0.0;
   d->next_k = 0;
   d->next_break = 0;
@@ -513,32 +393,6 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
 
 double ddh_time(const ddh_data *d) { return d->t; }
 
-/* Simpson's rule for the ledger over the step just taken: [t0, t1], x(t1) in d->x */
-static ddh_status ledger_step(ddh_data *d, double t0, double t1, ddh_error *err) {
-  const ddh_model *m = d->m;
-  if (m->nq == 0) {
-    return DDH_OK;
-  }
-  double tm = 0.5 * (t0 + t1);
-  if (CVodeGetDky(d->cv, tm, 0, d->ytmp) != CV_SUCCESS) {
-    return ddh_fail(err, DDH_ERR_SOLVER, "interpolation failed at t = %g s: %s", tm, d->cverr);
-  }
-  d->w.qd = d->qmid;
-  int r = ddh_rhs_eval(m, &d->w, tm, d->xs, d->dx);
-  double *q1 = d->qds;
-  d->w.qd = q1;
-  r = r ? r : ddh_rhs_eval(m, &d->w, t1, d->x, d->dx);
-  if (r) {
-    return ddh_fail(err, DDH_ERR_SOLVER, "ledger evaluation failed at t = %g s", t1);
-  }
-  double h6 = (t1 - t0) / 6.0;
-  for (int i = 0; i < m->nq; i++) {
-    d->xq[i] += h6 * (d->qprev[i] + 4.0 * d->qmid[i] + q1[i]);
-    d->qprev[i] = q1[i];
-  }
-  return DDH_OK;
-}
-
 static ddh_status deliver(ddh_data *d, double t_upto, ddh_error *err) {
   const ddh_model *m = d->m;
   while (d->fn) {
@@ -546,15 +400,10 @@ static ddh_status deliver(ddh_data *d, double t_upto, ddh_error *err) {
     if (ts > t_upto * (1 + 1e-12) + 1e-12 || ts > d->t_end * (1 + 1e-12)) {
       break;
     }
-    if (ts < d->t && d->sdirk) {
-      ddh_sdirk_interp(d, ts, d->xs);
-    } else if (ts < d->t && d->esdirk) {
-      ddh_esdirk_interp(d, ts, d->xs);
-    } else if (ts < d->t) {
-      /* within the last step: CVODE's interpolating polynomial */
-      if (CVodeGetDky(d->cv, ts, 0, d->ytmp) != CV_SUCCESS) {
-        return ddh_fail(err, DDH_ERR_SOLVER, "interpolation failed at t = %g s: %s", ts,
-                        d->cverr);
+    if (ts < d->t) { /* within the last step */
+      ddh_status st = d->ig->interp(d, ts, d->xs, err);
+      if (st) {
+        return st;
       }
     } else {
       memcpy(d->xs, d->x, (size_t)m->nx * sizeof(double));
@@ -578,23 +427,25 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
     t = d->t_end;
   }
   ddh_status st = deliver(d, d->t, err);
-  d->es_fsal = false; /* the caller may have changed inputs since the last call */
+  if (d->ig->inputs_changed) {
+    d->ig->inputs_changed(d); /* the caller may have changed inputs since the last call */
+  }
   /* a target within rounding of the current time (k * dt against a breakpoint) is reached */
   const double eps = 1e-12 * (fabs(t) > 1.0 ? fabs(t) : 1.0);
   while (!st && d->t < t - eps) {
     double tstop = t;
-    if (m->has_ctrl) {
-      /* each drive samples on its own grid; its outputs are held in between */
-      for (int k = 0; k < m->ndrives; k++) {
-        double ts = m->comp[m->drives[k]].u.drive.ts;
-        double tk = (double)d->drv[k].k * ts;
-        if (tk <= d->t + eps) {
-          ddh_ctrl_sample(m, d, k, d->t);
-          d->es_fsal = false; /* a new torque reference */
-          tk = (double)d->drv[k].k * ts;
+    /* each drive samples on its own grid; its outputs are held in between */
+    for (int k = 0; k < m->ndrives; k++) {
+      double ts = m->comp[m->drives[k]].u.drive.ts;
+      double tk = (double)d->drv[k].k * ts;
+      if (tk <= d->t + eps) {
+        ddh_ctrl_sample(m, d, k, d->t);
+        if (d->ig->inputs_changed) {
+          d->ig->inputs_changed(d); /* a new torque reference */
         }
-        tstop = tk < tstop ? tk : tstop;
+        tk = (double)d->drv[k].k * ts;
       }
+      tstop = tk < tstop ? tk : tstop;
     }
     while (d->next_break < m->nbreaks && m->breaks[d->next_break] <= d->t) {
       d->next_break++;
@@ -604,70 +455,14 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
       tstop = m->breaks[d->next_break];
       at_break = true;
     }
-    if (d->esdirk) {
-      double t_prev = d->t;
-      st = ddh_esdirk_step(d, tstop, err);
-      if (st) {
-        return st;
-      }
-      track(d, t_prev, d->t);
-      st = deliver(d, d->t, err);
-      if (at_break && d->t >= tstop) {
-        d->next_break++;
-        d->es_fsal = false; /* the inputs may jump here: f from the right */
-      }
-      continue;
-    }
-    if (d->sdirk) {
-      double t_prev = d->t;
-      /* the step that reaches a sample is h_fixed itself, not h_fixed give or take a
-       * rounding (which would make the Newton matrix anew at every sample) */
-      double rest = tstop - d->t;
-      double h = fabs(rest - d->h_fixed) <= 1e-9 * d->h_fixed ? d->h_fixed
-                 : rest < d->h_fixed                          ? rest
-                                                              : d->h_fixed;
-      st = ddh_sdirk_step(d, h, err);
-      if (st) {
-        return st;
-      }
-      if (fabs(d->t - tstop) < 1e-12 * (fabs(tstop) > 1 ? fabs(tstop) : 1)) {
-        d->t = tstop; /* land exactly on sample, break and output times */
-      }
-      track(d, t_prev, d->t);
-      st = deliver(d, d->t, err);
-      if (at_break && d->t >= tstop) {
-        d->next_break++;
-      }
-      continue;
-    }
-    CVodeSetStopTime(d->cv, tstop);
-    double tret = d->t;
-    int flag = CVode(d->cv, tstop, d->y, &tret, CV_ONE_STEP);
-    if (flag < 0) {
-      return ddh_fail(err, DDH_ERR_SOLVER, "%s: integration failed at t = %.6g s: %s", m->path,
-                      d->t, d->cverr[0] ? d->cverr : "CVODE error");
-    }
     double t_prev = d->t;
-    if (tret > t_prev) {
-      st = ledger_step(d, t_prev, tret, err);
-      if (st) {
-        return st;
-      }
+    st = d->ig->step(d, tstop, at_break, err);
+    if (st) {
+      return st;
     }
-    d->t = tret;
-    track(d, t_prev, tret);
-    st = deliver(d, tret, err);
-    if (flag == CV_ROOT_RETURN) {
-      d->acc.events++;
-    }
-    if (flag == CV_TSTOP_RETURN && at_break && tret >= tstop) {
-      /* the reference has a kink here: restart the multistep method */
-      add_counters(d);
-      d->acc.reinits++;
-      if (CVodeReInit(d->cv, tret, d->y)) {
-        return ddh_fail(err, DDH_ERR_SOLVER, "re-initialization failed at t = %g s: %s", tret,
-                        d->cverr);
-      }
+    track(d, t_prev, d->t);
+    st = deliver(d, d->t, err);
+    if (at_break && d->t >= tstop) {
       d->next_break++;
     }
   }
@@ -689,7 +484,7 @@ ddh_status ddh_simulate(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, 
                     "raise the output interval",
                     m->path, d->every, d->t_end, rows, DDH_MAX_ROWS);
   }
-  if (d->sdirk && d->t_end / d->h_fixed > DDH_MAX_FIXED_STEPS) {
+  if (d->ig->method == DDH_METHOD_SDIRK && d->t_end / d->h_fixed > DDH_MAX_FIXED_STEPS) {
     return ddh_fail(err, DDH_ERR_RANGE,
                     "%s: %g s in fixed steps of %g s is %.3g steps, more than %.0e; shorten "
                     "the scenario or raise solver.fixed_step",
@@ -1086,18 +881,5 @@ ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, s
   d->es_h = h.es_h;
   d->es_eprev = h.es_eprev;
   d->acc = h.acc;
-  d->sd_jac_ok = false;
-  d->sd_fprev_ok = false;
-  d->sd_gh = NAN;
-  d->es_fsal = false;
-  d->es_prev = false;
-  if (d->ready && !d->sdirk && !d->esdirk) {
-    /* the multistep history is not part of the state: restart at the restored time (the
-     * restart zeroes CVODE's counters; acc holds the counts up to the saved time) */
-    if (CVodeReInit(d->cv, d->t, d->y) || CVodeSetStopTime(d->cv, d->t_end)) {
-      return ddh_fail(err, DDH_ERR_SOLVER, "cannot restart CVODE at t = %g s: %s", d->t,
-                      d->cverr);
-    }
-  }
-  return DDH_OK;
+  return d->ready ? d->ig->restart(d, err) : DDH_OK;
 }
