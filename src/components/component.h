@@ -1,0 +1,260 @@
+/* component.h - the component interface (internal): parameter tables, ledger items and
+ * their roles, ratings, inputs, component roles, the type record ddh_ctype with its hooks,
+ * and the work area one evaluation fills. A component type is one file in src/components/
+ * that fills one ddh_ctype; nothing outside src/components/ asks which type a component
+ * is. Depends on base.h only (the model and its components are forward declarations). */
+#ifndef DDH_INTERNAL_COMPONENT_H
+#define DDH_INTERNAL_COMPONENT_H
+
+#include "base.h"
+#include "ddhc.h"
+
+typedef struct ddh_model ddh_model;
+typedef struct ddh_comp ddh_comp;
+typedef struct ddh_work ddh_work;
+
+/* ---------- parameter tables ---------- */
+/* P_CHOICE: one word of the '|'-separated list in `shown`, stored as its index (int);
+ * def is the default's index. P_COMP: any component, by name. */
+enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE, P_CHOICE, P_COMP };
+#define PF_REQ 1u    /* must be given */
+#define PF_OPT 2u    /* may stay unset (NaN): "not given" */
+#define PF_LOX 4u    /* lower bound excluded */
+#define PF_HIX 8u    /* upper bound excluded */
+#define PF_ANGLE 16u /* value involves an angle: the unit must name one (rev, rad, rpm) */
+#define PF_PORTOPT 32u
+#define PF_DC 64u /* a port on an electrical DC node (ports without it are hydraulic) */
+
+typedef struct ddh_param {
+  const char *name;
+  int kind;
+  size_t off;        /* offset of the double (P_REAL) or int (ports) in the struct */
+  const char *si;    /* SI unit of the stored value, "" = dimensionless */
+  const char *shown; /* unit for display */
+  double def, lo, hi;
+  unsigned flags;
+  const char *doc;
+} ddh_param;
+
+
+/* The discrete state of one drive in the loop: the program's own state, its outputs held
+ * between samples, its sample counter and its sensors' state (ddh_data, one per drive). */
+typedef struct ddh_drive_state {
+  ddhc_drive drive;
+  ddhc_drive_out out;
+  long k;                  /* next sample is k * ts */
+  uint64_t rng;            /* sensor noise */
+  uint32_t enc_frozen;     /* last encoder count before a dropout */
+  double stuck[4];         /* last transducer readings (cap, rod, low, drain) [Pa] */
+  double cmd_pos, cmd_vel; /* commands set as inputs (NaN: the scenario's) */
+  double t_detect;         /* time the first fault latched [s], NaN: none */
+  double x_detect;         /* true position then [m] */
+} ddh_drive_state;
+
+/* ---------- components ---------- */
+typedef struct ddh_model ddh_model;
+typedef struct ddh_comp ddh_comp;
+typedef struct ddh_work ddh_work;
+
+typedef struct ddh_chan {
+  const char *name; /* quantity, e.g. "position" */
+  const char *unit; /* column suffix unit, e.g. "m", "m3_s" */
+  const char *doc;
+} ddh_chan;
+extern const ddh_chan ddh_ctrl_chans[]; /* a drive's output channels (drive.c) */
+/* a channel's SI unit from its column suffix (m3_s -> m3/s, Nm -> N.m): compile.c */
+void ddh_chan_unit(const char *suffix, char *out, size_t n);
+extern const int ddh_ctrl_nchans;
+
+enum { EQ_LOSS, EQ_STORE, EQ_SUPPLY, EQ_RETURN, EQ_BOUNDARY, EQ_INFO, EQ_MASS };
+/* What a ledger item means to the energy audit, besides its kind: a loss's group,
+ * DDH_LG(DDH_LOSS_...), or one of the roles below; 0: nothing in particular. */
+#define DDH_LG(g) ((g) + 1)
+enum {
+  DDH_QR_DC_IN = 64, /* drawn from the DC supply or bus */
+  DDH_QR_DC_OUT,     /* returned to the DC supply or bus */
+  DDH_QR_TERMINAL,   /* electrical energy at a machine's terminals */
+  DDH_QR_SHAFT,      /* mechanical work delivered to a shaft (the paper's E_mech) */
+  DDH_QR_HYDRAULIC,  /* hydraulic work on an actuator (the paper's E_hydr, absolute) */
+};
+typedef struct ddh_equant {
+  const char *name;
+  int kind;
+  const char *doc;
+  int role; /* DDH_LG(group) or DDH_QR_* (0: none) */
+} ddh_equant;
+/* a ledger item's loss group (DDH_LOSS_*), or -1 */
+static inline int ddh_equant_group(const ddh_equant *q) {
+  return q->role >= 1 && q->role <= DDH_LG(DDH_LOSS_GROUPS - 1) ? q->role - 1 : -1;
+}
+
+/* A rating a component declares (a datasheet limit): its value must stay at or below
+ * (above = 1) or at or above (above = 0) the limit; the run tracks the time beyond it, when
+ * it first was, and the worst value (ddh_rating_get). */
+typedef struct ddh_rating {
+  const char *name; /* "max_pressure" */
+  int above;        /* 1: exceeded above the limit, 0: below */
+  const char *unit; /* SI */
+  const char *doc;
+} ddh_rating;
+
+/* An input a component takes while it runs: ddh_set_input's "NAME.key", and the FMU's
+ * input variables. Declared in the component's table; its value lives in the work arrays
+ * (ddh_work.in_*) or the component's discrete state, where its input hook puts it. */
+typedef struct ddh_input {
+  const char *key;  /* after "NAME." */
+  const char *var;  /* its co-simulation variable after "NAME." (NULL: not one) */
+  const char *unit; /* SI, UDUNITS syntax */
+  const char *doc;
+  int flags;        /* DDH_IN_* */
+} ddh_input;
+enum {
+  DDH_IN_OPEN_LOOP = 1, /* a variable only when no drive runs in the loop */
+  DDH_IN_DRIVE = 2,     /* a variable only when the drives run in the loop */
+  DDH_IN_LO_OPEN = 4,   /* the variable's lower bound is excluded */
+  DDH_IN_SAMPLED = 8,   /* taken at the component's next sample (a drive's set-point): no
+                           output depends on it directly */
+};
+
+/* What a component is to the analyses (ddh_ctype.roles), and which part of the union
+ * holds its data then: the analyses ask for a role, never for a type. */
+enum {
+  DDH_ROLE_CYLINDER = 1u,  /* a linear actuator; its data a ddh_cylinder (u.cylinder), its
+                              states position and velocity, its first channel the position */
+  DDH_ROLE_MOTOR = 2u,     /* an electrical machine on a shaft; its data a ddh_pmsm (u.pmsm),
+                              its first states speed and angle, its first channel the speed */
+  DDH_ROLE_PUMP = 4u,      /* a displacement machine; its data a ddh_pump (u.pump) */
+  DDH_ROLE_POTENTIAL = 8u, /* its stored energy is potential energy (a payload) */
+  DDH_ROLE_SHAFT = 16u,    /* a shaft others attach to (P_SHAFT): its first states speed and
+                              angle; the torques on it in ddh_work.tq */
+  DDH_ROLE_LOAD = 32u,     /* rides on a load port (P_LOAD): its mass and force in lm, lf */
+  DDH_ROLE_DRIVE = 64u,    /* a drive's control program; its data a ddh_drive (u.drive) */
+};
+
+typedef struct ddh_ctype {
+  const char *name, *summary;
+  unsigned roles; /* DDH_ROLE_* */
+  const ddh_param *par;
+  int npar;
+  int nx;
+  const char *const *xname;
+  const double *xnom; /* nominal magnitudes, for absolute tolerances */
+  int nq;
+  const ddh_equant *q;
+  int ny;
+  const ddh_chan *y;
+  int nscratch;
+  int nroots;
+  /* derive constants and check the component against the rest of the model */
+  ddh_status (*setup)(ddh_model *m, ddh_comp *c, ddh_error *err);
+  /* initial values of its states in the full state vector x */
+  void (*init)(const ddh_model *m, const ddh_comp *c, double *x);
+  /* kinematics needed by others before the force/flow pass (shaft speeds) */
+  void (*pre)(const ddh_model *m, const ddh_comp *c, const double *x, ddh_work *w);
+  /* flows, forces, torques, own derivatives, loss powers */
+  void (*eval)(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
+               ddh_work *w);
+  /* after node pressure derivatives are known */
+  void (*post)(const ddh_model *m, const ddh_comp *c, const double *x, ddh_work *w);
+  /* output channels from state and the last eval */
+  void (*out)(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+              double *y);
+  /* closed-form stored energy [J] (potential, kinetic, gas, magnetic) */
+  double (*stored)(const ddh_model *m, const ddh_comp *c, const double *x,
+                   const ddh_work *w);
+  /* after a first evaluation at t = 0: start controllers in balance with the load */
+  void (*settle)(const ddh_model *m, const ddh_comp *c, double *x, const ddh_work *w);
+  /* root functions (event locations) */
+  void (*roots)(const ddh_model *m, const ddh_comp *c, const double *x, double *g);
+  /* after the state layout: resolve and check what refers to the whole model */
+  ddh_status (*check)(ddh_model *m, ddh_comp *c, ddh_error *err);
+  /* this instance's ledger kinds, where they depend on its connections (kind[nq], filled
+   * from q[] before the call) */
+  void (*kinds)(const ddh_model *m, const ddh_comp *c, int *kind);
+  /* its ratings (nrat of them) and their values and limits now (NaN limit: not rated) */
+  int nrat;
+  const ddh_rating *rat;
+  void (*rate)(const ddh_model *m, const ddh_comp *c, const double *x, double *value,
+               double *limit);
+  /* its inputs (nin of them): take input k's value (DDH_OK, DDH_ERR_RANGE, or DDH_ERR_KEY
+   * when this instance has no such input), booking into the ledger xq what the change
+   * brings along; and input k's start value and range as a co-simulation variable (false:
+   * this instance has none) */
+  int nin;
+  const ddh_input *in;
+  ddh_status (*input)(const ddh_model *m, const ddh_comp *c, int k, double value,
+                      const double *x, double *xq, ddh_work *w);
+  bool (*input_range)(const ddh_model *m, const ddh_comp *c, int k, double *start, double *lo,
+                      double *hi);
+  /* the times where its equations jump (a fault's onset): up to DDH_BREAKS_MAX of them in
+   * t, their count returned (NaN entries are skipped); the integrators stop there */
+  int (*breaks)(const ddh_model *m, const ddh_comp *c, double *t);
+  /* the initial pressures its nodes take from it, before the run (compile.c): pass 0 sets
+   * what static equilibrium gives (a cylinder carrying its load), pass 1 what follows from
+   * that (an open valve joins its nodes) */
+  ddh_status (*equilibrium)(ddh_model *m, const ddh_comp *c, int pass, ddh_error *err);
+} ddh_ctype;
+#define DDH_BREAKS_MAX 2
+
+extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
+    ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve, ddh_type_relief_valve,
+    ddh_type_orifice, ddh_type_hose, ddh_type_tank, ddh_type_holding_valve, ddh_type_dc_source,
+    ddh_type_drive;
+extern const ddh_ctype *const ddh_ctypes[];
+extern const int ddh_nctypes;
+const ddh_ctype *ddh_ctype_find(const char *name);
+
+typedef struct ddh_fluid {
+  double density;        /* liquid density at reference pressure [kg/m^3] */
+  double bulk_modulus;   /* isothermal bulk modulus of the liquid [Pa] */
+  double air_fraction;   /* entrained air volume fraction at reference pressure [-] */
+  double air_index;      /* polytropic index of the entrained air [-] */
+  double viscosity;      /* kinematic viscosity [m^2/s] */
+  double ref_pressure;   /* reference (absolute) pressure of density/air fraction [Pa] */
+  double vapour_pressure; /* below this a node counts as cavitating [Pa] */
+  double air_release;    /* below this dissolved air comes out of the oil [Pa] */
+  double air_ratio;      /* derived: air_fraction/(1-air_fraction) [-] */
+} ddh_fluid;
+
+/* fluid properties at absolute pressure p: mixture density [kg/m^3], d(rho)/dp */
+void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho);
+
+/* ---------- the work area of one evaluation (part of ddh_data) ---------- */
+struct ddh_work {
+  double t;
+  double *p, *rho, *drho; /* per node: pressure [Pa] (DC node: voltage [V]), density, drho/dp */
+  double *idc;            /* per node: net current into a DC node [A] */
+  double *mdot;  /* per node: net mass inflow [kg/s] */
+  double *qvol;  /* per node: net volumetric inflow as the components see it [m^3/s] */
+  double *dvdt;  /* per node: rate of growth of chamber volumes [m^3/s] */
+  double *cacc;  /* per node: accumulator oil capacitance d(V_oil)/dp [m^3/Pa] */
+  double *vsp;   /* per node: liquid-filled volume incl. chambers and accumulators [m^3] */
+  double *pdot;  /* per node: dp/dt [Pa/s] */
+  double *w;     /* per component: shaft speed at this component's shaft [rad/s] */
+  double *tq;    /* per component: torque drawn from this shaft [N m] */
+  double *lm;    /* per load: effective mass at the rod [kg] */
+  double *ldm;   /* per load: d(mass)/dx [kg/m] */
+  double *lf;    /* per load: force against extension (gravity) [N] */
+  double *sc;    /* per component scratch (flows, torques for outputs) */
+  double *qd;    /* quadrature derivatives: loss powers [W] */
+  double *in_speed, *in_torque; /* per component inputs, NaN = scenario */
+  double *in_cmd; /* per component command (valve opening 0..1), NaN = default */
+  double *in_force, *in_mass; /* per mass: external force [N], mass [kg]; NaN = none */
+  ddh_drive_state *drv; /* the drives' discrete states [ndrives] (outputs read them, the
+                           drives' inputs set their commands) */
+};
+
+/* mass/volume flow Q [m^3/s] from node a to node b, by the average port density */
+static inline void ddh_flow(ddh_work *w, int a, int b, double q) {
+  double rho = 0.5 * (w->rho[a] + w->rho[b]);
+  w->mdot[a] -= rho * q;
+  w->mdot[b] += rho * q;
+  w->qvol[a] -= q;
+  w->qvol[b] += q;
+}
+/* smooth sign and magnitude (regularizations, documented per component) */
+static inline double ddh_ssign(double v, double eps) { return tanh(v / eps); }
+static inline double ddh_sabs(double v, double eps) { return sqrt(v * v + eps * eps) - eps; }
+
+
+#endif
