@@ -26,8 +26,8 @@ static const char help[] =
 typedef struct run_ctx {
   ddh_csv *csv;
   int ncyl;
-  int pos[16];
-  double pmin[16], pmax[16];
+  int *pos;           /* every cylinder's position channel [ncyl] */
+  double *pmin, *pmax; /* its range over the run [ncyl] */
   long rows;
   int io_failed;
 } run_ctx;
@@ -218,7 +218,20 @@ int cmd_simulate(int argc, char **argv) {
     return cli_fail(&err);
   }
   run_ctx r = {0};
-  for (int i = 0; i < ddh_output_count(m) && r.ncyl < 16; i++) {
+  const int ny = ddh_output_count(m);
+  r.pos = malloc(((size_t)ny + 1) * sizeof *r.pos);
+  r.pmin = malloc(((size_t)ny + 1) * sizeof *r.pmin);
+  r.pmax = malloc(((size_t)ny + 1) * sizeof *r.pmax);
+  if (!r.pos || !r.pmin || !r.pmax) {
+    free(r.pos);
+    free(r.pmin);
+    free(r.pmax);
+    ddh_data_free(d);
+    ddh_model_free(m);
+    fprintf(stderr, "ddh: error: out of memory\n");
+    return 1;
+  }
+  for (int i = 0; i < ny; i++) {
     const char *n = ddh_output_name(m, i);
     size_t l = strlen(n);
     if (l > 11 && strcmp(n + l - 11, ".position_m") == 0) {
@@ -261,6 +274,9 @@ int cmd_simulate(int argc, char **argv) {
       text_summary(so, m, d, &r, out);
     }
   }
+  free(r.pos);
+  free(r.pmin);
+  free(r.pmax);
   ddh_data_free(d);
   ddh_model_free(m);
   return rc;

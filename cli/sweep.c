@@ -59,6 +59,7 @@ typedef struct sweep {
   uint64_t seed;
   FILE *out;
   int ncols;
+  size_t rowcap; /* a row's (and the header's) largest length, from the model's nodes */
   char id[17]; /* the sweep's definition, hashed: the last column of every row */
   char *done; /* per run: finished already */
   long next, finished, failed, total_todo;
@@ -133,8 +134,8 @@ static void *worker(void *arg) {
   }
   char setbuf[MAX_VARY][256];
   const char *sets[MAX_VARY];
-  char row[16384];
-  ddh_sweep_result *r = malloc(sizeof *r);
+  char *row = malloc(s->rowcap);
+  ddh_sweep_result *r = row ? calloc(1, sizeof *r) : NULL;
   if (!r) {
     pthread_mutex_lock(&s->lock);
     s->io_error = 1; /* out of memory: this worker stops, the sweep reports a failure */
@@ -150,12 +151,12 @@ static void *worker(void *arg) {
     if (run < 0) {
       break;
     }
-    int n = snprintf(row, sizeof row, "%ld", run);
+    int n = snprintf(row, s->rowcap, "%ld", run);
     for (int k = 0; k < s->nv; k++) {
       double v = value_of(s, run, k);
       snprintf(setbuf[k], sizeof setbuf[k], "%s=%.17g", s->v[k].key, v);
       sets[k] = setbuf[k];
-      n += snprintf(row + n, sizeof row - (size_t)n, ",%.10g", v);
+      n += snprintf(row + n, s->rowcap - (size_t)n, ",%.10g", v);
     }
     if (!ok) {
       snprintf(r->error, sizeof r->error, "%s", err.msg);
@@ -165,23 +166,23 @@ static void *worker(void *arg) {
     }
     if (r->ok) {
       const ddh_energy *e = &r->energy;
-      n += snprintf(row + n, sizeof row - (size_t)n, ",ok,%.10g,%.10g", r->final_position,
+      n += snprintf(row + n, s->rowcap - (size_t)n, ",ok,%.10g,%.10g", r->final_position,
                     r->max_position);
       for (int i = 0; i < r->nnodes; i++) {
-        n += snprintf(row + n, sizeof row - (size_t)n, ",%.10g,%.10g", r->p_min[i], r->p_max[i]);
+        n += snprintf(row + n, s->rowcap - (size_t)n, ",%.10g,%.10g", r->p_min[i], r->p_max[i]);
       }
-      n += snprintf(row + n, sizeof row - (size_t)n, ",%.10g,%.10g,%.10g,%.10g,%.10g,%ld,%.6g,,%s\n",
+      n += snprintf(row + n, s->rowcap - (size_t)n, ",%.10g,%.10g,%.10g,%.10g,%.10g,%ld,%.6g,,%s\n",
                     e->electrical_in, e->regenerated, e->losses, e->potential_change, e->residual,
                     r->steps, r->wall_s, s->id);
     } else {
       char msg[1024];
       snprintf(msg, sizeof msg, "%s", r->error);
       clean_text(msg);
-      n += snprintf(row + n, sizeof row - (size_t)n, ",failed");
+      n += snprintf(row + n, s->rowcap - (size_t)n, ",failed");
       for (int i = 0; i < s->ncols - 3 - s->nv; i++) {
-        n += snprintf(row + n, sizeof row - (size_t)n, ",");
+        n += snprintf(row + n, s->rowcap - (size_t)n, ",");
       }
-      n += snprintf(row + n, sizeof row - (size_t)n, "%s,%s\n", msg, s->id);
+      n += snprintf(row + n, s->rowcap - (size_t)n, "%s,%s\n", msg, s->id);
     }
     pthread_mutex_lock(&s->lock);
     if (s->out) {
@@ -211,7 +212,11 @@ static void *worker(void *arg) {
     progress(s);
     pthread_mutex_unlock(&s->lock);
   }
+  if (r) {
+    ddh_sweep_result_free(r);
+  }
   free(r);
+  free(row);
   ddh_spec_free(spec);
   pthread_mutex_lock(&s->lock);
   s->workers_left--;
@@ -229,13 +234,13 @@ static int launched_by_mpirun(void) {
 /* rank 0: write the rows the other ranks send until all are done */
 static void receive_rows(sweep *s) {
   int done = 0;
-  char *buf = malloc(16384);
+  char *buf = malloc(s->rowcap);
   while (buf && done < s->nranks - 1) {
     MPI_Status st;
     MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
     int len = 0;
     MPI_Get_count(&st, MPI_CHAR, &len);
-    len = len < 16383 ? len : 16383;
+    len = (size_t)len < s->rowcap - 1 ? len : (int)(s->rowcap - 1);
     MPI_Recv(buf, len, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (st.MPI_TAG == TAG_DONE) {
       done++;
@@ -466,17 +471,25 @@ int cmd_sweep(int argc, char **argv) {
     return cli_usage_error("sweep", "%ld runs: at most 1e8", s.nruns);
   }
   /* the header */
-  char header[16384];
-  int n = snprintf(header, sizeof header, "run");
-  for (int k = 0; k < s.nv; k++) {
-    n += snprintf(header + n, sizeof header - (size_t)n, ",%s", s.v[k].key);
+  /* every field of a row (a key, a node's column name, a number) fits in 128 characters, an
+   * error message in 2048 */
+  s.rowcap = 128 * ((size_t)s.nv + 2 * (size_t)ddh_model_node_count(m) + 16) + 2048;
+  char *header = malloc(s.rowcap);
+  if (!header) {
+    ddh_model_free(m);
+    fprintf(stderr, "ddh sweep: out of memory\n");
+    return 1;
   }
-  n += snprintf(header + n, sizeof header - (size_t)n, ",status,final_position_m,max_position_m");
+  int n = snprintf(header, s.rowcap, "run");
+  for (int k = 0; k < s.nv; k++) {
+    n += snprintf(header + n, s.rowcap - (size_t)n, ",%s", s.v[k].key);
+  }
+  n += snprintf(header + n, s.rowcap - (size_t)n, ",status,final_position_m,max_position_m");
   for (int i = 0; i < ddh_model_node_count(m); i++) {
-    n += snprintf(header + n, sizeof header - (size_t)n, ",%s.p_min_Pa,%s.p_max_Pa",
+    n += snprintf(header + n, s.rowcap - (size_t)n, ",%s.p_min_Pa,%s.p_max_Pa",
                   ddh_model_node_name(m, i), ddh_model_node_name(m, i));
   }
-  n += snprintf(header + n, sizeof header - (size_t)n,
+  n += snprintf(header + n, s.rowcap - (size_t)n,
                 ",electrical_in_J,regenerated_J,losses_J,potential_change_J,residual_J,steps,"
                 "wall_s,error,sweep_id\n");
   ddh_model_free(m);
@@ -494,6 +507,7 @@ int cmd_sweep(int argc, char **argv) {
 #endif
   s.done = calloc((size_t)s.nruns, 1);
   if (!s.done) {
+    free(header);
     fprintf(stderr, "ddh sweep: out of memory\n");
 #ifdef DDH_MPI
     if (mpi) {
@@ -598,6 +612,7 @@ int cmd_sweep(int argc, char **argv) {
   if (fd >= 0) {
     close(fd);
   }
+  free(header);
 #ifdef DDH_MPI
   /* every rank learns whether to go on, and which runs the file has already */
   if (mpi) {

@@ -341,10 +341,48 @@ static void test_mpi(void **state) {
 #endif
 }
 
+/* a machine's sweep: every node of bench/zones-16 (48 of them, beyond the 32 a sweep once
+ * took) gets its two columns, in the header and in every row */
+static void test_many_nodes(void **state) {
+  (void)state;
+  char path[256];
+  tmpname(path, sizeof path, "nodes");
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s sweep %s --vary z16_payload.mass=100kg:200kg:2 --out %s --quiet",
+                         DDH_EXE, tu_model("bench/zones-16"), path),
+                   0);
+  FILE *f = fopen(path, "r");
+  assert_non_null(f);
+  char *line = NULL;
+  size_t cap = 0;
+  int rows = 0, fields0 = -1;
+  while (getline(&line, &cap, f) > 0) {
+    int fields = 1;
+    for (const char *c = line; *c; c++) {
+      fields += *c == ',';
+    }
+    if (fields0 < 0) {
+      fields0 = fields;
+      assert_non_null(strstr(line, ",z16_line_c.p_min_Pa,z16_line_c.p_max_Pa,"));
+    } else {
+      assert_int_equal(fields, fields0);
+      assert_non_null(strstr(line, ",ok,"));
+      rows++;
+    }
+  }
+  free(line);
+  fclose(f);
+  /* run, the varied key, status, 2 positions, 2 per node, 5 energies, steps, wall, error, id */
+  assert_int_equal(fields0, 1 + 1 + 3 + 2 * 48 + 5 + 4);
+  assert_int_equal(rows, 2);
+  unlink(path);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_mpi),
       cmocka_unit_test(test_grid_and_failures),
+      cmocka_unit_test(test_many_nodes),
       cmocka_unit_test(test_resume),
       cmocka_unit_test(test_resume_guards),
       cmocka_unit_test(test_strict_options),

@@ -147,12 +147,11 @@ ddh_status ddh_audit_series(const ddh_series *s, double v_threshold, ddh_audit *
                             ddh_error *err);
 
 /* --- Sweeps: one design point --- */
-#define DDH_SWEEP_NODES 32
 typedef struct ddh_sweep_result {
   int ok;                 /* 1: the run completed; 0: see error */
   char error[1024];
   int nnodes;
-  double p_min[DDH_SWEEP_NODES], p_max[DDH_SWEEP_NODES]; /* per node [Pa] */
+  double *p_min, *p_max;  /* per node [Pa], nnodes each (owned: ddh_sweep_result_free) */
   double final_position;  /* first cylinder [m] */
   double max_position;    /* highest extension reached, from the output samples [m] */
   ddh_energy energy;      /* the run's ledger [J] */
@@ -161,8 +160,10 @@ typedef struct ddh_sweep_result {
 } ddh_sweep_result;
 /* Apply the overrides to spec (a caller-owned spec, reused point after point so that the
  * file and the unit database are read once), compile and simulate; never fails for a bad
- * point: the result says why. */
+ * point: the result says why (out of memory too). r starts zeroed; each call reuses what
+ * the last one left in it, and ddh_sweep_result_free releases it. */
 void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_sweep_result *r);
+void ddh_sweep_result_free(ddh_sweep_result *r);
 
 /* --- Calibration: nonlinear least squares (GSL multifit_nlinear, trust region) --- */
 #define DDH_FIT_MAX 16

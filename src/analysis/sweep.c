@@ -2,6 +2,7 @@
  * compiled and run; the summary figures a sweep tabulates. */
 #include "sim/data.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct track {
@@ -19,7 +20,17 @@ static int on_sample(void *user, double t, const double *y, int ny) {
   return 0;
 }
 
+void ddh_sweep_result_free(ddh_sweep_result *r) {
+  if (r) {
+    free(r->p_min);
+    free(r->p_max);
+    r->p_min = r->p_max = NULL;
+    r->nnodes = 0;
+  }
+}
+
 void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_sweep_result *r) {
+  ddh_sweep_result_free(r);
   memset(r, 0, sizeof *r);
   ddh_error err = {0};
   ddh_model *m = NULL;
@@ -31,8 +42,12 @@ void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_swe
   if (!st) {
     st = ddh_model_compile(spec, &m, &err);
   }
-  if (!st && m->nnodes > DDH_SWEEP_NODES) {
-    st = ddh_fail(&err, DDH_ERR_ARG, "a sweep tabulates at most %d nodes", DDH_SWEEP_NODES);
+  if (!st) {
+    r->p_min = malloc(((size_t)m->nnodes + 1) * sizeof *r->p_min);
+    r->p_max = malloc(((size_t)m->nnodes + 1) * sizeof *r->p_max);
+    if (!r->p_min || !r->p_max) {
+      st = ddh_fail(&err, DDH_ERR_NOMEM, "out of memory");
+    }
   }
   if (!st) {
     st = ddh_data_create(m, &d, &err);
