@@ -71,7 +71,7 @@ void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_swe
     for (int i = 0; i < m->nnodes; i++) {
       ddh_node_stats(m, d, i, &r->p_min[i], &r->p_max[i], NULL, NULL);
     }
-    r->final_position = cyl >= 0 ? d->x[m->comp[cyl].x] : NAN;
+    r->final_position = cyl >= 0 ? d->x[m->comp[cyl].x + DDH_CYL_POSITION] : NAN;
     r->max_position = k.max;
     ddh_energy_get(m, d, &r->energy);
     ddh_solver_stats s;

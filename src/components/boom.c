@@ -102,7 +102,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
 }
 
 static double ext(const ddh_model *m, const ddh_comp *c, const double *x) {
-  return x[m->comp[c->u.boom.cyl].x];
+  return x[m->comp[c->u.boom.cyl].x + DDH_CYL_POSITION];
 }
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,

@@ -5,6 +5,19 @@
 
 #include <math.h>
 
+/* Named state indices, from a component's first state (ddh_comp.x): what other parts read
+ * of a cylinder (DDH_ROLE_CYLINDER) and of a shaft (DDH_ROLE_SHAFT, DDH_ROLE_MOTOR), and a
+ * pmsm's own. */
+enum { DDH_CYL_POSITION, DDH_CYL_VELOCITY };
+enum { DDH_SHAFT_SPEED, DDH_SHAFT_ANGLE };
+enum {
+  DDH_PMSM_SPEED = DDH_SHAFT_SPEED,
+  DDH_PMSM_ANGLE = DDH_SHAFT_ANGLE,
+  DDH_PMSM_CURRENT,
+  DDH_PMSM_SPEED_INTEGRAL,
+  DDH_PMSM_CURRENT_INTEGRAL,
+};
+
 /* PMSM servo motor with its frequency converter and the drive's speed loop (pmsm.c) */
 typedef struct ddh_pmsm {
   double kt;               /* torque constant, torque per torque-producing amp [N m/A] */

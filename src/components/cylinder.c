@@ -87,8 +87,8 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
 
 static void init(const ddh_model *m, const ddh_comp *c, double *x) {
   (void)m;
-  x[c->x] = c->u.cylinder.x0;
-  x[c->x + 1] = 0.0;
+  x[c->x + DDH_CYL_POSITION] = c->u.cylinder.x0;
+  x[c->x + DDH_CYL_VELOCITY] = 0.0;
 }
 
 /* end-stop force on the piston (positive = extending) and its dissipated power */
@@ -118,7 +118,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
                  ddh_work *w) {
   (void)t;
   const S *p = &c->u.cylinder;
-  double pos = x[c->x], v = x[c->x + 1];
+  double pos = x[c->x + DDH_CYL_POSITION], v = x[c->x + DDH_CYL_VELOCITY];
   double pc = w->p[p->cap], pr = w->p[p->rod];
   w->vsp[p->cap] += p->dead_cap + p->a1 * pos;
   w->vsp[p->rod] += p->dead_rod + p->a3 * (p->stroke - pos);
@@ -132,8 +132,9 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   double sloss, sstore;
   double fs = stop_force(p, pos, v, &sloss, &sstore);
   double mass = p->piston_mass + w->lm[p->load];
-  dx[c->x] = v;
-  dx[c->x + 1] = (fh - ff + fs - w->lf[p->load] - 0.5 * w->ldm[p->load] * v * v) / mass;
+  dx[c->x + DDH_CYL_POSITION] = v;
+  dx[c->x + DDH_CYL_VELOCITY] =
+      (fh - ff + fs - w->lf[p->load] - 0.5 * w->ldm[p->load] * v * v) / mass;
   double *q = w->qd + c->q;
   q[0] = ff * v;
   q[1] = ql * (pc - pr);
@@ -149,8 +150,8 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
                 double *y) {
   (void)m;
   const S *p = &c->u.cylinder;
-  double v = x[c->x + 1];
-  y[0] = x[c->x];
+  double v = x[c->x + DDH_CYL_VELOCITY];
+  y[0] = x[c->x + DDH_CYL_POSITION];
   y[1] = v;
   y[2] = w->sc[c->s];
   y[3] = w->sc[c->s + 1];
@@ -162,7 +163,7 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
  * ambient pressure on the rod end (the load's potential is the load's) */
 static double stored(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w) {
   const S *p = &c->u.cylinder;
-  double pos = x[c->x], v = x[c->x + 1];
+  double pos = x[c->x + DDH_CYL_POSITION], v = x[c->x + DDH_CYL_VELOCITY];
   double loss, spring;
   (void)stop_force(p, pos, v, &loss, &spring);
   return 0.5 * w->sc[c->s + 2] * v * v + spring + m->env.ambient_pressure * p->arod * pos;
@@ -170,8 +171,8 @@ static double stored(const ddh_model *m, const ddh_comp *c, const double *x, con
 
 static void roots(const ddh_model *m, const ddh_comp *c, const double *x, double *g) {
   (void)m;
-  g[0] = x[c->x];
-  g[1] = x[c->x] - c->u.cylinder.stroke;
+  g[0] = x[c->x + DDH_CYL_POSITION];
+  g[1] = x[c->x + DDH_CYL_POSITION] - c->u.cylinder.stroke;
 }
 
 static const ddh_rating ratings[] = {

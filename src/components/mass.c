@@ -24,7 +24,7 @@ static double height(const ddh_model *m, const ddh_comp *c, const double *x) {
     return 0.0;
   }
   const ddh_comp *cy = &m->comp[p->cyl];
-  return (x[cy->x] - cy->u.cylinder.x0) * p->sin_angle;
+  return (x[cy->x + DDH_CYL_POSITION] - cy->u.cylinder.x0) * p->sin_angle;
 }
 
 static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
@@ -50,7 +50,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   w->ldm[ci] = 0.0;
   w->lf[ci] = p->mass * g + extra * g + fext;
   if (w->qd && c->q >= 0 && p->cyl >= 0) {
-    w->qd[c->q] = (extra * g + fext) * x[m->comp[p->cyl].x + 1];
+    w->qd[c->q] = (extra * g + fext) * x[m->comp[p->cyl].x + DDH_CYL_VELOCITY];
   }
 }
 
@@ -89,7 +89,7 @@ static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double val
    * ledger books it across the boundary, so the balance still closes */
   double before = isnan(w->in_mass[ci]) ? p->mass : w->in_mass[ci];
   double after = isnan(value) ? p->mass : value;
-  double v = x[m->comp[p->cyl].x + 1];
+  double v = x[m->comp[p->cyl].x + DDH_CYL_VELOCITY];
   if (c->q >= 0) {
     xq[c->q] -= 0.5 * (after - before) * v * v;
   }

@@ -122,7 +122,7 @@ static drive_cmd command(const ddh_model *m, const ddh_comp *c, double t, const 
     win = p->table_speed >= 0 ? ddh_table_eval(&m->tables[p->table_speed], t) : 0.0;
   }
   d.wref = clampd(win, p->speed_max);
-  d.traw = p->speed_kp * (d.wref - x[c->x]) + x[c->x + 3];
+  d.traw = p->speed_kp * (d.wref - x[c->x + DDH_PMSM_SPEED]) + x[c->x + DDH_PMSM_SPEED_INTEGRAL];
   d.tref = clampd(d.traw, p->torque_max);
   return d;
 }
@@ -133,8 +133,9 @@ static drive_cmd command(const ddh_model *m, const ddh_comp *c, double t, const 
 static double voltage(const ddh_comp *c, const drive_cmd *d, const double *x, double vnode,
                       double *ei, double *uraw, double *vbus) {
   const S *p = &c->u.pmsm;
-  *ei = d->tref / p->kt - x[c->x + 2];
-  *uraw = p->kp_i * *ei + x[c->x + 4] + p->kt * x[c->x];
+  *ei = d->tref / p->kt - x[c->x + DDH_PMSM_CURRENT];
+  *uraw = p->kp_i * *ei + x[c->x + DDH_PMSM_CURRENT_INTEGRAL] +
+          p->kt * x[c->x + DDH_PMSM_SPEED];
   *vbus = p->bus >= 0 ? vnode : p->dc_voltage;
   return clampd(*uraw, p->bus >= 0 ? sqrt(1.5) * (*vbus > 0.0 ? *vbus : 0.0) : p->u_max);
 }
@@ -147,32 +148,32 @@ static void init(const ddh_model *m, const ddh_comp *c, double *x) {
 }
 
 static void pre(const ddh_model *m, const ddh_comp *c, const double *x, ddh_work *w) {
-  w->w[c - m->comp] = x[c->x];
+  w->w[c - m->comp] = x[c->x + DDH_PMSM_SPEED];
 }
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
                  ddh_work *w) {
   const S *p = &c->u.pmsm;
   int ci = (int)(c - m->comp);
-  double om = x[c->x], i = x[c->x + 2];
+  double om = x[c->x + DDH_PMSM_SPEED], i = x[c->x + DDH_PMSM_CURRENT];
   drive_cmd d = command(m, c, t, x, w);
   /* speed loop integrator with back-calculation anti-windup */
-  dx[c->x + 3] = d.torque_mode ? 0.0
+  dx[c->x + DDH_PMSM_SPEED_INTEGRAL] = d.torque_mode ? 0.0
                                : p->speed_ki * (d.wref - om) +
                                      (d.tref - d.traw) * (p->speed_ki / p->speed_kp);
   /* current loop: PI + back-EMF feed-forward, voltage-limited */
   double ei, uraw, vbus;
   double u = voltage(c, &d, x, p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, &vbus);
-  dx[c->x + 4] = p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i);
-  dx[c->x + 2] = (u - p->r_eq * i - p->kt * om) / p->l_eq;
+  dx[c->x + DDH_PMSM_CURRENT_INTEGRAL] = p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i);
+  dx[c->x + DDH_PMSM_CURRENT] = (u - p->r_eq * i - p->kt * om) / p->l_eq;
   /* mechanics of the whole rotor group */
   double te = p->kt * i;
   double sgn = ddh_ssign(om, p->speed_smoothing);
   double tf = p->friction_torque * sgn + p->viscous_friction * om;
   double tfe = p->iron_hysteresis * sgn + p->iron_eddy * om;
   double tload = w->tq[ci];
-  dx[c->x] = (te - tf - tfe - tload) / p->j_total;
-  dx[c->x + 1] = om;
+  dx[c->x + DDH_PMSM_SPEED] = (te - tf - tfe - tload) / p->j_total;
+  dx[c->x + DDH_PMSM_ANGLE] = om;
   /* DC bus */
   double pconv = p->conv_idle + p->conv_switch * ddh_sabs(i, 1e-3) + p->conv_resistance * i * i;
   double pdc = u * i + pconv;
@@ -203,14 +204,14 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
                 double *y) {
   (void)m;
   const double *s = w->sc + c->s;
-  y[0] = x[c->x];
+  y[0] = x[c->x + DDH_PMSM_SPEED];
   y[1] = s[0];
   y[2] = s[1];
   y[3] = s[2];
-  y[4] = x[c->x + 2];
+  y[4] = x[c->x + DDH_PMSM_CURRENT];
   y[5] = s[3];
   y[6] = s[4];
-  y[7] = x[c->x + 1];
+  y[7] = x[c->x + DDH_PMSM_ANGLE];
 }
 
 /* hold the initial load: integrators start at the holding torque and its voltage */
@@ -218,9 +219,9 @@ static void settle(const ddh_model *m, const ddh_comp *c, double *x, const ddh_w
   const S *p = &c->u.pmsm;
   double t = w->tq[c - m->comp];
   t = clampd(t, p->torque_max);
-  x[c->x + 2] = t / p->kt;
-  x[c->x + 3] = t;
-  x[c->x + 4] = p->r_eq * t / p->kt;
+  x[c->x + DDH_PMSM_CURRENT] = t / p->kt;
+  x[c->x + DDH_PMSM_SPEED_INTEGRAL] = t;
+  x[c->x + DDH_PMSM_CURRENT_INTEGRAL] = p->r_eq * t / p->kt;
 }
 
 /* what a drive's program reads off the converter after an evaluation: current [A], voltage
@@ -230,7 +231,7 @@ void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const do
   const S *p = &c->u.pmsm;
   drive_cmd d = command(m, c, t, x, w);
   double ei, uraw;
-  *current = x[c->x + 2];
+  *current = x[c->x + DDH_PMSM_CURRENT];
   *voltage_out = voltage(c, &d, x, p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, v_dc);
 }
 
@@ -247,7 +248,7 @@ static double stored(const ddh_model *m, const ddh_comp *c, const double *x, con
   (void)m;
   (void)w;
   const S *p = &c->u.pmsm;
-  double om = x[c->x], i = x[c->x + 2];
+  double om = x[c->x + DDH_PMSM_SPEED], i = x[c->x + DDH_PMSM_CURRENT];
   return 0.5 * p->j_total * om * om + 0.5 * p->l_eq * i * i;
 }
 

@@ -67,8 +67,8 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *cy = &m->comp[i];
     if ((cy->type->roles & DDH_ROLE_CYLINDER) && first) {
-      kv(f, "position_m", d->x[cy->x], true);
-      kv(f, "velocity_m_s", d->x[cy->x + 1], true);
+      kv(f, "position_m", d->x[cy->x + DDH_CYL_POSITION], true);
+      kv(f, "velocity_m_s", d->x[cy->x + DDH_CYL_VELOCITY], true);
       first = 0;
     }
   }
@@ -78,13 +78,13 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
     const ddh_comp *cc = &m->comp[i];
     if (cc->type->roles & DDH_ROLE_CYLINDER) {
       fprintf(f, "%s\"%s\": {", n++ ? ", " : "", cc->name);
-      kv(f, "position_m", d->x[cc->x], true);
-      kv(f, "velocity_m_s", d->x[cc->x + 1], false);
+      kv(f, "position_m", d->x[cc->x + DDH_CYL_POSITION], true);
+      kv(f, "velocity_m_s", d->x[cc->x + DDH_CYL_VELOCITY], false);
       fputs("}", f);
     } else if (cc->type->roles & DDH_ROLE_MOTOR) {
       fprintf(f, "%s\"%s\": {", n++ ? ", " : "", cc->name);
-      kv(f, "speed_rad_s", d->x[cc->x], true);
-      kv(f, "angle_rad", d->x[cc->x + 1], false);
+      kv(f, "speed_rad_s", d->x[cc->x + DDH_SHAFT_SPEED], true);
+      kv(f, "angle_rad", d->x[cc->x + DDH_SHAFT_ANGLE], false);
       fputs("}", f);
     }
   }

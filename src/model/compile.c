@@ -531,7 +531,7 @@ double ddh_load_force(const ddh_model *m, int load, double xext) {
   double *lf = calloc((size_t)m->ncomps, sizeof(double));
   double f = NAN;
   if (x && lm && ldm && lf) {
-    x[cy->x] = xext;
+    x[cy->x + DDH_CYL_POSITION] = xext;
     ddh_work w;
     memset(&w, 0, sizeof w);
     w.lm = lm;

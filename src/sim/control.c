@@ -51,8 +51,8 @@ void ddh_ctrl_reset(const ddh_model *m, ddh_data *d) {
     ddhc_drive_init(&ds->drive, &dr->cfg); /* checked by the drive's check */
     ds->rng = (uint64_t)c->seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull;
     double torque0 = d->w.tq[c->motor];
-    uint32_t n0 = encoder_count(c, d->x[mo->x + 1]);
-    ddhc_drive_reset(&ds->drive, (ddhc_real)d->x[cy->x], n0, (ddhc_real)torque0);
+    uint32_t n0 = encoder_count(c, d->x[mo->x + DDH_SHAFT_ANGLE]);
+    ddhc_drive_reset(&ds->drive, (ddhc_real)d->x[cy->x + DDH_CYL_POSITION], n0, (ddhc_real)torque0);
     ds->enc_frozen = n0;
     memset(ds->stuck, 0, sizeof ds->stuck);
     ds->k = 0;
@@ -83,15 +83,15 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   const ddh_comp *mo = &m->comp[c->motor], *cy = &m->comp[c->cylinder];
   ddhc_drive_in in;
   memset(&in, 0, sizeof in);
-  uint32_t n = encoder_count(c, d->x[mo->x + 1]);
+  uint32_t n = encoder_count(c, d->x[mo->x + DDH_SHAFT_ANGLE]);
   if (!isnan(f->encoder_dropout) && t >= f->encoder_dropout) {
     n = ds->enc_frozen; /* a broken line: the count stops */
   } else {
     ds->enc_frozen = n;
   }
   in.enc_count = n;
-  in.wire = c->wire ? (ddhc_real)(floor(d->x[cy->x] / c->wire_res + 0.5) * c->wire_res)
-                    : (ddhc_real)NAN;
+  const double x_true = d->x[cy->x + DDH_CYL_POSITION];
+  in.wire = c->wire ? (ddhc_real)(floor(x_true / c->wire_res + 0.5) * c->wire_res) : (ddhc_real)NAN;
   const int nodes[4] = {c->cap, c->rod, c->low, c->drain};
   double pv[4];
   for (int i = 0; i < 4; i++) {
@@ -138,7 +138,7 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   ddhc_drive_step(&ds->drive, &in, &ds->out);
   if (ds->out.fault != DDHC_FAULT_NONE && isnan(ds->t_detect)) {
     ds->t_detect = t;
-    ds->x_detect = d->x[cy->x];
+    ds->x_detect = d->x[cy->x + DDH_CYL_POSITION];
   }
   /* the plant: no torque and a de-energized (closed) valve without supply */
   d->w.in_torque[c->motor] = powered ? (double)ds->out.torque_ref : 0.0;
