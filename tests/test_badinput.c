@@ -66,6 +66,9 @@ static const bad cases[] = {
      "mm,"
      " rod_diameter: 30 mm, stroke: 400 mm, cap: line_c, rod: line_b, load: payload}",
      NULL, "already carried", 0},
+    {"load carried by nothing", "  payload:\n    type: mass\n    mass: 150 kg",
+     "  payload:\n    type: mass\n    mass: 150 kg\n  spare:\n    type: mass\n    mass: 5 kg",
+     NULL, "spare: a mass must be carried by exactly one cylinder or boom", 0},
     {"table cell not a value", "[[0 s, 0 rpm], [1 s, 0 rpm]", "[[0 s, [0 rpm]], [1 s, 0 rpm]", NULL,
      "cells must be values", 0},
     {"set: unknown owner", NULL, NULL, "pump9.mass=3", "no node, component or section named", 0},

@@ -157,7 +157,7 @@ ddh_status ddh_size(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
   r->ra = cy->a3 / cy->a1;
   r->stroke = cy->stroke;
   for (int k = 0; k <= 40; k++) {
-    double f = ddh_load_force(m, cy->load, cy->stroke * k / 40.0);
+    double f = ddh_load_force(m, ci, cy->stroke * k / 40.0);
     r->load_force = k == 0 || f > r->load_force ? f : r->load_force;
   }
   /* every pair on one shaft: P1 the larger unit on the cap side */

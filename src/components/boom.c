@@ -55,8 +55,22 @@ static kin kinematics(const S *b, double xext) {
   return r;
 }
 
+/* carried by a cylinder */
+static int *carrier(ddh_comp *l, const ddh_comp *by) {
+  if (!by) {
+    l->u.boom.cyl = -1;
+    return NULL;
+  }
+  return by->type == &ddh_type_cylinder ? &l->u.boom.cyl : NULL;
+}
+
 static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   S *b = &c->u.boom;
+  if (b->cyl < 0) {
+    return ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s:%d: %s: a boom must be carried by exactly one cylinder", m->path, c->line,
+                    c->name);
+  }
   double mt = 0.0;
   if (b->tip >= 0) {
     ddh_comp *t = &m->comp[b->tip];
@@ -140,4 +154,5 @@ const ddh_ctype ddh_type_boom = {
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .ny = 3, .y = chans,
     .setup = setup, .eval = eval, .out = out, .stored = stored,
+    .carrier = carrier,
 };

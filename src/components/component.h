@@ -193,6 +193,14 @@ typedef struct ddh_ctype {
    * what static equilibrium gives (a cylinder carrying its load), pass 1 what follows from
    * that (an open valve joins its nodes) */
   ddh_status (*equilibrium)(ddh_model *m, const ddh_comp *c, int pass, ddh_error *err);
+  /* a load (DDH_ROLE_LOAD): the slot of its record that records `by` as its carrier (a
+   * cylinder, or a boom for a mass at its tip), NULL if it cannot ride on by; with by NULL,
+   * forget every carrier (compile.c, before it makes the links). Its setup then refuses a
+   * load that nothing, or too much, carries. */
+  int *(*carrier)(ddh_comp *load, const ddh_comp *by);
+  /* after every setup: what it adds to the components it hangs on (a pump's or a gearbox's
+   * inertia on its motor's rotor) */
+  void (*attach)(ddh_model *m, const ddh_comp *c);
 } ddh_ctype;
 #define DDH_BREAKS_MAX 2
 

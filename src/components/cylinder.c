@@ -192,7 +192,7 @@ static ddh_status equilibrium(ddh_model *m, const ddh_comp *c, int pass, ddh_err
   }
   const S *cy = &c->u.cylinder;
   ddh_node *nc = &m->node[cy->cap], *nr = &m->node[cy->rod];
-  double fl = ddh_load_force(m, cy->load, cy->x0);
+  double fl = ddh_load_force(m, (int)(c - m->comp), cy->x0);
   if (isnan(fl)) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }

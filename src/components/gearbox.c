@@ -54,6 +54,11 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
 }
 
 
+/* its inertia, on the input side, turns with the motor's rotor */
+static void attach(ddh_model *m, const ddh_comp *c) {
+  m->comp[c->u.gearbox.input].u.pmsm.j_total += c->u.gearbox.inertia;
+}
+
 const ddh_ctype ddh_type_gearbox = {
     .name = "gearbox",
     .roles = DDH_ROLE_SHAFT,
@@ -63,4 +68,5 @@ const ddh_ctype ddh_type_gearbox = {
     .ny = 2, .y = chans,
     .nscratch = 2,
     .setup = setup, .pre = pre, .eval = eval, .out = ddh_out_scratch,
+    .attach = attach,
 };

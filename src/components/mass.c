@@ -27,9 +27,23 @@ static double height(const ddh_model *m, const ddh_comp *c, const double *x) {
   return (x[cy->x + DDH_CYL_POSITION] - cy->u.cylinder.x0) * p->sin_angle;
 }
 
+/* carried by a cylinder's rod, or at a boom's tip */
+static int *carrier(ddh_comp *l, const ddh_comp *by) {
+  S *p = &l->u.mass;
+  if (!by) {
+    p->cyl = p->boom = -1;
+    return NULL;
+  }
+  return by->type == &ddh_type_cylinder ? &p->cyl : (by->type == &ddh_type_boom ? &p->boom : NULL);
+}
+
 static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
-  (void)m;
-  (void)err;
+  const S *p = &c->u.mass;
+  if ((p->cyl < 0) == (p->boom < 0)) {
+    return ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s:%d: %s: a mass must be carried by exactly one cylinder or boom", m->path,
+                    c->line, c->name);
+  }
   c->u.mass.sin_angle = sin(c->u.mass.angle);
   return DDH_OK;
 }
@@ -115,4 +129,5 @@ const ddh_ctype ddh_type_mass = {
     .ny = 1, .y = chans,
     .setup = setup, .eval = eval, .out = out, .stored = stored,
     .nin = 2, .in = inputs, .input = input, .input_range = input_range,
+    .carrier = carrier,
 };

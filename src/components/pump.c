@@ -202,6 +202,17 @@ static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double 
   limit[1] = p->min_inlet;
 }
 
+/* its inertia turns with the motor's rotor, reflected through a gearbox it may sit behind */
+static void attach(ddh_model *m, const ddh_comp *c) {
+  int shaft = c->u.pump.shaft;
+  double ratio = 1.0;
+  if (m->comp[shaft].type == &ddh_type_gearbox) {
+    ratio = m->comp[shaft].u.gearbox.ratio;
+    shaft = m->comp[shaft].u.gearbox.input;
+  }
+  m->comp[shaft].u.pmsm.j_total += c->u.pump.inertia / (ratio * ratio);
+}
+
 const ddh_ctype ddh_type_pump = {
     .name = "pump",
     .roles = DDH_ROLE_PUMP,
@@ -212,4 +223,5 @@ const ddh_ctype ddh_type_pump = {
     .nscratch = 6,
     .setup = setup, .eval = eval, .out = ddh_out_scratch,
     .nrat = 2, .rat = ratings, .rate = rate,
+    .attach = attach,
 };

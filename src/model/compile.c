@@ -10,23 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-const ddh_ctype *const ddh_ctypes[] = {
-    &ddh_type_pmsm,          &ddh_type_pump,      &ddh_type_gearbox, &ddh_type_cylinder,
-    &ddh_type_accumulator,   &ddh_type_mass,      &ddh_type_boom,    &ddh_type_check_valve,
-    &ddh_type_relief_valve,  &ddh_type_orifice,   &ddh_type_hose,    &ddh_type_tank,
-    &ddh_type_holding_valve, &ddh_type_dc_source, &ddh_type_drive,
-};
-const int ddh_nctypes = (int)(sizeof ddh_ctypes / sizeof ddh_ctypes[0]);
-
-const ddh_ctype *ddh_ctype_find(const char *name) {
-  for (int i = 0; i < ddh_nctypes; i++) {
-    if (strcmp(ddh_ctypes[i]->name, name) == 0) {
-      return ddh_ctypes[i];
-    }
-  }
-  return NULL;
-}
-
 /* "file:line" or "--set a.b=c" of an entry */
 static const char *where(const spec_entry *e, const spec_block *b, char *buf, size_t n) {
   if (e && e->line > 0) {
@@ -521,10 +504,12 @@ static ddh_status scenario_tables(const ddh_spec *s, ddh_model *m, ddh_error *er
   return DDH_OK;
 }
 
-/* A load's effective force at extension x (the initial equilibrium; sizing). */
-double ddh_load_force(const ddh_model *m, int load, double xext) {
+/* The effective force of cylinder cyl's load at extension x (the initial equilibrium;
+ * sizing). */
+double ddh_load_force(const ddh_model *m, int cyl, double xext) {
+  const ddh_comp *cy = &m->comp[cyl];
+  const int load = cy->u.cylinder.load;
   const ddh_comp *lc = &m->comp[load];
-  const ddh_comp *cy = &m->comp[lc->type == &ddh_type_mass ? lc->u.mass.cyl : lc->u.boom.cyl];
   double *x = calloc((size_t)m->nx + 1, sizeof(double));
   double *lm = calloc((size_t)m->ncomps, sizeof(double));
   double *ldm = calloc((size_t)m->ncomps, sizeof(double));
@@ -994,47 +979,25 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       }
     }
   }
-  /* loads know their cylinder; a tip mass knows its boom */
+  /* loads know what carries them (a cylinder; a tip mass its boom) */
   for (int i = 0; !st && i < m->ncomps; i++) {
-    if (m->comp[i].type == &ddh_type_mass) {
-      m->comp[i].u.mass.cyl = -1;
-      m->comp[i].u.mass.boom = -1;
-    } else if (m->comp[i].type == &ddh_type_boom) {
-      m->comp[i].u.boom.cyl = -1;
+    if (m->comp[i].type->carrier) {
+      m->comp[i].type->carrier(&m->comp[i], NULL);
     }
   }
   for (int i = 0; !st && i < m->ncomps; i++) {
     ddh_comp *c = &m->comp[i];
-    int *slot = NULL;
-    const char *what = NULL;
-    if (c->type == &ddh_type_cylinder) {
-      ddh_comp *l = &m->comp[c->u.cylinder.load];
-      slot = l->type == &ddh_type_mass ? &l->u.mass.cyl : &l->u.boom.cyl;
-      what = l->name;
-    } else if (c->type == &ddh_type_boom && c->u.boom.tip >= 0) {
-      ddh_comp *l = &m->comp[c->u.boom.tip];
-      if (l->type == &ddh_type_mass) {
-        slot = &l->u.mass.boom;
-        what = l->name;
-      }
-    }
-    if (slot) {
-      if (*slot >= 0) {
+    for (int k = 0; k < c->type->npar && !st; k++) {
+      const ddh_param *p = &c->type->par[k];
+      int idx = p->kind == P_LOAD ? *(int *)((char *)&c->u + p->off) : -1;
+      ddh_comp *l = idx >= 0 ? &m->comp[idx] : NULL;
+      int *slot = l && l->type->carrier ? l->type->carrier(l, c) : NULL;
+      if (slot && *slot >= 0) {
         st = ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: load \"%s\" is already carried by \"%s\"",
-                      m->path, c->line, c->name, what, m->comp[*slot].name);
+                      m->path, c->line, c->name, l->name, m->comp[*slot].name);
+      } else if (slot) {
+        *slot = i;
       }
-      *slot = i;
-    }
-  }
-  for (int i = 0; !st && i < m->ncomps; i++) {
-    const ddh_comp *c = &m->comp[i];
-    bool lonely = (c->type == &ddh_type_boom && c->u.boom.cyl < 0) ||
-                  (c->type == &ddh_type_mass && c->u.mass.cyl < 0 && c->u.mass.boom < 0);
-    bool twice = c->type == &ddh_type_mass && c->u.mass.cyl >= 0 && c->u.mass.boom >= 0;
-    if (lonely || twice) {
-      st = ddh_fail(err, DDH_ERR_NETLIST,
-                    "%s:%d: %s: a %s must be carried by exactly one cylinder%s", m->path, c->line,
-                    c->name, c->type->name, c->type == &ddh_type_mass ? " or boom" : "");
     }
   }
   /* component setup (derived constants, cross-checks; tanks fix their nodes) */
@@ -1044,25 +1007,11 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       st = c->type->setup(m, c, err);
     }
   }
-  /* inertia hanging on each motor's shaft */
+  /* what hangs on the motors' shafts */
   for (int i = 0; !st && i < m->ncomps; i++) {
-    const ddh_comp *c = &m->comp[i];
-    double j = 0.0, ratio = 1.0;
-    int shaft = -1;
-    if (c->type == &ddh_type_pump) {
-      j = c->u.pump.inertia;
-      shaft = c->u.pump.shaft;
-    } else if (c->type == &ddh_type_gearbox) {
-      m->comp[c->u.gearbox.input].u.pmsm.j_total += c->u.gearbox.inertia;
-      continue;
-    } else {
-      continue;
+    if (m->comp[i].type->attach) {
+      m->comp[i].type->attach(m, &m->comp[i]);
     }
-    if (m->comp[shaft].type == &ddh_type_gearbox) {
-      ratio = m->comp[shaft].u.gearbox.ratio;
-      shaft = m->comp[shaft].u.gearbox.input;
-    }
-    m->comp[shaft].u.pmsm.j_total += j / (ratio * ratio);
   }
   /* nodes: connected, sized */
   for (int i = 0; !st && i < m->nnodes; i++) {

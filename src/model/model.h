@@ -210,8 +210,8 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out);
 typedef struct ddh_energy ddh_energy;
 double ddh_var_energy(const ddh_energy *e, int k);
 
-/* force a load (mass or boom) puts on its cylinder's rod at extension x [N] (compile.c) */
-double ddh_load_force(const ddh_model *m, int load, double x);
+/* the force cylinder cyl's load (mass or boom) puts on its rod at extension x [N] */
+double ddh_load_force(const ddh_model *m, int cyl, double x);
 
 struct ddh_comp {
   char name[DDH_NAME_MAX];
