@@ -37,9 +37,12 @@ static const char help[] =
     "  --out FILE           the results (required)\n"
     "  --resume             continue an interrupted sweep in FILE, skipping finished runs\n"
     "                       (refused if FILE holds another sweep: its sweep_id column\n"
-    "                       hashes the model file, --set, --vary, --random and --seed)\n"
+    "                       hashes the model file, --set, --vary, --random, --seed and\n"
+    "                       --cylinder)\n"
     "  --jobs N             worker threads (default: the number of processors)\n"
     "  --set NAME.KEY=VALUE base override for every run (repeatable)\n"
+    "  --cylinder NAME      the cylinder whose final and largest position are tabulated\n"
+    "                       (default: the model's first)\n"
     "  --quiet              no progress bar\n";
 
 #define MAX_VARY 16
@@ -59,6 +62,7 @@ typedef struct sweep {
   uint64_t seed;
   FILE *out;
   int ncols;
+  const char *cylinder; /* whose positions the rows hold (NULL: the first) */
   size_t rowcap; /* a row's (and the header's) largest length, from the model's nodes */
   char id[17]; /* the sweep's definition, hashed: the last column of every row */
   char *done; /* per run: finished already */
@@ -162,7 +166,7 @@ static void *worker(void *arg) {
       snprintf(r->error, sizeof r->error, "%s", err.msg);
       r->ok = 0;
     } else {
-      ddh_sweep_point(spec, sets, s->nv, r);
+      ddh_sweep_point_cylinder(spec, sets, s->nv, s->cylinder, r);
     }
     if (r->ok) {
       const ddh_energy *e = &r->energy;
@@ -330,6 +334,9 @@ static int sweep_id(const sweep *s, const cli_model_opts *mo, char id[17]) {
   int len = snprintf(t, sizeof t, "runs %ld random %d seed %llu", s->nruns, s->random,
                      (unsigned long long)s->seed);
   h = fnv(h, t, (size_t)len);
+  if (s->cylinder) {
+    h = fnv(h, s->cylinder, strlen(s->cylinder) + 1);
+  }
   snprintf(id, 17, "%016llx", (unsigned long long)h);
   return !bad;
 }
@@ -377,6 +384,8 @@ int cmd_sweep(int argc, char **argv) {
       if (!parse_count(v, 1e8, &nrandom)) {
         return cli_usage_error("sweep", "--random %s: expected a whole count in [1, 1e8]", v);
       }
+    } else if ((v = cli_value(argc, argv, &i, "--cylinder"))) {
+      s.cylinder = v;
     } else if ((v = cli_value(argc, argv, &i, "--seed"))) {
       char *end = NULL;
       errno = 0;
@@ -402,6 +411,12 @@ int cmd_sweep(int argc, char **argv) {
   ddh_model *m = cli_load(&mo);
   if (!m) {
     return 1;
+  }
+  int ci = -1;
+  ddh_error cerr = {0};
+  if (s.cylinder && ddh_model_cylinder(m, s.cylinder, &ci, &cerr)) {
+    ddh_model_free(m);
+    return cli_usage_error("sweep", "--cylinder %s: %s", s.cylinder, cerr.msg);
   }
   s.nruns = 1;
   for (int k = 0; k < s.nv; k++) {

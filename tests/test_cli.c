@@ -271,6 +271,24 @@ static void test_zone_option(void **state) {
                          two),
                    0);
   assert_non_null(strstr(out, "\"cylinder\": \"z1_cylinder\",\n  \"zone\": 0"));
+  /* a sweep tabulates the positions of the cylinder named (zone 2 starts extended) */
+  char csv[256];
+  snprintf(csv, sizeof csv, "/tmp/ddh-cli-zone-%d.csv", (int)getpid());
+  unlink(csv);
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s sweep %s --vary z2_payload.mass=100kg:200kg:2 --cylinder z2_cylinder "
+                         "--out %s --quiet && cat %s",
+                         DDH_EXE, two, csv, csv),
+                   0);
+  assert_non_null(strstr(out, "\n0,100,ok,0.30"));
+  unlink(csv);
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s sweep %s --vary z2_payload.mass=100kg:200kg:2 --cylinder z2_motor "
+                         "--out %s",
+                         DDH_EXE, two, csv),
+                   2);
+  assert_non_null(strstr(out, "\"z2_motor\" is not a cylinder of the model"));
+  assert_int_equal(access(csv, F_OK), -1);
   /* a model of one zone: the same audit with or without the option */
   char a[1 << 14];
   assert_int_equal(tu_sh(a, sizeof a, "%s energy %s --json", DDH_EXE, tu_model("prototype2")), 0);

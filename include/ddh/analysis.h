@@ -152,7 +152,7 @@ typedef struct ddh_sweep_result {
   char error[1024];
   int nnodes;
   double *p_min, *p_max;  /* per node [Pa], nnodes each (owned: ddh_sweep_result_free) */
-  double final_position;  /* first cylinder [m] */
+  double final_position;  /* the cylinder's (the first, or the one named) [m] */
   double max_position;    /* highest extension reached, from the output samples [m] */
   ddh_energy energy;      /* the run's ledger [J] */
   long steps;
@@ -164,6 +164,9 @@ typedef struct ddh_sweep_result {
  * the last one left in it, and ddh_sweep_result_free releases it. */
 void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_sweep_result *r);
 void ddh_sweep_result_free(ddh_sweep_result *r);
+/* The same, the positions being those of the cylinder named (NULL: the first). */
+void ddh_sweep_point_cylinder(ddh_spec *spec, const char *const *sets, int nsets,
+                              const char *cylinder, ddh_sweep_result *r);
 
 /* --- Calibration: nonlinear least squares (GSL multifit_nlinear, trust region) --- */
 #define DDH_FIT_MAX 16

@@ -62,6 +62,9 @@ int ddh_model_component_index(const ddh_model *m, const char *name); /* -1 if ab
  * 0 .. ddh_zone_count - 1, or -1 for one on DC nodes alone (a source on the bus). */
 int ddh_zone_count(const ddh_model *m);
 int ddh_component_zone(const ddh_model *m, int i);
+/* The cylinder an analysis takes: the one named (NULL: the model's only one; a model with
+ * several asks for a name), its component index in *index. */
+ddh_status ddh_model_cylinder(const ddh_model *m, const char *name, int *index, ddh_error *err);
 /* The node (or component, for shaft and load ports) a component's port names: "line_a" for
  * ("acc_a", "port"); NULL if the component has no such port or it is unset. */
 const char *ddh_model_component_port(const ddh_model *m, int i, const char *port);

@@ -30,6 +30,11 @@ void ddh_sweep_result_free(ddh_sweep_result *r) {
 }
 
 void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_sweep_result *r) {
+  ddh_sweep_point_cylinder(spec, sets, nsets, NULL, r);
+}
+
+void ddh_sweep_point_cylinder(ddh_spec *spec, const char *const *sets, int nsets,
+                              const char *cylinder, ddh_sweep_result *r) {
   ddh_sweep_result_free(r);
   memset(r, 0, sizeof *r);
   ddh_error err = {0};
@@ -55,10 +60,15 @@ void ddh_sweep_point(ddh_spec *spec, const char *const *sets, int nsets, ddh_swe
   track k = {-1, -INFINITY};
   int cyl = -1;
   for (int i = 0; !st && i < m->ncomps && cyl < 0; i++) {
-    if (m->comp[i].type->roles & DDH_ROLE_CYLINDER) {
+    if ((m->comp[i].type->roles & DDH_ROLE_CYLINDER) &&
+        (!cylinder || strcmp(m->comp[i].name, cylinder) == 0)) {
       cyl = i;
       k.col = m->comp[i].y;
     }
+  }
+  if (!st && cylinder && cyl < 0) {
+    st = ddh_fail(&err, DDH_ERR_KEY, "%s: \"%s\" is not a cylinder of the model", m->path,
+                  cylinder);
   }
   if (!st) {
     st = ddh_simulate(m, d, NULL, on_sample, &k, &err);

@@ -51,7 +51,6 @@ static ddh_var *add(builder *b) {
   return v;
 }
 
-/* a channel unit column suffix ("m3_s", "Nm") as a unit ("m3/s", "N.m") */
 /* given: which parameters the model file gave (NULL: all count as given); one it did not
  * give whose table default is NaN was derived from others: a calculated parameter */
 static int params_of(builder *b, const ddh_model *m, const char *owner, const ddh_param *tab,

@@ -87,6 +87,13 @@ int ddh_component_zone(const ddh_model *m, int comp) {
   return m && comp >= 0 && comp < m->ncomps ? m->zone[comp] : -1;
 }
 
+ddh_status ddh_model_cylinder(const ddh_model *m, const char *name, int *index, ddh_error *err) {
+  if (!m || !index) {
+    return ddh_fail(err, DDH_ERR_ARG, "ddh_model_cylinder: model and index are required");
+  }
+  return ddh_find_cylinder(m, name, "cylinder", index, err);
+}
+
 bool ddh_comp_in_zone(const ddh_model *m, int comp, int zone) {
   return zone < 0 || m->zone[comp] == zone || (m->nzones == 1 && m->zone[comp] < 0);
 }
