@@ -165,17 +165,6 @@ static void test_phase_sums_and_ledger(void **state) {
   ddh_model_free(m);
 }
 
-/* the item of the run's ledger by name */
-static double item(const ddh_model *m, const ddh_data *d, const char *name) {
-  for (int i = 0; i < ddh_energy_item_count(m); i++) {
-    if (strcmp(ddh_energy_item_name(m, i), name) == 0) {
-      return ddh_energy_item_value(m, d, i);
-    }
-  }
-  fail_msg("no ledger item %s", name);
-  return NAN;
-}
-
 /* two-zones-bus: each zone audited on its own, fed by what its converter draws from the bus;
  * the bus balances: what the source delivers is what the zones take, what its resistance
  * loses and what the bus capacitor stores */
@@ -210,16 +199,16 @@ static void test_zone_audits(void **state) {
   assert_int_equal(ddh_simulate(m, d, NULL, NULL, NULL, &err), DDH_OK);
   ddh_energy e;
   assert_int_equal(ddh_energy_get(m, d, &e), DDH_OK);
-  double source_net = item(m, d, "supply.supplied") - item(m, d, "supply.absorbed");
-  double bus = source_net - item(m, d, "supply.resistance") - item(m, d, "bus.capacitor");
-  double motors = item(m, d, "z1_motor.electrical_in") - item(m, d, "z1_motor.regenerated") +
-                  item(m, d, "z2_motor.electrical_in") - item(m, d, "z2_motor.regenerated");
+  double source_net = tu_item(m, d, "supply.supplied") - tu_item(m, d, "supply.absorbed");
+  double bus = source_net - tu_item(m, d, "supply.resistance") - tu_item(m, d, "bus.capacitor");
+  double motors = tu_item(m, d, "z1_motor.electrical_in") - tu_item(m, d, "z1_motor.regenerated") +
+                  tu_item(m, d, "z2_motor.electrical_in") - tu_item(m, d, "z2_motor.regenerated");
   print_message("two-zones-bus: source %.3f J net; to the zones %.3f J, their audits %.3f J; "
                 "bus balance %.2e J\n",
                 source_net, bus, zones_net, bus - motors);
-  assert_true(fabs(bus - motors) < 1e-9 * item(m, d, "supply.supplied"));
+  assert_true(fabs(bus - motors) < 1e-9 * tu_item(m, d, "supply.supplied"));
   /* the audits sample the same run every 10 ms (their steps end there) */
-  assert_true(fabs(zones_net - motors) < 1e-5 * item(m, d, "supply.supplied"));
+  assert_true(fabs(zones_net - motors) < 1e-5 * tu_item(m, d, "supply.supplied"));
   ddh_data_free(d);
   ddh_model_free(m);
 }

@@ -144,17 +144,6 @@ static void test_model_shared(void **state) {
   ddh_model_free(m);
 }
 
-/* value of the ledger item `name` */
-static double item(const ddh_model *m, const ddh_data *d, const char *name) {
-  for (int i = 0; i < ddh_energy_item_count(m); i++) {
-    if (strcmp(ddh_energy_item_name(m, i), name) == 0) {
-      return ddh_energy_item_value(m, d, i);
-    }
-  }
-  fail_msg("no ledger item %s", name);
-  return NAN;
-}
-
 /* Two motors on one DC bus fed by an ideal source through a resistance
  * (models/two-zones-bus.yaml: one zone lowers while the other lifts). The bus's own power
  * balance closes in the ledger: what the source delivers, less its resistance loss and the
@@ -168,10 +157,10 @@ static void test_dc_bus_two_motors(void **state) {
   ddh_run_opts o = {.rtol = 1e-8};
   tu_simulate(&r, "two-zones-bus", NULL, &o, cols);
   const ddh_model *m = r.m;
-  double supplied = item(m, r.d, "supply.supplied"), absorbed = item(m, r.d, "supply.absorbed");
-  double lossR = item(m, r.d, "supply.resistance"), cap = item(m, r.d, "bus.capacitor");
-  double in1 = item(m, r.d, "z1_motor.electrical_in"), re1 = item(m, r.d, "z1_motor.regenerated");
-  double in2 = item(m, r.d, "z2_motor.electrical_in"), re2 = item(m, r.d, "z2_motor.regenerated");
+  double supplied = tu_item(m, r.d, "supply.supplied"), absorbed = tu_item(m, r.d, "supply.absorbed");
+  double lossR = tu_item(m, r.d, "supply.resistance"), cap = tu_item(m, r.d, "bus.capacitor");
+  double in1 = tu_item(m, r.d, "z1_motor.electrical_in"), re1 = tu_item(m, r.d, "z1_motor.regenerated");
+  double in2 = tu_item(m, r.d, "z2_motor.electrical_in"), re2 = tu_item(m, r.d, "z2_motor.regenerated");
   double moved = supplied + absorbed + in1 + re1 + in2 + re2;
   double bus_residual = (supplied - absorbed - lossR - cap) - (in1 - re1 + in2 - re2);
   print_message("bus: source %.3f J out, %.3f J back, R loss %.4f J, capacitor %+.5f J; motors "

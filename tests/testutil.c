@@ -152,6 +152,16 @@ int tu_sh(char *out, size_t n, const char *fmt, ...) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
+double tu_item(const ddh_model *m, const ddh_data *d, const char *name) {
+  for (int i = 0; i < ddh_energy_item_count(m); i++) {
+    if (strcmp(ddh_energy_item_name(m, i), name) == 0) {
+      return ddh_energy_item_value(m, d, i);
+    }
+  }
+  fail_msg("no ledger item %s", name);
+  return NAN;
+}
+
 double tu_json_number(const char *json, const char *after, const char *key) {
   const char *p = strstr(json, after);
   if (!p) {

@@ -39,6 +39,8 @@ double tu_mean(const tu_run *r, int c, double t0, double t1);
 double tu_at(const tu_run *r, int c, double t);
 /* the number after "key": that follows `after` in a JSON text (NaN for null); fails the test
  * if either is missing */
+/* the value of the run's ledger item `name` (fails the test if there is none) */
+double tu_item(const ddh_model *m, const ddh_data *d, const char *name);
 double tu_json_number(const char *json, const char *after, const char *key);
 /* a whole file as a NUL-terminated malloc'd string; fails the test if it cannot be read */
 char *tu_slurp(const char *path);

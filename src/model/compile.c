@@ -989,7 +989,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     ddh_comp *c = &m->comp[i];
     for (int k = 0; k < c->type->npar && !st; k++) {
       const ddh_param *p = &c->type->par[k];
-      int idx = p->kind == P_LOAD ? *(int *)((char *)&c->u + p->off) : -1;
+      int idx = p->kind == P_LOAD ? ddh_comp_ref(c, p) : -1;
       ddh_comp *l = idx >= 0 ? &m->comp[idx] : NULL;
       int *slot = l && l->type->carrier ? l->type->carrier(l, c) : NULL;
       if (slot && *slot >= 0) {

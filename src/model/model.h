@@ -322,6 +322,15 @@ void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, con
 void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const double *x,
                        const ddh_work *w, double *current, double *voltage, double *v_dc);
 
+/* what a reference parameter of c holds (a port's node, a shaft's, a load's or another
+ * component's index), -1 if it is unset or p is not a reference */
+static inline int ddh_comp_ref(const ddh_comp *c, const ddh_param *p) {
+  if (p->kind != P_NODE && p->kind != P_SHAFT && p->kind != P_LOAD && p->kind != P_COMP) {
+    return -1;
+  }
+  return *(const int *)((const char *)&c->u + p->off);
+}
+
 /* the absolute pressure of node i in state x (a tank's node: its fixed pressure) */
 static inline double ddh_node_p(const ddh_model *m, int i, const double *x) {
   return m->node[i].fixed ? m->node[i].p_fixed : x[m->node[i].x];

@@ -31,10 +31,7 @@ static void touch(const ddh_model *m, int ci, int *stamp, int mark, int *list, i
   }
   for (int q = 0; q < c->type->npar; q++) {
     const ddh_param *p = &c->type->par[q];
-    if (p->kind != P_NODE && p->kind != P_SHAFT && p->kind != P_LOAD && p->kind != P_COMP) {
-      continue;
-    }
-    int idx = *(const int *)((const char *)&c->u + p->off);
+    int idx = ddh_comp_ref(c, p);
     if (idx < 0) {
       continue;
     }

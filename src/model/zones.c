@@ -45,10 +45,7 @@ ddh_status ddh_model_zones(ddh_model *m, ddh_error *err) {
     const ddh_comp *c = &m->comp[ci];
     for (int q = 0; q < c->type->npar; q++) {
       const ddh_param *p = &c->type->par[q];
-      if (p->kind != P_NODE && p->kind != P_SHAFT && p->kind != P_LOAD && p->kind != P_COMP) {
-        continue;
-      }
-      int idx = *(const int *)((const char *)&c->u + p->off);
+      int idx = ddh_comp_ref(c, p);
       if (idx < 0) {
         continue;
       }
