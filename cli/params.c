@@ -74,6 +74,35 @@ static int print_type(int t, bool md) {
   }
   printf("\n");
   free(sdef);
+  /* what it takes while it runs */
+  int nin = ddh_type_input_count(t);
+  if (nin > 0) {
+    if (md) {
+      printf("Inputs while it runs (`ddh_set_input(m, d, \"NAME.key\", value)`; the FMU's input "
+             "`NAME.variable`):\n\n| key | FMU input | unit | meaning |\n|---|---|---|---|\n");
+    } else {
+      printf("  inputs while it runs (ddh_set_input NAME.key; FMU input NAME.variable):\n");
+    }
+  }
+  for (int i = 0; i < nin; i++) {
+    ddh_input_info in;
+    ddh_type_input(t, i, &in);
+    char var[96];
+    if (in.variable) {
+      snprintf(var, sizeof var, md ? "`%s` (%s)" : "%s (%s)", in.variable, in.when);
+    } else {
+      snprintf(var, sizeof var, "-");
+    }
+    const char *unit = in.si_unit[0] && strcmp(in.si_unit, "1") ? in.si_unit : "-";
+    if (md) {
+      printf("| `%s` | %s | %s | %s |\n", in.key, var, unit, in.doc);
+    } else {
+      printf("  %-26s %-26s %-10s %s\n", in.key, var, unit, in.doc);
+    }
+  }
+  if (nin > 0) {
+    printf("\n");
+  }
   return 0;
 }
 

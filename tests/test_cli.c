@@ -45,6 +45,13 @@ static void test_params(void **state) {
   assert_int_equal(tu_sh(out, sizeof out, "%s params fluid", DDH_EXE), 0);
   assert_non_null(strstr(out, "46")); /* the default viscosity shown in cSt */
   assert_int_equal(tu_sh(out, sizeof out, "%s params nosuch", DDH_EXE), 1);
+  /* a type's run-time inputs, from its table: a payload's force and mass, and none for a pump */
+  assert_int_equal(tu_sh(out, sizeof out, "%s params mass", DDH_EXE), 0);
+  assert_non_null(strstr(out, "inputs while it runs"));
+  assert_non_null(strstr(out, "force_in (always)"));
+  assert_non_null(strstr(out, "mass_in (always)"));
+  assert_int_equal(tu_sh(out, sizeof out, "%s params pump", DDH_EXE), 0);
+  assert_null(strstr(out, "inputs while it runs"));
 }
 
 static void test_check(void **state) {

@@ -103,6 +103,17 @@ typedef struct ddh_param_info {
   const char *doc;     /* meaning */
 } ddh_param_info;
 ddh_status ddh_type_param(int type, int i, ddh_param_info *info);
+/* The inputs a component type takes while it runs: ddh_set_input(m, d, "NAME.key", v), and
+ * the FMU's input NAME.variable where it has one. */
+int ddh_type_input_count(int type);
+typedef struct ddh_input_info {
+  const char *key;      /* after "NAME." in ddh_set_input */
+  const char *variable; /* the co-simulation input after "NAME." (NULL: not an FMU input) */
+  const char *si_unit;  /* unit of the value */
+  const char *doc;      /* meaning */
+  const char *when;     /* "always", "open loop" (no drive in the loop) or "with drives" */
+} ddh_input_info;
+ddh_status ddh_type_input(int type, int i, ddh_input_info *info);
 /* Default, min and max of every parameter of a type in its display unit (info.unit), for
  * listings; n must be ddh_type_param_count(type). */
 ddh_status ddh_type_params_shown(int type, double *def, double *min, double *max, int n);

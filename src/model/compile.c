@@ -1267,6 +1267,31 @@ int ddh_type_param_count(int t) {
   const char *name, *sum;
   return type_table(t, &p, &n, &name, &sum) ? n : 0;
 }
+/* the component type behind type index t (NULL for a section) */
+static const ddh_ctype *ctype_of(int t) {
+  return t >= NSECTIONS && t - NSECTIONS < ddh_nctypes ? ddh_ctypes[t - NSECTIONS] : NULL;
+}
+
+int ddh_type_input_count(int t) {
+  const ddh_ctype *ct = ctype_of(t);
+  return ct && ct->input ? ct->nin : 0;
+}
+
+ddh_status ddh_type_input(int t, int i, ddh_input_info *info) {
+  if (!info || i < 0 || i >= ddh_type_input_count(t)) {
+    return DDH_ERR_ARG;
+  }
+  const ddh_input *in = &ctype_of(t)->in[i];
+  info->key = in->key;
+  info->variable = in->var;
+  info->si_unit = in->unit;
+  info->doc = in->doc;
+  info->when = (in->flags & DDH_IN_OPEN_LOOP) ? "open loop"
+               : (in->flags & DDH_IN_DRIVE)    ? "with drives"
+                                               : "always";
+  return DDH_OK;
+}
+
 ddh_status ddh_type_param(int t, int i, ddh_param_info *info) {
   const ddh_param *p;
   int n;
