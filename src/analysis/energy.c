@@ -15,7 +15,8 @@ const char *const ddh_loss_group_name[DDH_LOSS_GROUPS] = {
     "cylinder_friction",  "throttling", "relief",          "accumulator",
     "electrical_supply"};
 
-/* which loss group a ledger item belongs to: its component type says (DDH_LG) */
+/* which loss group a ledger item belongs to: its component type says (DDH_LG); every loss
+ * names one (test_components checks the tables), the fallback only keeps the index valid */
 static int loss_group(const ddh_comp *c, int item) {
   int g = ddh_equant_group(&c->type->q[item]);
   return g >= 0 ? g : DDH_LOSS_THROTTLING;
