@@ -46,6 +46,28 @@ int cmd_check(int argc, char **argv) {
       printf(" %s (%s)", ddh_model_component_name(m, i), ddh_model_component_type(m, i));
     }
     printf("\n");
+    /* a machine: its zones (what the analyses' --cylinder picks) and what feeds them all */
+    const int nz = ddh_zone_count(m);
+    for (int z = -1; nz > 1 && z < nz; z++) {
+      int first = 1;
+      for (int i = 0; i < ddh_model_component_count(m); i++) {
+        if (ddh_component_zone(m, i) != z) {
+          continue;
+        }
+        if (first) {
+          if (z < 0) {
+            printf("on the bus:");
+          } else {
+            printf("zone %d:", z);
+          }
+          first = 0;
+        }
+        printf(" %s", ddh_model_component_name(m, i));
+      }
+      if (!first) {
+        printf("\n");
+      }
+    }
   }
   ddh_model_free(m);
   return 0;

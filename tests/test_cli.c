@@ -269,6 +269,13 @@ static void test_zone_option(void **state) {
     assert_int_equal(tu_sh(out, sizeof out, "%s %s --cylinder z2_cylinder", DDH_EXE, cmd), 0);
     assert_non_null(strstr(out, "z2_cylinder"));
   }
+  /* ddh check lists a machine's zones */
+  assert_int_equal(tu_sh(out, sizeof out, "%s check %s", DDH_EXE, two), 0);
+  assert_non_null(strstr(out, "\non the bus: supply\n"));
+  assert_non_null(strstr(out, "\nzone 0: z1_motor z1_p1 z1_p2 z1_cylinder"));
+  assert_non_null(strstr(out, "\nzone 1: z2_motor"));
+  assert_int_equal(tu_sh(out, sizeof out, "%s check %s", DDH_EXE, tu_model("prototype2")), 0);
+  assert_null(strstr(out, "zone 0:"));
   /* each zone's own pumps: the leakage analysis names zone 2's */
   assert_int_equal(tu_sh(out, sizeof out, "%s leakage %s --cylinder z2_cylinder --json", DDH_EXE,
                          two),
