@@ -88,7 +88,7 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
   for (int i = 0; i < ddh_model_node_count(m); i++) {
     double pmin, pmax, pfin, cav;
     ddh_node_stats(m, d, i, &pmin, &pmax, &pfin, &cav);
-    if (strcmp(ddh_model_node_domain(m, i), "dc") == 0) {
+    if (strcmp(ddh_model_node_domain(m, i), "hydraulic") != 0) {
       ndc++;
       continue;
     }
@@ -113,14 +113,22 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
               rs.above ? "highest" : "lowest", pa ? 1e-6 * rs.worst : rs.worst, pa ? " MPa" : "");
     }
   }
-  if (ndc > 0) {
-    fprintf(so, "  %-14s %9s %9s %9s\n", "DC bus", "min", "max", "final  [V]");
-  }
-  for (int i = 0; ndc > 0 && i < ddh_model_node_count(m); i++) {
-    double vmin, vmax, vfin, cav;
-    ddh_node_stats(m, d, i, &vmin, &vmax, &vfin, &cav);
-    if (strcmp(ddh_model_node_domain(m, i), "dc") == 0) {
-      fprintf(so, "  %-14s %9.2f %9.2f %9.2f\n", ddh_model_node_name(m, i), vmin, vmax, vfin);
+  /* the buses in V, then the shafts in rpm */
+  static const char *const other[2][3] = {{"dc", "DC bus", "final  [V]"},
+                                          {"rotational", "shaft", "final  [rpm]"}};
+  for (int g = 0; ndc > 0 && g < 2; g++) {
+    double k = g ? 30.0 / 3.14159265358979323846 : 1.0;
+    for (int i = 0, head = 0; i < ddh_model_node_count(m); i++) {
+      double vmin, vmax, vfin, cav;
+      ddh_node_stats(m, d, i, &vmin, &vmax, &vfin, &cav);
+      if (strcmp(ddh_model_node_domain(m, i), other[g][0]) != 0) {
+        continue;
+      }
+      if (!head++) {
+        fprintf(so, "  %-14s %9s %9s %9s\n", other[g][1], "min", "max", other[g][2]);
+      }
+      fprintf(so, "  %-14s %9.2f %9.2f %9.2f\n", ddh_model_node_name(m, i), k * vmin, k * vmax,
+              k * vfin);
     }
   }
   ddh_energy e;

@@ -501,8 +501,10 @@ int cmd_sweep(int argc, char **argv) {
   }
   n += snprintf(header + n, s.rowcap - (size_t)n, ",status,final_position_m,max_position_m");
   for (int i = 0; i < ddh_model_node_count(m); i++) {
-    n += snprintf(header + n, s.rowcap - (size_t)n, ",%s.p_min_Pa,%s.p_max_Pa",
-                  ddh_model_node_name(m, i), ddh_model_node_name(m, i));
+    const char *sym, *unit, *name = ddh_model_node_name(m, i);
+    ddh_model_node_quantity(m, i, &sym, &unit);
+    n += snprintf(header + n, s.rowcap - (size_t)n, ",%s.%s_min_%s,%s.%s_max_%s", name, sym, unit,
+                  name, sym, unit);
   }
   n += snprintf(header + n, s.rowcap - (size_t)n,
                 ",electrical_in_J,regenerated_J,losses_J,potential_change_J,residual_J,steps,"

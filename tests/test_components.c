@@ -40,6 +40,19 @@ static void rig_state(rig *r, const char *name, int k, double v) {
   r->d->x[r->m->comp[ci].x + k] = v;
 }
 
+/* set the speed of motor `name`: its shaft node's state (NAME_shaft, the compiler's) */
+static void rig_speed(rig *r, const char *name, double w) {
+  char node[80];
+  snprintf(node, sizeof node, "%s_shaft", name);
+  for (int i = 0; i < ddh_model_node_count(r->m); i++) {
+    if (!strcmp(ddh_model_node_name(r->m, i), node)) {
+      r->d->x[r->m->node[i].x] = w;
+      return;
+    }
+  }
+  fail_msg("no shaft node %s", node);
+}
+
 static double rig_out(rig *r, const char *col) {
   assert_int_equal(ddh_outputs(r->m, r->d, r->y), DDH_OK);
   int i = ddh_output_index(r->m, col);
@@ -72,7 +85,7 @@ static void test_pump_laminar(void **state) {
                    " internal_leakage: 2e-12, external_leakage: 1e-12, pressure_torque_loss: 0.1,"
                    " friction_torque: 0.05 Nm, viscous_friction: 1e-4}\n" SCEN);
   const double D = 11e-6 / (2 * DDH_PI), w = 100, pa = 0.2e6, pb = 1.2e6, pd = 0.1e6;
-  rig_state(&r, "m", 0, w);
+  rig_speed(&r, "m", w);
   double dp = pb - pa;
   assert_near(rig_out(&r, "p.flow_m3_s"), D * w - 2e-12 * dp - 1e-12 * (pb - pd), 1e-15);
   assert_near(rig_out(&r, "p.suction_flow_m3_s"), D * w - 2e-12 * dp + 1e-12 * (pa - pd), 1e-15);
@@ -100,7 +113,7 @@ static void test_pump_drag_leakage(void **state) {
   const double D = 8e-6 / (2 * DDH_PI), pa = 0.2e6, pb = 1.2e6, pd = 0.1e6;
   for (int dir = -1; dir <= 1; dir += 2) {
     double w = 100.0 * dir;
-    rig_state(&r, "m", 0, w);
+    rig_speed(&r, "m", w);
     /* paper eqs 3-6: (1 - eta_v) n D to the drain, from the delivery side */
     assert_near(rig_out(&r, "p.drain_flow_m3_s"), 0.1 * D * 100, 1e-6 * D * 100);
     double t = rig_out(&r, "p.torque_Nm");
@@ -134,12 +147,126 @@ static void test_gearbox(void **state) {
                    "  g: {type: gearbox, input: m, ratio: 2, efficiency: 0.9}\n"
                    "  p: {type: pump, shaft: g, displacement: 11 cm3/rev, a: na, b: nb, drain: nd}\n" SCEN);
   const double D = 11e-6 / (2 * DDH_PI);
-  rig_state(&r, "m", 0, 100);
+  rig_speed(&r, "m", 100);
   assert_near(rig_out(&r, "p.speed_rad_s"), 50, 1e-12);
   double tp = D * 1e6;
   double tin = tp / 2 + (1 / 0.9 - 1) * (sqrt(tp * tp / 4 + 1e-6) - 1e-3) * tanh(100.0);
   assert_near(rig_out(&r, "m.shaft_torque_Nm"), tin, 1e-12);
   assert_true(tin * 100 > tp * 50); /* the loss is positive */
+  rig_free(&r);
+}
+
+/* Shafts as rotational nodes: a motor on a shaft node with its own inertia, a gearbox
+ * driving a second shaft node, a pump on that one. The driven shaft has no state; its
+ * inertia and the pump's are reflected onto the input through the ratio squared, and the
+ * input's torque balance is what the motor applies less what the gearbox draws. */
+#define SHAFT_RIG                                                                          \
+  "nodes: {na: {}, nb: {}, nd: {}, s: {domain: rotational, inertia: 0.01 kg.m2},"          \
+  " out: {domain: rotational, inertia: 0.002 kg.m2}}\ncomponents:\n"                       \
+  "  m: {type: pmsm, shaft: s, torque_constant: 1 Nm/A, resistance: 1 ohm, inductance: 1 mH," \
+  " inertia: 0.01 kg.m2, max_torque: 100 Nm, max_speed: 10000 rpm, friction_torque: 0 Nm,"  \
+  " viscous_friction: 0, iron_loss_torque: 0 Nm, iron_loss_viscous: 0}\n" TANKS            \
+  "  g: {type: gearbox, input: m, output: out, ratio: 2, efficiency: 0.9,"                 \
+  " inertia: 0.001 kg.m2}\n"                                                               \
+  "  p: {type: pump, shaft: out, displacement: 11 cm3/rev, a: na, b: nb, drain: nd,"       \
+  " inertia: 1e-4 kg.m2}\n"
+
+static int rig_node(rig *r, const char *name) {
+  for (int i = 0; i < ddh_model_node_count(r->m); i++) {
+    if (!strcmp(ddh_model_node_name(r->m, i), name)) {
+      return i;
+    }
+  }
+  fail_msg("no node %s", name);
+  return -1;
+}
+
+static void test_shaft_nodes(void **state) {
+  (void)state;
+  rig r = rig_make(SHAFT_RIG SCEN);
+  const ddh_model *m = r.m;
+  int s = rig_node(&r, "s"), out = rig_node(&r, "out");
+  assert_string_equal(ddh_model_node_domain(m, s), "rotational");
+  assert_true(m->node[s].x >= 0);
+  assert_int_equal(m->node[out].x, -1); /* driven: no state */
+  /* J = shaft + rotor + gearbox + (driven shaft + pump) / i^2 */
+  double J = 0.01 + 0.01 + 0.001 + (0.002 + 1e-4) / 4;
+  assert_near(m->node[s].j_total, J, 1e-15);
+  const double D = 11e-6 / (2 * DDH_PI), w = 100, i = 5;
+  r.d->x[m->node[s].x] = w;
+  const ddh_comp *mo = &m->comp[ddh_model_component_index(m, "m")];
+  r.d->x[mo->x + DDH_PMSM_CURRENT] = i;
+  assert_near(rig_out(&r, "out.speed_rad_s"), w / 2, 1e-12);
+  assert_near(rig_out(&r, "p.speed_rad_s"), w / 2, 1e-12);
+  /* the pump's torque at the default losses, read back; the gearbox's on the input */
+  double tp = rig_out(&r, "p.torque_Nm");
+  assert_near(tp, D * 1e6, 0.1 * D * 1e6);
+  double tin = tp / 2 + (1 / 0.9 - 1) * (sqrt(tp * tp / 4 + 1e-6) - 1e-3) * tanh(w);
+  assert_near(rig_out(&r, "m.shaft_torque_Nm"), tin, 1e-12);
+  assert_near(rig_out(&r, "g.torque_Nm"), tp, 1e-12);
+  assert_near(rig_out(&r, "out.torque_Nm"), tp, 1e-12); /* what its driver delivers */
+  /* the input's torque balance: J dw/dt = kt i - T_in */
+  assert_near(rig_out(&r, "s.torque_Nm"), 1.0 * i - tin, 1e-12);
+  double *dx = calloc((size_t)m->nx + 1, sizeof *dx);
+  assert_int_equal(ddh_rhs_eval(m, &r.d->w, 0.0, r.d->x, dx), 0);
+  assert_near(dx[m->node[s].x], (1.0 * i - tin) / J, 1e-9);
+  free(dx);
+  rig_free(&r);
+}
+
+/* Two motors on one shaft: their torques add on the node; a motor's shaft_torque is what
+ * the rest of the node draws (the pump less the other motor). Over a run, the ledger
+ * closes with the shaft's kinetic energy as a store. */
+static void test_two_motors_one_shaft(void **state) {
+  (void)state;
+  rig r = rig_make(
+      "nodes: {na: {}, nb: {}, nd: {}, s: {domain: rotational, inertia: 0.005 kg.m2}}\n"
+      "components:\n"
+      "  m1: {type: pmsm, shaft: s, torque_constant: 1 Nm/A, resistance: 1 ohm, inductance: "
+      "1 mH, inertia: 0.01 kg.m2, max_torque: 100 Nm, max_speed: 10000 rpm}\n"
+      "  m2: {type: pmsm, shaft: s, torque_constant: 0.5 Nm/A, resistance: 0.5 ohm, inductance: "
+      "1 mH, inertia: 0.002 kg.m2, max_torque: 100 Nm, max_speed: 10000 rpm}\n" TANKS
+      "  p: {type: pump, shaft: s, displacement: 11 cm3/rev, a: na, b: nb, drain: nd}\n"
+      "scenario: {duration: 2 s, motor_speed.m1: [[0 s, 0 rpm], [0.5 s, 1000 rpm]],"
+      " motor_torque.m2: [[0 s, 0 Nm], [1 s, 1 Nm], [1.5 s, -1 Nm]]}\n");
+  const ddh_model *m = r.m;
+  int s = rig_node(&r, "s");
+  assert_near(m->node[s].j_total, 0.005 + 0.01 + 0.002, 1e-15); /* the pump: none by default */
+  const ddh_comp *c1 = &m->comp[ddh_model_component_index(m, "m1")];
+  const ddh_comp *c2 = &m->comp[ddh_model_component_index(m, "m2")];
+  r.d->x[m->node[s].x] = 80;
+  r.d->x[c1->x + DDH_PMSM_CURRENT] = 3;
+  r.d->x[c2->x + DDH_PMSM_CURRENT] = 2;
+  double t1 = rig_out(&r, "m1.torque_Nm"), t2 = rig_out(&r, "m2.torque_Nm");
+  assert_near(t1, 3.0, 1e-12);
+  assert_near(t2, 1.0, 1e-12);
+  double tp = rig_out(&r, "p.torque_Nm");
+  /* default friction and iron loss torques on each motor: tanh(80) = 1 in double */
+  double f1 = (0.02 + 0.02) + (1e-5 + 2e-5) * 80, f2 = f1;
+  assert_near(rig_out(&r, "s.torque_Nm"), t1 - f1 + t2 - f2 - tp, 1e-12);
+  assert_near(rig_out(&r, "m1.shaft_torque_Nm"), tp - (t2 - f2), 1e-12);
+  ddh_error err;
+  ddh_data_free(r.d);
+  assert_int_equal(ddh_data_create(m, &r.d, &err), DDH_OK);
+  ddh_run_opts o = {.rtol = 1e-8};
+  if (ddh_simulate(m, r.d, &o, NULL, NULL, &err)) {
+    fail_msg("%s", err.msg);
+  }
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
+  double kin = 0.0;
+  for (int k = 0; k < ddh_energy_item_count(m); k++) {
+    if (!strcmp(ddh_energy_item_name(m, k), "s.kinetic")) {
+      kin = ddh_energy_item_value(m, r.d, k);
+    }
+  }
+  double w1 = ddh_node_p(m, s, r.d->x);
+  print_message("two motors on one shaft: in %.3f J, regenerated %.3f J, kinetic %.4f J "
+                "(J w^2 / 2 = %.4f J), residual %.3g J\n",
+                e.electrical_in, e.regenerated, kin, 0.5 * m->node[s].j_total * w1 * w1,
+                e.residual);
+  assert_near(kin, 0.5 * m->node[s].j_total * w1 * w1, 1e-6 * e.electrical_in);
+  assert_true(fabs(e.residual) < 1e-6 * e.electrical_in);
   rig_free(&r);
 }
 
@@ -297,7 +424,7 @@ static void test_dc_bus(void **state) {
                    "scenario: {duration: 1 s}\n");
   const ddh_model *m = r.m;
   /* put the motor where its DC power is known: current 2 A, speed 100 rad/s */
-  rig_state(&r, "m", 0, 100.0);
+  rig_speed(&r, "m", 100.0);
   rig_state(&r, "m", 2, 2.0);
   double i_src = rig_out(&r, "src.current_A");
   assert_near(i_src, (560.0 - 550.0) / 0.5, 1e-12);
@@ -343,6 +470,8 @@ int main(void) {
       cmocka_unit_test(test_pump_drag_leakage),
       cmocka_unit_test(test_pump_datasheet),
       cmocka_unit_test(test_gearbox),
+      cmocka_unit_test(test_shaft_nodes),
+      cmocka_unit_test(test_two_motors_one_shaft),
       cmocka_unit_test(test_cylinder),
       cmocka_unit_test(test_boom_kinematics),
       cmocka_unit_test(test_accumulator),

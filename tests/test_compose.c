@@ -99,7 +99,7 @@ static void test_instances(void **state) {
   if (load_text(text, NULL, &m, &err)) {
     fail_msg("%s", err.msg);
   }
-  assert_int_equal(ddh_model_node_count(m), 9);
+  assert_int_equal(ddh_model_node_count(m), 12); /* 3 x (3 lines and the motor's shaft) */
   assert_int_equal(ddh_model_component_count(m), 21);
   assert_true(ddh_model_component_index(m, "z1_p1") >= 0);
   assert_true(ddh_model_component_index(m, "r_motor") >= 0);

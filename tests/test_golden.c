@@ -151,10 +151,13 @@ static void run_model(run *r, const char *name, const char *const *sets) {
   for (int i = 0; i < ddh_model_node_count(r->m); i++) {
     double lo, hi, fin, cav;
     assert_int_equal(ddh_node_stats(r->m, d, i, &lo, &hi, &fin, &cav), DDH_OK);
-    const char *nn = ddh_model_node_name(r->m, i);
-    bool dc = !strcmp(ddh_model_node_domain(r->m, i), "dc");
-    add_scalar(r, nn, dc ? ".v_min_V" : ".p_min_Pa", lo);
-    add_scalar(r, nn, dc ? ".v_max_V" : ".p_max_Pa", hi);
+    const char *nn = ddh_model_node_name(r->m, i), *sym, *unit;
+    char key[64];
+    ddh_model_node_quantity(r->m, i, &sym, &unit);
+    snprintf(key, sizeof key, ".%s_min_%s", sym, unit);
+    add_scalar(r, nn, key, lo);
+    snprintf(key, sizeof key, ".%s_max_%s", sym, unit);
+    add_scalar(r, nn, key, hi);
   }
   ddh_energy e;
   assert_int_equal(ddh_energy_get(r->m, d, &e), DDH_OK);

@@ -372,8 +372,9 @@ static void test_many_nodes(void **state) {
   }
   free(line);
   fclose(f);
-  /* run, the varied key, status, 2 positions, 2 per node, 5 energies, steps, wall, error, id */
-  assert_int_equal(fields0, 1 + 1 + 3 + 2 * 48 + 5 + 4);
+  /* run, the varied key, status, 2 positions, 2 per node (16 x 3 lines and a motor's shaft),
+   * 5 energies, steps, wall, error, id */
+  assert_int_equal(fields0, 1 + 1 + 3 + 2 * 64 + 5 + 4);
   assert_int_equal(rows, 2);
   unlink(path);
 }

@@ -51,8 +51,12 @@ ddh_status ddh_model_load(const char *path, const char *const *sets, int nsets,
 /* --- Introspection of a compiled model --- */
 int ddh_model_node_count(const ddh_model *m);
 const char *ddh_model_node_name(const ddh_model *m, int i);
-/* "hydraulic" (the state is a pressure [Pa]) or "dc" (a voltage [V]); NULL if no node i */
+/* "hydraulic" (the state is a pressure [Pa]), "dc" (a voltage [V]) or "rotational" (a
+ * shaft's speed [rad/s]); NULL if no node i */
 const char *ddh_model_node_domain(const ddh_model *m, int i);
+/* what the summaries call node i's state and its unit, as in the JSON keys p_min_Pa,
+ * v_min_V, w_min_rad_s: "p" "Pa", "v" "V", "w" "rad_s"; NULLs if no node i */
+void ddh_model_node_quantity(const ddh_model *m, int i, const char **symbol, const char **unit);
 int ddh_model_component_count(const ddh_model *m);
 const char *ddh_model_component_name(const ddh_model *m, int i);
 const char *ddh_model_component_type(const ddh_model *m, int i);

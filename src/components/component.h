@@ -15,7 +15,9 @@ typedef struct ddh_work ddh_work;
 
 /* ---------- parameter tables ---------- */
 /* P_CHOICE: one word of the '|'-separated list in `shown`, stored as its index (int);
- * def is the default's index. P_COMP: any component, by name. */
+ * def is the default's index. P_COMP: any component, by name. P_SHAFT: a shaft, named as
+ * a rotational node or as a component with the shaft role (its shaft node); compiled to
+ * the node's index. */
 enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE, P_CHOICE, P_COMP };
 #define PF_REQ 1u    /* must be given */
 #define PF_OPT 2u    /* may stay unset (NaN): "not given" */
@@ -24,6 +26,13 @@ enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE, P_CHOICE, P_COMP };
 #define PF_ANGLE 16u /* value involves an angle: the unit must name one (rev, rad, rpm) */
 #define PF_PORTOPT 32u
 #define PF_DC 64u /* a port on an electrical DC node (ports without it are hydraulic) */
+#define PF_ROT 128u /* a port on a rotational node (a shaft) */
+/* the component's own shaft (DDH_ROLE_SHAFT): naming the component names this port's node;
+ * left out, the compiler makes the node, named COMPONENT_shaft */
+#define PF_SHAFTNODE 256u
+/* the component drives this port's node kinematically (a gearbox's output): the node has no
+ * state, and the component is evaluated after all else on it (it reads their torques) */
+#define PF_DRIVES 512u
 
 typedef struct ddh_param {
   const char *name;
@@ -122,11 +131,11 @@ enum {
   DDH_ROLE_CYLINDER = 1u,  /* a linear actuator; its data a ddh_cylinder (u.cylinder), its
                               states position and velocity, its first channel the position */
   DDH_ROLE_MOTOR = 2u,     /* an electrical machine on a shaft; its data a ddh_pmsm (u.pmsm),
-                              its first states speed and angle, its first channel the speed */
+                              its first state its rotor's angle, its first channel the speed */
   DDH_ROLE_PUMP = 4u,      /* a displacement machine; its data a ddh_pump (u.pump) */
   DDH_ROLE_POTENTIAL = 8u, /* its stored energy is potential energy (a payload) */
-  DDH_ROLE_SHAFT = 16u,    /* a shaft others attach to (P_SHAFT): its first states speed and
-                              angle; the torques on it in ddh_work.tq */
+  DDH_ROLE_SHAFT = 16u,    /* has a shaft others attach to by naming it (P_SHAFT): its port
+                              flagged PF_SHAFTNODE */
   DDH_ROLE_LOAD = 32u,     /* rides on a load port (P_LOAD): its mass and force in lm, lf */
   DDH_ROLE_DRIVE = 64u,    /* a drive's control program; its data a ddh_drive (u.drive) */
 };
@@ -198,8 +207,9 @@ typedef struct ddh_ctype {
    * forget every carrier (compile.c, before it makes the links). Its setup then refuses a
    * load that nothing, or too much, carries. */
   int *(*carrier)(ddh_comp *load, const ddh_comp *by);
-  /* after every setup: what it adds to the components it hangs on (a pump's or a gearbox's
-   * inertia on its motor's rotor) */
+  /* after every setup: the inertia it adds to the shaft nodes it turns with (a rotor's, a
+   * pump's, a gearbox's on its input), before the driven shafts' inertias are reflected
+   * onto their sources (compile.c) */
   void (*attach)(ddh_model *m, const ddh_comp *c);
 } ddh_ctype;
 #define DDH_BREAKS_MAX 2
@@ -230,7 +240,8 @@ void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho);
 /* ---------- the work area of one evaluation (part of ddh_data) ---------- */
 struct ddh_work {
   double t;
-  double *p, *rho, *drho; /* per node: pressure [Pa] (DC node: voltage [V]), density, drho/dp */
+  double *p, *rho, *drho; /* per node: pressure [Pa] (DC node: voltage [V], rotational: speed
+                             [rad/s]), density, drho/dp */
   double *idc;            /* per node: net current into a DC node [A] */
   double *mdot;  /* per node: net mass inflow [kg/s] */
   double *qvol;  /* per node: net volumetric inflow as the components see it [m^3/s] */
@@ -238,8 +249,8 @@ struct ddh_work {
   double *cacc;  /* per node: accumulator oil capacitance d(V_oil)/dp [m^3/Pa] */
   double *vsp;   /* per node: liquid-filled volume incl. chambers and accumulators [m^3] */
   double *pdot;  /* per node: dp/dt [Pa/s] */
-  double *w;     /* per component: shaft speed at this component's shaft [rad/s] */
-  double *tq;    /* per component: torque drawn from this shaft [N m] */
+  double *tq;    /* per node: net torque applied to a rotational node [N m] (what a load
+                    draws counts negative) */
   double *lm;    /* per load: effective mass at the rod [kg] */
   double *ldm;   /* per load: d(mass)/dx [kg/m] */
   double *lf;    /* per load: force against extension (gravity) [N] */

@@ -6,13 +6,12 @@
 #include <math.h>
 
 /* Named state indices, from a component's first state (ddh_comp.x): what other parts read
- * of a cylinder (DDH_ROLE_CYLINDER) and of a shaft (DDH_ROLE_SHAFT, DDH_ROLE_MOTOR), and a
- * pmsm's own. */
+ * of a cylinder (DDH_ROLE_CYLINDER) and of a motor (DDH_ROLE_MOTOR: its rotor's angle; its
+ * speed is its shaft node's), and a pmsm's own. */
 enum { DDH_CYL_POSITION, DDH_CYL_VELOCITY };
-enum { DDH_SHAFT_SPEED, DDH_SHAFT_ANGLE };
+enum { DDH_MOTOR_ANGLE };
 enum {
-  DDH_PMSM_SPEED = DDH_SHAFT_SPEED,
-  DDH_PMSM_ANGLE = DDH_SHAFT_ANGLE,
+  DDH_PMSM_ANGLE = DDH_MOTOR_ANGLE,
   DDH_PMSM_CURRENT,
   DDH_PMSM_SPEED_INTEGRAL,
   DDH_PMSM_CURRENT_INTEGRAL,
@@ -35,6 +34,7 @@ typedef struct ddh_pmsm {
   double speed_smoothing;  /* regularization speed of sign(omega) [rad/s] */
   double dc_voltage;       /* DC-bus voltage without a bus node [V] */
   int bus;                 /* the DC node the converter draws from, -1: ideal at dc_voltage */
+  int shaft;               /* the rotational node it turns (made by the compiler if not given) */
   double conv_idle;        /* converter standing loss [W] */
   double conv_switch;      /* converter switching loss per amp [W/A] */
   double conv_resistance;  /* converter conduction loss resistance [ohm] */
@@ -45,14 +45,13 @@ typedef struct ddh_pmsm {
   double r_eq, l_eq;   /* equivalent single-axis resistance [ohm], inductance [H] */
   double u_max;        /* largest equivalent voltage the converter can apply [V] */
   double kp_i, ki_i;   /* current PI gains [V/A], [V/(A s)] */
-  double j_total;      /* rotor + gearboxes + pumps, reflected to the motor [kg m^2] */
   int table_speed;     /* scenario speed table, -1: none */
   int table_torque;    /* scenario torque table, -1: none */
 } ddh_pmsm;
 
 /* External gear pump/motor, four-quadrant (pump.c) */
 typedef struct ddh_pump {
-  int shaft, a, b, drain; /* shaft component; nodes of ports a (inlet at w>0), b, drain */
+  int shaft, a, b, drain; /* shaft node; nodes of ports a (inlet at w>0), b, drain */
   double displacement;    /* [m^3/rad] */
   double leak_internal;   /* laminar a<->b leakage coefficient at viscosity_ref [m^3/(s Pa)] */
   double leak_external;   /* laminar port->drain coefficient, each port [m^3/(s Pa)] */
@@ -77,7 +76,7 @@ typedef struct ddh_pump {
 
 /* Gearbox between a motor and pumps (gearbox.c) */
 typedef struct ddh_gearbox {
-  int input;              /* the motor it is driven by */
+  int input, output;      /* shaft nodes: the one driving it, the one it drives */
   double ratio;           /* input speed / output speed [-] */
   double efficiency;      /* torque efficiency, both directions [-] */
   double inertia;         /* on the input side [kg m^2] */

@@ -146,7 +146,7 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
                     "program commands it too; give one of them",
                     m->path, m->comp[c->motor].name);
   }
-  if (p1->shaft != c->motor) {
+  if (p1->shaft != mo->shaft) {
     return ddh_fail(err, DDH_ERR_NETLIST,
                     "%s: %s: pump \"%s\" is not on the shaft of motor \"%s\" (a gearbox "
                     "between them is not supported by the controller)",
@@ -287,7 +287,7 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
   d->displacement = (ddhc_real)p1->displacement;
   d->area = (ddhc_real)cy->a1;
   d->eta_v = (ddhc_real)c->eta_v;
-  d->inertia = (ddhc_real)mo->j_total;
+  d->inertia = (ddhc_real)m->node[mo->shaft].j_total;
   d->pos_kp = (ddhc_real)c->pos_kp;
   d->pos_ki = (ddhc_real)c->pos_ki;
   d->speed_max = (ddhc_real)c->speed_max;

@@ -1,6 +1,8 @@
 /* node.c - the nodes of the netlist. A hydraulic node (the default) is a lumped volume
  * whose pressure is a state; a DC node (domain: dc) is an electrical bus whose voltage is a
- * state, with C dV/dt = sum(i_in) on its capacitance (docs/components/node.md).
+ * state, with C dV/dt = sum(i_in) on its capacitance; a rotational node (domain:
+ * rotational) is a shaft whose speed is a state, with J dw/dt = sum(T_applied) on the
+ * inertia of everything that turns with it (docs/components/node.md).
  * Hydraulic node:
  * Mass balance (mass-flow form, as in Simscape's isothermal-liquid library):
  *   d/dt [rho(p) V(p, x)] = sum(mdot_in)
@@ -13,8 +15,9 @@
 #define S ddh_node
 #define PR(f, n, si, sh, d, lo, hi, fl, doc) {n, P_REAL, offsetof(S, f), si, sh, d, lo, hi, fl, doc}
 const ddh_param ddh_node_params[] = {
-    {"domain", P_CHOICE, offsetof(S, domain), "", "hydraulic|dc", 0, 0, 0, 0,
-     "hydraulic: a pressure node (oil volume); dc: an electrical DC bus (voltage)"},
+    {"domain", P_CHOICE, offsetof(S, domain), "", "hydraulic|dc|rotational", 0, 0, 0, 0,
+     "hydraulic: a pressure node (oil volume); dc: an electrical DC bus (voltage); "
+     "rotational: a shaft (speed)"},
     PR(volume, "volume", "m3", "L", NAN, 0, 10, PF_OPT | PF_LOX,
        "volume of the lines and fittings (required unless a tank holds the node)"),
     PR(p0, "initial_pressure", "Pa", "MPa", NAN, 0, 1e9, PF_OPT | PF_LOX,
@@ -24,6 +27,44 @@ const ddh_param ddh_node_params[] = {
     PR(capacitance, "capacitance", "F", "mF", NAN, 0, 100, PF_OPT | PF_LOX,
        "DC node: the bus capacitance (DC-link capacitors)"),
     PR(v0, "initial_voltage", "V", "V", NAN, 0, 1e5, PF_OPT, "DC node: voltage at t = 0"),
+    PR(inertia, "inertia", "kg.m2", "kg.m2", NAN, 0, 100, PF_OPT,
+       "rotational node: the shaft's own inertia (motors, pumps and gearboxes on it add theirs)"),
+    PR(w0, "initial_speed", "rad/s", "rpm", NAN, -1e4, 1e4, PF_OPT | PF_ANGLE,
+       "rotational node: speed at t = 0 (default 0)"),
 };
 const int ddh_node_nparams = (int)(sizeof ddh_node_params / sizeof ddh_node_params[0]);
+const signed char ddh_node_param_domain[] = {
+    -1, DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_DC,
+    DDH_DOMAIN_DC, DDH_DOMAIN_ROTATIONAL, DDH_DOMAIN_ROTATIONAL};
+_Static_assert(sizeof ddh_node_param_domain == sizeof ddh_node_params / sizeof ddh_node_params[0],
+               "a domain for every node key");
+
+const ddh_domain ddh_domains[DDH_NDOMAINS] = {
+    {"hydraulic",
+     {"p", "oil_mass"},
+     {"Pa", "kg"},
+     {"absolute pressure", "oil mass in the node with its chambers and accumulators"},
+     "compression",
+     "p",
+     "Pa",
+     "volume and initial_pressure"},
+    {"dc",
+     {"voltage", "current"},
+     {"V", "A"},
+     {"bus voltage", "net current charging the bus"},
+     "capacitor",
+     "v",
+     "V",
+     "capacitance and initial_voltage"},
+    {"rotational",
+     {"speed", "torque"},
+     {"rad_s", "Nm"},
+     {"shaft speed",
+      "net torque accelerating the shaft and what turns with it (a driven shaft: the torque "
+      "its driver delivers to it)"},
+     "kinetic",
+     "w",
+     "rad_s",
+     "inertia and initial_speed"},
+};
 #undef PR

@@ -1,7 +1,9 @@
 /* pmsm.c - PMSM servo motor, frequency converter and the drive's speed loop.
  * Surface PMSM under field-oriented control (i_d = 0), written as one equivalent axis:
  *   L_eq di/dt = u - R_eq i - kt w,     T_e = kt i,   R_eq = 1.5 R_ll, L_eq = 1.5 L_ll
- *   J dw/dt = T_e - T_fric(w) - T_iron(w) - T_load,  dtheta/dt = w
+ * It is a torque source on its shaft node (shaft:, made for it if not given), whose equation
+ * J_total dw/dt = sum(T) sums it with what the pumps and gearboxes on the shaft draw:
+ *   T_motor = T_e - T_fric(w) - T_iron(w),  dtheta/dt = w  (its rotor's angle)
  * Speed PI (anti-windup by back-calculation) -> torque reference, clamped to +-torque_max;
  * current PI with back-EMF feed-forward -> voltage, clamped to +-u_max = sqrt(3/2) V_dc.
  * DC-bus power P_dc = u i + P_conv, P_conv = P_idle + k_sw |i| + R_c i^2; P_dc < 0 is
@@ -43,6 +45,9 @@ static const ddh_param params[] = {
        "DC-bus voltage of the ideal supply when no bus node is given"),
     {"bus", P_NODE, offsetof(S, bus), "", "", NAN, 0, 0, PF_PORTOPT | PF_DC,
      "the DC node the converter draws from (default: an ideal supply at dc_voltage)"},
+    {"shaft", P_NODE, offsetof(S, shaft), "", "", NAN, 0, 0, PF_PORTOPT | PF_ROT | PF_SHAFTNODE,
+     "the rotational node it turns (default: its own, NAME_shaft; pumps name the motor or the "
+     "node)"},
     PR(conv_idle, "converter_idle_loss", "W", "W", 0, 0, 1e4, 0,
        "converter standing loss (auxiliaries)"),
     PR(conv_switch, "converter_switching_loss", "W/A", "W/A", 1.5, 0, 1e3, 0,
@@ -57,9 +62,8 @@ static const ddh_param params[] = {
 };
 #undef PR
 
-static const char *const xname[] = {"speed", "angle", "current", "speed_integral",
-                                    "current_integral"};
-static const double xnom[] = {10.0, 100.0, 1.0, 1.0, 10.0}; /* rad/s, rad, A, N m, V */
+static const char *const xname[] = {"angle", "current", "speed_integral", "current_integral"};
+static const double xnom[] = {100.0, 1.0, 1.0, 10.0}; /* rad, A, N m, V */
 static const ddh_equant quants[] = {
     {"electrical_in", EQ_SUPPLY, "energy drawn from the DC bus", DDH_QR_DC_IN},
     {"regenerated", EQ_RETURN, "energy returned to the DC bus", DDH_QR_DC_OUT},
@@ -67,7 +71,10 @@ static const ddh_equant quants[] = {
     {"iron", EQ_LOSS, "iron loss (hysteresis and eddy currents)", DDH_LG(DDH_LOSS_MACHINE)},
     {"friction", EQ_LOSS, "bearing friction", DDH_LG(DDH_LOSS_MACHINE)},
     {"converter", EQ_LOSS, "frequency converter loss", DDH_LG(DDH_LOSS_CONVERTER)},
-    {"shaft", EQ_INFO, "mechanical work delivered to the shaft load", DDH_QR_SHAFT},
+    {"shaft", EQ_INFO,
+     "mechanical work delivered to its shaft: what the pumps take, plus the change of the "
+     "shaft's kinetic energy",
+     DDH_QR_SHAFT},
     {"electromagnetic", EQ_INFO, "integral of kt i w: the paper's E_mech from the drive's torque",
      0},
     {"terminal", EQ_INFO, "integral of u i: electrical energy at the motor terminals", DDH_QR_TERMINAL},
@@ -93,7 +100,6 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   double wc = 2.0 * DDH_PI * p->current_bw;
   p->kp_i = p->l_eq * wc;
   p->ki_i = p->r_eq * wc;
-  p->j_total = p->inertia; /* compile.c adds what hangs on the shaft */
   return DDH_OK;
 }
 
@@ -122,7 +128,8 @@ static drive_cmd command(const ddh_model *m, const ddh_comp *c, double t, const 
     win = p->table_speed >= 0 ? ddh_table_eval(&m->tables[p->table_speed], t) : 0.0;
   }
   d.wref = clampd(win, p->speed_max);
-  d.traw = p->speed_kp * (d.wref - x[c->x + DDH_PMSM_SPEED]) + x[c->x + DDH_PMSM_SPEED_INTEGRAL];
+  d.traw = p->speed_kp * (d.wref - ddh_node_p(m, p->shaft, x)) +
+           x[c->x + DDH_PMSM_SPEED_INTEGRAL];
   d.tref = clampd(d.traw, p->torque_max);
   return d;
 }
@@ -130,32 +137,26 @@ static drive_cmd command(const ddh_model *m, const ddh_comp *c, double t, const 
 /* the current loop's voltage command: PI on the current error + back-EMF feed-forward,
  * limited by the DC voltage (vnode: the bus node's, when there is one); the error, the
  * unlimited command and the DC voltage on the side */
-static double voltage(const ddh_comp *c, const drive_cmd *d, const double *x, double vnode,
-                      double *ei, double *uraw, double *vbus) {
+static double voltage(const ddh_comp *c, const drive_cmd *d, const double *x, double om,
+                      double vnode, double *ei, double *uraw, double *vbus) {
   const S *p = &c->u.pmsm;
   *ei = d->tref / p->kt - x[c->x + DDH_PMSM_CURRENT];
-  *uraw = p->kp_i * *ei + x[c->x + DDH_PMSM_CURRENT_INTEGRAL] +
-          p->kt * x[c->x + DDH_PMSM_SPEED];
+  *uraw = p->kp_i * *ei + x[c->x + DDH_PMSM_CURRENT_INTEGRAL] + p->kt * om;
   *vbus = p->bus >= 0 ? vnode : p->dc_voltage;
   return clampd(*uraw, p->bus >= 0 ? sqrt(1.5) * (*vbus > 0.0 ? *vbus : 0.0) : p->u_max);
 }
 
 static void init(const ddh_model *m, const ddh_comp *c, double *x) {
   (void)m;
-  for (int i = 0; i < 5; i++) {
+  for (int i = 0; i < 4; i++) {
     x[c->x + i] = 0.0;
   }
-}
-
-static void pre(const ddh_model *m, const ddh_comp *c, const double *x, ddh_work *w) {
-  w->w[c - m->comp] = x[c->x + DDH_PMSM_SPEED];
 }
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
                  ddh_work *w) {
   const S *p = &c->u.pmsm;
-  int ci = (int)(c - m->comp);
-  double om = x[c->x + DDH_PMSM_SPEED], i = x[c->x + DDH_PMSM_CURRENT];
+  double om = w->p[p->shaft], i = x[c->x + DDH_PMSM_CURRENT];
   drive_cmd d = command(m, c, t, x, w);
   /* speed loop integrator with back-calculation anti-windup */
   dx[c->x + DDH_PMSM_SPEED_INTEGRAL] = d.torque_mode ? 0.0
@@ -163,16 +164,16 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
                                      (d.tref - d.traw) * (p->speed_ki / p->speed_kp);
   /* current loop: PI + back-EMF feed-forward, voltage-limited */
   double ei, uraw, vbus;
-  double u = voltage(c, &d, x, p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, &vbus);
+  double u = voltage(c, &d, x, om, p->bus >= 0 ? w->p[p->bus] : 0.0, &ei, &uraw, &vbus);
   dx[c->x + DDH_PMSM_CURRENT_INTEGRAL] = p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i);
   dx[c->x + DDH_PMSM_CURRENT] = (u - p->r_eq * i - p->kt * om) / p->l_eq;
-  /* mechanics of the whole rotor group */
+  /* the torque it applies to its shaft node */
   double te = p->kt * i;
   double sgn = ddh_ssign(om, p->speed_smoothing);
   double tf = p->friction_torque * sgn + p->viscous_friction * om;
   double tfe = p->iron_hysteresis * sgn + p->iron_eddy * om;
-  double tload = w->tq[ci];
-  dx[c->x + DDH_PMSM_SPEED] = (te - tf - tfe - tload) / p->j_total;
+  double tm = te - tf - tfe;
+  w->tq[p->shaft] += tm;
   dx[c->x + DDH_PMSM_ANGLE] = om;
   /* DC bus */
   double pconv = p->conv_idle + p->conv_switch * ddh_sabs(i, 1e-3) + p->conv_resistance * i * i;
@@ -187,27 +188,34 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   q[3] = tfe * om;
   q[4] = tf * om;
   q[5] = pconv;
-  q[6] = tload * om;
+  q[6] = tm * om;
   q[7] = te * om;
   q[8] = u * i;
   double *s = w->sc + c->s;
   /* in torque mode: the speed reference of whoever commands the torque (a drive's speed
    * loop), NaN if nobody gives one (a torque table) */
-  s[0] = d.torque_mode ? w->in_speed[ci] : d.wref;
+  s[0] = d.torque_mode ? w->in_speed[c - m->comp] : d.wref;
   s[1] = te;
-  s[2] = tload;
+  s[2] = tm;
   s[3] = u;
   s[4] = pdc;
+}
+
+/* after an evaluation: the torque the rest of its shaft node draws (the pumps' and
+ * gearboxes' load, without the inertia's), T_motor - sum(T) */
+double ddh_pmsm_load_torque(const ddh_model *m, const ddh_comp *c, const ddh_work *w) {
+  (void)m;
+  return w->sc[c->s + 2] - w->tq[c->u.pmsm.shaft];
 }
 
 static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
                 double *y) {
   (void)m;
   const double *s = w->sc + c->s;
-  y[0] = x[c->x + DDH_PMSM_SPEED];
+  y[0] = w->p[c->u.pmsm.shaft];
   y[1] = s[0];
   y[2] = s[1];
-  y[3] = s[2];
+  y[3] = ddh_pmsm_load_torque(m, c, w);
   y[4] = x[c->x + DDH_PMSM_CURRENT];
   y[5] = s[3];
   y[6] = s[4];
@@ -217,8 +225,7 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
 /* hold the initial load: integrators start at the holding torque and its voltage */
 static void settle(const ddh_model *m, const ddh_comp *c, double *x, const ddh_work *w) {
   const S *p = &c->u.pmsm;
-  double t = w->tq[c - m->comp];
-  t = clampd(t, p->torque_max);
+  double t = clampd(ddh_pmsm_load_torque(m, c, w), p->torque_max);
   x[c->x + DDH_PMSM_CURRENT] = t / p->kt;
   x[c->x + DDH_PMSM_SPEED_INTEGRAL] = t;
   x[c->x + DDH_PMSM_CURRENT_INTEGRAL] = p->r_eq * t / p->kt;
@@ -232,7 +239,8 @@ void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const do
   drive_cmd d = command(m, c, t, x, w);
   double ei, uraw;
   *current = x[c->x + DDH_PMSM_CURRENT];
-  *voltage_out = voltage(c, &d, x, p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, v_dc);
+  *voltage_out = voltage(c, &d, x, ddh_node_p(m, p->shaft, x),
+                         p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, v_dc);
 }
 
 /* on a bus node, the motor's DC power is a transfer within the model, not its supply */
@@ -244,12 +252,18 @@ static void kinds(const ddh_model *m, const ddh_comp *c, int *kind) {
   }
 }
 
+/* the magnetic energy of its windings (the rotor's kinetic energy is its shaft node's) */
 static double stored(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w) {
   (void)m;
   (void)w;
   const S *p = &c->u.pmsm;
-  double om = x[c->x + DDH_PMSM_SPEED], i = x[c->x + DDH_PMSM_CURRENT];
-  return 0.5 * p->j_total * om * om + 0.5 * p->l_eq * i * i;
+  double i = x[c->x + DDH_PMSM_CURRENT];
+  return 0.5 * p->l_eq * i * i;
+}
+
+/* its rotor turns with its shaft */
+static void attach(ddh_model *m, const ddh_comp *c) {
+  m->node[c->u.pmsm.shaft].j_total += c->u.pmsm.inertia;
 }
 
 static const ddh_input inputs[] = {
@@ -283,7 +297,7 @@ const ddh_ctype ddh_type_pmsm = {
     .summary = "PMSM servo motor + frequency converter + drive speed loop (one shaft)",
     .par = params,
     .npar = (int)(sizeof params / sizeof params[0]),
-    .nx = 5,
+    .nx = 4,
     .xname = xname,
     .xnom = xnom,
     .nq = 9,
@@ -293,10 +307,10 @@ const ddh_ctype ddh_type_pmsm = {
     .nscratch = 5,
     .setup = setup,
     .init = init,
-    .pre = pre,
     .eval = eval,
     .out = out,
     .stored = stored,
+    .attach = attach,
     .settle = settle,
     .kinds = kinds,
     .nin = 2,

@@ -15,7 +15,8 @@
 #define PR(f, n, si, sh, d, lo, hi, fl, doc) {n, P_REAL, offsetof(S, f), si, sh, d, lo, hi, fl, doc}
 static const ddh_param params[] = {
     {"shaft", P_SHAFT, offsetof(S, shaft), "", "", NAN, 0, 0, PF_REQ,
-     "the motor (pmsm) or gearbox that turns it"},
+     "the shaft that turns it: a rotational node, or the motor (pmsm) or gearbox whose shaft "
+     "it is"},
     {"a", P_NODE, offsetof(S, a), "", "", NAN, 0, 0, PF_REQ,
      "port a: suction side when the shaft turns forward"},
     {"b", P_NODE, offsetof(S, b), "", "", NAN, 0, 0, PF_REQ,
@@ -149,7 +150,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   (void)dx;
   const S *p = &c->u.pump;
   (void)m;
-  double om = w->w[p->shaft];
+  double om = w->p[p->shaft];
   double pa = w->p[p->a], pb = w->p[p->b], pd = w->p[p->drain];
   double dp = pb - pa;
   double qth = p->displacement * om;
@@ -172,7 +173,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
                      sgn +
                  p->viscous_friction * om;
   double torque = p->displacement * dp + tdrag + tloss;
-  w->tq[p->shaft] += torque;
+  w->tq[p->shaft] -= torque;
   w->qd[c->q] = qi * dp + qea * (pa - pd) + qeb * (pb - pd);
   w->qd[c->q + 1] = tloss * om;
   double *s = w->sc + c->s;
@@ -202,15 +203,9 @@ static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double 
   limit[1] = p->min_inlet;
 }
 
-/* its inertia turns with the motor's rotor, reflected through a gearbox it may sit behind */
+/* its inertia turns with its shaft */
 static void attach(ddh_model *m, const ddh_comp *c) {
-  int shaft = c->u.pump.shaft;
-  double ratio = 1.0;
-  if (m->comp[shaft].type == &ddh_type_gearbox) {
-    ratio = m->comp[shaft].u.gearbox.ratio;
-    shaft = m->comp[shaft].u.gearbox.input;
-  }
-  m->comp[shaft].u.pmsm.j_total += c->u.pump.inertia / (ratio * ratio);
+  m->node[c->u.pump.shaft].j_total += c->u.pump.inertia;
 }
 
 const ddh_ctype ddh_type_pump = {

@@ -83,8 +83,8 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
       fputs("}", f);
     } else if (cc->type->roles & DDH_ROLE_MOTOR) {
       fprintf(f, "%s\"%s\": {", n++ ? ", " : "", cc->name);
-      kv(f, "speed_rad_s", d->x[cc->x + DDH_SHAFT_SPEED], true);
-      kv(f, "angle_rad", d->x[cc->x + DDH_SHAFT_ANGLE], false);
+      kv(f, "speed_rad_s", ddh_node_p(m, cc->u.pmsm.shaft, d->x), true);
+      kv(f, "angle_rad", d->x[cc->x + DDH_MOTOR_ANGLE], false);
       fputs("}", f);
     }
   }
@@ -93,11 +93,16 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
     double pmin, pmax, pfin, cav;
     ddh_node_stats(m, d, i, &pmin, &pmax, &pfin, &cav);
     fprintf(f, "%s\n    \"%s\": {", i ? "," : "", m->node[i].name);
-    if (m->node[i].domain == DDH_DOMAIN_DC) {
-      fputs("\"domain\": \"dc\", ", f);
-      kv(f, "v_min_V", pmin, true);
-      kv(f, "v_max_V", pmax, true);
-      kv(f, "v_final_V", pfin, false);
+    if (m->node[i].domain != DDH_DOMAIN_HYDRAULIC) { /* a bus, a shaft */
+      const ddh_domain *dm = &ddh_domains[m->node[i].domain];
+      char key[32];
+      fprintf(f, "\"domain\": \"%s\", ", dm->name);
+      snprintf(key, sizeof key, "%s_min_%s", dm->stat, dm->stat_unit);
+      kv(f, key, pmin, true);
+      snprintf(key, sizeof key, "%s_max_%s", dm->stat, dm->stat_unit);
+      kv(f, key, pmax, true);
+      snprintf(key, sizeof key, "%s_final_%s", dm->stat, dm->stat_unit);
+      kv(f, key, pfin, false);
       fputs("}", f);
       continue;
     }

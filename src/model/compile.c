@@ -155,6 +155,8 @@ static int find_in(const name_ix *ix, const char *name) {
 }
 
 static int find_node(const netlist_ix *ix, const char *name) { return find_in(&ix->nodes, name); }
+/* a shaft reference to node k while the file is read (a component's index otherwise) */
+#define SHAFT_AT_NODE(k) (-2 - (k))
 static int find_comp(const netlist_ix *ix, const char *name) { return find_in(&ix->comps, name); }
 
 static void names_of(const spec_block *list, int n, char *buf, size_t len) {
@@ -247,10 +249,17 @@ static ddh_status apply(const ddh_spec *s, const netlist_ix *ix, const spec_bloc
       *(int *)((char *)base + p->off) = idx;
     } else {
       int idx = find_comp(ix, e->text);
-      if (idx < 0) {
+      if (idx < 0 && p->kind == P_SHAFT && find_node(ix, e->text) >= 0) {
+        idx = SHAFT_AT_NODE(find_node(ix, e->text)); /* resolve_shafts makes it the node */
+      }
+      if (idx == -1) {
         char comps[1500];
         names_of(s->comps, s->ncomps, comps, sizeof comps);
-        st = ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.%s: \"%s\" is not a component (components: %s)",
+        st = ddh_fail(err, DDH_ERR_NETLIST,
+                      p->kind == P_SHAFT
+                          ? "%s: %s.%s: \"%s\" is neither a rotational node nor a component "
+                            "(components: %s)"
+                          : "%s: %s.%s: \"%s\" is not a component (components: %s)",
                       at, owner, p->name, e->text, comps);
       }
       *(int *)((char *)base + p->off) = idx;
@@ -560,25 +569,28 @@ static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
 }
 
 /* The evaluation order, from the netlist: what a component provides is evaluated before
- * what uses it. Torque flows to a shaft, so a component on a shaft (P_SHAFT) is evaluated
- * before the shaft's motor or gearbox, which sums it; a load (P_LOAD) provides its mass and
- * force, so it is evaluated before its cylinder or boom. (The kinematic pass, `pre`, runs
- * in the reverse order: a shaft's speed before what turns on it.) Ties go by position in
- * the file. A cycle of references is refused. */
+ * what uses it. A component on a driven shaft applies its torque there, and the shaft's
+ * driver (a gearbox) passes their sum on to its input, so it comes after them; a load
+ * (P_LOAD) provides its mass and force, so it is evaluated before its cylinder or boom.
+ * (The kinematic pass, `pre`, runs in the reverse order.) Ties go by position in the file.
+ * A cycle is refused. */
 /* the ordering constraint reference k of component b makes: from before to; false if none */
 static bool order_edge(const ddh_model *m, int b, int k, int *from, int *to) {
   const ddh_comp *c = &m->comp[b];
   const ddh_param *p = &c->type->par[k];
-  if (p->kind != P_SHAFT && p->kind != P_LOAD) {
+  int idx = ddh_comp_ref(c, p);
+  if (idx < 0) {
     return false;
   }
-  int idx = *(const int *)((const char *)&c->u + p->off);
-  if (idx < 0 || idx >= m->ncomps || idx == b) {
-    return false;
+  if (p->kind == P_NODE || p->kind == P_SHAFT) {
+    int drv = m->node[idx].driver;
+    *from = b;
+    *to = drv;
+    return drv >= 0 && drv != b;
   }
-  *from = p->kind == P_SHAFT ? b : idx;
-  *to = p->kind == P_SHAFT ? idx : b;
-  return true;
+  *from = idx;
+  *to = b;
+  return p->kind == P_LOAD && idx != b;
 }
 
 /* a binary min-heap of component indices */
@@ -667,7 +679,7 @@ static ddh_status eval_order(ddh_model *m, ddh_error *err) {
   for (int i = 0; !st && placed < n && i < n; i++) {
     if (indeg[i] > 0) {
       st = ddh_fail(err, DDH_ERR_NETLIST,
-                    "%s:%d: %s: its shaft or load references go round in a circle", m->path,
+                    "%s:%d: %s: its shafts or load references go round in a circle", m->path,
                     m->comp[i].line, m->comp[i].name);
     }
   }
@@ -694,9 +706,10 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     return st;
   }
   int nx = 0, nq = 0, ny = 0, ns = 0, nr = 0, nrat = 0;
-  for (int i = 0; i < m->nnodes; i++) {
-    m->node[i].x = m->node[i].fixed ? -1 : nx++;
-    m->node[i].q = m->node[i].fixed ? -1 : nq++;
+  for (int i = 0; i < m->nnodes; i++) { /* a tank's node and a driven shaft have no state */
+    bool state = !m->node[i].fixed && m->node[i].kin_from < 0;
+    m->node[i].x = state ? nx++ : -1;
+    m->node[i].q = state ? nq++ : -1;
   }
   int ynode = 2 * m->nnodes; /* per node: pressure, oil mass */
   ny = ynode;
@@ -734,17 +747,20 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   }
   for (int i = 0; i < m->nnodes; i++) {
     const ddh_node *n = &m->node[i];
-    bool dc = n->domain == DDH_DOMAIN_DC;
-    /* per node two channels: pressure and oil mass, or voltage and net current */
-    snprintf(m->yname[i], sizeof m->yname[i], dc ? "%s.voltage_V" : "%s.p_Pa", n->name);
-    snprintf(m->yname[m->nnodes + i], sizeof m->yname[0], dc ? "%s.current_A" : "%s.oil_mass_kg",
-             n->name);
-    snprintf(m->yunit[i], sizeof m->yunit[0], dc ? "V" : "Pa");
-    snprintf(m->yunit[m->nnodes + i], sizeof m->yunit[0], dc ? "A" : "kg");
+    const ddh_domain *dm = &ddh_domains[n->domain];
+    /* per node two channels: pressure and oil mass, voltage and net current, or speed and
+     * net torque */
+    for (int k = 0; k < 2; k++) {
+      snprintf(m->yname[k * m->nnodes + i], sizeof m->yname[0], "%s.%s_%s", n->name, dm->chan[k],
+               dm->unit[k]);
+      ddh_chan_unit(dm->unit[k], m->yunit[k * m->nnodes + i], sizeof m->yunit[0]);
+    }
     if (n->x >= 0) {
-      m->x0[n->x] = dc ? n->v0 : n->p0;
-      m->xnom[n->x] = dc ? 10.0 : m->solver.atol_pressure;
-      snprintf(m->qname[n->q], sizeof m->qname[0], dc ? "%s.capacitor" : "%s.compression", n->name);
+      m->x0[n->x] = n->domain == DDH_DOMAIN_DC           ? n->v0
+                    : n->domain == DDH_DOMAIN_ROTATIONAL ? (isnan(n->w0) ? 0.0 : n->w0)
+                                                         : n->p0;
+      m->xnom[n->x] = n->domain == DDH_DOMAIN_HYDRAULIC ? m->solver.atol_pressure : 10.0;
+      snprintf(m->qname[n->q], sizeof m->qname[0], "%s.%s", n->name, dm->store);
       m->qkind[n->q] = EQ_STORE;
     }
   }
@@ -770,6 +786,158 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     }
   }
   return DDH_OK;
+}
+
+/* the first key given to node n that belongs to another domain, or -1 */
+static int foreign_key(const ddh_node *n) {
+  for (int k = 0; k < ddh_node_nparams && k < (int)sizeof n->given; k++) {
+    int kd = ddh_node_param_domain[k];
+    if (n->given[k] && kd >= 0 && kd != n->domain) {
+      return k;
+    }
+  }
+  return -1;
+}
+
+/* the index of c's own shaft port (PF_SHAFTNODE), -1 if it has none */
+static int shaft_port(const ddh_comp *c) {
+  for (int k = 0; k < c->type->npar; k++) {
+    if (c->type->par[k].flags & PF_SHAFTNODE) {
+      return k;
+    }
+  }
+  return -1;
+}
+
+/* Each component's own shaft (a PF_SHAFTNODE port) that the file leaves out gets a
+ * rotational node, COMPONENT_shaft, so that a model of one motor and its pumps needs no
+ * shaft node written out. Then every node's shaft fields start free. */
+static ddh_status shaft_nodes(ddh_model *m, ddh_error *err) {
+  int extra = 0;
+  for (int i = 0; i < m->ncomps; i++) {
+    int k = shaft_port(&m->comp[i]);
+    extra += k >= 0 && ddh_comp_ref(&m->comp[i], &m->comp[i].type->par[k]) < 0;
+  }
+  if (extra > 0) {
+    ddh_node *nn = realloc(m->node, (size_t)(m->nnodes + extra) * sizeof *nn);
+    if (!nn) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    m->node = nn;
+  }
+  for (int i = 0; i < m->ncomps; i++) {
+    ddh_comp *c = &m->comp[i];
+    int k = shaft_port(c);
+    if (k < 0 || ddh_comp_ref(c, &c->type->par[k]) >= 0) {
+      continue;
+    }
+    ddh_node *n = &m->node[m->nnodes];
+    memset(n, 0, sizeof *n);
+    int len = snprintf(n->name, sizeof n->name, "%s_shaft", c->name);
+    for (int j = 0; j < m->nnodes + m->ncomps; j++) {
+      if (!strcmp(j < m->nnodes ? m->node[j].name : m->comp[j - m->nnodes].name, n->name)) {
+        return ddh_fail(err, DDH_ERR_NETLIST,
+                        "%s:%d: %s: its shaft would be node \"%s\", which the model has already; "
+                        "name the shaft with %s: or rename the other",
+                        m->path, c->line, c->name, n->name, c->type->par[k].name);
+      }
+    }
+    if (len >= (int)sizeof n->name) {
+      return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: the name is too long for its shaft's",
+                      m->path, c->line, c->name);
+    }
+    n->line = c->line;
+    n->domain = DDH_DOMAIN_ROTATIONAL;
+    n->volume = n->p0 = n->wall_modulus = n->capacitance = n->v0 = n->inertia = n->w0 = NAN;
+    *(int *)((char *)&c->u + c->type->par[k].off) = m->nnodes++;
+  }
+  for (int i = 0; i < m->nnodes; i++) {
+    ddh_node *n = &m->node[i];
+    n->driver = n->kin_from = -1;
+    n->kin_ratio = 1.0;
+    n->j_total = isnan(n->inertia) ? 0.0 : n->inertia;
+  }
+  return DDH_OK;
+}
+
+/* Shaft references (P_SHAFT) become node indices: a rotational node named as such, or the
+ * shaft node of the component named (a pmsm's, a gearbox's output). */
+static ddh_status resolve_shafts(ddh_model *m, ddh_error *err) {
+  for (int i = 0; i < m->ncomps; i++) {
+    ddh_comp *c = &m->comp[i];
+    for (int k = 0; k < c->type->npar; k++) {
+      const ddh_param *p = &c->type->par[k];
+      int *v = p->kind == P_SHAFT ? (int *)((char *)&c->u + p->off) : NULL;
+      if (!v || *v == -1) {
+        continue;
+      }
+      if (*v <= -2) {
+        *v = -2 - *v;
+        continue;
+      }
+      const ddh_comp *t = &m->comp[*v];
+      int tk = (t->type->roles & DDH_ROLE_SHAFT) ? shaft_port(t) : -1;
+      if (tk < 0) {
+        return ddh_fail(err, DDH_ERR_NETLIST,
+                        "%s:%d: %s.%s: \"%s\" is a %s; a shaft is a pmsm or a gearbox, or a "
+                        "rotational node",
+                        m->path, c->line, c->name, p->name, t->name, t->type->name);
+      }
+      *v = ddh_comp_ref(t, &t->type->par[tk]);
+    }
+  }
+  return DDH_OK;
+}
+
+/* What turns with each shaft: the components' attach hooks add their inertias to their
+ * shafts, then each driven shaft's total is reflected onto its source (through the ratio
+ * squared), the farthest from a free shaft first. A chain of drives that closes on itself
+ * is refused, and so is a free shaft with nothing to turn. */
+static ddh_status shaft_inertias(ddh_model *m, ddh_error *err) {
+  const int nn = m->nnodes;
+  int *depth = malloc(((size_t)nn + 1) * sizeof *depth);
+  if (!depth) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  int deepest = 0;
+  ddh_status st = DDH_OK;
+  for (int i = 0; i < nn && !st; i++) {
+    int d = 0;
+    for (int j = i; m->node[j].kin_from >= 0 && d <= nn; j = m->node[j].kin_from) {
+      d++;
+    }
+    if (d > nn) {
+      st = ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s:%d: shaft %s: the gearboxes driving it go round in a circle", m->path,
+                    m->node[i].line, m->node[i].name);
+    }
+    depth[i] = d;
+    deepest = d > deepest ? d : deepest;
+  }
+  for (int i = 0; !st && i < m->ncomps; i++) {
+    if (m->comp[i].type->attach) {
+      m->comp[i].type->attach(m, &m->comp[i]);
+    }
+  }
+  for (int d = deepest; !st && d > 0; d--) {
+    for (int i = 0; i < nn; i++) {
+      ddh_node *n = &m->node[i];
+      if (depth[i] == d) {
+        m->node[n->kin_from].j_total += n->j_total / (n->kin_ratio * n->kin_ratio);
+      }
+    }
+  }
+  for (int i = 0; !st && i < nn; i++) {
+    const ddh_node *n = &m->node[i];
+    if (n->domain == DDH_DOMAIN_ROTATIONAL && n->kin_from < 0 && !(n->j_total > 0.0)) {
+      st = ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s:%d: shaft %s has no inertia: give it inertia, or turn a motor, pump or "
+                    "gearbox with inertia on it",
+                    m->path, n->line, n->name);
+    }
+  }
+  free(depth);
+  return st;
 }
 
 ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err) {
@@ -940,7 +1108,10 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     }
   }
   m->has_ctrl = m->ndrives > 0;
-  /* netlist: count ports on nodes, check kinds of shaft and load references */
+  /* shafts: every motor's and gearbox's own, and what names them */
+  st = st ? st : shaft_nodes(m, err);
+  st = st ? st : resolve_shafts(m, err);
+  /* netlist: count ports on nodes, check their domains and the kinds of load references */
   for (int i = 0; !st && i < m->ncomps; i++) {
     ddh_comp *c = &m->comp[i];
     for (int k = 0; k < c->type->npar && !st; k++) {
@@ -952,22 +1123,24 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       if (idx < 0) {
         continue;
       }
-      if (p->kind == P_NODE) {
-        m->node[idx].nports++;
-        int want = (p->flags & PF_DC) ? DDH_DOMAIN_DC : DDH_DOMAIN_HYDRAULIC;
-        if (m->node[idx].domain != want) {
-          static const char *const dom[] = {"hydraulic", "dc"};
+      if (p->kind == P_NODE || p->kind == P_SHAFT) {
+        ddh_node *n = &m->node[idx];
+        n->nports++;
+        int want = (p->flags & PF_DC)                           ? DDH_DOMAIN_DC
+                   : (p->flags & PF_ROT) || p->kind == P_SHAFT ? DDH_DOMAIN_ROTATIONAL
+                                                                : DDH_DOMAIN_HYDRAULIC;
+        if (n->domain != want) {
           st = ddh_fail(err, DDH_ERR_NETLIST,
                         "%s:%d: %s.%s: \"%s\" is a %s node; the %s port of a %s takes a %s node",
-                        m->path, c->line, c->name, p->name, m->node[idx].name,
-                        dom[m->node[idx].domain], p->name, c->type->name, dom[want]);
-        }
-      } else if (p->kind == P_SHAFT) {
-        const ddh_ctype *t = m->comp[idx].type;
-        if (!(t->roles & DDH_ROLE_SHAFT)) {
+                        m->path, c->line, c->name, p->name, n->name, ddh_domains[n->domain].name,
+                        p->name, c->type->name, ddh_domains[want].name);
+        } else if ((p->flags & PF_DRIVES) && n->driver >= 0) {
           st = ddh_fail(err, DDH_ERR_NETLIST,
-                        "%s:%d: %s.%s: \"%s\" is a %s; a shaft is a pmsm or a gearbox", m->path,
-                        c->line, c->name, p->name, m->comp[idx].name, t->name);
+                        "%s:%d: %s.%s: shaft \"%s\" is already driven by \"%s\"; a shaft has "
+                        "one driver",
+                        m->path, c->line, c->name, p->name, n->name, m->comp[n->driver].name);
+        } else if (p->flags & PF_DRIVES) {
+          n->driver = i;
         }
       } else if (p->kind == P_LOAD) {
         ddh_comp *l = &m->comp[idx];
@@ -1007,41 +1180,30 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       st = c->type->setup(m, c, err);
     }
   }
-  /* what hangs on the motors' shafts */
-  for (int i = 0; !st && i < m->ncomps; i++) {
-    if (m->comp[i].type->attach) {
-      m->comp[i].type->attach(m, &m->comp[i]);
-    }
-  }
+  /* what turns with each shaft, driven shafts reflected onto their sources */
+  st = st ? st : shaft_inertias(m, err);
   /* nodes: connected, sized */
   for (int i = 0; !st && i < m->nnodes; i++) {
     const ddh_node *n = &m->node[i];
     if (n->nports == 0) {
       st = ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: node %s is dangling: no component port names it",
                     m->path, n->line, n->name);
+    } else if (foreign_key(n) >= 0) {
+      int k = foreign_key(n), kd = ddh_node_param_domain[k];
+      st = ddh_fail(err, DDH_ERR_KEY,
+                    "%s:%d: node %s: \"%s\" is a key of %s nodes; a %s node has %s (give "
+                    "domain: %s for a %s node)",
+                    m->path, n->line, n->name, ddh_node_params[k].name, ddh_domains[kd].name,
+                    ddh_domains[n->domain].name, ddh_domains[n->domain].keys,
+                    ddh_domains[kd].name, ddh_domains[kd].name);
     } else if (n->domain == DDH_DOMAIN_DC) {
-      const char *wrong = !isnan(n->volume)         ? "volume"
-                          : !isnan(n->p0)           ? "initial_pressure"
-                          : !isnan(n->wall_modulus) ? "wall_bulk_modulus"
-                                                    : NULL;
-      if (wrong) {
-        st = ddh_fail(err, DDH_ERR_KEY,
-                      "%s:%d: node %s: \"%s\" is a key of hydraulic nodes; a dc node has "
-                      "capacitance and initial_voltage",
-                      m->path, n->line, n->name, wrong);
-      } else if (isnan(n->capacitance) || isnan(n->v0)) {
+      if (isnan(n->capacitance) || isnan(n->v0)) {
         st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"%s\" (a dc node, in %s)",
                       m->path, n->line, n->name,
                       isnan(n->capacitance) ? "capacitance" : "initial_voltage",
                       isnan(n->capacitance) ? "mF" : "V");
       }
-    } else if (!isnan(n->capacitance) || !isnan(n->v0)) {
-      st = ddh_fail(err, DDH_ERR_KEY,
-                    "%s:%d: node %s: \"%s\" is a key of dc nodes; give domain: dc, or volume "
-                    "and initial_pressure for a hydraulic node",
-                    m->path, n->line, n->name,
-                    !isnan(n->capacitance) ? "capacitance" : "initial_voltage");
-    } else if (!n->fixed && isnan(n->volume)) {
+    } else if (n->domain == DDH_DOMAIN_HYDRAULIC && !n->fixed && isnan(n->volume)) {
       st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"volume\" (in L)", m->path,
                     n->line, n->name);
     }
@@ -1091,7 +1253,12 @@ const char *ddh_model_node_name(const ddh_model *m, int i) {
   return i >= 0 && i < m->nnodes ? m->node[i].name : NULL;
 }
 const char *ddh_model_node_domain(const ddh_model *m, int i) {
-  return i >= 0 && i < m->nnodes ? (m->node[i].domain == DDH_DOMAIN_DC ? "dc" : "hydraulic") : NULL;
+  return i >= 0 && i < m->nnodes ? ddh_domains[m->node[i].domain].name : NULL;
+}
+void ddh_model_node_quantity(const ddh_model *m, int i, const char **symbol, const char **unit) {
+  bool ok = m && i >= 0 && i < m->nnodes;
+  *symbol = ok ? ddh_domains[m->node[i].domain].stat : NULL;
+  *unit = ok ? ddh_domains[m->node[i].domain].stat_unit : NULL;
 }
 int ddh_model_component_count(const ddh_model *m) { return m->ncomps; }
 const char *ddh_model_component_name(const ddh_model *m, int i) {
@@ -1121,7 +1288,7 @@ const char *ddh_model_component_port(const ddh_model *m, int i, const char *port
       if (idx < 0) {
         return NULL;
       }
-      return p->kind == P_NODE ? m->node[idx].name : m->comp[idx].name;
+      return p->kind == P_LOAD ? m->comp[idx].name : m->node[idx].name;
     }
   }
   return NULL;

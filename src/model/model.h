@@ -162,21 +162,43 @@ typedef struct ddh_drive {
 
 /* ---------- nodes ---------- */
 /* Node domains: a hydraulic node's state is its pressure (mass balance), a DC node's its
- * voltage (charge balance on its capacitance). */
-enum { DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_DC };
+ * voltage (charge balance on its capacitance), a rotational node's its speed (torque
+ * balance on the inertia of all that turns with it). A rotational node that a component
+ * drives kinematically (a gearbox's output) has no state: its speed is its source's over
+ * a ratio, and its inertia is reflected onto the source. */
+enum { DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_DC, DDH_DOMAIN_ROTATIONAL, DDH_NDOMAINS };
+/* What each domain calls its quantities (node.c): the node's two channels (the state, and
+ * the through quantity: oil mass, net current, net torque), the name of its store in the
+ * ledger, and the prefix and unit of its extremes in the run summary. */
+typedef struct ddh_domain {
+  const char *name;
+  const char *chan[2], *unit[2], *doc[2]; /* channel name, CSV unit suffix, description */
+  const char *store;                      /* "compression", "capacitor", "kinetic" */
+  const char *stat, *stat_unit;           /* "p" "Pa", "v" "V", "w" "rad_s" */
+  const char *keys;                       /* its keys, for messages */
+} ddh_domain;
+extern const ddh_domain ddh_domains[DDH_NDOMAINS];
+/* the domain each key of ddh_node_params belongs to (-1: every node's) */
+extern const signed char ddh_node_param_domain[];
 typedef struct ddh_node {
   char name[DDH_NAME_MAX];
   int line;
   int domain;          /* DDH_DOMAIN_* */
   double capacitance;  /* DC node: bus capacitance [F] */
   double v0;           /* DC node: initial voltage [V] */
+  double inertia;      /* rotational node: the shaft's own inertia [kg m^2] */
+  double w0;           /* rotational node: speed at t = 0 [rad/s] */
+  double j_total;      /* rotational node: with all that turns with it, reflected [kg m^2] */
+  int driver;          /* rotational node: the component driving it kinematically, or -1 */
+  int kin_from;        /* driven: its speed is kin_from's / kin_ratio (-1: free) */
+  double kin_ratio;
   double volume;       /* fixed line volume [m^3] */
   double p0;           /* initial absolute pressure [Pa], NaN: from equilibrium */
   double wall_modulus; /* effective bulk modulus of the hose walls [Pa], NaN: rigid */
   int fixed;           /* held at p_fixed by a tank */
   double p_fixed;      /* [Pa] */
   int nports;          /* how many component ports name this node */
-  int x;               /* state index of the pressure, -1 if fixed */
+  int x;               /* state index of the pressure (voltage, speed), -1 if fixed or driven */
   int q;               /* quadrature index of its compression energy */
   unsigned char given[16]; /* per node parameter: given in the file (see ddh_comp.given) */
 } ddh_node;
@@ -319,6 +341,8 @@ void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, con
 
 /* what a drive reads off a pmsm's converter at (t, x) under the inputs in w: current [A],
  * voltage [V], DC voltage [V]; from the motor's own states, no evaluation of the network */
+/* after an evaluation: the torque the rest of a pmsm's shaft node draws from it [N m] */
+double ddh_pmsm_load_torque(const ddh_model *m, const ddh_comp *c, const ddh_work *w);
 void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const double *x,
                        const ddh_work *w, double *current, double *voltage, double *v_dc);
 
@@ -331,9 +355,15 @@ static inline int ddh_comp_ref(const ddh_comp *c, const ddh_param *p) {
   return *(const int *)((const char *)&c->u + p->off);
 }
 
-/* the absolute pressure of node i in state x (a tank's node: its fixed pressure) */
+/* the state of node i in x: pressure (a tank's node: its fixed pressure), voltage, or
+ * speed (a driven shaft: its source's over the ratio) */
 static inline double ddh_node_p(const ddh_model *m, int i, const double *x) {
-  return m->node[i].fixed ? m->node[i].p_fixed : x[m->node[i].x];
+  double r = 1.0;
+  while (m->node[i].kin_from >= 0) {
+    r *= m->node[i].kin_ratio;
+    i = m->node[i].kin_from;
+  }
+  return (m->node[i].fixed ? m->node[i].p_fixed : x[m->node[i].x]) / r;
 }
 
 

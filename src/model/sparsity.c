@@ -3,9 +3,10 @@
  * together (Curtis, Powell and Reid 1974), and the independent blocks (connected parts of
  * the circuit) that the Newton matrix factors one by one. A machine of N independent zones
  * then costs N times one zone, not N^3.
- * A component couples its own states with the states of the nodes on its ports and,
- * through its shaft and load references, with everything those components couple (a pump
- * on a gearbox sees the motor's speed); a component's post pass reads its nodes' pressure
+ * A component couples its own states with the states of the nodes on its ports (a driven
+ * shaft's: its source's, so a pump behind a gearbox sees the motor's shaft) and, through its
+ * load and component references, with everything those components couple; a component's
+ * post pass reads its nodes' pressure
  * derivatives, so its rows take theirs. The pattern is a superset of the true one;
  * test_solver checks it against dense finite differences on the shipped models. Building
  * it is linear in the number of entries (lists and counting sorts, no n x n array), so a
@@ -35,7 +36,10 @@ static void touch(const ddh_model *m, int ci, int *stamp, int mark, int *list, i
     if (idx < 0) {
       continue;
     }
-    if (p->kind == P_NODE) {
+    if (p->kind == P_NODE || p->kind == P_SHAFT) {
+      while (idx < m->nnodes && m->node[idx].kin_from >= 0) {
+        idx = m->node[idx].kin_from; /* a driven shaft turns with its source */
+      }
       int xn = idx < m->nnodes ? m->node[idx].x : -1;
       if (xn >= 0 && stamp[xn] != mark) {
         stamp[xn] = mark;

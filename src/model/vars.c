@@ -134,13 +134,10 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
         goto oom;
       }
       v->kind = DDH_VAR_OUTPUT;
-      bool dc = m->node[i].domain == DDH_DOMAIN_DC;
-      snprintf(v->name, sizeof v->name, "%s.%s", m->node[i].name,
-               dc ? (k ? "current" : "voltage") : (k ? "oil_mass" : "p"));
-      snprintf(v->unit, sizeof v->unit, "%s", dc ? (k ? "A" : "V") : (k ? "kg" : "Pa"));
-      v->doc = dc ? (k ? "net current charging the bus" : "bus voltage")
-                  : (k ? "oil mass in the node with its chambers and accumulators"
-                       : "absolute pressure");
+      const ddh_domain *dm = &ddh_domains[m->node[i].domain];
+      snprintf(v->name, sizeof v->name, "%s.%s", m->node[i].name, dm->chan[k]);
+      ddh_chan_unit(dm->unit[k], v->unit, sizeof v->unit);
+      v->doc = dm->doc[k];
       v->index = k ? m->nnodes + i : i;
     }
   }

@@ -49,7 +49,7 @@ ddh_status ddh_model_zones(ddh_model *m, ddh_error *err) {
       if (idx < 0) {
         continue;
       }
-      if (p->kind == P_NODE) {
+      if (p->kind == P_NODE || p->kind == P_SHAFT) {
         if (idx < nn && m->node[idx].domain != DDH_DOMAIN_DC) {
           join(parent, ci, nc + idx);
           linked[ci] = 1;

@@ -50,8 +50,8 @@ void ddh_ctrl_reset(const ddh_model *m, ddh_data *d) {
     const ddh_comp *mo = &m->comp[c->motor], *cy = &m->comp[c->cylinder];
     ddhc_drive_init(&ds->drive, &dr->cfg); /* checked by the drive's check */
     ds->rng = (uint64_t)c->seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull;
-    double torque0 = d->w.tq[c->motor];
-    uint32_t n0 = encoder_count(c, d->x[mo->x + DDH_SHAFT_ANGLE]);
+    double torque0 = ddh_pmsm_load_torque(m, mo, &d->w);
+    uint32_t n0 = encoder_count(c, d->x[mo->x + DDH_MOTOR_ANGLE]);
     ddhc_drive_reset(&ds->drive, (ddhc_real)d->x[cy->x + DDH_CYL_POSITION], n0, (ddhc_real)torque0);
     ds->enc_frozen = n0;
     memset(ds->stuck, 0, sizeof ds->stuck);
@@ -83,7 +83,7 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   const ddh_comp *mo = &m->comp[c->motor], *cy = &m->comp[c->cylinder];
   ddhc_drive_in in;
   memset(&in, 0, sizeof in);
-  uint32_t n = encoder_count(c, d->x[mo->x + DDH_SHAFT_ANGLE]);
+  uint32_t n = encoder_count(c, d->x[mo->x + DDH_MOTOR_ANGLE]);
   if (!isnan(f->encoder_dropout) && t >= f->encoder_dropout) {
     n = ds->enc_frozen; /* a broken line: the count stops */
   } else {

@@ -1,11 +1,61 @@
-/* rhs.c - one evaluation of the network: node properties, the components' kinematics,
- * flows, forces, torques and currents in evaluation order, then the node equations
- *   hydraulic: dp/dt = (sum(mdot) - rho dV_ch/dt) / (V d(rho)/dp + rho (C_acc + V_line/K_wall))
- *   DC:        dV/dt = sum(i) / C
+/* rhs.c - one evaluation of the network: the nodes' states, the components' kinematics,
+ * flows, forces, torques and currents in evaluation order, then each domain's assembly of
+ * its node equations
+ *   hydraulic:  dp/dt = (sum(mdot) - rho dV_ch/dt) / (V d(rho)/dp + rho (C_acc + V_line/K_wall))
+ *   DC:         dV/dt = sum(i) / C
+ *   rotational: dw/dt = sum(T) / J_total   (a driven shaft: no equation of its own)
  * and the components that need dp/dt (accumulator flows, tank balances). No allocation. */
 #include "internal.h"
 
 #include <string.h>
+
+/* each domain's node: its state into the work area and its sums cleared (0), or 1 when the
+ * state is outside the domain's model (the integrator then tries a smaller step) */
+static int hydraulic_begin(const ddh_model *m, const ddh_node *n, int i, const double *x,
+                           ddh_work *w) {
+  double p = n->fixed ? n->p_fixed : x[n->x];
+  if (!(p > 0.0) || !isfinite(p)) {
+    return 1;
+  }
+  w->p[i] = p;
+  ddh_fluid_props(&m->fluid, p, &w->rho[i], &w->drho[i]);
+  w->mdot[i] = w->qvol[i] = w->dvdt[i] = w->cacc[i] = w->pdot[i] = 0.0;
+  w->vsp[i] = n->fixed ? 0.0
+                       : n->volume * (isnan(n->wall_modulus)
+                                          ? 1.0
+                                          : 1.0 + (p - m->fluid.ref_pressure) / n->wall_modulus);
+  return 0;
+}
+
+/* a bus or a shaft: its voltage or speed, and no oil */
+static int other_begin(const ddh_model *m, int i, const double *x, ddh_work *w) {
+  w->p[i] = ddh_node_p(m, i, x);
+  w->rho[i] = w->drho[i] = 0.0;
+  w->mdot[i] = w->qvol[i] = w->dvdt[i] = w->cacc[i] = w->vsp[i] = w->pdot[i] = 0.0;
+  return isfinite(w->p[i]) ? 0 : 1;
+}
+
+/* each domain's node equation, and the power into its store (the ledger) */
+static void hydraulic_finish(const ddh_node *n, int i, double *dx, ddh_work *w) {
+  double cwall = isnan(n->wall_modulus) ? 0.0 : n->volume / n->wall_modulus;
+  double denom = w->drho[i] * w->vsp[i] + w->rho[i] * (w->cacc[i] + cwall);
+  double pd = (w->mdot[i] - w->rho[i] * w->dvdt[i]) / denom;
+  w->pdot[i] = pd;
+  dx[n->x] = pd;
+  w->qd[n->q] = w->p[i] * (w->qvol[i] - w->dvdt[i] - w->cacc[i] * pd);
+}
+
+static void dc_finish(const ddh_node *n, int i, double *dx, ddh_work *w) {
+  w->pdot[i] = w->idc[i] / n->capacitance; /* charge balance: C dV/dt = sum(i) */
+  dx[n->x] = w->pdot[i];
+  w->qd[n->q] = w->p[i] * w->idc[i];
+}
+
+static void rotational_finish(const ddh_node *n, int i, double *dx, ddh_work *w) {
+  w->pdot[i] = w->tq[i] / n->j_total; /* torque balance: J dw/dt = sum(T) */
+  dx[n->x] = w->pdot[i];
+  w->qd[n->q] = w->p[i] * w->tq[i];
+}
 
 int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, double *dx) {
   const int nn = m->nnodes, nc = m->ncomps;
@@ -13,33 +63,12 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
   for (int i = 0; i < nn; i++) {
     const ddh_node *n = &m->node[i];
     w->idc[i] = 0.0;
-    if (n->domain == DDH_DOMAIN_DC) { /* a bus: its voltage, and no oil */
-      w->p[i] = x[n->x];
-      w->rho[i] = w->drho[i] = 0.0;
-      w->mdot[i] = w->qvol[i] = w->dvdt[i] = w->cacc[i] = w->vsp[i] = w->pdot[i] = 0.0;
-      if (!isfinite(w->p[i])) {
-        return 1;
-      }
-      continue;
+    w->tq[i] = 0.0;
+    if (n->domain == DDH_DOMAIN_HYDRAULIC ? hydraulic_begin(m, n, i, x, w)
+                                          : other_begin(m, i, x, w)) {
+      return 1;
     }
-    double p = n->fixed ? n->p_fixed : x[n->x];
-    if (!(p > 0.0) || !isfinite(p)) {
-      return 1; /* outside the fluid model's domain: ask for a smaller step */
-    }
-    w->p[i] = p;
-    ddh_fluid_props(&m->fluid, p, &w->rho[i], &w->drho[i]);
-    w->mdot[i] = 0.0;
-    w->qvol[i] = 0.0;
-    w->dvdt[i] = 0.0;
-    w->cacc[i] = 0.0;
-    w->vsp[i] = n->fixed ? 0.0
-                         : n->volume * (isnan(n->wall_modulus)
-                                            ? 1.0
-                                            : 1.0 + (p - m->fluid.ref_pressure) / n->wall_modulus);
-    w->pdot[i] = 0.0;
   }
-  memset(w->tq, 0, (size_t)nc * sizeof *w->tq);
-  /* kinematics first: motors before the gearboxes they drive (reverse order) */
   for (int k = nc - 1; k >= 0; k--) {
     const ddh_comp *c = &m->comp[m->order[k]];
     if (c->type->pre) {
@@ -54,21 +83,16 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
   }
   for (int i = 0; i < nn; i++) {
     const ddh_node *n = &m->node[i];
-    if (n->domain == DDH_DOMAIN_DC) { /* charge balance: C dV/dt = sum(i) */
-      w->pdot[i] = w->idc[i] / n->capacitance;
-      dx[n->x] = w->pdot[i];
-      w->qd[n->q] = w->p[i] * w->idc[i];
-      continue;
+    if (n->x < 0) {
+      continue; /* held by a tank, or driven by a gearbox */
     }
-    if (n->fixed) {
-      continue;
+    if (n->domain == DDH_DOMAIN_HYDRAULIC) {
+      hydraulic_finish(n, i, dx, w);
+    } else if (n->domain == DDH_DOMAIN_DC) {
+      dc_finish(n, i, dx, w);
+    } else {
+      rotational_finish(n, i, dx, w);
     }
-    double cwall = isnan(n->wall_modulus) ? 0.0 : n->volume / n->wall_modulus;
-    double denom = w->drho[i] * w->vsp[i] + w->rho[i] * (w->cacc[i] + cwall);
-    double pd = (w->mdot[i] - w->rho[i] * w->dvdt[i]) / denom;
-    w->pdot[i] = pd;
-    dx[n->x] = pd;
-    w->qd[n->q] = w->p[i] * (w->qvol[i] - w->dvdt[i] - w->cacc[i] * pd);
   }
   for (int k = 0; k < nc; k++) {
     const ddh_comp *c = &m->comp[m->order[k]];

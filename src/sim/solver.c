@@ -87,8 +87,7 @@ static data_lens lens_of(const ddh_model *m) {
   X(w.vsp, z.nn, 0, V_NONE)                                                                \
   X(w.pdot, z.nn, 0, V_NONE)                                                               \
   X(w.idc, z.nn, 0, V_NONE)                                                                \
-  X(w.w, z.nc, 0, V_NONE)                                                                  \
-  X(w.tq, z.nc, 0, V_NONE)                                                                 \
+  X(w.tq, z.nn, 0, V_NONE)                                                                 \
   X(w.lm, z.nc, 0, V_NONE)                                                                 \
   X(w.ldm, z.nc, 0, V_NONE)                                                                \
   X(w.lf, z.nc, 0, V_NONE)                                                                 \
@@ -233,10 +232,13 @@ static ddh_status outputs_at(ddh_data *d, double t, const double *x, double *y) 
   }
   for (int i = 0; i < m->nnodes; i++) {
     y[i] = d->w.p[i];
-    /* oil in the node, its chambers and accumulators (NaN for a tank's boundless one) */
-    y[m->nnodes + i] = m->node[i].domain == DDH_DOMAIN_DC ? d->w.idc[i]
-                       : m->node[i].fixed                 ? NAN
-                                                          : d->w.rho[i] * d->w.vsp[i];
+    /* oil in the node, its chambers and accumulators (NaN for a tank's boundless one); the
+     * net current into a bus; the net torque on a shaft (on a driven one: its driver's) */
+    const ddh_node *n = &m->node[i];
+    y[m->nnodes + i] = n->domain == DDH_DOMAIN_DC           ? d->w.idc[i]
+                       : n->domain == DDH_DOMAIN_ROTATIONAL ? (n->x >= 0 ? 1.0 : -1.0) * d->w.tq[i]
+                       : n->fixed                           ? NAN
+                                                            : d->w.rho[i] * d->w.vsp[i];
   }
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];
