@@ -140,5 +140,6 @@ int cmd_params(int argc, char **argv) {
   for (int t = 0; ddh_type_name(t); t++) {
     printf("  %-14s %s\n", ddh_type_name(t), ddh_type_summary(t));
   }
+  printf("every component also takes heat: NODE, a thermal node its losses heat\n");
   return 0;
 }

@@ -113,11 +113,12 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
               rs.above ? "highest" : "lowest", pa ? 1e-6 * rs.worst : rs.worst, pa ? " MPa" : "");
     }
   }
-  /* the buses in V, then the shafts in rpm */
-  static const char *const other[2][3] = {{"dc", "DC bus", "final  [V]"},
-                                          {"rotational", "shaft", "final  [rpm]"}};
-  for (int g = 0; ndc > 0 && g < 2; g++) {
-    double k = g ? 30.0 / 3.14159265358979323846 : 1.0;
+  /* the buses in V, the shafts in rpm, the thermal nodes in degC */
+  static const char *const other[3][3] = {{"dc", "DC bus", "final  [V]"},
+                                          {"rotational", "shaft", "final  [rpm]"},
+                                          {"thermal", "temperature", "final  [degC]"}};
+  for (int g = 0; ndc > 0 && g < 3; g++) {
+    double k = g == 1 ? 30.0 / 3.14159265358979323846 : 1.0, off = g == 2 ? -273.15 : 0.0;
     for (int i = 0, head = 0; i < ddh_model_node_count(m); i++) {
       double vmin, vmax, vfin, cav;
       ddh_node_stats(m, d, i, &vmin, &vmax, &vfin, &cav);
@@ -127,8 +128,8 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
       if (!head++) {
         fprintf(so, "  %-14s %9s %9s %9s\n", other[g][1], "min", "max", other[g][2]);
       }
-      fprintf(so, "  %-14s %9.2f %9.2f %9.2f\n", ddh_model_node_name(m, i), k * vmin, k * vmax,
-              k * vfin);
+      fprintf(so, "  %-14s %9.2f %9.2f %9.2f\n", ddh_model_node_name(m, i), k * vmin + off,
+              k * vmax + off, k * vfin + off);
     }
   }
   ddh_energy e;

@@ -270,6 +270,64 @@ static void test_two_motors_one_shaft(void **state) {
   rig_free(&r);
 }
 
+/* The thermal domain: a throttle's loss heats the oil (heat: oil), which loses heat through
+ * a conductance to an ambient at -30 degC. With the tanks holding the pressures the loss P
+ * is constant, so T(t) = T_inf + (T_0 - T_inf) exp(-G t / C), T_inf = T_a + P / G; and the
+ * heat closes: what the losses put in is what the oil holds plus what the ambient took. */
+static double item_of(const ddh_model *m, const ddh_data *d, const char *name) {
+  for (int k = 0; k < ddh_energy_item_count(m); k++) {
+    if (!strcmp(ddh_energy_item_name(m, k), name)) {
+      return ddh_energy_item_value(m, d, k);
+    }
+  }
+  fail_msg("no ledger item %s", name);
+  return NAN;
+}
+
+static void test_thermal_network(void **state) {
+  (void)state;
+  rig r = rig_make("nodes:\n  na: {}\n  nb: {}\n"
+                   "  oil: {domain: thermal, heat_capacity: 2 kJ/K, initial_temperature: 20 degC}\n"
+                   "  air: {domain: thermal}\n"
+                   "components:\n"
+                   "  ta: {type: tank, port: na, pressure: 1.1 MPa}\n"
+                   "  tb: {type: tank, port: nb, pressure: 0.1 MPa}\n"
+                   "  o: {type: orifice, a: na, b: nb, diameter: 2 mm, heat: oil}\n"
+                   "  env: {type: ambient, port: air, temperature: -30 degC}\n"
+                   "  wall: {type: thermal_conductance, a: oil, b: air, conductance: 5 W/K}\n"
+                   "scenario: {duration: 600 s}\n");
+  const ddh_model *m = r.m;
+  int oil = rig_node(&r, "oil"), air = rig_node(&r, "air");
+  assert_string_equal(ddh_model_node_domain(m, oil), "thermal");
+  assert_int_equal(m->node[air].x, -1); /* held by the ambient */
+  const double C = 2000, G = 5, T0 = 293.15, Ta = 243.15;
+  double P = rig_out(&r, "o.flow_m3_s") * 1e6; /* dp q: the throttle's loss */
+  assert_true(P > 50);
+  assert_near(rig_out(&r, "oil.temperature_K"), T0, 1e-12);
+  assert_near(rig_out(&r, "wall.heat_flow_W"), G * (T0 - Ta), 1e-9);
+  assert_near(rig_out(&r, "oil.heat_flow_W"), P - G * (T0 - Ta), 1e-9);
+  double *dx = calloc((size_t)m->nx + 1, sizeof *dx);
+  assert_int_equal(ddh_rhs_eval(m, &r.d->w, 0.0, r.d->x, dx), 0);
+  assert_near(dx[m->node[oil].x], (P - G * (T0 - Ta)) / C, 1e-12);
+  free(dx);
+  ddh_error err;
+  ddh_run_opts o = {.rtol = 1e-9};
+  if (ddh_simulate(m, r.d, &o, NULL, NULL, &err)) {
+    fail_msg("%s", err.msg);
+  }
+  double Tinf = Ta + P / G, T = ddh_node_p(m, oil, r.d->x);
+  double Texact = Tinf + (T0 - Tinf) * exp(-G * 600.0 / C);
+  double loss = item_of(m, r.d, "o.throttling"), held = item_of(m, r.d, "oil.heat");
+  double absorbed = item_of(m, r.d, "air.heat");
+  print_message("thermal: P = %.3f W, T(600 s) = %.6f K (exact %.6f K); losses %.3f J = oil "
+                "%.3f J + ambient %.3f J (residual %.3g J)\n",
+                P, T, Texact, loss, held, absorbed, loss - held - absorbed);
+  assert_near(T, Texact, 1e-5);
+  assert_near(held, C * (T - T0), 1e-6 * loss);
+  assert_near(loss, held + absorbed, 1e-9 * loss);
+  rig_free(&r);
+}
+
 #define CYL_RIG                                                                          \
   "nodes: {nc: {}, nr: {}}\ncomponents:\n"                                               \
   "  tc: {type: tank, port: nc, pressure: 2 MPa}\n"                                      \
@@ -472,6 +530,7 @@ int main(void) {
       cmocka_unit_test(test_gearbox),
       cmocka_unit_test(test_shaft_nodes),
       cmocka_unit_test(test_two_motors_one_shaft),
+      cmocka_unit_test(test_thermal_network),
       cmocka_unit_test(test_cylinder),
       cmocka_unit_test(test_boom_kinematics),
       cmocka_unit_test(test_accumulator),

@@ -27,6 +27,7 @@ enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE, P_CHOICE, P_COMP };
 #define PF_PORTOPT 32u
 #define PF_DC 64u /* a port on an electrical DC node (ports without it are hydraulic) */
 #define PF_ROT 128u /* a port on a rotational node (a shaft) */
+#define PF_THERM 1024u /* a port on a thermal node */
 /* the component's own shaft (DDH_ROLE_SHAFT): naming the component names this port's node;
  * left out, the compiler makes the node, named COMPONENT_shaft */
 #define PF_SHAFTNODE 256u
@@ -217,7 +218,7 @@ typedef struct ddh_ctype {
 extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
     ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve, ddh_type_relief_valve,
     ddh_type_orifice, ddh_type_hose, ddh_type_tank, ddh_type_holding_valve, ddh_type_dc_source,
-    ddh_type_drive;
+    ddh_type_drive, ddh_type_ambient, ddh_type_thermal_conductance;
 extern const ddh_ctype *const ddh_ctypes[];
 extern const int ddh_nctypes;
 const ddh_ctype *ddh_ctype_find(const char *name);
@@ -251,6 +252,7 @@ struct ddh_work {
   double *pdot;  /* per node: dp/dt [Pa/s] */
   double *tq;    /* per node: net torque applied to a rotational node [N m] (what a load
                     draws counts negative) */
+  double *heat;  /* per node: net heat flow into a thermal node [W] */
   double *lm;    /* per load: effective mass at the rod [kg] */
   double *ldm;   /* per load: d(mass)/dx [kg/m] */
   double *lf;    /* per load: force against extension (gravity) [N] */

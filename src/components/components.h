@@ -207,4 +207,16 @@ typedef struct ddh_dc_source {
   double resistance; /* series resistance [ohm] */
 } ddh_dc_source;
 
+/* Ideal temperature source holding a thermal node (ambient.c) */
+typedef struct ddh_ambient {
+  int port;           /* the thermal node */
+  double temperature; /* [K] */
+} ddh_ambient;
+
+/* Heat flow between two thermal nodes (thermal_conductance.c) */
+typedef struct ddh_conductance {
+  int a, b;           /* thermal nodes */
+  double conductance; /* [W/K] */
+} ddh_conductance;
+
 #endif

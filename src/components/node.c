@@ -2,7 +2,10 @@
  * whose pressure is a state; a DC node (domain: dc) is an electrical bus whose voltage is a
  * state, with C dV/dt = sum(i_in) on its capacitance; a rotational node (domain:
  * rotational) is a shaft whose speed is a state, with J dw/dt = sum(T_applied) on the
- * inertia of everything that turns with it (docs/components/node.md).
+ * inertia of everything that turns with it; a thermal node (domain: thermal) is a heat
+ * capacity whose temperature is a state, with C dT/dt = sum(Q_in), the heat of the losses
+ * of the components that name it (heat:) and of the conductances on it
+ * (docs/components/node.md).
  * Hydraulic node:
  * Mass balance (mass-flow form, as in Simscape's isothermal-liquid library):
  *   d/dt [rho(p) V(p, x)] = sum(mdot_in)
@@ -15,9 +18,9 @@
 #define S ddh_node
 #define PR(f, n, si, sh, d, lo, hi, fl, doc) {n, P_REAL, offsetof(S, f), si, sh, d, lo, hi, fl, doc}
 const ddh_param ddh_node_params[] = {
-    {"domain", P_CHOICE, offsetof(S, domain), "", "hydraulic|dc|rotational", 0, 0, 0, 0,
+    {"domain", P_CHOICE, offsetof(S, domain), "", "hydraulic|dc|rotational|thermal", 0, 0, 0, 0,
      "hydraulic: a pressure node (oil volume); dc: an electrical DC bus (voltage); "
-     "rotational: a shaft (speed)"},
+     "rotational: a shaft (speed); thermal: a heat capacity (temperature)"},
     PR(volume, "volume", "m3", "L", NAN, 0, 10, PF_OPT | PF_LOX,
        "volume of the lines and fittings (required unless a tank holds the node)"),
     PR(p0, "initial_pressure", "Pa", "MPa", NAN, 0, 1e9, PF_OPT | PF_LOX,
@@ -31,11 +34,16 @@ const ddh_param ddh_node_params[] = {
        "rotational node: the shaft's own inertia (motors, pumps and gearboxes on it add theirs)"),
     PR(w0, "initial_speed", "rad/s", "rpm", NAN, -1e4, 1e4, PF_OPT | PF_ANGLE,
        "rotational node: speed at t = 0 (default 0)"),
+    PR(heat_capacity, "heat_capacity", "J/K", "kJ/K", NAN, 0, 1e9, PF_OPT | PF_LOX,
+       "thermal node: heat capacity (mass times specific heat)"),
+    PR(t0, "initial_temperature", "K", "degC", NAN, 0, 2000, PF_OPT | PF_LOX,
+       "thermal node: temperature at t = 0 (default 20 degC)"),
 };
 const int ddh_node_nparams = (int)(sizeof ddh_node_params / sizeof ddh_node_params[0]);
 const signed char ddh_node_param_domain[] = {
     -1, DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_DC,
-    DDH_DOMAIN_DC, DDH_DOMAIN_ROTATIONAL, DDH_DOMAIN_ROTATIONAL};
+    DDH_DOMAIN_DC, DDH_DOMAIN_ROTATIONAL, DDH_DOMAIN_ROTATIONAL, DDH_DOMAIN_THERMAL,
+    DDH_DOMAIN_THERMAL};
 _Static_assert(sizeof ddh_node_param_domain == sizeof ddh_node_params / sizeof ddh_node_params[0],
                "a domain for every node key");
 
@@ -66,5 +74,13 @@ const ddh_domain ddh_domains[DDH_NDOMAINS] = {
      "w",
      "rad_s",
      "inertia and initial_speed"},
+    {"thermal",
+     {"temperature", "heat_flow"},
+     {"K", "W"},
+     {"temperature", "net heat flow into the node (an ambient's: what it absorbs)"},
+     "heat",
+     "T",
+     "K",
+     "heat_capacity and initial_temperature"},
 };
 #undef PR

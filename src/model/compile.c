@@ -22,6 +22,20 @@ static const char *where(const spec_entry *e, const spec_block *b, char *buf, si
   return buf;
 }
 
+/* key is one of the words of list ("type, heat") */
+static bool in_list(const char *list, const char *key) {
+  size_t n = strlen(key);
+  for (const char *p = list; *p;) {
+    size_t w = strcspn(p, ", ");
+    if (w == n && strncmp(p, key, n) == 0) {
+      return true;
+    }
+    p += w;
+    p += strspn(p, ", ");
+  }
+  return false;
+}
+
 static void list_keys(const ddh_param *tab, int n, const char *extra, char *buf, size_t len) {
   size_t o = 0;
   buf[0] = 0;
@@ -200,7 +214,7 @@ static ddh_status apply(const ddh_spec *s, const netlist_ix *ix, const spec_bloc
   for (int k = 0; k < b->n && !st; k++) {
     const spec_entry *e = &b->e[k];
     where(e, b, at, sizeof at);
-    if (skip && strcmp(e->key, skip) == 0) {
+    if (skip && in_list(skip, e->key)) {
       continue;
     }
     int pi = -1;
@@ -706,10 +720,13 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     return st;
   }
   int nx = 0, nq = 0, ny = 0, ns = 0, nr = 0, nrat = 0;
+  m->nthermal = 0;
   for (int i = 0; i < m->nnodes; i++) { /* a tank's node and a driven shaft have no state */
     bool state = !m->node[i].fixed && m->node[i].kin_from < 0;
+    bool thermal = m->node[i].domain == DDH_DOMAIN_THERMAL; /* an ambient's heat is booked */
     m->node[i].x = state ? nx++ : -1;
-    m->node[i].q = state ? nq++ : -1;
+    m->node[i].q = state || thermal ? nq++ : -1;
+    m->nthermal += thermal;
   }
   int ynode = 2 * m->nnodes; /* per node: pressure, oil mass */
   ny = ynode;
@@ -758,10 +775,15 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     if (n->x >= 0) {
       m->x0[n->x] = n->domain == DDH_DOMAIN_DC           ? n->v0
                     : n->domain == DDH_DOMAIN_ROTATIONAL ? (isnan(n->w0) ? 0.0 : n->w0)
+                    : n->domain == DDH_DOMAIN_THERMAL    ? (isnan(n->t0) ? 293.15 : n->t0)
                                                          : n->p0;
-      m->xnom[n->x] = n->domain == DDH_DOMAIN_HYDRAULIC ? m->solver.atol_pressure : 10.0;
+      m->xnom[n->x] = n->domain == DDH_DOMAIN_HYDRAULIC ? m->solver.atol_pressure
+                      : n->domain == DDH_DOMAIN_THERMAL ? 1.0
+                                                        : 10.0;
+    }
+    if (n->q >= 0) { /* heat is not part of the energy balance: the losses are its source */
       snprintf(m->qname[n->q], sizeof m->qname[0], "%s.%s", n->name, dm->store);
-      m->qkind[n->q] = EQ_STORE;
+      m->qkind[n->q] = n->domain == DDH_DOMAIN_THERMAL ? EQ_INFO : EQ_STORE;
     }
   }
   for (int i = 0; i < m->ncomps; i++) {
@@ -1047,6 +1069,9 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     if (!m->comp) {
       st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     }
+    for (int i = 0; !st && i < m->ncomps; i++) {
+      m->comp[i].heat = -1;
+    }
   }
   if (!st && legacy) {
     ddh_comp *c = &m->comp[s->ncomps];
@@ -1091,8 +1116,17 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     st = c->type->npar > DDH_PAR_MAX
              ? ddh_fail(err, DDH_ERR_ARG, "internal: %s has more than %d parameters", c->type->name,
                         DDH_PAR_MAX)
-             : apply(s, &ix, b, c->type->par, c->type->npar, &c->u, c->name, c->type->name, "type",
-                     c->given, err);
+             : apply(s, &ix, b, c->type->par, c->type->npar, &c->u, c->name, c->type->name,
+                     "type, heat", c->given, err);
+    /* every component may name the thermal node its losses heat */
+    const spec_entry *he = st ? NULL : ddh_spec_find(b, "heat");
+    c->heat = he && he->text ? find_node(&ix, he->text) : -1;
+    if (he && c->heat < 0) {
+      char nodes[1500];
+      names_of(s->nodes, s->nnodes, nodes, sizeof nodes);
+      st = ddh_fail(err, DDH_ERR_NETLIST, "%s: %s.heat: \"%s\" is not a node (nodes: %s)",
+                    where(he, b, at, sizeof at), c->name, he->text ? he->text : "", nodes);
+    }
   }
   /* the drives, each with its slot of discrete state */
   if (!st) {
@@ -1114,6 +1148,17 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
   /* netlist: count ports on nodes, check their domains and the kinds of load references */
   for (int i = 0; !st && i < m->ncomps; i++) {
     ddh_comp *c = &m->comp[i];
+    if (c->heat >= 0 && m->node[c->heat].domain != DDH_DOMAIN_THERMAL) {
+      st = ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s:%d: %s.heat: \"%s\" is a %s node; the heat of a component's losses goes "
+                    "to a thermal node",
+                    m->path, c->line, c->name, m->node[c->heat].name,
+                    ddh_domains[m->node[c->heat].domain].name);
+      break;
+    }
+    if (c->heat >= 0) {
+      m->node[c->heat].nports++;
+    }
     for (int k = 0; k < c->type->npar && !st; k++) {
       const ddh_param *p = &c->type->par[k];
       if (p->kind == P_REAL || p->kind == P_TABLE) {
@@ -1127,6 +1172,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
         ddh_node *n = &m->node[idx];
         n->nports++;
         int want = (p->flags & PF_DC)                           ? DDH_DOMAIN_DC
+                   : (p->flags & PF_THERM)                      ? DDH_DOMAIN_THERMAL
                    : (p->flags & PF_ROT) || p->kind == P_SHAFT ? DDH_DOMAIN_ROTATIONAL
                                                                 : DDH_DOMAIN_HYDRAULIC;
         if (n->domain != want) {
@@ -1203,6 +1249,11 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
                       isnan(n->capacitance) ? "capacitance" : "initial_voltage",
                       isnan(n->capacitance) ? "mF" : "V");
       }
+    } else if (n->domain == DDH_DOMAIN_THERMAL && !n->fixed && isnan(n->heat_capacity)) {
+      st = ddh_fail(err, DDH_ERR_KEY,
+                    "%s:%d: node %s: missing key \"heat_capacity\" (a thermal node, in kJ/K; "
+                    "or hold it with an ambient)",
+                    m->path, n->line, n->name);
     } else if (n->domain == DDH_DOMAIN_HYDRAULIC && !n->fixed && isnan(n->volume)) {
       st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"volume\" (in L)", m->path,
                     n->line, n->name);

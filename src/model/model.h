@@ -165,8 +165,10 @@ typedef struct ddh_drive {
  * voltage (charge balance on its capacitance), a rotational node's its speed (torque
  * balance on the inertia of all that turns with it). A rotational node that a component
  * drives kinematically (a gearbox's output) has no state: its speed is its source's over
- * a ratio, and its inertia is reflected onto the source. */
-enum { DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_DC, DDH_DOMAIN_ROTATIONAL, DDH_NDOMAINS };
+ * a ratio, and its inertia is reflected onto the source. A thermal node's state is its
+ * temperature (heat balance on its heat capacity); an ambient holds one fixed. */
+enum { DDH_DOMAIN_HYDRAULIC, DDH_DOMAIN_DC, DDH_DOMAIN_ROTATIONAL, DDH_DOMAIN_THERMAL,
+       DDH_NDOMAINS };
 /* What each domain calls its quantities (node.c): the node's two channels (the state, and
  * the through quantity: oil mass, net current, net torque), the name of its store in the
  * ledger, and the prefix and unit of its extremes in the run summary. */
@@ -192,6 +194,8 @@ typedef struct ddh_node {
   int driver;          /* rotational node: the component driving it kinematically, or -1 */
   int kin_from;        /* driven: its speed is kin_from's / kin_ratio (-1: free) */
   double kin_ratio;
+  double heat_capacity; /* thermal node [J/K] */
+  double t0;            /* thermal node: temperature at t = 0 [K] */
   double volume;       /* fixed line volume [m^3] */
   double p0;           /* initial absolute pressure [Pa], NaN: from equilibrium */
   double wall_modulus; /* effective bulk modulus of the hose walls [Pa], NaN: rigid */
@@ -241,6 +245,7 @@ struct ddh_comp {
   int line;
   int x, q, y, s, r; /* offsets: state, quadrature, output, scratch, root */
   int rt;            /* offset of its ratings */
+  int heat;          /* the thermal node its losses heat (the key heat:), -1: none */
   union {
     ddh_pmsm pmsm;
     ddh_pump pump;
@@ -255,6 +260,8 @@ struct ddh_comp {
     ddh_tank tank;
     ddh_holding_valve hvalve;
     ddh_dc_source dcsrc;
+    ddh_ambient ambient;
+    ddh_conductance conductance;
     ddh_drive drive;
   } u;
   unsigned char given[DDH_PAR_MAX]; /* per parameter: 1 if the model file (or --set) gave it,
@@ -298,6 +305,7 @@ struct ddh_model {
   ddh_scenario scen;
   int nnodes;
   ddh_node *node;
+  int nthermal;           /* thermal nodes among them */
   int ncomps;
   ddh_comp *comp;
   int *order;             /* component indices in evaluation order (from the netlist: compile.c) */

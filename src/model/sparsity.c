@@ -27,6 +27,11 @@ static void touch(const ddh_model *m, int ci, int *stamp, int mark, int *list, i
       list[(*k)++] = c->x + s;
     }
   }
+  int xh = c->heat >= 0 ? m->node[c->heat].x : -1; /* its losses heat that node */
+  if (depth == 0 && xh >= 0 && stamp[xh] != mark) {
+    stamp[xh] = mark;
+    list[(*k)++] = xh;
+  }
   if (depth > 8) {
     return;
   }
@@ -202,19 +207,22 @@ ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
     goto done;
   }
   /* a component with a post pass (an accumulator's oil flow is its node's dp/dt times its
-   * capacitance) reads the derivatives of its nodes: its rows take their rows */
+   * capacitance) reads the derivatives of its nodes: its rows take their rows, and so does
+   * the row of the thermal node its losses heat */
   for (int ci = 0; ci < m->ncomps; ci++) {
     const ddh_comp *c = &m->comp[ci];
-    if (!c->type->post || c->type->nx == 0) {
+    int xh = c->heat >= 0 ? m->node[c->heat].x : -1;
+    if (!c->type->post || (c->type->nx == 0 && xh < 0)) {
       continue;
     }
     for (int q = 0; q < c->type->npar; q++) {
       const ddh_param *p = &c->type->par[q];
       int idx = p->kind == P_NODE ? *(const int *)((const char *)&c->u + p->off) : -1;
       int xn = idx >= 0 && idx < m->nnodes ? m->node[idx].x : -1;
-      for (int s = 0; xn >= 0 && s < c->type->nx; s++) {
-        for (int z = rowptr[xn]; z < rowptr[xn + 1]; z++) {
-          add(&pp, c->x + s, colidx[z]);
+      for (int s = 0; xn >= 0 && s <= c->type->nx; s++) {
+        int row = s < c->type->nx ? c->x + s : xh;
+        for (int z = row >= 0 ? rowptr[xn] : 0; row >= 0 && z < rowptr[xn + 1]; z++) {
+          add(&pp, row, colidx[z]);
         }
       }
     }

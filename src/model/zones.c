@@ -1,7 +1,8 @@
 /* zones.c - the zones of a machine: the parts of its netlist that hang together through
  * hydraulic nodes, shafts, loads and component references (a drive with its motor and
  * cylinder), read off the components' parameter tables like the Jacobian's pattern. DC
- * nodes join no zones: one bus feeds them all. A component on DC nodes alone (a source,
+ * nodes join no zones: one bus feeds them all; nor do thermal nodes (one ambient may take
+ * every zone's heat). A component on DC nodes alone (a source,
  * later a battery or genset) belongs to no zone (-1). Zones are numbered in the order of
  * their first component. Analyses of one actuator (energy, leakage, size) take its zone. */
 #include "internal.h"
@@ -50,7 +51,8 @@ ddh_status ddh_model_zones(ddh_model *m, ddh_error *err) {
         continue;
       }
       if (p->kind == P_NODE || p->kind == P_SHAFT) {
-        if (idx < nn && m->node[idx].domain != DDH_DOMAIN_DC) {
+        if (idx < nn && m->node[idx].domain != DDH_DOMAIN_DC &&
+            m->node[idx].domain != DDH_DOMAIN_THERMAL) {
           join(parent, ci, nc + idx);
           linked[ci] = 1;
         }

@@ -4,7 +4,10 @@
  *   hydraulic:  dp/dt = (sum(mdot) - rho dV_ch/dt) / (V d(rho)/dp + rho (C_acc + V_line/K_wall))
  *   DC:         dV/dt = sum(i) / C
  *   rotational: dw/dt = sum(T) / J_total   (a driven shaft: no equation of its own)
- * and the components that need dp/dt (accumulator flows, tank balances). No allocation. */
+ * and the components that need dp/dt (accumulator flows, tank balances); last the heat of
+ * every component's losses into the thermal node it names, and
+ *   thermal:    dT/dt = sum(Q) / C         (an ambient's node: no equation of its own)
+ * No allocation. */
 #include "internal.h"
 
 #include <string.h>
@@ -57,6 +60,15 @@ static void rotational_finish(const ddh_node *n, int i, double *dx, ddh_work *w)
   w->qd[n->q] = w->p[i] * w->tq[i];
 }
 
+/* heat balance C dT/dt = sum(Q); the heat into the node (an ambient's: what it absorbs) */
+static void thermal_finish(const ddh_node *n, int i, double *dx, ddh_work *w) {
+  w->pdot[i] = n->x >= 0 ? w->heat[i] / n->heat_capacity : 0.0;
+  if (n->x >= 0) {
+    dx[n->x] = w->pdot[i];
+  }
+  w->qd[n->q] = w->heat[i];
+}
+
 int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, double *dx) {
   const int nn = m->nnodes, nc = m->ncomps;
   w->t = t;
@@ -64,6 +76,7 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
     const ddh_node *n = &m->node[i];
     w->idc[i] = 0.0;
     w->tq[i] = 0.0;
+    w->heat[i] = 0.0;
     if (n->domain == DDH_DOMAIN_HYDRAULIC ? hydraulic_begin(m, n, i, x, w)
                                           : other_begin(m, i, x, w)) {
       return 1;
@@ -90,7 +103,7 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
       hydraulic_finish(n, i, dx, w);
     } else if (n->domain == DDH_DOMAIN_DC) {
       dc_finish(n, i, dx, w);
-    } else {
+    } else if (n->domain == DDH_DOMAIN_ROTATIONAL) {
       rotational_finish(n, i, dx, w);
     }
   }
@@ -98,6 +111,19 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
     const ddh_comp *c = &m->comp[m->order[k]];
     if (c->type->post) {
       c->type->post(m, c, x, w);
+    }
+  }
+  if (m->nthermal > 0) {
+    for (int k = 0; k < nc; k++) { /* every loss heats the node its component names */
+      const ddh_comp *c = &m->comp[k];
+      for (int j = 0; c->heat >= 0 && j < c->type->nq; j++) {
+        w->heat[c->heat] += m->qkind[c->q + j] == EQ_LOSS ? w->qd[c->q + j] : 0.0;
+      }
+    }
+    for (int i = 0; i < nn; i++) {
+      if (m->node[i].domain == DDH_DOMAIN_THERMAL) {
+        thermal_finish(&m->node[i], i, dx, w);
+      }
     }
   }
   for (int i = 0; i < m->nx; i++) {

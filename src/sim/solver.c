@@ -88,6 +88,7 @@ static data_lens lens_of(const ddh_model *m) {
   X(w.pdot, z.nn, 0, V_NONE)                                                               \
   X(w.idc, z.nn, 0, V_NONE)                                                                \
   X(w.tq, z.nn, 0, V_NONE)                                                                 \
+  X(w.heat, z.nn, 0, V_NONE)                                                               \
   X(w.lm, z.nc, 0, V_NONE)                                                                 \
   X(w.ldm, z.nc, 0, V_NONE)                                                                \
   X(w.lf, z.nc, 0, V_NONE)                                                                 \
@@ -233,10 +234,12 @@ static ddh_status outputs_at(ddh_data *d, double t, const double *x, double *y) 
   for (int i = 0; i < m->nnodes; i++) {
     y[i] = d->w.p[i];
     /* oil in the node, its chambers and accumulators (NaN for a tank's boundless one); the
-     * net current into a bus; the net torque on a shaft (on a driven one: its driver's) */
+     * net current into a bus; the net torque on a shaft (on a driven one: its driver's); the
+     * net heat flow into a thermal node */
     const ddh_node *n = &m->node[i];
     y[m->nnodes + i] = n->domain == DDH_DOMAIN_DC           ? d->w.idc[i]
                        : n->domain == DDH_DOMAIN_ROTATIONAL ? (n->x >= 0 ? 1.0 : -1.0) * d->w.tq[i]
+                       : n->domain == DDH_DOMAIN_THERMAL    ? d->w.heat[i]
                        : n->fixed                           ? NAN
                                                             : d->w.rho[i] * d->w.vsp[i];
   }
