@@ -317,6 +317,11 @@ static void compare(const run *r, const char *name, verdict *v) {
       if (e > v->pressure) {
         v->pressure = e;
       }
+    } else if (ends(key, "_rad_s")) { /* a shaft's extremes: 1e-5 relative, 1e-5 rad/s near 0 */
+      e = fabs(s->v - y0) / (1e-5 * fmax(fabs(y0), 1.0)), slot = 2;
+      if (e > v->pressure) {
+        v->pressure = e;
+      }
     } else if (starts(key, "energy.")) {
       e = fabs(s->v - y0) / (1e-4 * fmax(fabs(y0), 1e-3 * r->energy_scale)), slot = 3;
       if (e > v->ledger) {

@@ -274,7 +274,12 @@ static inline void ddh_flow(ddh_work *w, int a, int b, double q) {
   w->qvol[b] += q;
 }
 /* smooth sign and magnitude (regularizations, documented per component) */
-static inline double ddh_ssign(double v, double eps) { return tanh(v / eps); }
+/* tanh(v/eps); beyond |v/eps| = 22 it is +-1 in double precision (as glibc's tanh returns
+ * it), without the call */
+static inline double ddh_ssign(double v, double eps) {
+  double a = v / eps;
+  return a > 22.0 ? 1.0 : a < -22.0 ? -1.0 : tanh(a);
+}
 static inline double ddh_sabs(double v, double eps) { return sqrt(v * v + eps * eps) - eps; }
 
 

@@ -29,8 +29,25 @@ const ddh_param ddh_fluid_params[] = {
 const int ddh_fluid_nparams = (int)(sizeof ddh_fluid_params / sizeof ddh_fluid_params[0]);
 #undef PR
 
+/* exp(-z): for |z| < 0.05 (up to 75 MPa at 1.5 GPa) its Taylor polynomial of degree 8,
+ * whose error is below 6e-18 relative there; exp() beyond */
+static double exp_neg(double z) {
+  if (fabs(z) >= 0.05) {
+    return exp(-z);
+  }
+  double s = 1.0 / 40320.0;
+  s = s * -z + 1.0 / 5040.0;
+  s = s * -z + 1.0 / 720.0;
+  s = s * -z + 1.0 / 120.0;
+  s = s * -z + 1.0 / 24.0;
+  s = s * -z + 1.0 / 6.0;
+  s = s * -z + 0.5;
+  s = s * -z + 1.0;
+  return s * -z + 1.0;
+}
+
 void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho) {
-  double el = exp(-(p - f->ref_pressure) / f->bulk_modulus);
+  double el = exp_neg((p - f->ref_pressure) / f->bulk_modulus);
   double ratio = f->ref_pressure / p;
   /* isothermal air (the default) needs no pow() */
   double air = f->air_ratio * (f->air_index == 1.0 ? ratio : pow(ratio, 1.0 / f->air_index));

@@ -316,6 +316,9 @@ void ddh_model_free(ddh_model *m) {
   free(m->drives);
   free(m->zone);
   free(m->order);
+  for (int k = 0; k < 3; k++) {
+    free((void *)m->pass[k]);
+  }
   free(m->x0);
   free(m->xnom);
   free(m->yname);
@@ -718,6 +721,21 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   ddh_status st = eval_order(m, err);
   if (st) {
     return st;
+  }
+  for (int k = 0; k < 3; k++) { /* the passes' lists: pre, eval, post */
+    m->pass[k] = malloc(((size_t)m->ncomps + 1) * sizeof *m->pass[k]);
+    if (!m->pass[k]) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    m->npass[k] = 0;
+    for (int j = 0; j < m->ncomps; j++) {
+      const ddh_comp *c = &m->comp[m->order[k == 0 ? m->ncomps - 1 - j : j]];
+      bool has = k == 0 ? c->type->pre != NULL : k == 1 ? c->type->eval != NULL
+                                                          : c->type->post != NULL;
+      if (has) {
+        m->pass[k][m->npass[k]++] = c;
+      }
+    }
   }
   int nx = 0, nq = 0, ny = 0, ns = 0, nr = 0, nrat = 0;
   m->nthermal = 0;

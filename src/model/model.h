@@ -309,6 +309,10 @@ struct ddh_model {
   int ncomps;
   ddh_comp *comp;
   int *order;             /* component indices in evaluation order (from the netlist: compile.c) */
+  /* the components with each pass, in the order rhs.c calls them (pre: the reverse of the
+   * evaluation order; eval and post: that order) */
+  const ddh_comp **pass[3];
+  int npass[3];
   int nx, nq, ny, ns, nr; /* states, quadratures, component outputs, scratch, roots */
   int nrat;               /* ratings of all components */
   int nyall;              /* outputs incl. node channels */

@@ -197,7 +197,18 @@ void ddh_nw_solve(const ddh_data *d, double *restrict b) {
   if (js->nblocks == 1 && !d->use_klu) { /* one connected circuit: states in their order */
     const int n = d->m->nx;
     const double *restrict v = d->sd_Mi;
-    for (int i = 0; i < n; i++) {
+    int i = 0;
+    for (; i + 1 < n; i += 2) { /* two rows at a time: each b[j] loaded once for both */
+      const double *r0 = v + (size_t)i * (size_t)n, *r1 = r0 + n;
+      double s0 = 0.0, s1 = 0.0;
+      for (int j = 0; j < n; j++) {
+        s0 += r0[j] * b[j];
+        s1 += r1[j] * b[j];
+      }
+      y[i] = s0;
+      y[i + 1] = s1;
+    }
+    for (; i < n; i++) {
       const double *row = v + (size_t)i * (size_t)n;
       double s = 0.0;
       for (int j = 0; j < n; j++) {

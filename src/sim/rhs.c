@@ -82,17 +82,11 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
       return 1;
     }
   }
-  for (int k = nc - 1; k >= 0; k--) {
-    const ddh_comp *c = &m->comp[m->order[k]];
-    if (c->type->pre) {
-      c->type->pre(m, c, x, w);
-    }
+  for (int k = 0; k < m->npass[0]; k++) {
+    m->pass[0][k]->type->pre(m, m->pass[0][k], x, w);
   }
-  for (int k = 0; k < nc; k++) {
-    const ddh_comp *c = &m->comp[m->order[k]];
-    if (c->type->eval) {
-      c->type->eval(m, c, t, x, dx, w);
-    }
+  for (int k = 0; k < m->npass[1]; k++) {
+    m->pass[1][k]->type->eval(m, m->pass[1][k], t, x, dx, w);
   }
   for (int i = 0; i < nn; i++) {
     const ddh_node *n = &m->node[i];
@@ -107,11 +101,8 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
       rotational_finish(n, i, dx, w);
     }
   }
-  for (int k = 0; k < nc; k++) {
-    const ddh_comp *c = &m->comp[m->order[k]];
-    if (c->type->post) {
-      c->type->post(m, c, x, w);
-    }
+  for (int k = 0; k < m->npass[2]; k++) {
+    m->pass[2][k]->type->post(m, m->pass[2][k], x, w);
   }
   if (m->nthermal > 0) {
     for (int k = 0; k < nc; k++) { /* every loss heats the node its component names */
