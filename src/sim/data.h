@@ -14,6 +14,46 @@
 
 typedef struct ddh_klu ddh_klu;
 
+/* The Newton machinery of the one-step implicit integrators (newton.c), with the stage
+ * scratch both use: the Jacobian on the model's pattern, the Newton matrix's inverse (or
+ * KLU factors) by blocks, and the state the iteration keeps between steps. */
+typedef struct ddh_newton {
+  double *J;       /* Jacobian on the model's pattern, by columns [jac.nnz] */
+  double *Mi;      /* (I - g h J)^-1, block by block, dense [jac.boff[nblocks]] */
+  double *sol;     /* solve scratch [nx] */
+  int *piv;        /* the inversion's row swaps [nx] */
+  double *tmp, *g; /* [nx] */
+  double *y1, *f1, *y2, *f2, *base; /* stage scratch [nx] */
+  ddh_klu **klu;   /* per block: its sparse LU, or NULL (dense inverse) [nblocks] */
+  bool use_klu;    /* some block is factored by KLU */
+  double gh;       /* g h the inverse was made for */
+  bool jac_ok;
+  long jac_age;    /* steps since the Jacobian was made */
+} ddh_newton;
+
+/* The fixed-step integrator's own (sdirk.c) */
+typedef struct ddh_sdirk {
+  double h;       /* its step [s] */
+  double *fp;     /* the derivative at the end of the last step [nx] */
+  bool fprev_ok;  /* fp holds it */
+  double *q1;     /* ledger powers at stage 1 [nq] */
+} ddh_sdirk;
+
+/* The variable-step integrator's own (esdirk.c) */
+typedef struct ddh_esdirk {
+  bool prev;      /* xprev and f0 hold a step that ended at (t, x) */
+  bool fsal;      /* K row 0 and Q row 0 hold f and the ledger at (t, x) */
+  double *K;      /* stage derivatives [6 nx] */
+  double *Q;      /* ledger powers at the stages [6 nq] */
+  double *f0;     /* derivative at the start of the last step [nx] */
+  double *y;      /* the stage being solved, then the new state [nx] */
+  double *ewt;    /* error weights of the step [nx] */
+  double *g0, *g1, *ga; /* root functions: at t, at the step's end, scratch [nr] */
+  double h;       /* next step [s], 0: choose one */
+  double eprev;   /* error norm of the last accepted step */
+  double rate;    /* Newton convergence-rate estimate */
+} ddh_esdirk;
+
 /* An integrator behind one interface: esdirk.c (the default), sdirk.c (fixed step, with
  * drives in the loop), cvode.c (BDF). The run loop (solver.c) stops every integrator at
  * each breakpoint, drive sample, output time it cannot interpolate and the end. */
@@ -78,34 +118,13 @@ struct ddh_data {
   ddh_work w;
   /* the drives' control programs in the loop (control.c) */
   ddh_drive_state *drv; /* one per drive [m->ndrives] */
-  /* the fixed-step integrator (sdirk.c) */
-  double h_fixed;       /* its step [s] */
-  ddh_klu **klu;        /* per block: its sparse LU, or NULL (dense inverse) [nblocks] */
-  bool use_klu;         /* some block is factored by KLU */
-  double *sd_J;         /* Jacobian on the model's pattern, by columns [jac.nnz] */
-  double *sd_Mi;        /* (I - g h J)^-1, block by block, dense [jac.boff[nblocks]] */
-  double *sd_sol;       /* solve scratch [nx] */
-  int *sd_piv;          /* the inversion's row swaps [nx] */
-  double *sd_tmp, *sd_g, *sd_y1, *sd_f1, *sd_y2, *sd_f2, *sd_base, *sd_xprev; /* [nx] */
-  double *sd_q1;        /* ledger powers at stage 1 [nq] */
-  double sd_gh;         /* g h the inverse was made for */
-  bool sd_jac_ok;
-  bool sd_fprev_ok;     /* sd_fp holds the derivative at the end of the last step */
-  double *sd_fp;        /* [nx] */
-  long sd_jac_age;      /* steps since the Jacobian was made */
-  double sd_tprev;      /* start of the last step [s] */
-  /* the variable-step integrator (esdirk.c); shares sd_J, sd_Mi and scratch */
-  bool es_prev;         /* sd_xprev, es_f0 hold a step that ended at (t, x) */
-  bool es_fsal;         /* es_K row 0 and es_Q row 0 hold f and the ledger at (t, x) */
-  double *es_K;         /* stage derivatives [6 nx] */
-  double *es_Q;         /* ledger powers at the stages [6 nq] */
-  double *es_f0;        /* derivative at the start of the last step [nx] */
-  double *es_y;         /* the stage being solved, then the new state [nx] */
-  double *es_ewt;       /* error weights of the step [nx] */
-  double *es_g0, *es_g1, *es_ga; /* root functions: at t, at the step's end, scratch [nr] */
-  double es_h;          /* next step [s], 0: choose one */
-  double es_eprev;      /* error norm of the last accepted step */
-  double es_rate;       /* Newton convergence-rate estimate */
+  /* the last step, for interpolation (the one-step integrators) */
+  double *xprev;        /* its start state [nx] */
+  double tprev;         /* its start [s] */
+  /* the integrators' workspaces: CVODE's above, the one-step methods' here */
+  ddh_newton nw;
+  ddh_sdirk sd;
+  ddh_esdirk es;
 };
 
 /* sparse_lu.c: a large block's Newton matrix by SuiteSparse KLU */

@@ -63,7 +63,7 @@ void ddh_esdirk_tableau(const double **c, const double **a, const double **b,
 static void weights(ddh_data *d) {
   const int n = d->m->nx;
   for (int i = 0; i < n; i++) {
-    d->es_ewt[i] = 1.0 / (d->rtol * (fabs(d->x[i]) + d->m->xnom[i]));
+    d->es.ewt[i] = 1.0 / (d->rtol * (fabs(d->x[i]) + d->m->xnom[i]));
   }
 }
 
@@ -72,7 +72,7 @@ static double wnorm(const ddh_data *d, const double *v) {
   const int n = d->m->nx;
   double s = 0.0;
   for (int i = 0; i < n; i++) {
-    double r = v[i] * d->es_ewt[i];
+    double r = v[i] * d->es.ewt[i];
     s += r * r;
   }
   return n > 0 ? sqrt(s / n) : 0.0;
@@ -106,10 +106,10 @@ static void hermite(int n, double h, double th, const double *x0, const double *
 
 /* f and the ledger powers at the current state: the first stage of the next step */
 static int fsal_refresh(ddh_data *d) {
-  if (ddh_nw_rhs(d, d->t, d->x, d->es_K, d->es_Q)) {
+  if (ddh_nw_rhs(d, d->t, d->x, d->es.K, d->es.Q)) {
     return 1;
   }
-  d->es_fsal = true;
+  d->es.fsal = true;
   return 0;
 }
 
@@ -117,24 +117,24 @@ static int fsal_refresh(ddh_data *d) {
  * 0 converged, 1 no convergence, 2 a state outside the fluid model's domain. */
 static int stage(ddh_data *d, int i, double t, double gh, const double *base, double *Y) {
   const int n = d->m->nx;
-  double *Ki = d->es_K + (size_t)i * (size_t)n, *Qi = d->es_Q + (size_t)i * (size_t)d->m->nq;
+  double *Ki = d->es.K + (size_t)i * (size_t)n, *Qi = d->es.Q + (size_t)i * (size_t)d->m->nq;
   double prev = 0.0;
   for (int it = 0; it < NEWTON_MAX; it++) {
-    if (ddh_nw_correct(d, t, gh, base, Y, d->sd_tmp, Qi)) {
+    if (ddh_nw_correct(d, t, gh, base, Y, d->nw.tmp, Qi)) {
       return 2;
     }
-    double del = wnorm(d, d->sd_g);
+    double del = wnorm(d, d->nw.g);
     if (!isfinite(del)) {
       return 1;
     }
     if (it > 0) {
       double r = del / prev;
-      d->es_rate = RATE_DOWN * d->es_rate > r ? RATE_DOWN * d->es_rate : r;
+      d->es.rate = RATE_DOWN * d->es.rate > r ? RATE_DOWN * d->es.rate : r;
       if (r > 2.0) {
         return 1; /* diverging */
       }
     }
-    if (del * (d->es_rate < 1.0 ? d->es_rate : 1.0) <= NEWTON_KAPPA) {
+    if (del * (d->es.rate < 1.0 ? d->es.rate : 1.0) <= NEWTON_KAPPA) {
       for (int k = 0; k < n; k++) {
         Ki[k] = (Y[k] - base[k]) / gh;
       }
@@ -145,31 +145,31 @@ static int stage(ddh_data *d, int i, double t, double gh, const double *base, do
   return 1;
 }
 
-/* one attempt at a step of size h from (d->t, d->x); the new state in es_y, its error
+/* one attempt at a step of size h from (d->t, d->x); the new state in es.y, its error
  * norm in *enrm. 0 done, 1 Newton failed, 2 outside the domain. */
 static int attempt(ddh_data *d, double h, double *enrm) {
   const int n = d->m->nx;
   const double gh = GAMMA * h;
   const double *x = d->x;
-  double *base = d->sd_base, *Y = d->es_y;
+  double *base = d->nw.base, *Y = d->es.y;
   for (int i = 1; i < NS; i++) {
     /* base = x + h sum_j a_ij K_j, as updates along contiguous rows of K */
     memcpy(base, x, (size_t)n * sizeof *base);
     for (int j = 0; j < i; j++) {
-      const double cj = h * A[i][j], *Kj = d->es_K + (size_t)j * (size_t)n;
+      const double cj = h * A[i][j], *Kj = d->es.K + (size_t)j * (size_t)n;
       if (cj != 0.0) {
         for (int k = 0; k < n; k++) {
           base[k] += cj * Kj[k];
         }
       }
     }
-    if (d->es_prev) {
+    if (d->es.prev) {
       /* predictor: the last step's interpolant, extrapolated to this stage's time */
-      double hp = d->t - d->sd_tprev;
-      hermite(n, hp, 1.0 + C[i] * h / hp, d->sd_xprev, d->es_f0, d->x, d->es_K, Y);
+      double hp = d->t - d->tprev;
+      hermite(n, hp, 1.0 + C[i] * h / hp, d->xprev, d->es.f0, d->x, d->es.K, Y);
     } else {
       /* without a previous step: this stage's derivative like the last one's */
-      const double *Kp = d->es_K + (size_t)(i - 1) * (size_t)n;
+      const double *Kp = d->es.K + (size_t)(i - 1) * (size_t)n;
       for (int k = 0; k < n; k++) {
         Y[k] = base[k] + gh * Kp[k];
       }
@@ -179,10 +179,10 @@ static int attempt(ddh_data *d, double h, double *enrm) {
       return r;
     }
   }
-  double *e = d->sd_y1;
+  double *e = d->nw.y1;
   memset(e, 0, (size_t)n * sizeof *e);
   for (int j = 0; j < NS; j++) {
-    const double cj = h * (B[j] - BHAT[j]), *Kj = d->es_K + (size_t)j * (size_t)n;
+    const double cj = h * (B[j] - BHAT[j]), *Kj = d->es.K + (size_t)j * (size_t)n;
     if (cj != 0.0) {
       for (int k = 0; k < n; k++) {
         e[k] += cj * Kj[k];
@@ -205,14 +205,14 @@ static void roots_at(const ddh_data *d, const double *x, double *g) {
 
 static bool crossed(double a, double b) { return (a < 0.0 && b >= 0.0) || (a > 0.0 && b <= 0.0); }
 
-/* earliest root crossing inside the attempted step [t, t + h] (new state in es_y, its
+/* earliest root crossing inside the attempted step [t, t + h] (new state in es.y, its
  * derivative in K_5), as a fraction of h; 2 if none. Illinois on the Hermite interpolant. */
 static double first_crossing(ddh_data *d, double h) {
   const ddh_model *m = d->m;
   const int n = m->nx, nr = m->nr;
-  double *g0 = d->es_g0, *g1 = d->es_g1, *ga = d->es_ga, *xs = d->sd_f1;
-  const double *f1 = d->es_K + (size_t)(NS - 1) * (size_t)n;
-  roots_at(d, d->es_y, g1);
+  double *g0 = d->es.g0, *g1 = d->es.g1, *ga = d->es.ga, *xs = d->nw.f1;
+  const double *f1 = d->es.K + (size_t)(NS - 1) * (size_t)n;
+  roots_at(d, d->es.y, g1);
   double best = 2.0;
   for (int r = 0; r < nr; r++) {
     if (!crossed(g0[r], g1[r])) {
@@ -225,7 +225,7 @@ static double first_crossing(ddh_data *d, double h) {
       if (!(c > a && c < b)) {
         c = 0.5 * (a + b);
       }
-      hermite(n, h, c, d->x, d->es_K, d->es_y, f1, xs);
+      hermite(n, h, c, d->x, d->es.K, d->es.y, f1, xs);
       roots_at(d, xs, ga);
       double fc = ga[r];
       if (crossed(fa, fc)) {
@@ -255,28 +255,28 @@ static void accept(ddh_data *d, double h) {
   for (int i = 0; i < nq; i++) {
     double s = 0.0;
     for (int j = 0; j < NS; j++) {
-      s += B[j] * d->es_Q[j * nq + i];
+      s += B[j] * d->es.Q[j * nq + i];
     }
     d->xq[i] += h * s;
   }
-  memcpy(d->sd_xprev, d->x, (size_t)n * sizeof *d->x);
-  memcpy(d->es_f0, d->es_K, (size_t)n * sizeof *d->x);
-  memcpy(d->x, d->es_y, (size_t)n * sizeof *d->x);
-  memcpy(d->es_K, d->es_K + (size_t)(NS - 1) * (size_t)n, (size_t)n * sizeof *d->x);
-  memcpy(d->es_Q, d->es_Q + (size_t)(NS - 1) * (size_t)nq, (size_t)nq * sizeof *d->xq);
+  memcpy(d->xprev, d->x, (size_t)n * sizeof *d->x);
+  memcpy(d->es.f0, d->es.K, (size_t)n * sizeof *d->x);
+  memcpy(d->x, d->es.y, (size_t)n * sizeof *d->x);
+  memcpy(d->es.K, d->es.K + (size_t)(NS - 1) * (size_t)n, (size_t)n * sizeof *d->x);
+  memcpy(d->es.Q, d->es.Q + (size_t)(NS - 1) * (size_t)nq, (size_t)nq * sizeof *d->xq);
   if (m->nr > 0) {
-    roots_at(d, d->x, d->es_g0);
+    roots_at(d, d->x, d->es.g0);
   }
-  d->sd_tprev = d->t;
+  d->tprev = d->t;
   d->t += h;
-  d->es_prev = true;
+  d->es.prev = true;
   d->acc.steps++;
-  d->sd_jac_age++;
+  d->nw.jac_age++;
 }
 
 /* the first step: 1 % of the time the state takes to change by its own size */
 static double first_step(const ddh_data *d) {
-  double d0 = wrms(d, d->x, d->x, NULL), d1 = wrms(d, d->es_K, d->x, NULL);
+  double d0 = wrms(d, d->x, d->x, NULL), d1 = wrms(d, d->es.K, d->x, NULL);
   double h = d0 > 1e-5 && d1 > 1e-5 ? 0.01 * d0 / d1 : 1e-6;
   return h < 1e-3 ? h : 1e-3;
 }
@@ -287,17 +287,17 @@ static ddh_status step_to(ddh_data *d, double tstop, ddh_error *err) {
   if (!(span > 0.0)) {
     return DDH_OK;
   }
-  if (!d->es_fsal) {
+  if (!d->es.fsal) {
     if (fsal_refresh(d)) {
       return ddh_fail(err, DDH_ERR_SOLVER, "%s: the state left the fluid model at t = %.6g s",
                       m->path, d->t);
     }
     if (m->nr > 0) {
-      roots_at(d, d->x, d->es_g0);
+      roots_at(d, d->x, d->es.g0);
     }
   }
   weights(d);
-  double h = d->es_h > 0.0 ? d->es_h : first_step(d); /* the step the error asks for */
+  double h = d->es.h > 0.0 ? d->es.h : first_step(d); /* the step the error asks for */
   double hcut = INFINITY;                              /* end just past a root crossing */
   const double hmin = H_MIN_REL * (fabs(d->t) + 1.0);
   bool failed = false;
@@ -315,24 +315,24 @@ static ddh_status step_to(ddh_data *d, double tstop, ddh_error *err) {
     if (hs < hmin && hs < span) {
       break;
     }
-    if (!d->sd_jac_ok || d->sd_jac_age > JAC_AGE_MAX) {
-      if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, NULL) ||
-          ddh_nw_jacobian(d, d->t, d->x, d->sd_f2)) {
+    if (!d->nw.jac_ok || d->nw.jac_age > JAC_AGE_MAX) {
+      if (ddh_nw_rhs(d, d->t, d->x, d->nw.f2, NULL) ||
+          ddh_nw_jacobian(d, d->t, d->x, d->nw.f2)) {
         return ddh_fail(err, DDH_ERR_SOLVER, "%s: the state left the fluid model at t = %.6g s",
                         m->path, d->t);
       }
-      d->sd_jac_ok = true;
-      d->sd_gh = NAN;
-      d->es_rate = 1.0;
+      d->nw.jac_ok = true;
+      d->nw.gh = NAN;
+      d->es.rate = 1.0;
     }
     double enrm = 0.0;
     /* M^-1 for this step's gamma h: kept over steps of a different size it costs more
      * Newton iterations (and RHS evaluations) than its renewal */
-    int r = (GAMMA * hs != d->sd_gh && ddh_nw_factor(d, GAMMA * hs)) ? 1 : attempt(d, hs, &enrm);
+    int r = (GAMMA * hs != d->nw.gh && ddh_nw_factor(d, GAMMA * hs)) ? 1 : attempt(d, hs, &enrm);
     if (r) {
       d->acc.nonlin_fails++;
-      if (d->sd_jac_age > 0) {
-        d->sd_jac_ok = false; /* first a fresh Jacobian at the same step */
+      if (d->nw.jac_age > 0) {
+        d->nw.jac_ok = false; /* first a fresh Jacobian at the same step */
       } else {
         h = 0.25 * hs;
       }
@@ -358,21 +358,21 @@ static ddh_status step_to(ddh_data *d, double tstop, ddh_error *err) {
     }
     /* PI step-size controller on the order-3 estimate */
     double e = enrm > 1e-10 ? enrm : 1e-10;
-    double fac = 0.9 * pow(e, -0.7 / 4.0) * pow(d->es_eprev, 0.4 / 4.0);
+    double fac = 0.9 * pow(e, -0.7 / 4.0) * pow(d->es.eprev, 0.4 / 4.0);
     fac = fac < 5.0 ? (fac > 0.2 ? fac : 0.2) : 5.0;
     if (failed && fac > 1.0) {
       fac = 1.0;
     }
-    d->es_eprev = e > 1e-4 ? e : 1e-4;
+    d->es.eprev = e > 1e-4 ? e : 1e-4;
     accept(d, hs);
     if (fabs(d->t - tstop) < 1e-12 * (fabs(tstop) > 1 ? fabs(tstop) : 1)) {
       d->t = tstop;
     }
     /* a step cut short by tstop or a crossing, with error to spare, does not shrink the
      * next one */
-    d->es_h = hs * fac;
-    if (hs < h && fac >= 1.0 && d->es_h < h) {
-      d->es_h = h;
+    d->es.h = hs * fac;
+    if (hs < h && fac >= 1.0 && d->es.h < h) {
+      d->es.h = h;
     }
     return DDH_OK;
   }
@@ -385,39 +385,39 @@ static ddh_status step_to(ddh_data *d, double tstop, ddh_error *err) {
 static ddh_status interp(ddh_data *d, double ts, double *out, ddh_error *err) {
   (void)err;
   const int n = d->m->nx;
-  double h = d->t - d->sd_tprev;
-  double th = h > 0 ? (ts - d->sd_tprev) / h : 1.0;
-  hermite(n, h, th, d->sd_xprev, d->es_f0, d->x, d->es_K, out);
+  double h = d->t - d->tprev;
+  double th = h > 0 ? (ts - d->tprev) / h : 1.0;
+  hermite(n, h, th, d->xprev, d->es.f0, d->x, d->es.K, out);
   return DDH_OK;
 }
 
 static ddh_status reset(ddh_data *d, ddh_error *err) {
   (void)err;
   ddh_nw_forget(d);
-  d->es_fsal = false;
-  d->es_prev = false;
-  d->es_h = 0.0;
-  d->es_eprev = 1e-4;
-  d->sd_tprev = 0.0;
+  d->es.fsal = false;
+  d->es.prev = false;
+  d->es.h = 0.0;
+  d->es.eprev = 1e-4;
+  d->tprev = 0.0;
   return DDH_OK;
 }
 
 static ddh_status step(ddh_data *d, double tstop, bool at_break, ddh_error *err) {
   ddh_status st = step_to(d, tstop, err);
   if (!st && at_break && d->t >= tstop) {
-    d->es_fsal = false; /* the inputs may jump here: f from the right */
+    d->es.fsal = false; /* the inputs may jump here: f from the right */
   }
   return st;
 }
 
 /* a new torque reference, or the caller's: the derivative at (t, x) is made anew */
-static void inputs_changed(ddh_data *d) { d->es_fsal = false; }
+static void inputs_changed(ddh_data *d) { d->es.fsal = false; }
 
 static ddh_status restart(ddh_data *d, ddh_error *err) {
   (void)err;
   ddh_nw_forget(d);
-  d->es_fsal = false;
-  d->es_prev = false;
+  d->es.fsal = false;
+  d->es.prev = false;
   return DDH_OK;
 }
 

@@ -7,10 +7,10 @@
 #include <string.h>
 
 void ddh_nw_forget(ddh_data *d) {
-  d->sd_jac_ok = false;
-  d->sd_fprev_ok = false;
-  d->sd_gh = NAN;
-  d->es_rate = 1.0;
+  d->nw.jac_ok = false;
+  d->sd.fprev_ok = false;
+  d->nw.gh = NAN;
+  d->es.rate = 1.0;
 }
 
 int ddh_nw_rhs(ddh_data *d, double t, const double *x, double *f, double *q) {
@@ -23,12 +23,12 @@ int ddh_nw_rhs(ddh_data *d, double t, const double *x, double *f, double *q) {
 
 /* One simplified-Newton correction of the stage equation Y = base + gh f(t, Y): f (and
  * the ledger powers q, if not NULL) at Y, then Y += M^-1 (base + gh f - Y). The
- * correction stays in sd_g for the caller's convergence test. 1 if Y is outside the
+ * correction stays in nw.g for the caller's convergence test. 1 if Y is outside the
  * fluid model's domain. */
 int ddh_nw_correct(ddh_data *d, double t, double gh, const double *base, double *Y, double *f,
                    double *q) {
   const int n = d->m->nx;
-  double *g = d->sd_g;
+  double *g = d->nw.g;
   if (ddh_nw_rhs(d, t, Y, f, q)) {
     return 1;
   }
@@ -45,13 +45,13 @@ int ddh_nw_correct(ddh_data *d, double t, double gh, const double *base, double 
 /* J = df/dx at (t, x) by forward differences, f0 = f(t, x), on the model's pattern: the
  * columns of one group share no row, so one evaluation perturbs them all (a machine of N
  * independent zones costs one zone's evaluations). Each column's increment is 1.5e-8 of
- * the larger of |x_j| and its nominal magnitude. Values by columns in sd_J [nnz]. Uses
- * sd_tmp and sd_g. */
+ * the larger of |x_j| and its nominal magnitude. Values by columns in nw.J [nnz]. Uses
+ * nw.tmp and nw.g. */
 int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0) {
   const ddh_model *m = d->m;
   const ddh_jstruct *js = &m->jac;
   const int n = m->nx;
-  double *xp = d->sd_tmp, *fp = d->sd_g, *dxs = d->sd_sol;
+  double *xp = d->nw.tmp, *fp = d->nw.g, *dxs = d->nw.sol;
   memcpy(xp, x, (size_t)n * sizeof *xp);
   for (int j = 0; j < n; j++) {
     double s = fabs(x[j]) > m->xnom[j] ? fabs(x[j]) : m->xnom[j];
@@ -75,13 +75,13 @@ int ddh_nw_jacobian(ddh_data *d, double t, const double *x, const double *f0) {
       }
       for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
         int i = js->rowidx[z];
-        d->sd_J[z] = (fp[i] - f0[i]) / dxs[j];
+        d->nw.J[z] = (fp[i] - f0[i]) / dxs[j];
       }
       xp[j] = x[j];
     }
   }
   d->acc.jac_evals++;
-  d->sd_jac_age = 0;
+  d->nw.jac_age = 0;
   return 0;
 }
 
@@ -157,46 +157,46 @@ int ddh_nw_invert(int n, double gh, const double *restrict J, double *restrict v
   return invert_in_place(n, v, piv);
 }
 
-/* sd_Mi = (I - gh J)^-1 for the Jacobian in sd_J, block by block (each block's inverse
+/* nw.Mi = (I - gh J)^-1 for the Jacobian in nw.J, block by block (each block's inverse
  * dense by rows at boff[b]); 1 if singular */
 int ddh_nw_factor(ddh_data *d, double gh) {
   const ddh_jstruct *js = &d->m->jac;
   for (int b = 0; b < js->nblocks; b++) {
     const int n0 = js->bstart[b], nb = js->bstart[b + 1] - n0;
 #ifndef DDH_NO_KLU
-    if (d->klu[b]) {
-      if (ddh_klu_factor(d->klu[b], d->m, d->sd_J, gh)) {
-        d->sd_gh = NAN;
+    if (d->nw.klu[b]) {
+      if (ddh_klu_factor(d->nw.klu[b], d->m, d->nw.J, gh)) {
+        d->nw.gh = NAN;
         return 1;
       }
       continue;
     }
 #endif
-    double *v = d->sd_Mi + js->boff[b];
+    double *v = d->nw.Mi + js->boff[b];
     memset(v, 0, (size_t)nb * (size_t)nb * sizeof *v);
     for (int k = 0; k < nb; k++) {
       int j = js->bstate[n0 + k];
       for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
-        v[js->pos[js->rowidx[z]] * nb + k] = -gh * d->sd_J[z];
+        v[js->pos[js->rowidx[z]] * nb + k] = -gh * d->nw.J[z];
       }
       v[k * nb + k] += 1.0;
     }
-    if (invert_in_place(nb, v, d->sd_piv + n0)) {
-      d->sd_gh = NAN;
+    if (invert_in_place(nb, v, d->nw.piv + n0)) {
+      d->nw.gh = NAN;
       return 1;
     }
   }
-  d->sd_gh = gh;
+  d->nw.gh = gh;
   return 0;
 }
 
-/* b <- M^-1 b, block by block (sd_sol is its scratch) */
+/* b <- M^-1 b, block by block (nw.sol is its scratch) */
 void ddh_nw_solve(const ddh_data *d, double *restrict b) {
   const ddh_jstruct *js = &d->m->jac;
-  double *restrict y = d->sd_sol;
-  if (js->nblocks == 1 && !d->use_klu) { /* one connected circuit: states in their order */
+  double *restrict y = d->nw.sol;
+  if (js->nblocks == 1 && !d->nw.use_klu) { /* one connected circuit: states in their order */
     const int n = d->m->nx;
-    const double *restrict v = d->sd_Mi;
+    const double *restrict v = d->nw.Mi;
     int i = 0;
     for (; i + 1 < n; i += 2) { /* two rows at a time: each b[j] loaded once for both */
       const double *r0 = v + (size_t)i * (size_t)n, *r1 = r0 + n;
@@ -222,11 +222,11 @@ void ddh_nw_solve(const ddh_data *d, double *restrict b) {
   for (int bl = 0; bl < js->nblocks; bl++) {
     const int n0 = js->bstart[bl], nb = js->bstart[bl + 1] - n0;
     const int *restrict st = js->bstate + n0;
-    const double *restrict v = d->sd_Mi + js->boff[bl];
+    const double *restrict v = d->nw.Mi + js->boff[bl];
     double *restrict yb = y + n0;
 #ifndef DDH_NO_KLU
-    if (d->klu[bl]) { /* in place on b; y keeps b's values for the scatter below */
-      ddh_klu_solve(d->klu[bl], d->m, b);
+    if (d->nw.klu[bl]) { /* in place on b; y keeps b's values for the scatter below */
+      ddh_klu_solve(d->nw.klu[bl], d->m, b);
       for (int i = 0; i < nb; i++) {
         yb[i] = b[st[i]];
       }

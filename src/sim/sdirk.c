@@ -25,7 +25,7 @@
 static int stage(ddh_data *d, double t, double gh, const double *base, double *Y, double *f,
                  double *q) {
   const int n = d->m->nx;
-  double *g = d->sd_g;
+  double *g = d->nw.g;
   double prev = 0.0;
   for (int it = 0; it < NEWTON_MAX; it++) {
     if (ddh_nw_correct(d, t, gh, base, Y, f, q)) {
@@ -55,15 +55,15 @@ static int stage(ddh_data *d, double t, double gh, const double *base, double *Y
 static int try_step(ddh_data *d, double h) {
   const ddh_model *m = d->m;
   const int n = m->nx, nq = m->nq;
-  double *x = d->x, *y1 = d->sd_y1, *f1 = d->sd_f1, *y2 = d->sd_y2, *f2 = d->sd_f2;
-  double *base = d->sd_base, *q1 = d->sd_q1, *q2 = d->qmid;
+  double *x = d->x, *y1 = d->nw.y1, *f1 = d->nw.f1, *y2 = d->nw.y2, *f2 = d->nw.f2;
+  double *base = d->nw.base, *q1 = d->sd.q1, *q2 = d->qmid;
   double gh = GAMMA * h;
-  if (gh != d->sd_gh && ddh_nw_factor(d, gh)) {
+  if (gh != d->nw.gh && ddh_nw_factor(d, gh)) {
     return 1;
   }
   /* predictor: along the derivative at the end of the last step (f2 holds it) */
   for (int i = 0; i < n; i++) {
-    y1[i] = d->sd_fprev_ok ? x[i] + gh * d->sd_fp[i] : x[i];
+    y1[i] = d->sd.fprev_ok ? x[i] + gh * d->sd.fp[i] : x[i];
   }
   int r = stage(d, d->t + gh, gh, x, y1, f1, q1);
   if (r) {
@@ -79,33 +79,33 @@ static int try_step(ddh_data *d, double h) {
     return r;
   }
   for (int i = 0; i < n; i++) {
-    d->sd_fp[i] = (y2[i] - base[i]) / gh; /* the derivative at the new state: the next
+    d->sd.fp[i] = (y2[i] - base[i]) / gh; /* the derivative at the new state: the next
                                              predictor */
   }
-  d->sd_fprev_ok = true;
+  d->sd.fprev_ok = true;
   for (int i = 0; i < nq; i++) {
     d->xq[i] += h * ((1.0 - GAMMA) * q1[i] + GAMMA * q2[i]);
   }
-  memcpy(d->sd_xprev, x, (size_t)n * sizeof *x);
+  memcpy(d->xprev, x, (size_t)n * sizeof *x);
   memcpy(x, y2, (size_t)n * sizeof *x);
-  d->sd_tprev = d->t;
+  d->tprev = d->t;
   d->t += h;
   d->acc.steps++;
-  d->sd_jac_age++;
+  d->nw.jac_age++;
   return 0;
 }
 
 static ddh_status step_of(ddh_data *d, double h, ddh_error *err) {
   const ddh_model *m = d->m;
   if (m->nx == 0) { /* every node held by a tank: only the ledger moves (trapezoid) */
-    if (ddh_nw_rhs(d, d->t, d->x, d->sd_f2, d->sd_q1) ||
-        ddh_nw_rhs(d, d->t + h, d->x, d->sd_f2, d->qmid)) {
+    if (ddh_nw_rhs(d, d->t, d->x, d->nw.f2, d->sd.q1) ||
+        ddh_nw_rhs(d, d->t + h, d->x, d->nw.f2, d->qmid)) {
       return ddh_fail(err, DDH_ERR_SOLVER, "%s: evaluation failed at t = %.6g s", m->path, d->t);
     }
     for (int i = 0; i < m->nq; i++) {
-      d->xq[i] += 0.5 * h * (d->sd_q1[i] + d->qmid[i]);
+      d->xq[i] += 0.5 * h * (d->sd.q1[i] + d->qmid[i]);
     }
-    d->sd_tprev = d->t;
+    d->tprev = d->t;
     d->t += h;
     d->acc.steps++;
     return DDH_OK;
@@ -117,14 +117,14 @@ static ddh_status step_of(ddh_data *d, double h, ddh_error *err) {
     if (hs > h - done) {
       hs = h - done;
     }
-    if (!d->sd_jac_ok || d->sd_jac_age > JAC_AGE_MAX) {
-      if (ddh_nw_rhs(d, d->t, d->x, d->sd_fp, NULL) || ddh_nw_jacobian(d, d->t, d->x, d->sd_fp)) {
+    if (!d->nw.jac_ok || d->nw.jac_age > JAC_AGE_MAX) {
+      if (ddh_nw_rhs(d, d->t, d->x, d->sd.fp, NULL) || ddh_nw_jacobian(d, d->t, d->x, d->sd.fp)) {
         return ddh_fail(err, DDH_ERR_SOLVER, "%s: the state left the fluid model at t = %.6g s",
                         m->path, d->t);
       }
-      d->sd_fprev_ok = true;
-      d->sd_jac_ok = true;
-      d->sd_gh = NAN;
+      d->sd.fprev_ok = true;
+      d->nw.jac_ok = true;
+      d->nw.gh = NAN;
     }
     int r = try_step(d, hs);
     if (r == 0) {
@@ -132,8 +132,8 @@ static ddh_status step_of(ddh_data *d, double h, ddh_error *err) {
       continue;
     }
     d->acc.nonlin_fails++;
-    if (d->sd_jac_age > 0) {
-      d->sd_jac_ok = false; /* first renew the Jacobian at this step */
+    if (d->nw.jac_age > 0) {
+      d->nw.jac_ok = false; /* first renew the Jacobian at this step */
       continue;
     }
     if (++halvings > 12) {
@@ -152,10 +152,10 @@ static ddh_status step_of(ddh_data *d, double h, ddh_error *err) {
 static ddh_status interp(ddh_data *d, double ts, double *out, ddh_error *err) {
   (void)err;
   const int n = d->m->nx;
-  double span = d->t - d->sd_tprev;
-  double f = span > 0 ? (ts - d->sd_tprev) / span : 1.0;
+  double span = d->t - d->tprev;
+  double f = span > 0 ? (ts - d->tprev) / span : 1.0;
   for (int i = 0; i < n; i++) {
-    out[i] = d->sd_xprev[i] + f * (d->x[i] - d->sd_xprev[i]);
+    out[i] = d->xprev[i] + f * (d->x[i] - d->xprev[i]);
   }
   return DDH_OK;
 }
@@ -165,25 +165,25 @@ static ddh_status interp(ddh_data *d, double ts, double *out, ddh_error *err) {
 static ddh_status reset(ddh_data *d, ddh_error *err) {
   (void)err;
   const ddh_model *m = d->m;
-  d->h_fixed = m->solver.fixed_step;
+  d->sd.h = m->solver.fixed_step;
   for (int k = 0; k < m->ndrives; k++) {
     double ts = m->comp[m->drives[k]].u.drive.ts;
     double h = ts / ceil(ts / m->solver.fixed_step - 1e-9);
-    d->h_fixed = k == 0 || h < d->h_fixed ? h : d->h_fixed;
+    d->sd.h = k == 0 || h < d->sd.h ? h : d->sd.h;
   }
   ddh_nw_forget(d);
-  d->sd_tprev = 0.0;
+  d->tprev = 0.0;
   return DDH_OK;
 }
 
 static ddh_status step(ddh_data *d, double tstop, bool at_break, ddh_error *err) {
   (void)at_break;
-  /* the step that reaches a sample is h_fixed itself, not h_fixed give or take a rounding
+  /* the step that reaches a sample is sd.h itself, not sd.h give or take a rounding
    * (which would make the Newton matrix anew at every sample) */
   double rest = tstop - d->t;
-  double h = fabs(rest - d->h_fixed) <= 1e-9 * d->h_fixed ? d->h_fixed
-             : rest < d->h_fixed                          ? rest
-                                                          : d->h_fixed;
+  double h = fabs(rest - d->sd.h) <= 1e-9 * d->sd.h ? d->sd.h
+             : rest < d->sd.h                          ? rest
+                                                          : d->sd.h;
   ddh_status st = step_of(d, h, err);
   if (!st && fabs(d->t - tstop) < 1e-12 * (fabs(tstop) > 1 ? fabs(tstop) : 1)) {
     d->t = tstop; /* land exactly on sample, break and output times */

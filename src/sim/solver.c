@@ -23,11 +23,11 @@ void ddh_data_free(ddh_data *d) {
     d->ig->destroy(d);
   }
 #ifndef DDH_NO_KLU
-  for (int b = 0; d->klu && b < d->m->jac.nblocks; b++) {
-    ddh_klu_free(d->klu[b]);
+  for (int b = 0; d->nw.klu && b < d->m->jac.nblocks; b++) {
+    ddh_klu_free(d->nw.klu[b]);
   }
 #endif
-  free(d->klu);
+  free(d->nw.klu);
   free(d);
 }
 
@@ -98,27 +98,27 @@ static data_lens lens_of(const ddh_model *m) {
   X(w.in_cmd, z.nc, z.nc, V_NOTINF)                                                        \
   X(w.in_force, z.nc, z.nc, V_NOTINF)                                                      \
   X(w.in_mass, z.nc, z.nc, V_NOTINF)                                                       \
-  X(sd_J, z.njac, 0, V_NONE) /* the one-step integrators' Newton machinery */              \
-  X(sd_Mi, z.ninv, 0, V_NONE)                                                              \
-  X(sd_tmp, z.nx, 0, V_NONE)                                                               \
-  X(sd_g, z.nx, 0, V_NONE)                                                                 \
-  X(sd_y1, z.nx, 0, V_NONE)                                                                \
-  X(sd_f1, z.nx, 0, V_NONE)                                                                \
-  X(sd_y2, z.nx, 0, V_NONE)                                                                \
-  X(sd_f2, z.nx, 0, V_NONE)                                                                \
-  X(sd_fp, z.nx, 0, V_NONE)                                                                \
-  X(sd_base, z.nx, 0, V_NONE)                                                              \
-  X(sd_xprev, z.nx, z.mx, V_FINITE)                                                        \
-  X(sd_q1, z.nq, 0, V_NONE)                                                                \
-  X(sd_sol, z.nx, 0, V_NONE)                                                               \
-  X(es_K, 6 * z.nx, 0, V_NONE) /* esdirk */                                                \
-  X(es_Q, 6 * z.nq, 0, V_NONE)                                                             \
-  X(es_f0, z.nx, 0, V_NONE)                                                                \
-  X(es_y, z.nx, 0, V_NONE)                                                                 \
-  X(es_ewt, z.nx, 0, V_NONE)                                                               \
-  X(es_g0, z.nr, 0, V_NONE)                                                                \
-  X(es_g1, z.nr, 0, V_NONE)                                                                \
-  X(es_ga, z.nr, 0, V_NONE)
+  X(nw.J, z.njac, 0, V_NONE) /* the one-step integrators' Newton machinery */              \
+  X(nw.Mi, z.ninv, 0, V_NONE)                                                              \
+  X(nw.tmp, z.nx, 0, V_NONE)                                                               \
+  X(nw.g, z.nx, 0, V_NONE)                                                                 \
+  X(nw.y1, z.nx, 0, V_NONE)                                                                \
+  X(nw.f1, z.nx, 0, V_NONE)                                                                \
+  X(nw.y2, z.nx, 0, V_NONE)                                                                \
+  X(nw.f2, z.nx, 0, V_NONE)                                                                \
+  X(sd.fp, z.nx, 0, V_NONE)                                                                \
+  X(nw.base, z.nx, 0, V_NONE)                                                              \
+  X(xprev, z.nx, z.mx, V_FINITE)                                                           \
+  X(sd.q1, z.nq, 0, V_NONE)                                                                \
+  X(nw.sol, z.nx, 0, V_NONE)                                                               \
+  X(es.K, 6 * z.nx, 0, V_NONE) /* esdirk */                                                \
+  X(es.Q, 6 * z.nq, 0, V_NONE)                                                             \
+  X(es.f0, z.nx, 0, V_NONE)                                                                \
+  X(es.y, z.nx, 0, V_NONE)                                                                 \
+  X(es.ewt, z.nx, 0, V_NONE)                                                               \
+  X(es.g0, z.nr, 0, V_NONE)                                                                \
+  X(es.g1, z.nr, 0, V_NONE)                                                                \
+  X(es.ga, z.nr, 0, V_NONE)
 
 ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   if (!m || !out) {
@@ -126,7 +126,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   }
   *out = NULL;
   const data_lens z = lens_of(m);
-  size_t ndoubles = z.nx /* sd_piv: nx ints */ + (size_t)m->ndrives * DRV_DOUBLES;
+  size_t ndoubles = z.nx /* nw.piv: nx ints */ + (size_t)m->ndrives * DRV_DOUBLES;
 #define COUNT(field, len, snap, rule) ndoubles += (len);
   DDH_DATA_ARRAYS(COUNT)
 #undef COUNT
@@ -141,7 +141,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   p += (len);
   DDH_DATA_ARRAYS(TAKE)
 #undef TAKE
-  d->sd_piv = (int *)p; /* nx ints fit in nx doubles */
+  d->nw.piv = (int *)p; /* nx ints fit in nx doubles */
   p += z.nx;
   d->drv = (ddh_drive_state *)p; /* aligned as doubles are */
   for (int k = 0; k < m->ndrives; k++) {
@@ -161,8 +161,8 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   }
   ddh_status st = DDH_OK;
   /* large blocks of the circuit (or every block, linear_solver: klu) by sparse LU */
-  d->klu = calloc((size_t)m->jac.nblocks + 1, sizeof *d->klu);
-  if (!d->klu) {
+  d->nw.klu = calloc((size_t)m->jac.nblocks + 1, sizeof *d->nw.klu);
+  if (!d->nw.klu) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     goto fail;
   }
@@ -170,11 +170,11 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   for (int b = 0; b < m->jac.nblocks; b++) {
     int nb = m->jac.bstart[b + 1] - m->jac.bstart[b];
     if (m->solver.linear == 2 || (m->solver.linear == 0 && nb > DDH_DENSE_MAX)) {
-      st = ddh_klu_create(m, b, &d->klu[b], err);
+      st = ddh_klu_create(m, b, &d->nw.klu[b], err);
       if (st) {
         goto fail;
       }
-      d->use_klu = true;
+      d->nw.use_klu = true;
     }
   }
 #endif
@@ -489,11 +489,11 @@ ddh_status ddh_simulate(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, 
                     "raise the output interval",
                     m->path, d->every, d->t_end, rows, DDH_MAX_ROWS);
   }
-  if (d->ig->method == DDH_METHOD_SDIRK && d->t_end / d->h_fixed > DDH_MAX_FIXED_STEPS) {
+  if (d->ig->method == DDH_METHOD_SDIRK && d->t_end / d->sd.h > DDH_MAX_FIXED_STEPS) {
     return ddh_fail(err, DDH_ERR_RANGE,
                     "%s: %g s in fixed steps of %g s is %.3g steps, more than %.0e; shorten "
                     "the scenario or raise solver.fixed_step",
-                    m->path, d->t_end, d->h_fixed, d->t_end / d->h_fixed, DDH_MAX_FIXED_STEPS);
+                    m->path, d->t_end, d->sd.h, d->t_end / d->sd.h, DDH_MAX_FIXED_STEPS);
   }
   d->fn = fn;
   d->user = user;
@@ -739,9 +739,9 @@ ddh_status ddh_state_save(const ddh_model *m, const ddh_data *d, void *buf, size
   h.next_break = d->next_break;
   h.ready = d->ready ? 1 : 0;
   h.mass0 = d->mass0;
-  h.sd_tprev = d->sd_tprev;
-  h.es_h = d->es_h;
-  h.es_eprev = d->es_eprev;
+  h.sd_tprev = d->tprev;
+  h.es_h = d->es.h;
+  h.es_eprev = d->es.eprev;
   h.acc = d->acc;
   unsigned char *p = buf;
   memcpy(p, &h, sizeof h);
@@ -882,9 +882,9 @@ ddh_status ddh_state_restore(const ddh_model *m, ddh_data *d, const void *buf, s
   d->next_break = h.next_break;
   d->ready = h.ready == 1;
   d->mass0 = h.mass0;
-  d->sd_tprev = h.sd_tprev;
-  d->es_h = h.es_h;
-  d->es_eprev = h.es_eprev;
+  d->tprev = h.sd_tprev;
+  d->es.h = h.es_h;
+  d->es.eprev = h.es_eprev;
   d->acc = h.acc;
   return d->ready ? d->ig->restart(d, err) : DDH_OK;
 }
