@@ -60,7 +60,9 @@ set(DDH_CORE_SOURCES
   src/components/mass.c src/components/boom.c src/components/check_valve.c
   src/components/relief_valve.c src/components/orifice.c src/components/hose.c
   src/components/tank.c src/components/holding_valve.c src/components/dc_source.c
-  src/components/ambient.c src/components/thermal_conductance.c
+  src/components/ambient.c src/components/thermal_conductance.c src/components/battery.c
+  src/components/supercapacitor.c src/components/dc_dc.c src/components/brake_chopper.c
+  src/components/dc_load.c
   src/components/drive.c src/components/types.c
   src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c
   src/sim/newton.c src/sim/esdirk.c src/sim/cvode.c)

@@ -78,7 +78,7 @@ static int sankey(const ddh_audit *a, band *b, double *input) {
   if (a->simulated) {
     b[n++] = (band){"electrical machine", p->loss[DDH_LOSS_MACHINE]};
     double hm = 0;
-    for (int g = DDH_LOSS_PUMP_VOL; g < DDH_LOSS_GROUPS; g++) {
+    for (int g = DDH_LOSS_PUMP_VOL; g <= DDH_LOSS_ACCUMULATOR; g++) {
       hm += p->loss[g];
     }
     b[n++] = (band){"hydro-mechanical", hm};

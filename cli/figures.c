@@ -294,7 +294,7 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
     if (ddh_audit_simulate(m, NULL, 1e-3, &a, &err) == DDH_OK) {
       const ddh_audit_phase *ph = &a.ph[DDH_PHASE_LIFT];
       double hm = 0;
-      for (int g = DDH_LOSS_PUMP_VOL; g < DDH_LOSS_GROUPS; g++) {
+      for (int g = DDH_LOSS_PUMP_VOL; g <= DDH_LOSS_ACCUMULATOR; g++) {
         hm += ph->loss[g];
       }
       ddh_sankey_band b[] = {{"electrical machine", ph->loss[DDH_LOSS_MACHINE]},

@@ -83,8 +83,13 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
              cs.balances == 1 ? "" : "s");
     }
   }
-  fprintf(so, "  %-14s %9s %9s %9s\n", "pressure", "min", "max", "final  [MPa, absolute]");
-  int ndc = 0;
+  int ndc = 0, nhyd = 0;
+  for (int i = 0; i < ddh_model_node_count(m); i++) {
+    nhyd += strcmp(ddh_model_node_domain(m, i), "hydraulic") == 0;
+  }
+  if (nhyd > 0) {
+    fprintf(so, "  %-14s %9s %9s %9s\n", "pressure", "min", "max", "final  [MPa, absolute]");
+  }
   for (int i = 0; i < ddh_model_node_count(m); i++) {
     double pmin, pmax, pfin, cav;
     ddh_node_stats(m, d, i, &pmin, &pmax, &pfin, &cav);

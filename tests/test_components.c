@@ -328,6 +328,138 @@ static void test_thermal_network(void **state) {
   rig_free(&r);
 }
 
+/* A battery's constant-current discharge: a 50-A load on its bus. Against the hand
+ * solution of the Thevenin model, SOC(t) = SOC_0 - I t / Q and
+ *   V(t) = OCV(SOC(t)) - I R0 - I R1 (1 - exp(-t / (R1 C1))),
+ * and its charge: the integral of i is Q times the fall of SOC. */
+static void test_battery_discharge(void **state) {
+  (void)state;
+  const double I = 50, Q = 20 * 3600.0, R0 = 0.05, R1 = 0.03, C1 = 2000, soc0 = 0.8;
+  rig r = rig_make("nodes:\n  bus: {domain: dc, capacitance: 2 mF, initial_voltage: 649.5 V}\n"
+                   "components:\n"
+                   "  pack: {type: battery, port: bus, capacity: 20 A.h, series_resistance: "
+                   "0.05 ohm, rc_resistance: 0.03 ohm, rc_capacitance: 2000 F, initial_soc: 80 %,"
+                   " open_circuit_voltage: [[0 %, 560 V], [50 %, 640 V], [100 %, 660 V]],"
+                   " max_discharge_current: 40 A}\n"
+                   "  aux: {type: dc_load, port: bus, current: 50 A}\n"
+                   "scenario: {duration: 600 s}\n");
+  const ddh_model *m = r.m;
+  /* OCV(80 %) = 640 + 20 * 30 / 50 = 652 V: at t = 0 the terminal is 652 - 50 R0 */
+  assert_near(rig_out(&r, "pack.ocv_V"), 652.0, 1e-12);
+  assert_near(rig_out(&r, "pack.current_A"), (652.0 - 649.5) / R0, 1e-9);
+  const double times[] = {1, 30, 60, 120, 300, 600};
+  ddh_error err;
+  ddh_run_opts o = {.rtol = 1e-9};
+  assert_int_equal(ddh_reset(m, r.d, &o, &err), DDH_OK);
+  double worst = 0.0;
+  for (int k = 0; k < 6; k++) {
+    if (ddh_advance(m, r.d, times[k], &err)) {
+      fail_msg("%s", err.msg);
+    }
+    /* the charge balance: what the load took, less what the bus's 2 mF gave back as its
+     * voltage fell, came out of the battery */
+    double t = times[k], vb = rig_out(&r, "bus.voltage_V");
+    double soc = soc0 - (I * t - 2e-3 * (649.5 - vb)) / Q;
+    assert_near(rig_out(&r, "pack.soc_1"), soc, 1e-10);
+    double ocv = soc > 0.5 ? 640 + 20 * (soc - 0.5) / 0.5 : 560 + 80 * soc / 0.5;
+    double v = ocv - I * R0 - I * R1 * (1 - exp(-t / (R1 * C1)));
+    worst = fmax(worst, fabs(vb - v));
+  }
+  double charge = item_of(m, r.d, "pack.charge_out");
+  double dsoc = soc0 - rig_out(&r, "pack.soc_1");
+  print_message("battery: terminal voltage within %.2g V of the hand solution over 600 s; "
+                "charge %.6f C against Q dSOC %.6f C\n",
+                worst, charge, Q * dsoc);
+  assert_true(worst < 1e-4);
+  assert_near(charge, Q * dsoc, 1e-6 * charge);
+  /* the rating: 50 A against its 40-A limit, all the run */
+  ddh_rating_stat rs;
+  int found = 0;
+  for (int k = 0; k < ddh_rating_count(m); k++) {
+    if (ddh_rating_get(m, r.d, k, &rs) == DDH_OK && !strcmp(rs.name, "max_discharge_current")) {
+      assert_true(rs.time_beyond > 599.0);
+      found = 1;
+    }
+  }
+  assert_true(found);
+  rig_free(&r);
+}
+
+/* A supercapacitor discharged by a constant current: v_c = v_0 - I t / (C + C_bus) (the
+ * bus's capacitance falls with it), the bus ESR I below it, the loss ESR I^2 t, and its
+ * stored energy C v^2 / 2 in the balance. */
+static void test_supercapacitor(void **state) {
+  (void)state;
+  rig r = rig_make("nodes:\n  bus: {domain: dc, capacitance: 1 mF, initial_voltage: 399 V}\n"
+                   "components:\n"
+                   "  sc: {type: supercapacitor, port: bus, capacitance: 5 F, esr: 0.05 ohm,"
+                   " initial_voltage: 400 V, max_voltage: 420 V}\n"
+                   "  aux: {type: dc_load, port: bus, current: 20 A}\n"
+                   "scenario: {duration: 30 s}\n");
+  const ddh_model *m = r.m;
+  ddh_error err;
+  ddh_run_opts o = {.rtol = 1e-9};
+  if (ddh_simulate(m, r.d, &o, NULL, NULL, &err)) {
+    fail_msg("%s", err.msg);
+  }
+  double vc = 400 - 20 * 30 / (5.0 + 1e-3), isc = 20 * 5.0 / (5.0 + 1e-3);
+  assert_near(rig_out(&r, "sc.voltage_V"), vc, 1e-6);
+  assert_near(rig_out(&r, "bus.voltage_V"), vc - isc * 0.05, 1e-6);
+  assert_near(item_of(m, r.d, "sc.esr"), 0.05 * isc * isc * 30, 1e-6);
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
+  assert_near(e.stored_change - item_of(m, r.d, "bus.capacitor"),
+              0.5 * 5 * (vc * vc - 400 * 400), 1e-3);
+  assert_true(fabs(e.residual) < 1e-6 * fabs(e.boundary));
+  rig_free(&r);
+}
+
+/* A DC/DC converter holding a 600-V bus from a 400-V store, at a state: the output current
+ * from its droop, the input power with its efficiency, and its limit. */
+static void test_dc_dc(void **state) {
+  (void)state;
+  rig r = rig_make("nodes:\n  store: {domain: dc, capacitance: 1 F, initial_voltage: 400 V}\n"
+                   "  bus: {domain: dc, capacitance: 2 mF, initial_voltage: 598 V}\n"
+                   "components:\n"
+                   "  conv: {type: dc_dc, a: store, b: bus, voltage: 600 V, droop_resistance: "
+                   "0.1 ohm, max_current: 100 A, efficiency: 0.95, idle_loss: 20 W}\n"
+                   "  aux: {type: dc_load, port: bus, power: 5 kW}\n"
+                   "scenario: {duration: 1 s}\n");
+  double ib = (600 - 598) / 0.1, pb = 598 * ib, pa = pb / 0.95 + 20;
+  assert_near(rig_out(&r, "conv.current_A"), ib, 1e-9);
+  assert_near(rig_out(&r, "conv.input_current_A"), pa / 400, 1e-9);
+  assert_near(rig_out(&r, "aux.current_A"), 5000 / 598.0, 1e-9);
+  /* far below its set-point the output is the current limit */
+  int bus = rig_node(&r, "bus");
+  r.d->x[r.m->node[bus].x] = 500;
+  assert_near(rig_out(&r, "conv.current_A"), 100, 1e-12);
+  /* above it, power flows back into the store at the efficiency */
+  r.d->x[r.m->node[bus].x] = 601;
+  ib = -10;
+  assert_near(rig_out(&r, "conv.current_A"), ib, 1e-9);
+  assert_near(rig_out(&r, "conv.input_current_A"), (601 * ib * 0.95 + 20) / 400, 1e-9);
+  rig_free(&r);
+}
+
+/* A brake chopper's duty rises smoothly from its threshold to a band above it. */
+static void test_brake_chopper(void **state) {
+  (void)state;
+  rig r = rig_make("nodes:\n  bus: {domain: dc, capacitance: 2 mF, initial_voltage: 575 V}\n"
+                   "components:\n"
+                   "  ch: {type: brake_chopper, port: bus, resistance: 10 ohm, on_voltage: 570 V,"
+                   " band: 10 V, max_power: 20 kW}\n"
+                   "  aux: {type: dc_load, port: bus, current: 0 A}\n"
+                   "scenario: {duration: 1 s}\n");
+  assert_near(rig_out(&r, "ch.duty_1"), 0.5, 1e-12); /* halfway up the band */
+  assert_near(rig_out(&r, "ch.power_W"), 0.5 * 575 * 575 / 10, 1e-9);
+  int bus = rig_node(&r, "bus");
+  r.d->x[r.m->node[bus].x] = 565;
+  assert_near(rig_out(&r, "ch.current_A"), 0.0, 1e-15);
+  r.d->x[r.m->node[bus].x] = 590;
+  assert_near(rig_out(&r, "ch.current_A"), 59.0, 1e-12);
+  rig_free(&r);
+}
+
 #define CYL_RIG                                                                          \
   "nodes: {nc: {}, nr: {}}\ncomponents:\n"                                               \
   "  tc: {type: tank, port: nc, pressure: 2 MPa}\n"                                      \
@@ -531,6 +663,10 @@ int main(void) {
       cmocka_unit_test(test_shaft_nodes),
       cmocka_unit_test(test_two_motors_one_shaft),
       cmocka_unit_test(test_thermal_network),
+      cmocka_unit_test(test_battery_discharge),
+      cmocka_unit_test(test_supercapacitor),
+      cmocka_unit_test(test_dc_dc),
+      cmocka_unit_test(test_brake_chopper),
       cmocka_unit_test(test_cylinder),
       cmocka_unit_test(test_boom_kinematics),
       cmocka_unit_test(test_accumulator),

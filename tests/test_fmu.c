@@ -1104,6 +1104,51 @@ static void with_controller(void **state) {
   close_pkg(&p);
 }
 
+/* The zonal machine as an FMU: two drives, a battery whose open-circuit voltage is a
+ * curve (exported in SI with the model), one DC bus; 14 s in 10-ms steps against ddh
+ * simulate's run. */
+static void zonal_machine(void **state) {
+  (void)state;
+  pkg p;
+  export_and_open(&p, "zonal-two-axes", 3, "--with-controller");
+  md *m = parse_md(p.md);
+  fmi3Instance in = cosim(&p, "z");
+  assert_non_null(in);
+  const char *names[] = {"pack.soc", "boom_cylinder.position", "arm_cylinder.position",
+                         "bus.voltage"};
+  fmi3ValueReference vr[4];
+  for (int k = 0; k < 4; k++) {
+    assert_true(find_var(m, names[k]) >= 0);
+    vr[k] = (fmi3ValueReference)find_var(m, names[k]);
+  }
+  assert_int_equal(SYM(&p, fmi3EnterInitializationMode)(in, 0, 0, 0, 1, 14.0), fmi3OK);
+  assert_int_equal(SYM(&p, fmi3ExitInitializationMode)(in), fmi3OK);
+  double y[4];
+  for (int s = 0; s < 1400; s++) {
+    fmi3Boolean ev, term, early;
+    double last;
+    assert_int_equal(SYM(&p, fmi3DoStep)(in, s * 0.01, 0.01, 1, &ev, &term, &early, &last), fmi3OK);
+  }
+  assert_int_equal(SYM(&p, fmi3GetFloat64)(in, vr, 4, y, 4), fmi3OK);
+  const char *cols[] = {"pack.soc_1", "boom_cylinder.position_m", "arm_cylinder.position_m",
+                        "bus.voltage_V", NULL};
+  tu_run r;
+  ddh_run_opts o = {.every = 0.01};
+  tu_simulate(&r, "zonal-two-axes", NULL, &o, cols);
+  printf("# zonal-two-axes FMU: SOC %.9f (simulate %.9f), positions %.6f / %.6f m (simulate "
+         "%.6f / %.6f), bus %.4f V (%.4f)\n",
+         y[0], r.y[0][r.n - 1], y[1], y[2], r.y[1][r.n - 1], r.y[2][r.n - 1], y[3],
+         r.y[3][r.n - 1]);
+  assert_near(y[0], r.y[0][r.n - 1], 1e-9);
+  assert_near(y[1], r.y[1][r.n - 1], 1e-6);
+  assert_near(y[2], r.y[2][r.n - 1], 1e-6);
+  assert_near(y[3], r.y[3][r.n - 1], 1e-3);
+  tu_free(&r);
+  SYM(&p, fmi3FreeInstance)(in);
+  free(m);
+  close_pkg(&p);
+}
+
 /* the command's own errors: exit status, message, nothing left behind */
 static void cli_errors(void **state) {
   (void)state;
@@ -1225,6 +1270,7 @@ int main(void) {
       cmocka_unit_test(start_values),
       cmocka_unit_test(output_dependencies),
       cmocka_unit_test(consistency),        cmocka_unit_test(with_controller),
+      cmocka_unit_test(zonal_machine),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

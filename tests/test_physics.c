@@ -2,8 +2,13 @@
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
 
+#include "sim/eval.h"
+
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static double energy_rel_residual(const char *model, const char *const *sets, double rtol) {
   tu_run r;
@@ -198,6 +203,112 @@ static void test_dc_bus_two_motors(void **state) {
   tu_free(&r);
 }
 
+/* The zonal machine (models/zonal-two-axes.yaml): two units with their drives on one
+ * battery bus. The bus's power balance closes (what the battery's terminal gives is what
+ * the converters draw and the DC link stores), the battery's charge is its SOC change, and
+ * the lowering unit's regenerated power feeds the lifting one: the battery delivers less
+ * charge than the two converters move, and takes back little of what they regenerate. */
+static void test_zonal_two_axes(void **state) {
+  (void)state;
+  const char *cols[] = {"bus.voltage_V", "pack.current_A", "boom_motor.dc_power_W",
+                        "arm_motor.dc_power_W", "pack.soc_1", NULL};
+  tu_run r;
+  ddh_run_opts o = {.every = 1e-3};
+  tu_simulate(&r, "zonal-two-axes", NULL, &o, cols);
+  const ddh_model *m = r.m;
+  double sup = tu_item(m, r.d, "pack.supplied"), abs_ = tu_item(m, r.d, "pack.absorbed");
+  double loss = tu_item(m, r.d, "pack.resistance"), cap = tu_item(m, r.d, "bus.capacitor");
+  double rc = ddh_comp_stored_change(m, r.d, ddh_model_component_index(m, "pack"));
+  double in1 = tu_item(m, r.d, "boom_motor.electrical_in"), re1 = tu_item(m, r.d, "boom_motor.regenerated");
+  double in2 = tu_item(m, r.d, "arm_motor.electrical_in"), re2 = tu_item(m, r.d, "arm_motor.regenerated");
+  double terminal = sup - abs_ - loss - rc, moved = sup + abs_ + in1 + re1 + in2 + re2;
+  double bus_residual = terminal - cap - (in1 - re1 + in2 - re2);
+  /* charge: the integral of i against Q times the fall of SOC */
+  double charge = tu_item(m, r.d, "pack.charge_out");
+  double dsoc = r.y[4][0] - r.y[4][r.n - 1];
+  /* the currents the converters move, against the battery's */
+  double q_batt = 0, q_units = 0;
+  for (int i = 1; i < r.n; i++) {
+    double dt = r.t[i] - r.t[i - 1], v = r.y[0][i];
+    q_batt += fabs(r.y[1][i]) * dt;
+    q_units += (fabs(r.y[2][i]) + fabs(r.y[3][i])) / v * dt;
+  }
+  double reused = 1.0 - abs_ / (re1 + re2);
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
+  print_message("zonal-two-axes: battery %.1f J out, %.1f J back, loss %.2f J; the units draw "
+                "%.1f J and regenerate %.1f J, of which %.1f %% the other unit reused; bus "
+                "balance %.3g J (%.2g of %.1f J moved); charge %.4f C against Q dSOC %.4f C; "
+                "battery %.2f C against the converters' %.2f C; machine residual %.3g %%\n",
+                sup, abs_, loss, in1 + in2, re1 + re2, 100 * reused, bus_residual,
+                bus_residual / moved, moved, charge, 36000.0 * dsoc, q_batt, q_units,
+                100 * e.residual / e.electrical_in);
+  assert_true(fabs(bus_residual) <= 1e-6 * moved);
+  /* with the drives in the loop the fixed-step method books the ledger at each stage's
+   * last Newton iterate: the charge agrees with the SOC to ~2e-4 (a variable-step run of a
+   * battery alone, test_components, to 1e-10) */
+  assert_near(charge, 36000.0 * dsoc, 1e-3 * fabs(charge));
+  assert_true(q_batt < 0.8 * q_units);
+  assert_true(reused > 0.5);
+  assert_true(fabs(e.residual) < 5e-3 * e.electrical_in);
+  tu_free(&r);
+}
+
+/* A bus with no storage: a diode rectifier feeds prototype2 and cannot take its regenerated
+ * power back. A brake chopper holds the bus within its band and burns that power, and the
+ * heat is in the ledger; without it (its threshold out of reach) the bus climbs above. */
+static double chopper_run(const char *on, double *heat, double *absorbed, double *residual) {
+  char path[64];
+  snprintf(path, sizeof path, "/tmp/ddh-chopper-%ld.yaml", (long)getpid());
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fprintf(f,
+          "name: chopper\nnodes:\n  bus: {domain: dc, capacitance: 2 mF, initial_voltage: 560 V}\n"
+          "components:\n"
+          "  rect: {type: dc_source, port: bus, voltage: 560 V, resistance: 0.1 ohm, "
+          "direction: supply_only}\n"
+          "  chopper: {type: brake_chopper, port: bus, resistance: 10 ohm, on_voltage: %s, "
+          "band: 10 V, max_power: 10 kW}\n"
+          "instances:\n  z: {model: %s/prototype2.yaml, connect: {motor.bus: bus}}\n",
+          on, DDH_MODELS);
+  fclose(f);
+  ddh_model *m = NULL;
+  ddh_data *d = NULL;
+  ddh_error err;
+  if (ddh_model_load(path, NULL, 0, &m, &err) || ddh_data_create(m, &d, &err)) {
+    fail_msg("%s", err.msg);
+  }
+  remove(path);
+  ddh_run_opts o = {.rtol = 1e-8};
+  assert_int_equal(ddh_simulate(m, d, &o, NULL, NULL, &err), DDH_OK);
+  double lo, hi, fin, cav;
+  assert_int_equal(ddh_node_stats(m, d, 0, &lo, &hi, &fin, &cav), DDH_OK);
+  *heat = tu_item(m, d, "chopper.heat");
+  *absorbed = tu_item(m, d, "rect.absorbed");
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(m, d, &e), DDH_OK);
+  *residual = e.residual / e.electrical_in;
+  ddh_data_free(d);
+  ddh_model_free(m);
+  return hi;
+}
+
+static void test_brake_chopper_bus(void **state) {
+  (void)state;
+  double heat, absorbed, residual, heat0, absorbed0, residual0;
+  double vmax = chopper_run("580 V", &heat, &absorbed, &residual);
+  double vmax0 = chopper_run("5000 V", &heat0, &absorbed0, &residual0);
+  print_message("rectifier bus: highest %.2f V with the chopper (%.1f J burnt), %.2f V without; "
+                "residual %.2g of the input\n",
+                vmax, heat, vmax0, residual);
+  assert_true(vmax <= 590.0);
+  assert_true(vmax0 > 600.0);
+  assert_true(heat > 50.0);
+  assert_true(absorbed == 0.0 && absorbed0 == 0.0);
+  assert_true(fabs(residual) < 1e-6);
+  assert_true(heat0 == 0.0);
+}
+
 /* The last output sample is the end of the run, also when the interval does not divide it
  * (0.3 s into 14 s: 0, 0.3, ..., 13.8, 14; a 15-s interval: 0 and 14). */
 static void test_last_sample(void **state) {
@@ -253,7 +364,8 @@ int main(void) {
       cmocka_unit_test(test_statics_ideal),     cmocka_unit_test(test_convergence),
       cmocka_unit_test(test_regeneration),      cmocka_unit_test(test_model_shared),
       cmocka_unit_test(test_dc_bus_two_motors), cmocka_unit_test(test_last_sample),
-      cmocka_unit_test(test_run_limits),
+      cmocka_unit_test(test_run_limits),        cmocka_unit_test(test_zonal_two_axes),
+      cmocka_unit_test(test_brake_chopper_bus),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

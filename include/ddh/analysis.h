@@ -93,7 +93,9 @@ enum {
   DDH_LOSS_THROTTLING,  /* orifices, hoses, check valves */
   DDH_LOSS_RELIEF,      /* relief valves */
   DDH_LOSS_ACCUMULATOR, /* accumulators */
-  DDH_LOSS_SUPPLY,      /* electrical supply: sources' resistance, cables */
+  DDH_LOSS_SUPPLY,      /* electrical supply: sources' resistance, cables, DC/DC converters */
+  DDH_LOSS_STORAGE,     /* batteries' and supercapacitors' internal resistances */
+  DDH_LOSS_BRAKE,       /* brake choppers' resistors: regenerated energy nothing stored */
   DDH_LOSS_GROUPS
 };
 extern const char *const ddh_loss_group_name[DDH_LOSS_GROUPS];

@@ -17,8 +17,11 @@ typedef struct ddh_work ddh_work;
 /* P_CHOICE: one word of the '|'-separated list in `shown`, stored as its index (int);
  * def is the default's index. P_COMP: any component, by name. P_SHAFT: a shaft, named as
  * a rotational node or as a component with the shaft role (its shaft node); compiled to
- * the node's index. */
-enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE, P_CHOICE, P_COMP };
+ * the node's index. P_CURVE: a curve y(x) written in the component as rows [[x, y], ...],
+ * x strictly increasing, linear in between and held beyond its ends; `si` and `shown` give
+ * the units of both columns as "x|y", lo and hi bound y; stored as an int, the index of
+ * the model's curve (ddh_model_curve), -1 if not given. */
+enum { P_REAL, P_NODE, P_SHAFT, P_LOAD, P_TABLE, P_CHOICE, P_COMP, P_CURVE };
 #define PF_REQ 1u    /* must be given */
 #define PF_OPT 2u    /* may stay unset (NaN): "not given" */
 #define PF_LOX 4u    /* lower bound excluded */
@@ -72,11 +75,17 @@ typedef struct ddh_chan {
   const char *doc;
 } ddh_chan;
 extern const ddh_chan ddh_ctrl_chans[]; /* a drive's output channels (drive.c) */
+/* the units of column col (0: x, 1: y) of a P_CURVE parameter as a P_REAL one, its strings
+ * in si and shown (n bytes each): compile.c */
+void ddh_curve_column(const ddh_param *p, int col, ddh_param *out, char *si, char *shown,
+                      size_t n);
 /* a channel's SI unit from its column suffix (m3_s -> m3/s, Nm -> N.m): compile.c */
 void ddh_chan_unit(const char *suffix, char *out, size_t n);
 extern const int ddh_ctrl_nchans;
 
-enum { EQ_LOSS, EQ_STORE, EQ_SUPPLY, EQ_RETURN, EQ_BOUNDARY, EQ_INFO, EQ_MASS };
+/* a ledger item's kind: its place in the energy balance, or (mass, charge) a quantity that
+ * is not energy: oil mass [kg], electric charge [C] */
+enum { EQ_LOSS, EQ_STORE, EQ_SUPPLY, EQ_RETURN, EQ_BOUNDARY, EQ_INFO, EQ_MASS, EQ_CHARGE };
 /* What a ledger item means to the energy audit, besides its kind: a loss's group,
  * DDH_LG(DDH_LOSS_...), or one of the roles below; 0: nothing in particular. */
 #define DDH_LG(g) ((g) + 1)
@@ -218,7 +227,8 @@ typedef struct ddh_ctype {
 extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_cylinder,
     ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve, ddh_type_relief_valve,
     ddh_type_orifice, ddh_type_hose, ddh_type_tank, ddh_type_holding_valve, ddh_type_dc_source,
-    ddh_type_drive, ddh_type_ambient, ddh_type_thermal_conductance;
+    ddh_type_drive, ddh_type_ambient, ddh_type_thermal_conductance, ddh_type_battery,
+    ddh_type_supercapacitor, ddh_type_dc_dc, ddh_type_brake_chopper, ddh_type_dc_load;
 extern const ddh_ctype *const ddh_ctypes[];
 extern const int ddh_nctypes;
 const ddh_ctype *ddh_ctype_find(const char *name);

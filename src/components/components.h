@@ -205,7 +205,44 @@ typedef struct ddh_dc_source {
   int port;          /* the DC node */
   double voltage;    /* open-circuit voltage [V] */
   double resistance; /* series resistance [ohm] */
+  int one_way;       /* 1: supply only (a diode rectifier) */
 } ddh_dc_source;
+
+/* Battery: OCV(SOC), R0, one RC pair (battery.c) */
+typedef struct ddh_battery {
+  int port;             /* the DC node */
+  double capacity;      /* [C] (given in A h) */
+  int ocv;              /* open-circuit voltage curve over SOC (model curve), -1: nominal */
+  double nominal;       /* constant open-circuit voltage [V], NaN: the curve */
+  double r0, r1, c1;    /* series resistance, RC pair [ohm, ohm, F] */
+  double soc0;          /* initial state of charge [-] */
+  double i_dis, i_chg;  /* current ratings [A], NaN: none */
+  double soc_min, soc_max; /* SOC ratings [-], NaN: none */
+} ddh_battery;
+
+/* Supercapacitor bank behind its ESR (supercapacitor.c) */
+typedef struct ddh_supercap {
+  int port;
+  double capacitance, esr, v0, vmax; /* [F, ohm, V, V] */
+} ddh_supercap;
+
+/* DC/DC converter a -> b holding b at a set-point (dc_dc.c) */
+typedef struct ddh_dcdc {
+  int a, b;
+  double vref, droop, imax, eta, idle; /* [V, ohm, A, -, W] */
+} ddh_dcdc;
+
+/* Braking resistor switched in above a threshold (brake_chopper.c) */
+typedef struct ddh_chopper {
+  int port;
+  double resistance, von, band, pmax; /* [ohm, V, V, W] */
+} ddh_chopper;
+
+/* Constant-current or constant-power DC load (dc_load.c) */
+typedef struct ddh_dcload {
+  int port;
+  double current, power; /* [A] or [W], the other NaN */
+} ddh_dcload;
 
 /* Ideal temperature source holding a thermal node (ambient.c) */
 typedef struct ddh_ambient {

@@ -1,6 +1,7 @@
 /* dc_source.c - an ideal DC voltage source behind a series resistance, feeding a DC node:
  * a rectified grid, a battery's first approximation, a laboratory supply.
- *   i = (V_0 - V_bus) / R   into the node
+ *   i = (V_0 - V_bus) / R   into the node (with direction: supply_only, never below 0: a diode
+ *                           rectifier, which regenerated power cannot flow back through)
  * Its output V_0 i is the model's electrical supply while positive and what the source
  * takes back while negative; R i^2 is its loss (docs/components/dc_source.md). */
 #include "internal.h"
@@ -12,6 +13,8 @@ static const ddh_param params[] = {
      "open-circuit voltage"},
     {"resistance", P_REAL, offsetof(S, resistance), "ohm", "ohm", 0.05, 0, 1e6, PF_LOX,
      "series resistance (cables, internal resistance)"},
+    {"direction", P_CHOICE, offsetof(S, one_way), "", "both|supply_only", 0, 0, 0, 0,
+     "both: it takes energy back; supply_only: a diode rectifier, it cannot"},
 };
 
 static const ddh_equant quants[] = {
@@ -32,6 +35,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   (void)dx;
   const S *p = &c->u.dcsrc;
   double i = (p->voltage - w->p[p->port]) / p->resistance;
+  i = p->one_way && i < 0.0 ? 0.0 : i;
   w->idc[p->port] += i;
   double pw = p->voltage * i;
   double *q = w->qd + c->q;

@@ -235,8 +235,8 @@ static ddh_status apply(const ddh_spec *s, const netlist_ix *ix, const spec_bloc
     if (given) {
       given[pi] = 1;
     }
-    if (p->kind == P_TABLE) {
-      continue; /* tables are the scenario's, read by the caller */
+    if (p->kind == P_TABLE || p->kind == P_CURVE) {
+      continue; /* tables are the scenario's, curves the component's: read by the caller */
     }
     if (!e->text) {
       st = ddh_fail(err, DDH_ERR_UNIT, "%s: %s.%s: expected a single value, got a table", at,
@@ -281,7 +281,7 @@ static ddh_status apply(const ddh_spec *s, const netlist_ix *ix, const spec_bloc
   }
   for (int i = 0; i < n && !st; i++) {
     const ddh_param *p = &tab[i];
-    if (seen[i] || p->kind == P_TABLE) {
+    if (seen[i] || p->kind == P_TABLE || p->kind == P_CURVE) {
       continue;
     }
     where(NULL, b, at, sizeof at);
@@ -310,6 +310,11 @@ void ddh_model_free(ddh_model *m) {
     free(m->tables[i].v);
   }
   free(m->tables);
+  for (int i = 0; i < m->ncurves; i++) {
+    free(m->curves[i].t);
+    free(m->curves[i].v);
+  }
+  free(m->curves);
   free(m->breaks);
   free(m->node);
   free(m->comp);
@@ -375,6 +380,88 @@ static ddh_status read_table(const ddh_spec *s, const spec_entry *e, const ddh_p
                       "%s: scenario.%s: row %d: time %s must be later than the row before", at,
                       e->key, r + 1, e->cells[2 * r]);
     }
+  }
+  return DDH_OK;
+}
+
+/* the units of column col (0: x, 1: y) of a curve's "x|y" unit strings */
+void ddh_curve_column(const ddh_param *p, int col, ddh_param *out, char *si, char *shown,
+                      size_t n) {
+  const char *src[2] = {p->si, p->shown};
+  char *dst[2] = {si, shown};
+  for (int k = 0; k < 2; k++) {
+    const char *bar = strchr(src[k], '|');
+    size_t len = bar ? (size_t)(bar - src[k]) : strlen(src[k]);
+    const char *from = col == 0 || !bar ? src[k] : bar + 1;
+    snprintf(dst[k], n, "%.*s", col == 0 ? (int)len : (int)strlen(from), from);
+  }
+  *out = *p;
+  out->kind = P_REAL;
+  out->si = si;
+  out->shown = shown;
+  if (col == 0) { /* x: any finite value; the component checks its range */
+    out->lo = -1e300;
+    out->hi = 1e300;
+    out->flags &= ~(PF_LOX | PF_HIX);
+  }
+}
+
+/* a component's curves (P_CURVE) from its block into m->curves */
+static ddh_status component_curves(const ddh_spec *s, ddh_model *m, const spec_block *b,
+                                   ddh_comp *c, ddh_error *err) {
+  char at[600];
+  for (int k = 0; k < c->type->npar; k++) {
+    const ddh_param *p = &c->type->par[k];
+    if (p->kind != P_CURVE) {
+      continue;
+    }
+    int *slot = (int *)((char *)&c->u + p->off);
+    *slot = -1;
+    const spec_entry *e = ddh_spec_find(b, p->name);
+    where(e, b, at, sizeof at);
+    if (!e) {
+      if (p->flags & PF_REQ) {
+        return ddh_fail(err, DDH_ERR_KEY, "%s: %s: missing key \"%s\" (%s, rows [[x, y], ...] in %s)",
+                        at, c->name, p->name, p->doc, p->shown);
+      }
+      continue;
+    }
+    if (e->text || e->nrows < 2) {
+      return ddh_fail(err, DDH_ERR_UNIT,
+                      "%s: %s.%s: expected a curve of two rows or more, [[x, y], ...] in %s", at,
+                      c->name, p->name, p->shown);
+    }
+    ddh_table *nc = realloc(m->curves, (size_t)(m->ncurves + 1) * sizeof *nc);
+    if (!nc) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    m->curves = nc;
+    ddh_table *tb = &m->curves[m->ncurves++];
+    tb->n = e->nrows;
+    tb->t = malloc((size_t)e->nrows * sizeof(double));
+    tb->v = malloc((size_t)e->nrows * sizeof(double));
+    if (!tb->t || !tb->v) {
+      return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+    }
+    ddh_param col[2];
+    char si[2][64], shown[2][64];
+    for (int j = 0; j < 2; j++) {
+      ddh_curve_column(p, j, &col[j], si[j], shown[j], sizeof si[j]);
+    }
+    for (int r = 0; r < e->nrows; r++) {
+      char owner[160];
+      snprintf(owner, sizeof owner, "%s.%s[%d]", c->name, p->name, r + 1);
+      ddh_status st = parse_real(s->units, &col[0], e, e->cells[2 * r], at, owner, &tb->t[r], err);
+      st = st ? st : parse_real(s->units, &col[1], e, e->cells[2 * r + 1], at, owner, &tb->v[r], err);
+      if (st) {
+        return st;
+      }
+      if (r > 0 && !(tb->t[r] > tb->t[r - 1])) {
+        return ddh_fail(err, DDH_ERR_RANGE, "%s: %s.%s: row %d: %s must be above the row before",
+                        at, c->name, p->name, r + 1, e->cells[2 * r]);
+      }
+    }
+    *slot = m->ncurves - 1;
   }
   return DDH_OK;
 }
@@ -1136,6 +1223,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
                         DDH_PAR_MAX)
              : apply(s, &ix, b, c->type->par, c->type->npar, &c->u, c->name, c->type->name,
                      "type, heat", c->given, err);
+    st = st ? st : component_curves(s, m, b, c, err);
     /* every component may name the thermal node its losses heat */
     const spec_entry *he = st ? NULL : ddh_spec_find(b, "heat");
     c->heat = he && he->text ? find_node(&ix, he->text) : -1;
@@ -1536,7 +1624,7 @@ ddh_status ddh_type_param(int t, int i, ddh_param_info *info) {
     return DDH_ERR_ARG;
   }
   static const char *const kinds[] = {"value", "node", "shaft", "load", "table", "choice",
-                                      "component"};
+                                      "component", "curve"};
   const ddh_param *q = &p[i];
   info->name = q->name;
   info->kind = kinds[q->kind];

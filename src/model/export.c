@@ -46,7 +46,7 @@ static ddh_status block(FILE *f, ddh_units *u, const spec_block *b, const ddh_pa
   for (int k = 0; k < b->n; k++) {
     const spec_entry *e = &b->e[k];
     fprintf(f, "%s.%s=", b->name, e->key);
-    if (strcmp(e->key, "type") == 0) {
+    if (strcmp(e->key, "type") == 0 || strcmp(e->key, "heat") == 0) {
       fprintf(f, "%s\n", e->text);
       continue;
     }
@@ -69,6 +69,21 @@ static ddh_status block(FILE *f, ddh_units *u, const spec_block *b, const ddh_pa
         st = value(f, u, &tcol, e->cells[2 * r], b->name, err);
         fputs(", ", f);
         st = st ? st : value(f, u, p, e->cells[2 * r + 1], b->name, err);
+        fputc(']', f);
+      }
+      fputc(']', f);
+    } else if (p->kind == P_CURVE && !e->text) { /* both columns to SI */
+      ddh_param col[2];
+      char si[2][64], shown[2][64];
+      for (int j = 0; j < 2; j++) {
+        ddh_curve_column(p, j, &col[j], si[j], shown[j], sizeof si[j]);
+      }
+      fputc('[', f);
+      for (int r = 0; r < e->nrows && !st; r++) {
+        fputs(r ? ", [" : "[", f);
+        st = value(f, u, &col[0], e->cells[2 * r], b->name, err);
+        fputs(", ", f);
+        st = st ? st : value(f, u, &col[1], e->cells[2 * r + 1], b->name, err);
         fputc(']', f);
       }
       fputc(']', f);

@@ -261,6 +261,11 @@ struct ddh_comp {
     ddh_holding_valve hvalve;
     ddh_dc_source dcsrc;
     ddh_ambient ambient;
+    ddh_battery battery;
+    ddh_supercap supercap;
+    ddh_dcdc dcdc;
+    ddh_chopper chopper;
+    ddh_dcload dcload;
     ddh_conductance conductance;
     ddh_drive drive;
   } u;
@@ -324,6 +329,8 @@ struct ddh_model {
   int *qkind;
   int ntables;
   ddh_table *tables; /* scenario tables; owned */
+  int ncurves;
+  ddh_table *curves; /* the components' curves (P_CURVE: t holds x); owned */
   int nbreaks;
   double *breaks; /* every table breakpoint time, sorted, unique [s] */
   ddh_jstruct jac; /* the Jacobian's structure */

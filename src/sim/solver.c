@@ -652,7 +652,8 @@ const char *ddh_energy_item_name(const ddh_model *m, int i) {
   return i >= 0 && i < m->nq ? m->qname[i] : NULL;
 }
 const char *ddh_energy_item_kind(const ddh_model *m, int i) {
-  static const char *const k[] = {"loss", "store", "supply", "return", "boundary", "info", "mass"};
+  static const char *const k[] = {"loss", "store",  "supply", "return",
+                                  "boundary", "info", "mass", "charge"};
   return i >= 0 && i < m->nq ? k[m->qkind[i]] : NULL;
 }
 double ddh_energy_item_value(const ddh_model *m, const ddh_data *d, int i) {
