@@ -62,14 +62,14 @@ set(DDH_CORE_SOURCES
   src/components/tank.c src/components/holding_valve.c src/components/dc_source.c
   src/components/ambient.c src/components/thermal_conductance.c src/components/battery.c
   src/components/supercapacitor.c src/components/dc_dc.c src/components/brake_chopper.c
-  src/components/dc_load.c
+  src/components/dc_load.c src/components/engine.c src/components/generator.c
   src/components/drive.c src/components/types.c
   src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c
   src/sim/newton.c src/sim/esdirk.c src/sim/cvode.c)
 set(DDH_SOURCES ${DDH_CORE_SOURCES}
   src/model/spec.c src/model/compose.c src/model/units.c src/sim/sparse_lu.c
   src/io/csv.c src/io/json.c src/util/outfile.c
-  src/analysis/leakage.c src/analysis/energy.c src/analysis/sweep.c src/analysis/fit.c
+  src/analysis/leakage.c src/analysis/energy.c src/analysis/machine.c src/analysis/sweep.c src/analysis/fit.c
   src/analysis/size.c src/plot/ticks.c src/plot/figure.c
   src/io/measured.c src/io/fmu_export.c)
 

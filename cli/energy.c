@@ -11,13 +11,19 @@
 static const char help[] =
     "usage: ddh energy MODEL [--set NAME.KEY=VALUE]... [--cylinder NAME] [--threshold 1mm/s]\n"
     "                  [--json]\n"
+    "       ddh energy MODEL --machine [--shift 8h] [--set ...] [--json]\n"
     "       ddh energy --measured FILE.csv --map KEY=COLUMN[:UNIT]... [--mass 150kg]\n"
     "                  [--piston-diameter 60mm] [--rod-diameter 30mm] [--model MODEL]\n"
     "                  [--absolute] [--threshold 1mm/s] [--json]\n"
     "  --sankey FIG.png|svg|pdf   also draw the lift's Sankey diagram (the paper's Fig 14)\n"
     "  --cylinder NAME            a machine's zone: the cylinder whose motion sets the phases;\n"
     "                             the ledger is its zone's, fed by the DC power its drives\n"
-    "                             draw from the bus (needed where the model has several)\n\n"
+    "                             draw from the bus (needed where the model has several)\n"
+    "  --machine                  the whole machine instead: each zone's draw from and return\n"
+    "                             to the bus and its losses, the bus with its storage and\n"
+    "                             sources, the regenerated energy other zones used at once\n"
+    "  --shift DURATION           with --machine: the cycle repeated over a shift (e.g. 8h):\n"
+    "                             battery kWh, fuel litres and SOC change per shift\n\n"
     "The energy audit of the paper's section 6 per phase (lift, lower, hold: by the piston's\n"
     "speed) and in total: E_pot = m g dH, E_mech = integral of T Omega, E_hydr = integral\n"
     "of p v A, the electrical input, efficiencies, and the losses as in the Sankey diagram.\n\n"
@@ -197,6 +203,114 @@ static int draw_sankey(const char *path, const ddh_audit *a, const char *what) {
   return 0;
 }
 
+/* `--machine`: the whole machine's energy, as text or JSON */
+static void machine_groups(const double *loss, bool json) {
+  for (int g = 0, k = 0; g < DDH_LOSS_GROUPS; g++) {
+    if (json) {
+      printf("%s\"%s\": %.10g", g ? ", " : "", ddh_loss_group_name[g], loss[g]);
+    } else if (fabs(loss[g]) >= 0.05) {
+      printf("%s%s %.1f", k++ ? ", " : "", ddh_loss_group_name[g], loss[g]);
+    }
+  }
+}
+
+static int machine(const ddh_model *m, const char *path, double shift, bool json) {
+  ddh_machine_audit a;
+  ddh_error err = {0};
+  if (ddh_machine_audit_simulate(m, NULL, &a, &err)) {
+    return cli_fail(&err);
+  }
+  double cycles = shift > 0 ? shift / a.duration : NAN;
+  double net_el = a.electrical - a.taken_back, dsoc = a.soc1 - a.soc0;
+  double share = a.regenerated > 0 ? a.reused / a.regenerated : NAN;
+  if (json) {
+    printf("{\"model\": \"%s\", \"duration_s\": %.10g, \"zones\": [", path, a.duration);
+    for (int z = 0; z < a.nzones; z++) {
+      const ddh_machine_zone *q = &a.zone[z];
+      printf("%s\n  {\"cylinder\": \"%s\", \"dc_in_J\": %.10g, \"dc_out_J\": %.10g, "
+             "\"stored_J\": %.10g, \"losses_J\": {",
+             z ? "," : "", q->cylinder >= 0 ? ddh_model_component_name(m, q->cylinder) : "",
+             q->dc_in, q->dc_out, q->stored);
+      machine_groups(q->loss, true);
+      printf("}}");
+    }
+    printf("],\n \"bus\": {\"electrical_J\": %.10g, \"taken_back_J\": %.10g, \"fuel_J\": "
+           "%.10g, \"stored_J\": %.10g, \"losses_J\": {",
+           a.electrical, a.taken_back, a.fuel, a.bus_stored);
+    machine_groups(a.bus_loss, true);
+    printf("}},\n \"regenerated_J\": %.10g, \"reused_J\": %.10g, \"retaken_J\": %.10g, "
+           "\"reused_share\": ",
+           a.regenerated, a.reused, a.retaken);
+    printf(isnan(share) ? "null" : "%.10g", share);
+    printf(", \"supplied_J\": %.10g, \"residual_J\": %.10g", a.supplied, a.residual);
+    printf(", \"soc_start\": ");
+    printf(isnan(a.soc0) ? "null" : "%.10g", a.soc0);
+    printf(", \"soc_end\": ");
+    printf(isnan(a.soc1) ? "null" : "%.10g", a.soc1);
+    printf(", \"fuel_kg\": ");
+    printf(isnan(a.fuel_mass) ? "null" : "%.10g", a.fuel_mass);
+    printf(", \"fuel_L\": ");
+    printf(isnan(a.fuel_volume) ? "null" : "%.10g", 1e3 * a.fuel_volume);
+    if (shift > 0) {
+      printf(",\n \"shift\": {\"duration_s\": %.10g, \"cycles\": %.10g, "
+             "\"battery_kWh\": %.10g, \"fuel_L\": ",
+             shift, cycles, cycles * net_el / 3.6e6);
+      printf(isnan(a.fuel_volume) ? "null" : "%.10g", cycles * 1e3 * a.fuel_volume);
+      printf(", \"soc_change\": ");
+      printf(isnan(dsoc) ? "null" : "%.10g", cycles * dsoc);
+      printf("}");
+    }
+    printf("}\n");
+    ddh_machine_audit_free(&a);
+    return 0;
+  }
+  printf("machine energy of %s (simulated, %.3g s)\n", path, a.duration);
+  printf("  supplied [J]: electrical %.1f (taken back %.1f), fuel %.1f\n", a.electrical,
+         a.taken_back, a.fuel);
+  printf("  %-22s %10s %10s %10s  losses [J]\n", "zone (its cylinder)", "drawn", "returned",
+         "stored");
+  for (int z = 0; z < a.nzones; z++) {
+    const ddh_machine_zone *q = &a.zone[z];
+    printf("  %-22s %10.1f %10.1f %10.1f  ",
+           q->cylinder >= 0 ? ddh_model_component_name(m, q->cylinder) : "(no cylinder)",
+           q->dc_in, q->dc_out, q->stored);
+    machine_groups(q->loss, false);
+    printf("\n");
+  }
+  printf("  %-22s %10s %10s %10.1f  ", "bus, storage, sources", "", "", a.bus_stored);
+  machine_groups(a.bus_loss, false);
+  printf("\n");
+  if (a.regenerated > 0) {
+    printf("  regenerated by the zones %.1f J: other zones used %.1f J of it at once (%.1f %%), "
+           "the zones took back %.1f J themselves within %g s, the sources and batteries "
+           "took %.1f J\n",
+           a.regenerated, a.reused, 100 * share, a.retaken, a.interval, a.taken_back);
+  }
+  if (!isnan(a.soc0)) {
+    printf("  battery state of charge %.3f %% -> %.3f %%\n", 100 * a.soc0, 100 * a.soc1);
+  }
+  if (!isnan(a.fuel_mass)) {
+    printf("  fuel %.4g kg, %.4g L\n", a.fuel_mass, 1e3 * a.fuel_volume);
+  }
+  printf("  balance: residual %.3g J (%.2g %% of the %.1f J supplied)\n", a.residual,
+         a.supplied > 0 ? 100 * a.residual / a.supplied : 0.0, a.supplied);
+  if (shift > 0) {
+    printf("per shift of %.4g h (%.1f cycles):", shift / 3600, cycles);
+    if (a.electrical != 0.0) {
+      printf(" battery %.4g kWh", cycles * net_el / 3.6e6);
+    }
+    if (!isnan(a.fuel_volume)) {
+      printf(", fuel %.4g L", cycles * 1e3 * a.fuel_volume);
+    }
+    if (!isnan(dsoc)) {
+      printf(", state of charge %+.2f %%", 100 * cycles * dsoc);
+    }
+    printf("\n");
+  }
+  ddh_machine_audit_free(&a);
+  return 0;
+}
+
 static int parse_q(const char *cmd, const char *text, const char *unit, double *v) {
   ddh_error err = {0};
   if (ddh_parse_quantity(text, unit, v, &err)) {
@@ -211,8 +325,8 @@ int cmd_energy(int argc, char **argv) {
   const char *measured = NULL, *model_for_data = NULL, *sankey_path = NULL;
   const char *col[NKEYS] = {0}, *unit[NKEYS] = {0};
   char mapbuf[NKEYS][256];
-  double vth = 1e-3, mass = NAN, dp = NAN, dr = NAN;
-  bool json = false, absolute = false;
+  double vth = 1e-3, mass = NAN, dp = NAN, dr = NAN, shift = 0;
+  bool json = false, absolute = false, whole = false;
   for (int i = 1; i < argc; i++) {
     const char *v;
     int rc = -1;
@@ -224,6 +338,15 @@ int cmd_energy(int argc, char **argv) {
     }
     if (strcmp(argv[i], "--json") == 0) {
       json = true;
+    } else if (strcmp(argv[i], "--machine") == 0) {
+      whole = true;
+    } else if ((v = cli_value(argc, argv, &i, "--shift"))) {
+      if (parse_q("energy", v, "s", &shift)) {
+        return 2;
+      }
+      if (!(shift > 0)) {
+        return cli_usage_error("energy", "--shift %s: a duration above 0, e.g. 8h", v);
+      }
     } else if (strcmp(argv[i], "--absolute") == 0) {
       absolute = true;
     } else if ((v = cli_value(argc, argv, &i, "--measured"))) {
@@ -286,6 +409,13 @@ int cmd_energy(int argc, char **argv) {
   }
   ddh_error err = {0};
   ddh_audit a;
+  if (shift > 0 && !whole) {
+    return cli_usage_error("energy", "--shift goes with --machine");
+  }
+  if (whole && (measured || cylinder || sankey_path)) {
+    return cli_usage_error("energy", "--machine audits a simulated model whole: no --measured, "
+                           "--cylinder or --sankey with it");
+  }
   if (!measured) {
     if (!mo.model) {
       return cli_usage_error("energy", "missing MODEL file (or --measured FILE.csv)");
@@ -293,6 +423,11 @@ int cmd_energy(int argc, char **argv) {
     ddh_model *m = cli_load(&mo);
     if (!m) {
       return 1;
+    }
+    if (whole) {
+      int rc = machine(m, mo.model, shift, json);
+      ddh_model_free(m);
+      return rc;
     }
     ddh_status st = ddh_audit_simulate_zone(m, NULL, vth, cylinder, &a, &err);
     char what[1200];

@@ -139,9 +139,27 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
   }
   ddh_energy e;
   if (ddh_energy_get(m, d, &e) == DDH_OK) {
-    fprintf(so, "  energy [J]: electrical in %.1f, regenerated %.1f, shaft %.1f, hydraulic %.1f,\n"
-           "              potential change %.1f, losses %.1f\n",
-           e.electrical_in, e.regenerated, e.shaft, e.hydraulic, e.potential_change, e.losses);
+    int ny = ddh_output_count(m);
+    double *y = e.fuel != 0.0 ? malloc(((size_t)ny + 1) * sizeof *y) : NULL;
+    bool have = y && ddh_outputs(m, d, y) == DDH_OK;
+    for (int i = 0; have && i < ny; i++) { /* the engines' fuel in litres */
+      const char *nm = ddh_output_name(m, i), *dot = strrchr(nm, '.');
+      if (dot && strcmp(dot, ".fuel_volume_m3") == 0) {
+        fprintf(so, "  %.*s: %.4g L of fuel (%.4g kg)\n", (int)(dot - nm), nm, 1e3 * y[i],
+                i >= 1 ? y[i - 1] : NAN);
+      }
+    }
+    free(y);
+    if (e.fuel != 0.0) {
+      fprintf(so, "  energy [J]: fuel %.1f, electrical in %.1f, regenerated %.1f, shaft %.1f,\n"
+              "              hydraulic %.1f, potential change %.1f, losses %.1f\n",
+              e.fuel, e.electrical_in, e.regenerated, e.shaft, e.hydraulic, e.potential_change,
+              e.losses);
+    } else {
+      fprintf(so, "  energy [J]: electrical in %.1f, regenerated %.1f, shaft %.1f, hydraulic %.1f,\n"
+              "              potential change %.1f, losses %.1f\n",
+              e.electrical_in, e.regenerated, e.shaft, e.hydraulic, e.potential_change, e.losses);
+    }
     fprintf(so, "  losses [J]:");
     int col = 0;
     for (int i = 0; i < ddh_energy_item_count(m); i++) {
@@ -155,8 +173,10 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
         col++;
       }
     }
-    fprintf(so, "\n  balance: residual %.3g J (%.2g %% of electrical input)\n", e.residual,
-           e.electrical_in > 0 ? 100.0 * e.residual / e.electrical_in : 0.0);
+    double supplied = e.electrical_in + e.fuel;
+    fprintf(so, "\n  balance: residual %.3g J (%.2g %% of the %s input)\n", e.residual,
+            supplied > 0 ? 100.0 * e.residual / supplied : 0.0,
+            e.fuel != 0.0 ? "fuel and electrical" : "electrical");
   }
   if (out) {
     fprintf(so, "  wrote %s (%ld rows x %d columns)\n", out, r->rows, ddh_output_count(m) + 1);

@@ -255,6 +255,27 @@ static void test_small_things(void **state) {
 }
 
 /* a machine's analyses take its zone: --cylinder NAME, asked for where there are several */
+/* ddh energy --machine: the whole machine's energy, per shift; --shift needs --machine */
+static void test_machine_energy(void **state) {
+  (void)state;
+  const char *gs = tu_model("zonal-two-axes-genset");
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --machine --shift 8h --json", DDH_EXE, gs),
+                   0);
+  double litres = tu_json_number(out, "\"shift\"", "fuel_L");
+  double cycles = tu_json_number(out, "\"shift\"", "cycles");
+  double per = tu_json_number(out, "\"bus\"", "fuel_J");
+  print_message("genset machine: %.4g L of fuel per 8-h shift (%.1f cycles, %.1f J a cycle)\n",
+                litres, cycles, per);
+  assert_near(cycles, 8 * 3600 / 14.0, 1e-6); /* printed to 10 digits */
+  assert_true(litres > 0.5 && litres < 5.0);
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --machine", DDH_EXE, gs), 0);
+  assert_non_null(strstr(out, "arm_cylinder"));
+  assert_non_null(strstr(out, "other zones used"));
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --shift 8h", DDH_EXE, gs), 2);
+  assert_non_null(strstr(out, "--shift goes with --machine"));
+  assert_int_equal(tu_sh(out, sizeof out, "%s energy %s --machine --shift -1h", DDH_EXE, gs), 2);
+}
+
 static void test_zone_option(void **state) {
   (void)state;
   const char *two = tu_model("two-zones-bus");
@@ -323,6 +344,7 @@ int main(void) {
       cmocka_unit_test(test_t_end_beyond),
       cmocka_unit_test(test_small_things),
       cmocka_unit_test(test_ratings_reported),
+      cmocka_unit_test(test_machine_energy),
       cmocka_unit_test(test_zone_option),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

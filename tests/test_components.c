@@ -460,6 +460,74 @@ static void test_brake_chopper(void **state) {
   rig_free(&r);
 }
 
+/* A genset: a diesel engine with its PI governor turning a generator that holds a 600-V
+ * bus, loaded by 5 kW of auxiliaries, then by 6 kW from t = 2 s. Fuel at steady state is
+ * the Willans line's, (P_e / eta_g + T_f w) / eta_i / LHV. The speed dip after the step
+ * against the linearized hand solution: with the bus held (its voltage loop is three
+ * decades faster), the shaft's load torque steps by dT = dP / (eta_g w_0) and falls with
+ * speed as P / (eta_g w^2), so
+ *   J dw'' + (Kp + b - P_1 / (eta_g w_0^2)) dw' + Ki dw = 0,  dw(0) = 0, dw'(0) = -dT / J
+ *   dw(t) = -dT / (J w_d) exp(-s t) sin(w_d t). */
+static void test_genset_load_step(void **state) {
+  (void)state;
+  rig r = rig_make("nodes:\n  bus: {domain: dc, capacitance: 5 mF, initial_voltage: 600 V}\n"
+                   "components:\n"
+                   "  diesel: {type: engine, inertia: 0.5 kg.m2, governed_speed: 1800 rpm,"
+                   " governor_kp: 2 Nm.s/rad, governor_ki: 20 Nm/rad, friction_torque: 5 Nm,"
+                   " viscous_friction: 0.01 Nm.s/rad,"
+                   " max_torque: [[800 rpm, 60 Nm], [1500 rpm, 80 Nm], [2500 rpm, 70 Nm]]}\n"
+                   "  gen: {type: generator, shaft: diesel, bus: bus, inertia: 0.1 kg.m2,"
+                   " voltage: 600 V, max_current: 40 A, efficiency: 0.93}\n"
+                   "  aux: {type: dc_load, port: bus, power: 5 kW}\n"
+                   "scenario: {duration: 10 s}\n");
+  const ddh_model *m = r.m;
+  const double J = 0.6, kp = 2, ki = 20, b = 0.01, eta = 0.93, w0 = 1800 * DDH_PI / 30;
+  const double lhv = 42.6e6, etai = 0.42, P0 = 5000, P1 = 6000;
+  ddh_error err;
+  ddh_run_opts o = {.rtol = 1e-9};
+  assert_int_equal(ddh_reset(m, r.d, &o, &err), DDH_OK);
+  assert_int_equal(ddh_advance(m, r.d, 2.0, &err), DDH_OK);
+  double fuel0 = (P0 / eta + (5 + b * w0) * w0) / etai / lhv;
+  assert_near(rig_out(&r, "diesel.speed_rad_s"), w0, 1e-6);
+  assert_near(rig_out(&r, "diesel.fuel_rate_kg_s"), fuel0, 1e-5 * fuel0);
+  assert_int_equal(ddh_set_input(m, r.d, "aux.power", P1), DDH_OK);
+  double c = kp + b - P1 / (eta * w0 * w0), sg = c / (2 * J), wd = sqrt(ki / J - sg * sg);
+  double dT = (P1 - P0) / (eta * w0), amp = dT / (J * wd);
+  double worst = 0, dip = 0, t_dip = 0;
+  for (int k = 1; k <= 300; k++) {
+    double t = 2.0 + 0.01 * k;
+    assert_int_equal(ddh_advance(m, r.d, t, &err), DDH_OK);
+    double dw = rig_out(&r, "diesel.speed_rad_s") - w0;
+    double hand = -amp * exp(-sg * (t - 2.0)) * sin(wd * (t - 2.0));
+    worst = fmax(worst, fabs(dw - hand));
+    if (dw < dip) {
+      dip = dw;
+      t_dip = t - 2.0;
+    }
+  }
+  double t_hand = atan(wd / sg) / wd;
+  double dip_hand = -amp * exp(-sg * t_hand) * sin(wd * t_hand);
+  assert_int_equal(ddh_advance(m, r.d, 10.0, &err), DDH_OK);
+  double fuel1 = (P1 / eta + (5 + b * w0) * w0) / etai / lhv;
+  print_message("genset: 5 -> 6 kW at 2 s: speed dips %.4f rad/s at %.2f s (hand %.4f at "
+                "%.3f s), within %.3g rad/s of the hand solution over 3 s; fuel %.4g -> %.4g "
+                "kg/s (hand %.4g -> %.4g)\n",
+                dip, t_dip, dip_hand, t_hand, worst, fuel0, rig_out(&r, "diesel.fuel_rate_kg_s"),
+                fuel0, fuel1);
+  assert_true(worst < 0.03 * fabs(dip_hand));
+  assert_near(rig_out(&r, "diesel.speed_rad_s"), w0, 1e-3);
+  assert_near(rig_out(&r, "diesel.fuel_rate_kg_s"), fuel1, 1e-4 * fuel1);
+  assert_near(rig_out(&r, "bus.voltage_V"), 600, 1e-3);
+  /* the ledger: fuel in is what the engine and generator lose and the load takes */
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
+  assert_true(e.fuel > 0 && e.electrical_in == 0);
+  assert_true(fabs(e.residual) < 1e-8 * e.fuel);
+  assert_near(item_of(m, r.d, "diesel.fuel") / lhv, rig_out(&r, "diesel.fuel_mass_kg"),
+              1e-8 * rig_out(&r, "diesel.fuel_mass_kg"));
+  rig_free(&r);
+}
+
 #define CYL_RIG                                                                          \
   "nodes: {nc: {}, nr: {}}\ncomponents:\n"                                               \
   "  tc: {type: tank, port: nc, pressure: 2 MPa}\n"                                      \
@@ -647,7 +715,7 @@ static void test_dc_bus(void **state) {
         assert_true(g >= 0 && g < DDH_LOSS_GROUPS);
       } else {
         assert_int_equal(g, -1);
-        assert_true(role == 0 || (role >= DDH_QR_DC_IN && role <= DDH_QR_HYDRAULIC));
+        assert_true(role == 0 || (role >= DDH_QR_DC_IN && role <= DDH_QR_FUEL));
       }
     }
   }
@@ -667,6 +735,7 @@ int main(void) {
       cmocka_unit_test(test_supercapacitor),
       cmocka_unit_test(test_dc_dc),
       cmocka_unit_test(test_brake_chopper),
+      cmocka_unit_test(test_genset_load_step),
       cmocka_unit_test(test_cylinder),
       cmocka_unit_test(test_boom_kinematics),
       cmocka_unit_test(test_accumulator),

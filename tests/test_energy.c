@@ -168,6 +168,54 @@ static void test_phase_sums_and_ledger(void **state) {
 /* two-zones-bus: each zone audited on its own, fed by what its converter draws from the bus;
  * the bus balances: what the source delivers is what the zones take, what its resistance
  * loses and what the bus capacitor stores */
+/* The machine audit of the two zonal machines: the zones' net draw is what the bus's
+ * supplies give less what the bus side loses and stores (its balance), what other zones
+ * used at once and what each zone drew again itself are within what the zones regenerated,
+ * and the genset's fuel is its fuel mass at its heating value. */
+static void test_machine_audit(void **state) {
+  (void)state;
+  const char *names[] = {"zonal-two-axes", "zonal-two-axes-genset"};
+  for (int k = 0; k < 2; k++) {
+    ddh_model *m = tu_load(names[k], NULL);
+    ddh_machine_audit a;
+    ddh_error err = {0};
+    if (ddh_machine_audit_simulate(m, NULL, &a, &err)) {
+      fail_msg("%s", err.msg);
+    }
+    assert_int_equal(a.nzones, 2);
+    double net = 0.0, moved = a.electrical + a.taken_back + a.fuel, bus_loss = 0.0;
+    for (int z = 0; z < a.nzones; z++) {
+      net += a.zone[z].dc_in - a.zone[z].dc_out;
+      moved += a.zone[z].dc_in + a.zone[z].dc_out;
+      assert_true(a.zone[z].cylinder >= 0);
+    }
+    for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+      bus_loss += a.bus_loss[g];
+    }
+    double bus = a.electrical - a.taken_back + a.fuel - bus_loss - a.bus_stored - net;
+    double split = a.regenerated - a.reused - a.retaken; /* what the zones' net returns left */
+    print_message("%s: zones draw %.1f J net; the bus side gives %.1f J and %.1f J of fuel, "
+                  "loses %.1f J and stores %.1f J (balance %.3g J); regenerated %.1f J: %.1f "
+                  "reused by the other zone, %.1f retaken, %.1f to the sources\n",
+                  names[k], net, a.electrical - a.taken_back, a.fuel, bus_loss, a.bus_stored, bus,
+                  a.regenerated, a.reused, a.retaken, a.taken_back);
+    /* the battery machine's bus closes to 1e-9; the genset's holds a supercapacitor, whose
+     * stored energy is its state's (C v^2 / 2) while its current is booked at each stage's
+     * last Newton iterate by the closed loop's fixed-step integrator: 1e-5 */
+    assert_true(fabs(bus) <= (k == 0 ? 1e-9 : 2e-5) * moved);
+    assert_true(a.reused > 0.3 * a.regenerated);
+    assert_true(split >= -1e-9 * a.regenerated); /* the rest went to the sources or a store */
+    if (k == 1) {
+      assert_near(a.fuel_mass * 42.6e6, a.fuel, 1e-6 * a.fuel);
+      assert_true(a.electrical == 0.0 && isnan(a.soc0));
+    } else {
+      assert_true(a.soc1 < a.soc0 && isnan(a.fuel_mass));
+    }
+    ddh_machine_audit_free(&a);
+    ddh_model_free(m);
+  }
+}
+
 static void test_zone_audits(void **state) {
   (void)state;
   ddh_model *m = tu_load("two-zones-bus", NULL);
@@ -337,6 +385,7 @@ int main(void) {
       cmocka_unit_test(test_no_negative_zero),
       cmocka_unit_test(test_creep_is_holding),
       cmocka_unit_test(test_zone_audits),
+      cmocka_unit_test(test_machine_audit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -96,6 +96,7 @@ enum {
   DDH_LOSS_SUPPLY,      /* electrical supply: sources' resistance, cables, DC/DC converters */
   DDH_LOSS_STORAGE,     /* batteries' and supercapacitors' internal resistances */
   DDH_LOSS_BRAKE,       /* brake choppers' resistors: regenerated energy nothing stored */
+  DDH_LOSS_ENGINE,      /* engines: combustion and friction */
   DDH_LOSS_GROUPS
 };
 extern const char *const ddh_loss_group_name[DDH_LOSS_GROUPS];
@@ -134,6 +135,38 @@ ddh_status ddh_audit_simulate(const ddh_model *m, const ddh_run_opts *opts, doub
 ddh_status ddh_audit_simulate_zone(const ddh_model *m, const ddh_run_opts *opts,
                                    double v_threshold, const char *cylinder, ddh_audit *out,
                                    ddh_error *err);
+
+/* The energy of a whole machine over its scenario: each zone's draw from and return to the
+ * DC bus with its losses by group and its stored change, what sits on no zone (the bus,
+ * its stores and sources) likewise, and the regenerated energy that other zones used at
+ * once (netted per output interval). */
+typedef struct ddh_machine_zone {
+  int cylinder;                 /* its first cylinder (component index), -1: none */
+  double dc_in, dc_out;         /* drawn from and returned to the bus [J] */
+  double loss[DDH_LOSS_GROUPS]; /* [J] */
+  double stored;                /* change of what it stores (oil, gas, kinetic, potential) [J] */
+} ddh_machine_zone;
+typedef struct ddh_machine_audit {
+  double duration;              /* [s] */
+  double interval;              /* the netting interval: the output interval [s] */
+  int nzones;
+  ddh_machine_zone *zone;       /* [nzones] (owned: ddh_machine_audit_free) */
+  double electrical;            /* the electrical supplies' output (batteries, sources) [J] */
+  double taken_back;            /* what they took back [J] */
+  double fuel;                  /* fuel energy at its lower heating value [J] */
+  double fuel_mass, fuel_volume; /* [kg], [m^3] (NaN: no engine) */
+  double bus_loss[DDH_LOSS_GROUPS]; /* of what sits on no zone [J] */
+  double bus_stored;            /* their stored change: DC links, supercapacitors, RC pairs [J] */
+  double soc0, soc1;            /* the batteries' SOC at start and end, summed (NaN: none) */
+  double regenerated;           /* returned to the bus by all zones [J] */
+  double reused;                /* of that, drawn at once by other zones [J] */
+  double retaken;               /* of that, drawn again by the same zone within an interval [J] */
+  double supplied;              /* electrical + fuel [J] */
+  double residual;              /* the machine's ledger residual [J] */
+} ddh_machine_audit;
+ddh_status ddh_machine_audit_simulate(const ddh_model *m, const ddh_run_opts *opts,
+                                      ddh_machine_audit *out, ddh_error *err);
+void ddh_machine_audit_free(ddh_machine_audit *a);
 
 /* A measured series, SI, absolute time [s]; pointers may be NULL where not measured
  * (torque and speed, position and p_cap are required). */

@@ -106,8 +106,9 @@ typedef struct ddh_energy {
                               payload, and the kinetic energy of mass taken off a moving rod
                               (negative: brought in) */
   double losses;           /* sum of all losses */
-  double residual;         /* electrical_in - regenerated - losses - stored_change -
+  double residual;         /* electrical_in + fuel - regenerated - losses - stored_change -
                               boundary */
+  double fuel;             /* the fuel's energy at its lower heating value (engines) */
 } ddh_energy;
 ddh_status ddh_energy_get(const ddh_model *m, ddh_data *d, ddh_energy *e);
 /* Itemised ledger: losses and stores per component, named "p1.leakage", ... */

@@ -95,6 +95,7 @@ enum {
   DDH_QR_TERMINAL,   /* electrical energy at a machine's terminals */
   DDH_QR_SHAFT,      /* mechanical work delivered to a shaft (the paper's E_mech) */
   DDH_QR_HYDRAULIC,  /* hydraulic work on an actuator (the paper's E_hydr, absolute) */
+  DDH_QR_FUEL,       /* fuel energy at its lower heating value (an engine's supply) */
 };
 typedef struct ddh_equant {
   const char *name;
@@ -228,7 +229,8 @@ extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_
     ddh_type_accumulator, ddh_type_mass, ddh_type_boom, ddh_type_check_valve, ddh_type_relief_valve,
     ddh_type_orifice, ddh_type_hose, ddh_type_tank, ddh_type_holding_valve, ddh_type_dc_source,
     ddh_type_drive, ddh_type_ambient, ddh_type_thermal_conductance, ddh_type_battery,
-    ddh_type_supercapacitor, ddh_type_dc_dc, ddh_type_brake_chopper, ddh_type_dc_load;
+    ddh_type_supercapacitor, ddh_type_dc_dc, ddh_type_brake_chopper, ddh_type_dc_load,
+    ddh_type_engine, ddh_type_generator;
 extern const ddh_ctype *const ddh_ctypes[];
 extern const int ddh_nctypes;
 const ddh_ctype *ddh_ctype_find(const char *name);

@@ -244,6 +244,25 @@ typedef struct ddh_dcload {
   double current, power; /* [A] or [W], the other NaN */
 } ddh_dcload;
 
+/* Diesel engine with governor and Willans-line fuel (engine.c) */
+typedef struct ddh_engine {
+  int shaft;        /* its rotational node */
+  double inertia;   /* [kg m^2] */
+  int tmax;         /* full-load torque curve over speed (model curve), -1: unlimited */
+  double speed_ref; /* governed speed [rad/s] */
+  double kp, ki;    /* governor gains [N m s/rad], [N m/rad] */
+  double tf0, bf;   /* friction [N m], [N m s/rad] */
+  double eta;       /* indicated efficiency (the Willans line's slope) [-] */
+  double lhv, rho_f; /* fuel's lower heating value [J/kg], density [kg/m^3] */
+  double ws;        /* friction's speed smoothing [rad/s] */
+} ddh_engine;
+
+/* Generator with active rectifier holding a DC node (generator.c) */
+typedef struct ddh_generator {
+  int shaft, bus;
+  double inertia, vref, imax, kp, ki, eta, idle, wmin;
+} ddh_generator;
+
 /* Ideal temperature source holding a thermal node (ambient.c) */
 typedef struct ddh_ambient {
   int port;           /* the thermal node */

@@ -30,17 +30,47 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
                  ddh_work *w) {
-  (void)m;
   (void)t;
   (void)x;
   (void)dx;
   const S *l = &c->u.dcload;
-  double v = w->p[l->port];
-  double i = !isnan(l->current) ? l->current : (v > 1e-3 ? l->power / v : 0.0);
+  double v = w->p[l->port], set = w->in_cmd[c - m->comp]; /* an input overrides it */
+  double cur = isnan(l->current) ? NAN : (isnan(set) ? l->current : set);
+  double pw = isnan(l->power) ? NAN : (isnan(set) ? l->power : set);
+  double i = !isnan(cur) ? cur : (v > 1e-3 ? pw / v : 0.0);
   w->idc[l->port] -= i;
   w->qd[c->q] = v * i;
   w->sc[c->s] = i;
   w->sc[c->s + 1] = v * i;
+}
+
+/* the current or power it draws, set while it runs: the one of the two it was given */
+static const ddh_input inputs[] = {
+    {"current", "current", "A", "the current it draws (a load given current:)", 0},
+    {"power", "power", "W", "the power it draws (a load given power:)", 0},
+};
+
+static bool has_input(const S *l, int k) { return k == 0 ? !isnan(l->current) : !isnan(l->power); }
+
+static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double value,
+                        const double *x, double *xq, ddh_work *w) {
+  (void)x;
+  (void)xq;
+  if (!has_input(&c->u.dcload, k)) {
+    return DDH_ERR_KEY;
+  }
+  w->in_cmd[c - m->comp] = value;
+  return DDH_OK;
+}
+
+static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *start, double *lo,
+                        double *hi) {
+  (void)m;
+  const S *l = &c->u.dcload;
+  *start = k == 0 ? l->current : l->power;
+  *lo = k == 0 ? -1e6 : -1e9;
+  *hi = -*lo;
+  return has_input(l, k);
 }
 
 const ddh_ctype ddh_type_dc_load = {
@@ -56,4 +86,8 @@ const ddh_ctype ddh_type_dc_load = {
     .setup = setup,
     .eval = eval,
     .out = ddh_out_scratch,
+    .nin = 2,
+    .in = inputs,
+    .input = input,
+    .input_range = input_range,
 };

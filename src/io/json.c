@@ -130,6 +130,9 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   }
   fputs("\n  },\n  \"energy_J\": {\n    ", f);
   kv(f, "electrical_in", e.electrical_in, true);
+  if (e.fuel != 0.0) {
+    kv(f, "fuel", e.fuel, true);
+  }
   kv(f, "regenerated", e.regenerated, true);
   kv(f, "shaft", e.shaft, true);
   kv(f, "hydraulic", e.hydraulic, true);
@@ -163,7 +166,8 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   }
   fputs("},\n    ", f);
   kv(f, "residual", e.residual, true);
-  kv(f, "residual_relative", e.electrical_in > 0 ? e.residual / e.electrical_in : NAN, false);
+  double supplied = e.electrical_in + e.fuel; /* relative to what came in */
+  kv(f, "residual_relative", supplied > 0 ? e.residual / supplied : NAN, false);
   fputs("\n  },\n  \"oil_mass_kg\": {", f);
   kv(f, "initial", d->mass0, true);
   kv(f, "final", mass, true);

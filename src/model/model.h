@@ -266,6 +266,8 @@ struct ddh_comp {
     ddh_dcdc dcdc;
     ddh_chopper chopper;
     ddh_dcload dcload;
+    ddh_engine engine;
+    ddh_generator generator;
     ddh_conductance conductance;
     ddh_drive drive;
   } u;

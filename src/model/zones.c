@@ -2,7 +2,7 @@
  * hydraulic nodes, shafts, loads and component references (a drive with its motor and
  * cylinder), read off the components' parameter tables like the Jacobian's pattern. DC
  * nodes join no zones: one bus feeds them all; nor do thermal nodes (one ambient may take
- * every zone's heat). A component on DC nodes alone (a source,
+ * every zone's heat). A part without a cylinder (a genset) is no zone: it feeds the bus. A component on DC nodes alone (a source,
  * later a battery or genset) belongs to no zone (-1). Zones are numbered in the order of
  * their first component. Analyses of one actuator (energy, leakage, size) take its zone. */
 #include "internal.h"
@@ -62,9 +62,23 @@ ddh_status ddh_model_zones(ddh_model *m, ddh_error *err) {
       }
     }
   }
+  /* a zone is an actuator's: a part with no cylinder (a genset: an engine and its
+   * generator on their shaft) feeds the bus like a source, on no zone */
+  int *actuated = calloc((size_t)nc + (size_t)nn + 1, sizeof *actuated);
+  if (!actuated) {
+    free(parent);
+    free(linked);
+    free(root_zone);
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  for (int ci = 0; ci < nc; ci++) {
+    if (linked[ci] && (m->comp[ci].type->roles & DDH_ROLE_CYLINDER)) {
+      actuated[find(parent, ci)] = 1;
+    }
+  }
   m->nzones = 0;
   for (int ci = 0; ci < nc; ci++) {
-    if (!linked[ci]) {
+    if (!linked[ci] || !actuated[find(parent, ci)]) {
       m->zone[ci] = -1;
       continue;
     }
@@ -77,6 +91,7 @@ ddh_status ddh_model_zones(ddh_model *m, ddh_error *err) {
   free(parent);
   free(linked);
   free(root_zone);
+  free(actuated);
   return DDH_OK;
 }
 

@@ -342,15 +342,18 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   }
   memcpy(d->x, m->x0, (size_t)m->nx * sizeof(double));
   memset(d->xq, 0, (size_t)(m->nq + 1) * sizeof(double));
-  /* start the drives in balance with their loads */
-  if (ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx)) {
-    return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model "
-                    "(a pressure is not positive)", m->path);
-  }
-  for (int i = 0; i < m->ncomps; i++) {
-    const ddh_comp *c = &m->comp[i];
-    if (c->type->settle) {
-      c->type->settle(m, c, d->x, &d->w);
+  /* start the drives in balance with their loads; twice, so that what one settles (a
+   * generator's current) is the load another settles to (the engine driving it) */
+  for (int pass = 0; pass < 2; pass++) {
+    if (ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx)) {
+      return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model "
+                      "(a pressure is not positive)", m->path);
+    }
+    for (int i = 0; i < m->ncomps; i++) {
+      const ddh_comp *c = &m->comp[i];
+      if (c->type->settle) {
+        c->type->settle(m, c, d->x, &d->w);
+      }
     }
   }
   if (ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx)) {
@@ -641,9 +644,14 @@ ddh_status ddh_energy_get(const ddh_model *m, ddh_data *d, ddh_energy *e) {
       int role = c->type->q[j].role;
       e->shaft += role == DDH_QR_SHAFT ? d->xq[c->q + j] : 0.0;
       e->hydraulic += role == DDH_QR_HYDRAULIC ? d->xq[c->q + j] : 0.0;
+      if (role == DDH_QR_FUEL && m->qkind[c->q + j] == EQ_SUPPLY) { /* a supply, not electrical */
+        e->fuel += d->xq[c->q + j];
+        e->electrical_in -= d->xq[c->q + j];
+      }
     }
   }
-  e->residual = e->electrical_in - e->regenerated - e->losses - e->stored_change - e->boundary;
+  e->residual = e->electrical_in + e->fuel - e->regenerated - e->losses - e->stored_change -
+                e->boundary;
   return DDH_OK;
 }
 
