@@ -53,6 +53,17 @@ static void rig_speed(rig *r, const char *name, double w) {
   fail_msg("no shaft node %s", node);
 }
 
+/* run the rig's scenario from its start at rtol (the data made anew) */
+static void rig_run(rig *r, double rtol) {
+  ddh_error err;
+  ddh_data_free(r->d);
+  r->d = NULL;
+  ddh_run_opts o = {.rtol = rtol};
+  if (ddh_data_create(r->m, &r->d, &err) || ddh_simulate(r->m, r->d, &o, NULL, NULL, &err)) {
+    fail_msg("%s", err.msg);
+  }
+}
+
 static double rig_out(rig *r, const char *col) {
   assert_int_equal(ddh_outputs(r->m, r->d, r->y), DDH_OK);
   int i = ddh_output_index(r->m, col);
@@ -245,13 +256,7 @@ static void test_two_motors_one_shaft(void **state) {
   double f1 = (0.02 + 0.02) + (1e-5 + 2e-5) * 80, f2 = f1;
   assert_near(rig_out(&r, "s.torque_Nm"), t1 - f1 + t2 - f2 - tp, 1e-12);
   assert_near(rig_out(&r, "m1.shaft_torque_Nm"), tp - (t2 - f2), 1e-12);
-  ddh_error err;
-  ddh_data_free(r.d);
-  assert_int_equal(ddh_data_create(m, &r.d, &err), DDH_OK);
-  ddh_run_opts o = {.rtol = 1e-8};
-  if (ddh_simulate(m, r.d, &o, NULL, NULL, &err)) {
-    fail_msg("%s", err.msg);
-  }
+  rig_run(&r, 1e-8);
   ddh_energy e;
   assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
   double kin = 0.0;
@@ -274,15 +279,6 @@ static void test_two_motors_one_shaft(void **state) {
  * a conductance to an ambient at -30 degC. With the tanks holding the pressures the loss P
  * is constant, so T(t) = T_inf + (T_0 - T_inf) exp(-G t / C), T_inf = T_a + P / G; and the
  * heat closes: what the losses put in is what the oil holds plus what the ambient took. */
-static double item_of(const ddh_model *m, const ddh_data *d, const char *name) {
-  for (int k = 0; k < ddh_energy_item_count(m); k++) {
-    if (!strcmp(ddh_energy_item_name(m, k), name)) {
-      return ddh_energy_item_value(m, d, k);
-    }
-  }
-  fail_msg("no ledger item %s", name);
-  return NAN;
-}
 
 static void test_thermal_network(void **state) {
   (void)state;
@@ -310,15 +306,11 @@ static void test_thermal_network(void **state) {
   assert_int_equal(ddh_rhs_eval(m, &r.d->w, 0.0, r.d->x, dx), 0);
   assert_near(dx[m->node[oil].x], (P - G * (T0 - Ta)) / C, 1e-12);
   free(dx);
-  ddh_error err;
-  ddh_run_opts o = {.rtol = 1e-9};
-  if (ddh_simulate(m, r.d, &o, NULL, NULL, &err)) {
-    fail_msg("%s", err.msg);
-  }
+  rig_run(&r, 1e-9);
   double Tinf = Ta + P / G, T = ddh_node_p(m, oil, r.d->x);
   double Texact = Tinf + (T0 - Tinf) * exp(-G * 600.0 / C);
-  double loss = item_of(m, r.d, "o.throttling"), held = item_of(m, r.d, "oil.heat");
-  double absorbed = item_of(m, r.d, "air.heat");
+  double loss = tu_item(m, r.d, "o.throttling"), held = tu_item(m, r.d, "oil.heat");
+  double absorbed = tu_item(m, r.d, "air.heat");
   print_message("thermal: P = %.3f W, T(600 s) = %.6f K (exact %.6f K); losses %.3f J = oil "
                 "%.3f J + ambient %.3f J (residual %.3g J)\n",
                 P, T, Texact, loss, held, absorbed, loss - held - absorbed);
@@ -365,7 +357,7 @@ static void test_battery_discharge(void **state) {
     double v = ocv - I * R0 - I * R1 * (1 - exp(-t / (R1 * C1)));
     worst = fmax(worst, fabs(vb - v));
   }
-  double charge = item_of(m, r.d, "pack.charge_out");
+  double charge = tu_item(m, r.d, "pack.charge_out");
   double dsoc = soc0 - rig_out(&r, "pack.soc_1");
   print_message("battery: terminal voltage within %.2g V of the hand solution over 600 s; "
                 "charge %.6f C against Q dSOC %.6f C\n",
@@ -397,18 +389,14 @@ static void test_supercapacitor(void **state) {
                    "  aux: {type: dc_load, port: bus, current: 20 A}\n"
                    "scenario: {duration: 30 s}\n");
   const ddh_model *m = r.m;
-  ddh_error err;
-  ddh_run_opts o = {.rtol = 1e-9};
-  if (ddh_simulate(m, r.d, &o, NULL, NULL, &err)) {
-    fail_msg("%s", err.msg);
-  }
+  rig_run(&r, 1e-9);
   double vc = 400 - 20 * 30 / (5.0 + 1e-3), isc = 20 * 5.0 / (5.0 + 1e-3);
   assert_near(rig_out(&r, "sc.voltage_V"), vc, 1e-6);
   assert_near(rig_out(&r, "bus.voltage_V"), vc - isc * 0.05, 1e-6);
-  assert_near(item_of(m, r.d, "sc.esr"), 0.05 * isc * isc * 30, 1e-6);
+  assert_near(tu_item(m, r.d, "sc.esr"), 0.05 * isc * isc * 30, 1e-6);
   ddh_energy e;
   assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
-  assert_near(e.stored_change - item_of(m, r.d, "bus.capacitor"),
+  assert_near(e.stored_change - tu_item(m, r.d, "bus.capacitor"),
               0.5 * 5 * (vc * vc - 400 * 400), 1e-3);
   assert_true(fabs(e.residual) < 1e-6 * fabs(e.boundary));
   rig_free(&r);
@@ -523,7 +511,7 @@ static void test_genset_load_step(void **state) {
   assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
   assert_true(e.fuel > 0 && e.electrical_in == 0);
   assert_true(fabs(e.residual) < 1e-8 * e.fuel);
-  assert_near(item_of(m, r.d, "diesel.fuel") / lhv, rig_out(&r, "diesel.fuel_mass_kg"),
+  assert_near(tu_item(m, r.d, "diesel.fuel") / lhv, rig_out(&r, "diesel.fuel_mass_kg"),
               1e-8 * rig_out(&r, "diesel.fuel_mass_kg"));
   rig_free(&r);
 }
