@@ -22,7 +22,12 @@ static const char help[] =
     "  fig11-flows                   flows in lines A, B, C (Fig 11)\n"
     "  fig12-accumulator-b           rod side with and without accumulator B (Fig 12)\n"
     "  fig13-pressures               pressures with ideal pumps, the paper's assumption (Fig 13)\n"
-    "  fig14-sankey                  the lift's Sankey diagram (Fig 14)\n";
+    "  fig14-sankey                  the lift's Sankey diagram (Fig 14)\n"
+    "A machine (a model of several zones) gets its own set instead:\n"
+    "  machine-power                 each zone's DC power (regeneration below 0), the bus's\n"
+    "                                sources and loads, the bus voltage\n"
+    "  machine-storage               batteries' SOC and current, engines' fuel rate and speed\n"
+    "  machine-sankey                the machine's energy: supplied, losses by kind, stored\n";
 
 #define MAXCOL 8
 typedef struct series {
@@ -117,6 +122,200 @@ static ddh_plot_panel panel(const char *ylabel, const series *s, const char *con
   return p;
 }
 
+/* every output of a run, sampled: rows of ny values */
+typedef struct allrows {
+  int n, cap, ny;
+  double *t, *y;
+} allrows;
+
+static int all_sample(void *user, double t, const double *y, int ny) {
+  allrows *r = user;
+  if (r->n == r->cap) {
+    r->cap = r->cap ? 2 * r->cap : 2048;
+    double *nt = realloc(r->t, (size_t)r->cap * sizeof *nt);
+    if (nt) {
+      r->t = nt;
+    }
+    double *nyy = nt ? realloc(r->y, (size_t)r->cap * (size_t)ny * sizeof *nyy) : NULL;
+    if (!nyy) {
+      return 1;
+    }
+    r->y = nyy;
+  }
+  r->t[r->n] = t;
+  memcpy(r->y + (size_t)r->n * (size_t)ny, y, (size_t)ny * sizeof *y);
+  r->ny = ny;
+  r->n++;
+  return 0;
+}
+
+/* channel col of every row, scaled, into a new array */
+static double *column(const allrows *r, int col, double k) {
+  double *v = malloc(((size_t)r->n + 1) * sizeof *v);
+  for (int i = 0; v && i < r->n; i++) {
+    v[i] = k * r->y[(size_t)i * (size_t)r->ny + (size_t)col];
+  }
+  return v;
+}
+
+/* The channels of output name's owner, "OWNER.quantity_unit": its owner's component index */
+static int owner_of(const ddh_model *m, const char *name) {
+  const char *dot = strrchr(name, '.');
+  char owner[160];
+  if (!dot || (size_t)(dot - name) >= sizeof owner) {
+    return -1;
+  }
+  snprintf(owner, sizeof owner, "%.*s", (int)(dot - name), name);
+  return ddh_model_component_index(m, owner);
+}
+
+static bool ends_with(const char *s, const char *e) {
+  size_t a = strlen(s), b = strlen(e);
+  return a >= b && strcmp(s + a - b, e) == 0;
+}
+
+/* one panel of the channels that `pick` chooses (at most DDH_PLOT_LINES), scaled by k; the
+ * arrays go into keep[] for the caller to free */
+typedef bool (*chooser)(const ddh_model *m, const char *name, int owner);
+static ddh_plot_panel pick_panel(const ddh_model *m, const allrows *r, const char *ylabel,
+                                 chooser pick, double k, double **keep, int *nkeep) {
+  ddh_plot_panel p;
+  memset(&p, 0, sizeof p);
+  p.ylabel = ylabel;
+  for (int i = 0; i < ddh_output_count(m) && p.nlines < DDH_PLOT_LINES; i++) {
+    const char *nm = ddh_output_name(m, i);
+    if (pick(m, nm, owner_of(m, nm))) {
+      double *v = column(r, i, k);
+      if (v) {
+        keep[(*nkeep)++] = v;
+        p.line[p.nlines++] = (ddh_plot_line){r->t, v, r->n, nm, 0};
+      }
+    }
+  }
+  return p;
+}
+
+static bool zone_power(const ddh_model *m, const char *nm, int c) {
+  return c >= 0 && ddh_component_zone(m, c) >= 0 && ends_with(nm, ".dc_power_W");
+}
+static bool source_power(const ddh_model *m, const char *nm, int c) {
+  return c >= 0 && ddh_component_zone(m, c) < 0 && ends_with(nm, ".power_W");
+}
+static bool bus_voltage(const ddh_model *m, const char *nm, int c) {
+  (void)m;
+  return c < 0 && ends_with(nm, ".voltage_V");
+}
+static bool soc(const ddh_model *m, const char *nm, int c) {
+  (void)m;
+  return c >= 0 && ends_with(nm, ".soc_1");
+}
+static bool has_channel(const ddh_model *m, int c, const char *quantity) {
+  char n[200];
+  snprintf(n, sizeof n, "%s.%s", ddh_model_component_name(m, c), quantity);
+  return ddh_output_index(m, n) >= 0;
+}
+static bool battery_current(const ddh_model *m, const char *nm, int c) {
+  return c >= 0 && ends_with(nm, ".current_A") && has_channel(m, c, "soc_1");
+}
+static bool fuel_rate(const ddh_model *m, const char *nm, int c) {
+  (void)m;
+  return c >= 0 && ends_with(nm, ".fuel_rate_kg_s");
+}
+static bool engine_speed(const ddh_model *m, const char *nm, int c) {
+  return c >= 0 && ends_with(nm, ".speed_rad_s") && has_channel(m, c, "fuel_rate_kg_s");
+}
+
+/* A machine's figure set: power per zone and on the bus, storage and genset, the Sankey */
+static int machine_figures(const cli_model_opts *mo, ddh_model *m, const char *dir,
+                           const char *fmt, int *made, ddh_error *err) {
+  allrows r = {0};
+  ddh_data *d = NULL;
+  int rc = ddh_data_create(m, &d, err) || ddh_simulate(m, d, NULL, all_sample, &r, err);
+  ddh_data_free(d);
+  double *keep[4 * DDH_PLOT_LINES];
+  int nkeep = 0;
+  char path[1200], title[400];
+  if (!rc) {
+    ddh_plot_panel p[3] = {pick_panel(m, &r, "zones' DC power [kW]", zone_power, 1e-3, keep, &nkeep),
+                           pick_panel(m, &r, "bus side [kW]", source_power, 1e-3, keep, &nkeep),
+                           pick_panel(m, &r, "bus voltage [V]", bus_voltage, 1.0, keep, &nkeep)};
+    snprintf(title, sizeof title, "%s: power per zone (below 0: regenerating) and on the bus",
+             ddh_model_name(m));
+    rc = ddh_plot_panels(figure(path, sizeof path, dir, "machine-power", fmt), title,
+                         "time [s]", p, p[1].nlines ? 3 : 2, 900, 700, err) != DDH_OK;
+    *made += !rc;
+  }
+  if (!rc) {
+    ddh_plot_panel q[4];
+    int nq = 0;
+    ddh_plot_panel cand[4] = {pick_panel(m, &r, "state of charge [%]", soc, 100.0, keep, &nkeep),
+                              pick_panel(m, &r, "battery current [A]", battery_current, 1.0,
+                                         keep, &nkeep),
+                              pick_panel(m, &r, "fuel rate [g/s]", fuel_rate, 1e3, keep, &nkeep),
+                              pick_panel(m, &r, "engine speed [rpm]", engine_speed,
+                                         30 / 3.14159265358979323846, keep, &nkeep)};
+    for (int k = 0; k < 4; k++) {
+      if (cand[k].nlines > 0) {
+        q[nq++] = cand[k];
+      }
+    }
+    if (nq > 0) {
+      snprintf(title, sizeof title, "%s: storage and genset", ddh_model_name(m));
+      rc = ddh_plot_panels(figure(path, sizeof path, dir, "machine-storage", fmt), title,
+                           "time [s]", q, nq, 900, 180 * nq + 160, err) != DDH_OK;
+      *made += !rc;
+    }
+  }
+  for (int k = 0; k < nkeep; k++) {
+    free(keep[k]);
+  }
+  free(r.t);
+  free(r.y);
+  ddh_machine_audit a;
+  if (!rc && ddh_machine_audit_simulate(m, NULL, &a, err) == DDH_OK) {
+    double loss[DDH_LOSS_GROUPS] = {0}, stored = a.bus_stored;
+    for (int z = 0; z < a.nzones; z++) {
+      for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+        loss[g] += a.zone[z].loss[g];
+      }
+      stored += a.zone[z].stored;
+    }
+    /* the input: what the supplies gave net, with what the stores gave up if they did; the
+     * losses by kind, largest first, those under 2 % of the input together */
+    double input = a.supplied - a.taken_back + (stored < 0.0 ? -stored : 0.0);
+    ddh_sankey_band b[DDH_LOSS_GROUPS + 1];
+    int nb = 0;
+    double rest = 0.0;
+    for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+      double v = a.bus_loss[g] + loss[g];
+      if (v >= 0.02 * input) {
+        int at = nb++;
+        while (at > 0 && b[at - 1].value < v) {
+          b[at] = b[at - 1];
+          at--;
+        }
+        b[at] = (ddh_sankey_band){ddh_loss_group_name[g], v};
+      } else {
+        rest += v;
+      }
+    }
+    if (rest > 1e-3 * input) {
+      b[nb++] = (ddh_sankey_band){"other losses", rest};
+    }
+    snprintf(title, sizeof title, "%s: the machine's energy over its cycle", ddh_model_name(m));
+    rc = ddh_plot_sankey(figure(path, sizeof path, dir, "machine-sankey", fmt), title,
+                         a.fuel > 0 ? "fuel + stores" : "net electrical + stores",
+                         input, b, nb, "stored at the end", stored > 0.0 ? stored : 0.0, 900, 560,
+                         err) != DDH_OK;
+    *made += !rc;
+    ddh_machine_audit_free(&a);
+  } else if (!rc) {
+    rc = 1;
+  }
+  (void)mo;
+  return rc;
+}
+
 /* The figure set of a model into dir (format png, svg or pdf); notes on skipped figures go
  * to `note`. Returns 0, or 1 after printing the error. */
 int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, FILE *note,
@@ -130,6 +329,12 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
     return 1;
   }
   ddh_error err = {0};
+  if (ddh_zone_count(m) > 1) { /* a machine: its own set */
+    int made = 0, rc = machine_figures(mo, m, dir, fmt, &made, &err);
+    ddh_model_free(m);
+    *made_out = made;
+    return rc ? cli_fail(&err) : 0;
+  }
   ddh_ddh_topology t;
   if (ddh_ddh_find(m, &t, &err)) {
     ddh_model_free(m);

@@ -151,7 +151,9 @@ int cmd_report(int argc, char **argv) {
   /* the figures, as SVG in a private folder that a signal or a failure does not leave behind */
   static const char *const names[] = {"fig05-speed-torque-pressure", "fig08-leakage-cases",
                                       "fig11-flows",                 "fig12-accumulator-b",
-                                      "fig13-pressures",             "fig14-sankey"};
+                                      "fig13-pressures",             "fig14-sankey",
+                                      "machine-power",               "machine-storage",
+                                      "machine-sankey"};
   enum { NFIG = sizeof names / sizeof names[0] };
   const char *tmpdir = getenv("TMPDIR");
   size_t nd = strlen(tmpdir && tmpdir[0] ? tmpdir : "/tmp") + 32;
@@ -172,7 +174,8 @@ int cmd_report(int argc, char **argv) {
     }
   }
   FILE *notes = tmpfile();
-  int figs = have_dir && have_topo && notes && cli_figure_set(&mo, dir, "svg", notes, &made) == 0;
+  int figs = have_dir && (have_topo || ddh_zone_count(m) > 1) && notes &&
+             cli_figure_set(&mo, dir, "svg", notes, &made) == 0;
   const char *name = ddh_model_name(m)[0] ? ddh_model_name(m) : mo.model;
   fprintf(f, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>ddh report: ");
   esc(f, name);
@@ -221,6 +224,40 @@ int cmd_report(int argc, char **argv) {
   }
   fputs("</table>\n", f);
   /* energy */
+  ddh_machine_audit ma;
+  if (ddh_zone_count(m) > 1 && ddh_machine_audit_simulate(m, NULL, &ma, &err) == DDH_OK) {
+    fputs("<h2>Machine energy</h2>\n<table><tr><th class=\"l\">[J]</th><th>drawn</th>"
+          "<th>returned</th><th>stored</th><th>losses</th></tr>\n",
+          f);
+    for (int z = 0; z <= ma.nzones; z++) {
+      const double *loss = z < ma.nzones ? ma.zone[z].loss : ma.bus_loss;
+      double sum = 0.0;
+      for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+        sum += loss[g];
+      }
+      fputs("<tr><td class=\"l\">", f);
+      if (z < ma.nzones && ma.zone[z].cylinder >= 0) {
+        fputs("zone of ", f);
+        esc(f, ddh_model_component_name(m, ma.zone[z].cylinder));
+      } else {
+        fputs("bus, storage, sources", f);
+      }
+      if (z < ma.nzones) {
+        fprintf(f, "</td><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.1f</td></tr>\n",
+                ma.zone[z].dc_in, ma.zone[z].dc_out, ma.zone[z].stored, sum);
+      } else {
+        fprintf(f, "</td><td>-</td><td>-</td><td>%.1f</td><td>%.1f</td></tr>\n", ma.bus_stored,
+                sum);
+      }
+    }
+    fprintf(f,
+            "</table>\n<p>Supplied: %.1f J electrical (%.1f J taken back), %.1f J of fuel. The "
+            "zones regenerated %.1f J; other zones used %.1f J of it at once (%.1f %%). "
+            "Residual %.3g J.</p>\n",
+            ma.electrical, ma.taken_back, ma.fuel, ma.regenerated, ma.reused,
+            ma.regenerated > 0 ? 100 * ma.reused / ma.regenerated : 0.0, ma.residual);
+    ddh_machine_audit_free(&ma);
+  }
   if (have_audit) {
     fputs("<h2>Energy</h2>\n<table><tr><th class=\"l\">[J]</th><th>lift</th><th>lower</th>"
           "<th>hold</th><th>total</th></tr>\n",

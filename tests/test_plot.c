@@ -293,6 +293,38 @@ static void test_figures(void **state) {
   tu_sh(out, sizeof out, "rm -rf %s", dir);
 }
 
+/* a machine gets its own figure set (power per zone and on the bus, storage and genset, the
+ * Sankey), and its report the machine's energy table with them */
+static void test_machine_figures(void **state) {
+  (void)state;
+  char out[4096];
+  const char *dir = "/tmp/ddh-test-machine-figures";
+  assert_int_equal(tu_sh(out, sizeof out, "rm -rf %s && %s figures %s -o %s", dir, DDH_EXE,
+                         tu_model("zonal-two-axes-genset"), dir),
+                   0);
+  assert_non_null(strstr(out, "3 figures"));
+  const char *names[] = {"machine-power", "machine-storage", "machine-sankey"};
+  for (int i = 0; i < 3; i++) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s.png", dir, names[i]);
+    int w, h;
+    double f = ink(path, &w, &h);
+    print_message("%s: %dx%d, %.1f %% drawn\n", names[i], w, h, 100 * f);
+    assert_true(w >= 900 && f > 0.01);
+  }
+  const char *html = "/tmp/ddh-test-machine-report.html";
+  assert_int_equal(tu_sh(out, sizeof out, "%s report %s -o %s", DDH_EXE,
+                         tu_model("zonal-two-axes"), html),
+                   0);
+  assert_non_null(strstr(out, "report with 3 figures"));
+  char *text = tu_slurp(html);
+  assert_non_null(strstr(text, "<h2>Machine energy</h2>"));
+  assert_non_null(strstr(text, "zone of arm_cylinder"));
+  free(text);
+  unlink(html);
+  tu_sh(out, sizeof out, "rm -rf %s", dir);
+}
+
 /* the report: self-contained, and a browser renders it */
 static void test_report(void **state) {
   (void)state;
@@ -344,6 +376,7 @@ int main(void) {
       cmocka_unit_test(test_ticks),
       cmocka_unit_test(test_render),
       cmocka_unit_test(test_sankey_band),
+      cmocka_unit_test(test_machine_figures),
       cmocka_unit_test(test_cli),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
