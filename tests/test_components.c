@@ -516,6 +516,73 @@ static void test_genset_load_step(void **state) {
   rig_free(&r);
 }
 
+/* The energy management of a battery-and-genset bus loaded by 3 kW: it starts the genset
+ * below 50 % SOC and stops it above 55 %, at its 0.1-s samples; while it runs (and once the
+ * engine is up to speed) the generator follows P_aux + K (SOC_target - SOC); stopped, the
+ * engine burns no fuel. */
+static void test_ems(void **state) {
+  (void)state;
+  rig r = rig_make("nodes:\n  bus: {domain: dc, capacitance: 5 mF, initial_voltage: 600 V}\n"
+                   "components:\n"
+                   "  pack: {type: battery, port: bus, capacity: 0.5 A.h, series_resistance: "
+                   "0.1 ohm, nominal_voltage: 600 V, initial_soc: 52 %}\n"
+                   "  diesel: {type: engine, inertia: 0.5 kg.m2, governed_speed: 1800 rpm,"
+                   " governor_kp: 2 Nm.s/rad, governor_ki: 20 Nm/rad, friction_torque: 5 Nm,"
+                   " max_torque: [[800 rpm, 60 Nm], [1500 rpm, 80 Nm], [2500 rpm, 70 Nm]]}\n"
+                   "  gen: {type: generator, shaft: diesel, bus: bus, voltage: 600 V,"
+                   " max_current: 20 A, efficiency: 0.93}\n"
+                   "  ems: {type: ems, battery: pack, engine: diesel, generator: gen, start_soc:"
+                   " 50 %, stop_soc: 55 %, target_soc: 60 %, soc_gain: 20 kW, min_power: 1 kW,"
+                   " max_power: 8 kW}\n"
+                   "  aux: {type: dc_load, port: bus, power: 3 kW}\n"
+                   "scenario: {duration: 120 s}\n");
+  const ddh_model *m = r.m;
+  ddh_error err;
+  ddh_run_opts o = {.rtol = 1e-8};
+  assert_int_equal(ddh_reset(m, r.d, &o, &err), DDH_OK);
+  int starts = 0, stops = 0, follows = 0;
+  double prev_on = 0, prev_soc = 0.52, soc_lo = 1, soc_hi = 0, worst = 0;
+  for (int k = 1; k <= 1200; k++) {
+    assert_int_equal(ddh_advance(m, r.d, 0.1 * k, &err), DDH_OK);
+    double on = rig_out(&r, "ems.running_1"), soc = rig_out(&r, "pack.soc_1");
+    double pref = rig_out(&r, "ems.power_ref_W");
+    double up = rig_out(&r, "diesel.speed_rad_s") >= 0.9 * 1800 * DDH_PI / 30;
+    soc_lo = fmin(soc_lo, soc);
+    soc_hi = fmax(soc_hi, soc);
+    if (on != prev_on) {
+      /* a start below 50 %, a stop above 55 %, decided at the sample that began the
+       * interval just run (its SOC is the one the last step started from) */
+      if (on > 0.5) {
+        starts++;
+        assert_true(prev_soc < 0.5);
+      } else {
+        stops++;
+        assert_true(prev_soc > 0.55);
+      }
+    } else if (on < 0.5 && k > 1) {
+      assert_true(rig_out(&r, "diesel.fuel_rate_kg_s") == 0.0);
+      assert_true(pref == 0.0);
+    } else if (on > 0.5 && up && pref > 1000 && pref < 8000) { /* the follower at work */
+      worst = fmax(worst, fabs(pref - (3000 + 20e3 * (0.6 - soc))) / pref);
+      follows++;
+    }
+    prev_on = on;
+    prev_soc = soc;
+  }
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
+  print_message("ems: %d starts, %d stops; SOC within %.2f..%.2f %%; the follower within %.2g of "
+                "P_aux + K (SOC_t - SOC) at %d samples; fuel %.0f J, battery %.0f J out, "
+                "residual %.2g J\n",
+                starts, stops, 100 * soc_lo, 100 * soc_hi, worst, follows, e.fuel,
+                e.electrical_in, e.residual);
+  assert_true(starts >= 2 && stops >= 2);
+  assert_true(soc_lo > 0.49 && soc_hi < 0.56);
+  assert_true(follows > 100 && worst < 0.02);
+  assert_true(fabs(e.residual) < 1e-8 * (e.fuel + e.electrical_in));
+  rig_free(&r);
+}
+
 #define CYL_RIG                                                                          \
   "nodes: {nc: {}, nr: {}}\ncomponents:\n"                                               \
   "  tc: {type: tank, port: nc, pressure: 2 MPa}\n"                                      \
@@ -724,6 +791,7 @@ int main(void) {
       cmocka_unit_test(test_dc_dc),
       cmocka_unit_test(test_brake_chopper),
       cmocka_unit_test(test_genset_load_step),
+      cmocka_unit_test(test_ems),
       cmocka_unit_test(test_cylinder),
       cmocka_unit_test(test_boom_kinematics),
       cmocka_unit_test(test_accumulator),

@@ -128,11 +128,18 @@ static double stored(const ddh_model *m, const ddh_comp *c, const double *x, con
   return c->u.battery.r1 > 0.0 ? 0.5 * c->u.battery.c1 * v * v : 0.0;
 }
 
+/* its current [A] (out of it) and SOC in state x, as a BMS reads them */
+double ddh_battery_reading(const ddh_model *m, const ddh_comp *c, const double *x, double *soc) {
+  const S *b = &c->u.battery;
+  *soc = x[c->x + X_SOC];
+  return (ocv_of(m, b, *soc) - x[c->x + X_VRC] - ddh_node_p(m, b->port, x)) / b->r0;
+}
+
 static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double *value,
                  double *limit) {
   const S *b = &c->u.battery;
-  double soc = x[c->x + X_SOC];
-  double i = (ocv_of(m, b, soc) - x[c->x + X_VRC] - ddh_node_p(m, b->port, x)) / b->r0;
+  double soc;
+  double i = ddh_battery_reading(m, c, x, &soc);
   value[0] = i;
   limit[0] = b->i_dis;
   value[1] = -i;

@@ -222,6 +222,15 @@ typedef struct ddh_ctype {
    * pump's, a gearbox's on its input), before the driven shafts' inertias are reflected
    * onto their sources (compile.c) */
   void (*attach)(ddh_model *m, const ddh_comp *c);
+  /* a discrete controller with its own clock (an energy management): nds doubles of
+   * discrete state (in the simulation data, in its snapshots), its sample period, their
+   * values at the start, and one sample at t: it reads the state x and sets the inputs of
+   * what it commands in w (the run loop stops the integrator at every sample) */
+  int nds;
+  double (*period)(const ddh_comp *c);
+  void (*sample_reset)(const ddh_model *m, const ddh_comp *c, double *ds);
+  void (*sample)(const ddh_model *m, const ddh_comp *c, double t, const double *x, ddh_work *w,
+                 double *ds);
 } ddh_ctype;
 #define DDH_BREAKS_MAX 2
 
@@ -230,7 +239,7 @@ extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_
     ddh_type_orifice, ddh_type_hose, ddh_type_tank, ddh_type_holding_valve, ddh_type_dc_source,
     ddh_type_drive, ddh_type_ambient, ddh_type_thermal_conductance, ddh_type_battery,
     ddh_type_supercapacitor, ddh_type_dc_dc, ddh_type_brake_chopper, ddh_type_dc_load,
-    ddh_type_engine, ddh_type_generator;
+    ddh_type_engine, ddh_type_generator, ddh_type_ems;
 extern const ddh_ctype *const ddh_ctypes[];
 extern const int ddh_nctypes;
 const ddh_ctype *ddh_ctype_find(const char *name);

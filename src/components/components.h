@@ -263,6 +263,14 @@ typedef struct ddh_generator {
   double inertia, vref, imax, kp, ki, eta, idle, wmin;
 } ddh_generator;
 
+/* Energy management: genset on/off by SOC, power follower (ems.c) */
+typedef struct ddh_ems {
+  int battery, engine, generator; /* the components it reads and commands */
+  double ts;                      /* sample period [s] */
+  double soc_on, soc_off, soc_target, gain; /* thresholds [-], follower gain [W] */
+  double pmin, pmax, vmax;        /* genset power limits [W], bus limit [V] (NaN: none) */
+} ddh_ems;
+
 /* Ideal temperature source holding a thermal node (ambient.c) */
 typedef struct ddh_ambient {
   int port;           /* the thermal node */

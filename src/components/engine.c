@@ -64,10 +64,10 @@ typedef struct eng_point {
   double ti, tb, tcmd, pfuel;
 } eng_point;
 
-static eng_point point(const ddh_model *m, const S *e, double w, double z) {
+static eng_point point(const ddh_model *m, const S *e, double w, double z, bool running) {
   eng_point p;
   p.tcmd = e->kp * (e->speed_ref - w) + z;
-  double hi = tmax_of(m, e, w > 0.0 ? w : 0.0);
+  double hi = running ? tmax_of(m, e, w > 0.0 ? w : 0.0) : 0.0; /* stopped: no fuel */
   p.ti = p.tcmd < 0.0 ? 0.0 : (p.tcmd > hi ? hi : p.tcmd);
   p.tb = p.ti - (e->tf0 * ddh_ssign(w, e->ws) + e->bf * w);
   double wp = w > 0.0 ? w : 0.0; /* no fuel turns it backwards */
@@ -90,8 +90,10 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   (void)t;
   const S *e = &c->u.engine;
   double om = w->p[e->shaft];
-  eng_point p = point(m, e, om, x[c->x + X_Z]);
-  dx[c->x + X_Z] = e->ki * (e->speed_ref - om) + (p.ti - p.tcmd) * (e->ki / e->kp);
+  bool running = !(w->in_cmd[c - m->comp] < 0.5); /* NaN (not set) or 1: it runs */
+  eng_point p = point(m, e, om, x[c->x + X_Z], running);
+  /* stopped, the governor holds its integral for the restart */
+  dx[c->x + X_Z] = running ? e->ki * (e->speed_ref - om) + (p.ti - p.tcmd) * (e->ki / e->kp) : 0.0;
   dx[c->x + X_FUEL] = p.pfuel / e->lhv;
   w->tq[e->shaft] += p.tb;
   double *q = w->qd + c->q;
@@ -130,6 +132,34 @@ static void attach(ddh_model *m, const ddh_comp *c) {
   m->node[c->u.engine.shaft].j_total += c->u.engine.inertia;
 }
 
+/* started and stopped while it runs (an energy management, a co-simulation) */
+static const ddh_input inputs[] = {
+    {"running", "running", "1", "1: it runs under its governor; 0: fuel cut, it coasts down", 0},
+};
+
+static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double value,
+                        const double *x, double *xq, ddh_work *w) {
+  (void)k;
+  (void)x;
+  (void)xq;
+  if (!(value == 0.0 || value == 1.0)) {
+    return DDH_ERR_RANGE;
+  }
+  w->in_cmd[c - m->comp] = value;
+  return DDH_OK;
+}
+
+static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *start, double *lo,
+                        double *hi) {
+  (void)m;
+  (void)c;
+  (void)k;
+  *start = 1.0;
+  *lo = 0.0;
+  *hi = 1.0;
+  return true;
+}
+
 const ddh_ctype ddh_type_engine = {
     .name = "engine",
     .roles = DDH_ROLE_SHAFT,
@@ -149,4 +179,8 @@ const ddh_ctype ddh_type_engine = {
     .out = out,
     .settle = settle,
     .attach = attach,
+    .nin = 1,
+    .in = inputs,
+    .input = input,
+    .input_range = input_range,
 };

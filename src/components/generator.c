@@ -44,16 +44,17 @@ static void init(const ddh_model *m, const ddh_comp *c, double *x) {
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
                  ddh_work *w) {
-  (void)m;
   (void)t;
   const S *g = &c->u.generator;
   double v = w->p[g->bus], om = w->p[g->shaft];
-  double err = g->vref - v;
-  double icmd = g->kp * err + x[c->x];
+  double err = g->vref - v, pref = w->in_cmd[c - m->comp];
+  /* with a power reference (an energy management's) it delivers that power, its voltage
+   * loop held; without one it holds the bus's voltage */
+  double icmd = isnan(pref) ? g->kp * err + x[c->x] : (v > 1.0 ? pref / v : 0.0);
   double il = icmd < 0.0 ? 0.0 : (icmd > g->imax ? g->imax : icmd);
   double gw = ddh_smoothstep(om / g->wmin);
   double i = il * gw;
-  dx[c->x] = g->ki * err + (il - icmd) * (g->ki / g->kp);
+  dx[c->x] = isnan(pref) ? g->ki * err + (il - icmd) * (g->ki / g->kp) : 0.0;
   double pe = v * i, pm = pe / g->eta + g->idle * gw;
   double torque = om > 1e-9 ? pm / om : 0.0;
   w->idc[g->bus] += i;
@@ -78,6 +79,35 @@ static void attach(ddh_model *m, const ddh_comp *c) {
   m->node[c->u.generator.shaft].j_total += c->u.generator.inertia;
 }
 
+static const ddh_input inputs[] = {
+    {"power_ref", "power_ref", "W",
+     "electrical power to deliver (an energy management's command); until set it holds the "
+     "bus voltage",
+     0},
+};
+
+static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double value,
+                        const double *x, double *xq, ddh_work *w) {
+  (void)k;
+  (void)x;
+  (void)xq;
+  if (value < 0.0) {
+    return DDH_ERR_RANGE;
+  }
+  w->in_cmd[c - m->comp] = value;
+  return DDH_OK;
+}
+
+static bool input_range(const ddh_model *m, const ddh_comp *c, int k, double *start, double *lo,
+                        double *hi) {
+  (void)m;
+  (void)k;
+  *start = 0.0;
+  *lo = 0.0;
+  *hi = c->u.generator.vref * c->u.generator.imax * 2.0;
+  return true;
+}
+
 const ddh_ctype ddh_type_generator = {
     .name = "generator",
     .summary = "generator with active rectifier: turned by a shaft, holds a DC node's voltage",
@@ -96,4 +126,8 @@ const ddh_ctype ddh_type_generator = {
     .out = ddh_out_scratch,
     .settle = settle,
     .attach = attach,
+    .nin = 1,
+    .in = inputs,
+    .input = input,
+    .input_range = input_range,
 };

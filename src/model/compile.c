@@ -321,6 +321,7 @@ void ddh_model_free(ddh_model *m) {
   free(m->drives);
   free(m->zone);
   free(m->order);
+  free(m->samplers);
   for (int k = 0; k < 3; k++) {
     free((void *)m->pass[k]);
   }
@@ -809,6 +810,16 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   if (st) {
     return st;
   }
+  m->samplers = malloc(((size_t)m->ncomps + 1) * sizeof *m->samplers);
+  if (!m->samplers) {
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  m->nsamplers = 0;
+  for (int j = 0; j < m->ncomps; j++) {
+    if (m->comp[j].type->sample) {
+      m->samplers[m->nsamplers++] = j;
+    }
+  }
   for (int k = 0; k < 3; k++) { /* the passes' lists: pre, eval, post */
     m->pass[k] = malloc(((size_t)m->ncomps + 1) * sizeof *m->pass[k]);
     if (!m->pass[k]) {
@@ -850,6 +861,8 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
     nr += c->type->nroots;
     c->rt = nrat;
     nrat += c->type->nrat;
+    c->ds = m->nds;
+    m->nds += c->type->nds;
   }
   m->nrat = nrat;
   m->nx = nx;

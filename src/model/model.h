@@ -245,6 +245,7 @@ struct ddh_comp {
   int line;
   int x, q, y, s, r; /* offsets: state, quadrature, output, scratch, root */
   int rt;            /* offset of its ratings */
+  int ds;            /* offset of its discrete state (a sampled controller's) */
   int heat;          /* the thermal node its losses heat (the key heat:), -1: none */
   union {
     ddh_pmsm pmsm;
@@ -268,6 +269,7 @@ struct ddh_comp {
     ddh_dcload dcload;
     ddh_engine engine;
     ddh_generator generator;
+    ddh_ems ems;
     ddh_conductance conductance;
     ddh_drive drive;
   } u;
@@ -313,6 +315,9 @@ struct ddh_model {
   int nnodes;
   ddh_node *node;
   int nthermal;           /* thermal nodes among them */
+  int nds;                /* the sampled controllers' discrete state, all of them */
+  int nsamplers;          /* components with a sample hook (energy management) */
+  int *samplers;          /* their indices [nsamplers] */
   int ncomps;
   ddh_comp *comp;
   int *order;             /* component indices in evaluation order (from the netlist: compile.c) */
@@ -362,6 +367,8 @@ void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, con
 
 /* what a drive reads off a pmsm's converter at (t, x) under the inputs in w: current [A],
  * voltage [V], DC voltage [V]; from the motor's own states, no evaluation of the network */
+/* a battery's current out of it [A] and its SOC in state x (battery.c) */
+double ddh_battery_reading(const ddh_model *m, const ddh_comp *c, const double *x, double *soc);
 /* after an evaluation: the torque the rest of a pmsm's shaft node draws from it [N m] */
 double ddh_pmsm_load_torque(const ddh_model *m, const ddh_comp *c, const ddh_work *w);
 void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const double *x,

@@ -111,6 +111,8 @@ struct ddh_data {
   double *e0;   /* stored energy of each component at reset [ncomps] */
   double *pmin, *pmax, *cav; /* per node */
   double *air;               /* per node: time below the fluid's air-release pressure [s] */
+  double *ds;     /* the sampled controllers' discrete state [m->nds] */
+  double *samp_k; /* per sampled controller: the index of its next sample [m->nsamplers] */
   double *rat_t, *rat_peak, *rat_first; /* per rating: time beyond [s], worst value, first
                                            time beyond [s] (NaN: never) */
   double mass0; /* oil mass at reset [kg] */

@@ -37,7 +37,7 @@ void ddh_data_free(ddh_data *d) {
 /* The lengths the data's arrays are made of. nx is at least 1 (a circuit whose nodes are
  * all held by tanks integrates one inert state); mx is the model's own count (snapshots). */
 typedef struct data_lens {
-  size_t nx, mx, nq, nn, nc, ns, nr, ny, njac, ninv, nrat;
+  size_t nx, mx, nq, nn, nc, ns, nr, ny, njac, ninv, nrat, nds, nsamp;
 } data_lens;
 
 static data_lens lens_of(const ddh_model *m) {
@@ -50,6 +50,8 @@ static data_lens lens_of(const ddh_model *m) {
   z.ns = (size_t)m->ns;
   z.nr = (size_t)m->nr;
   z.nrat = (size_t)m->nrat;
+  z.nds = (size_t)m->nds;
+  z.nsamp = (size_t)m->nsamplers;
   z.ny = (size_t)m->nyall;
   z.njac = (size_t)m->jac.nnz + 1; /* the Jacobian by the model's pattern */
   z.ninv = (m->jac.boff ? (size_t)m->jac.boff[m->jac.nblocks] : 0) + 1; /* inverse by blocks */
@@ -77,6 +79,8 @@ static data_lens lens_of(const ddh_model *m) {
   X(rat_t, z.nrat, z.nrat, V_FINITE) /* per rating: time beyond, worst, first */           \
   X(rat_peak, z.nrat, z.nrat, V_NOTNAN)                                                    \
   X(rat_first, z.nrat, z.nrat, V_NOTINF)                                                   \
+  X(ds, z.nds, z.nds, V_FINITE) /* the sampled controllers' discrete state */              \
+  X(samp_k, z.nsamp, z.nsamp, V_FINITE) /* and the index of each one's next sample */      \
   X(w.p, z.nn, 0, V_NONE) /* the work area of one evaluation */                            \
   X(w.rho, z.nn, 0, V_NONE)                                                                \
   X(w.drho, z.nn, 0, V_NONE)                                                               \
@@ -359,6 +363,13 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   if (ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx)) {
     return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model", m->path);
   }
+  for (int k = 0; k < m->nsamplers; k++) { /* the sampled controllers from their start */
+    const ddh_comp *c = &m->comp[m->samplers[k]];
+    d->samp_k[k] = 0.0;
+    if (c->type->sample_reset) {
+      c->type->sample_reset(m, c, d->ds + c->ds);
+    }
+  }
   if (m->has_ctrl) {
     /* the drive program takes over the motor, holding the load it finds */
     ddh_ctrl_reset(m, d);
@@ -452,6 +463,20 @@ ddh_status ddh_advance(const ddh_model *m, ddh_data *d, double t, ddh_error *err
           d->ig->inputs_changed(d); /* a new torque reference */
         }
         tk = (double)d->drv[k].k * ts;
+      }
+      tstop = tk < tstop ? tk : tstop;
+    }
+    for (int k = 0; k < m->nsamplers; k++) { /* so does each sampled controller */
+      const ddh_comp *c = &m->comp[m->samplers[k]];
+      double ts = c->type->period(c);
+      double tk = d->samp_k[k] * ts;
+      if (tk <= d->t + eps) {
+        c->type->sample(m, c, d->t, d->x, &d->w, d->ds + c->ds);
+        d->samp_k[k] += 1.0;
+        if (d->ig->inputs_changed) {
+          d->ig->inputs_changed(d);
+        }
+        tk = d->samp_k[k] * ts;
       }
       tstop = tk < tstop ? tk : tstop;
     }
