@@ -1104,17 +1104,16 @@ static void with_controller(void **state) {
   close_pkg(&p);
 }
 
-/* The zonal machine as an FMU: two drives, a battery whose open-circuit voltage is a
- * curve (exported in SI with the model), one DC bus; 14 s in 10-ms steps against ddh
- * simulate's run. */
-static void zonal_machine(void **state) {
-  (void)state;
+/* The zonal machines as FMUs: two drives on one DC bus, fed by a battery whose open-circuit
+ * voltage is a curve (exported in SI with the model), or by a genset whose engine's
+ * full-load torque is one; 14 s in 10-ms steps against ddh simulate's run. */
+static void zonal_one(const char *model, const char *store, const char *store_col) {
   pkg p;
-  export_and_open(&p, "zonal-two-axes", 3, "--with-controller");
+  export_and_open(&p, model, 3, "--with-controller");
   md *m = parse_md(p.md);
   fmi3Instance in = cosim(&p, "z");
   assert_non_null(in);
-  const char *names[] = {"pack.soc", "boom_cylinder.position", "arm_cylinder.position",
+  const char *names[] = {store, "boom_cylinder.position", "arm_cylinder.position",
                          "bus.voltage"};
   fmi3ValueReference vr[4];
   for (int k = 0; k < 4; k++) {
@@ -1130,16 +1129,16 @@ static void zonal_machine(void **state) {
     assert_int_equal(SYM(&p, fmi3DoStep)(in, s * 0.01, 0.01, 1, &ev, &term, &early, &last), fmi3OK);
   }
   assert_int_equal(SYM(&p, fmi3GetFloat64)(in, vr, 4, y, 4), fmi3OK);
-  const char *cols[] = {"pack.soc_1", "boom_cylinder.position_m", "arm_cylinder.position_m",
+  const char *cols[] = {store_col, "boom_cylinder.position_m", "arm_cylinder.position_m",
                         "bus.voltage_V", NULL};
   tu_run r;
   ddh_run_opts o = {.every = 0.01};
-  tu_simulate(&r, "zonal-two-axes", NULL, &o, cols);
-  printf("# zonal-two-axes FMU: SOC %.9f (simulate %.9f), positions %.6f / %.6f m (simulate "
-         "%.6f / %.6f), bus %.4f V (%.4f)\n",
-         y[0], r.y[0][r.n - 1], y[1], y[2], r.y[1][r.n - 1], r.y[2][r.n - 1], y[3],
+  tu_simulate(&r, model, NULL, &o, cols);
+  printf("# %s FMU: %s %.9g (simulate %.9g), positions %.6f / %.6f m (simulate %.6f / %.6f), "
+         "bus %.4f V (%.4f)\n",
+         model, store, y[0], r.y[0][r.n - 1], y[1], y[2], r.y[1][r.n - 1], r.y[2][r.n - 1], y[3],
          r.y[3][r.n - 1]);
-  assert_near(y[0], r.y[0][r.n - 1], 1e-9);
+  assert_near(y[0], r.y[0][r.n - 1], 1e-9 * fmax(1.0, fabs(r.y[0][r.n - 1])));
   assert_near(y[1], r.y[1][r.n - 1], 1e-6);
   assert_near(y[2], r.y[2][r.n - 1], 1e-6);
   assert_near(y[3], r.y[3][r.n - 1], 1e-3);
@@ -1147,6 +1146,12 @@ static void zonal_machine(void **state) {
   SYM(&p, fmi3FreeInstance)(in);
   free(m);
   close_pkg(&p);
+}
+
+static void zonal_machine(void **state) {
+  (void)state;
+  zonal_one("zonal-two-axes", "pack.soc", "pack.soc_1");
+  zonal_one("zonal-two-axes-genset", "diesel.fuel_mass", "diesel.fuel_mass_kg");
 }
 
 /* the command's own errors: exit status, message, nothing left behind */
