@@ -335,6 +335,84 @@ static void test_domains(void **state) {
   rmdir(dir);
 }
 
+/* The electric side's and the genset's components refuse what cannot work, naming the
+ * component (and its line) and what it needs. */
+static void test_electric_refusals(void **state) {
+  (void)state;
+  static const char bus[] = "nodes:\n  bus: {domain: dc, capacitance: 2 mF, initial_voltage: 600 V}\n"
+                            "scenario: {duration: 1 s}\ncomponents:\n"
+                            "  aux: {type: dc_load, port: bus, current: 1 A}\n";
+  static const struct {
+    const char *what, *comps, *expect;
+  } ecases[] = {
+      {"battery without an OCV",
+       "  pack: {type: battery, port: bus, capacity: 1 A.h, series_resistance: 0.1 ohm}\n",
+       "rig:6: pack: give the open-circuit voltage as open_circuit_voltage"},
+      {"battery with both OCVs",
+       "  pack: {type: battery, port: bus, capacity: 1 A.h, series_resistance: 0.1 ohm, "
+       "nominal_voltage: 600 V, open_circuit_voltage: [[0 %, 500 V], [100 %, 600 V]]}\n",
+       "one of them"},
+      {"OCV curve beyond 100 %",
+       "  pack: {type: battery, port: bus, capacity: 1 A.h, series_resistance: 0.1 ohm, "
+       "open_circuit_voltage: [[0 %, 500 V], [120 %, 600 V]]}\n",
+       "it must lie in [0 %, 100 %]"},
+      {"curve whose x falls",
+       "  pack: {type: battery, port: bus, capacity: 1 A.h, series_resistance: 0.1 ohm, "
+       "open_circuit_voltage: [[50 %, 500 V], [10 %, 600 V]]}\n",
+       "pack.open_circuit_voltage: row 2: 10 % must be above the row before"},
+      {"curve of one row",
+       "  pack: {type: battery, port: bus, capacity: 1 A.h, series_resistance: 0.1 ohm, "
+       "open_circuit_voltage: [[50 %, 500 V]]}\n",
+       "expected a curve of two rows or more"},
+      {"curve in the wrong unit",
+       "  pack: {type: battery, port: bus, capacity: 1 A.h, series_resistance: 0.1 ohm, "
+       "open_circuit_voltage: [[0 %, 500 A], [100 %, 600 V]]}\n",
+       "pack.open_circuit_voltage[1]"},
+      {"load with current and power",
+       "  aux2: {type: dc_load, port: bus, current: 1 A, power: 1 kW}\n",
+       "aux2: give current or power, one of them"},
+      {"converter onto itself",
+       "  conv: {type: dc_dc, a: bus, b: bus, voltage: 600 V, max_current: 10 A}\n",
+       "conv: a and b are the same node"},
+      {"ems naming a load as its battery",
+       "  diesel: {type: engine, inertia: 0.5 kg.m2, governed_speed: 1800 rpm}\n"
+       "  gen: {type: generator, shaft: diesel, bus: bus, voltage: 600 V, max_current: 10 A}\n"
+       "  ems: {type: ems, battery: aux, engine: diesel, generator: gen, max_power: 5 kW}\n",
+       "ems.battery: \"aux\" is a dc_load, not a battery"},
+      {"ems thresholds the wrong way round",
+       "  pack: {type: battery, port: bus, capacity: 1 A.h, series_resistance: 0.1 ohm, "
+       "nominal_voltage: 600 V}\n"
+       "  diesel: {type: engine, inertia: 0.5 kg.m2, governed_speed: 1800 rpm}\n"
+       "  gen: {type: generator, shaft: diesel, bus: bus, voltage: 600 V, max_current: 10 A}\n"
+       "  ems: {type: ems, battery: pack, engine: diesel, generator: gen, max_power: 5 kW, "
+       "start_soc: 60 %, stop_soc: 40 %}\n",
+       "start_soc (60 %) must be below stop_soc (40 %)"},
+      {"generator on a hydraulic node",
+       "  diesel: {type: engine, inertia: 0.5 kg.m2, governed_speed: 1800 rpm}\n"
+       "  gen: {type: generator, shaft: diesel, bus: diesel_shaft, voltage: 600 V, "
+       "max_current: 10 A}\n",
+       "not a node"},
+  };
+  for (size_t i = 0; i < sizeof ecases / sizeof ecases[0]; i++) {
+    char text[4096];
+    snprintf(text, sizeof text, "%s%s", bus, ecases[i].comps);
+    ddh_spec *s = NULL;
+    ddh_model *m = NULL;
+    ddh_error err = {0};
+    ddh_status st = ddh_spec_load_string(text, "rig", &s, &err);
+    st = st ? st : ddh_model_compile(s, &m, &err);
+    ddh_spec_free(s);
+    ddh_model_free(m);
+    if (st == DDH_OK) {
+      fail_msg("%s was accepted", ecases[i].what);
+    }
+    print_message("%s: %s\n", ecases[i].what, err.msg);
+    if (!strstr(err.msg, ecases[i].expect)) {
+      fail_msg("%s: \"%s\" lacks \"%s\"", ecases[i].what, err.msg, ecases[i].expect);
+    }
+  }
+}
+
 /* A file that is not UTF-8 text is refused with its line and column, before the YAML
  * reader sees it (libfyaml 0.7 loops forever on "%" followed by such a byte: the fuzzer's
  * find); a NUL byte likewise. */
@@ -491,6 +569,7 @@ int main(void) {
       cmocka_unit_test(test_big_models),
       cmocka_unit_test(test_bounds_round_trip),
       cmocka_unit_test(test_cli_errors),
+      cmocka_unit_test(test_electric_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -397,6 +397,7 @@ void ddh_curve_column(const ddh_param *p, int col, ddh_param *out, char *si, cha
     snprintf(dst[k], n, "%.*s", col == 0 ? (int)len : (int)strlen(from), from);
   }
   *out = *p;
+  out->name = col == 0 ? "x" : "y"; /* messages name the row and the column */
   out->kind = P_REAL;
   out->si = si;
   out->shown = shown;
