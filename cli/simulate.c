@@ -145,8 +145,11 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
     for (int i = 0; have && i < ny; i++) { /* the engines' fuel in litres */
       const char *nm = ddh_output_name(m, i), *dot = strrchr(nm, '.');
       if (dot && strcmp(dot, ".fuel_volume_m3") == 0) {
+        char mass[200];
+        snprintf(mass, sizeof mass, "%.*s.fuel_mass_kg", (int)(dot - nm), nm);
+        int k = ddh_output_index(m, mass);
         fprintf(so, "  %.*s: %.4g L of fuel (%.4g kg)\n", (int)(dot - nm), nm, 1e3 * y[i],
-                i >= 1 ? y[i - 1] : NAN);
+                k >= 0 ? y[k] : NAN);
       }
     }
     free(y);

@@ -266,6 +266,18 @@ static void test_cli(void **state) {
   unlink(png);
 }
 
+/* every figure dir/NAME.png is at least 900 px wide and has something drawn on it */
+static void drawn(const char *dir, const char *const *names, int n) {
+  for (int i = 0; i < n; i++) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s.png", dir, names[i]);
+    int w, h;
+    double f = ink(path, &w, &h);
+    print_message("%s: %dx%d, %.1f %% drawn\n", names[i], w, h, 100 * f);
+    assert_true(w >= 900 && f > 0.01);
+  }
+}
+
 static void test_figures(void **state) {
   (void)state;
   char out[4096];
@@ -276,14 +288,7 @@ static void test_figures(void **state) {
   assert_non_null(strstr(out, "6 figures"));
   const char *names[] = {"fig05-speed-torque-pressure", "fig08-leakage-cases", "fig11-flows",
                          "fig12-accumulator-b",         "fig13-pressures",     "fig14-sankey"};
-  for (int i = 0; i < 6; i++) {
-    char path[256];
-    snprintf(path, sizeof path, "%s/%s.png", dir, names[i]);
-    int w, h;
-    double f = ink(path, &w, &h);
-    print_message("%s: %dx%d, %.1f %% drawn\n", names[i], w, h, 100 * f);
-    assert_true(w >= 900 && f > 0.01);
-  }
+  drawn(dir, names, 6);
   /* without an accumulator on the rod side, Fig 12 is skipped with a reason */
   assert_int_equal(tu_sh(out, sizeof out, "rm -rf %s && %s figures %s -o %s --format svg", dir,
                          DDH_EXE, tu_model("prototype1"), dir),
@@ -304,14 +309,7 @@ static void test_machine_figures(void **state) {
                    0);
   assert_non_null(strstr(out, "3 figures"));
   const char *names[] = {"machine-power", "machine-storage", "machine-sankey"};
-  for (int i = 0; i < 3; i++) {
-    char path[256];
-    snprintf(path, sizeof path, "%s/%s.png", dir, names[i]);
-    int w, h;
-    double f = ink(path, &w, &h);
-    print_message("%s: %dx%d, %.1f %% drawn\n", names[i], w, h, 100 * f);
-    assert_true(w >= 900 && f > 0.01);
-  }
+  drawn(dir, names, 3);
   const char *html = "/tmp/ddh-test-machine-report.html";
   assert_int_equal(tu_sh(out, sizeof out, "%s report %s -o %s", DDH_EXE,
                          tu_model("zonal-two-axes"), html),
