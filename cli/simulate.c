@@ -85,6 +85,15 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
       fprintf(so, "  balancing: %d run%s (low side back down to balance_to)\n", cs.balances,
              cs.balances == 1 ? "" : "s");
     }
+    if (!isnan(cs.warmup_s)) {
+      fprintf(so, "  warm-up: %.1f s from %.4g s, %.4g kJ, oil %.2f degC", cs.warmup_s,
+              cs.warmup_start, 1e-3 * cs.warmup_J, cs.warmup_from_K - 273.15);
+      if (isnan(cs.warmup_to_K)) {
+        fprintf(so, ", still warming\n");
+      } else {
+        fprintf(so, " -> %.2f degC\n", cs.warmup_to_K - 273.15);
+      }
+    }
   }
   int ndc = 0, nhyd = 0;
   for (int i = 0; i < ddh_model_node_count(m); i++) {

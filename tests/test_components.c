@@ -411,6 +411,53 @@ static void test_viscosity_temperature(void **state) {
   }
 }
 
+/* Viscosity presets: ASTM D2270's worked examples (73.30 and 8.86 cSt: VI 92; 22.83 and
+ * 5.05 cSt: VI 156, rounded), and ISO VG 46 at VI 100 and 150 against the standard's table
+ * by hand: 46 cSt is H between its rows 6.7 (45.33) and 6.8 (46.44), so nu100 = 6.7604 cSt;
+ * at VI 150, 10^N = 1 + 0.00715 x 50 and H(Y) = 46 Y^N between rows 8.0 (59.60) and 8.1
+ * (60.74) gives nu100 = 8.098 cSt. A grade's model has its midpoint at 40 degC and that
+ * nu100 at 100 degC (Walther through both), every grade VG10 to VG220 at VI 0 to 200
+ * reproduces its VI within 1 %. */
+static void test_viscosity_presets(void **state) {
+  (void)state;
+  double a = ddh_viscosity_index(73.30e-6, 8.86e-6), b = ddh_viscosity_index(22.83e-6, 5.05e-6);
+  print_message("ASTM D2270 examples: VI %.2f (92), %.2f (156)\n", a, b);
+  assert_true(floor(a + 0.5) == 92.0 && floor(b + 0.5) == 156.0);
+  const double vi[] = {100, 150}, hand[] = {6.7604, 8.098};
+  for (int k = 0; k < 2; k++) {
+    double nu[2];
+    for (int j = 0; j < 2; j++) {
+      char text[512];
+      snprintf(text, sizeof text,
+               "fluid: {grade: VG46, viscosity_index: %g, temperature: %s}\n"
+               "nodes: {n: {volume: 1 L}}\ncomponents: {t: {type: tank, port: n}}\n"
+               "scenario: {duration: 0.01 s}\n",
+               vi[k], j ? "100 degC" : "40 degC");
+      rig r = rig_make(text);
+      assert_int_equal(ddh_model_param(r.m, "fluid.viscosity", &nu[j]), DDH_OK);
+      rig_free(&r);
+    }
+    print_message("VG46 VI %g: %.6g cSt at 40 degC, %.5g at 100 degC (by hand %.5g)\n", vi[k],
+                  nu[0] * 1e6, nu[1] * 1e6, hand[k]);
+    assert_near(nu[0] * 1e6, 46.0, 1e-9 * 46.0);
+    assert_near(nu[1] * 1e6, hand[k], 0.01 * hand[k]);
+  }
+  const int grades[] = {5, 6, 7, 8, 9, 10, 11, 12, 13}; /* VG10 .. VG220 */
+  double worst = 0;
+  for (int g = 0; g < 9; g++) {
+    for (double v = 0; v <= 200; v += 25) {
+      double nu40 = ddh_grade_viscosity(grades[g]), nu100 = ddh_viscosity_at_100(nu40, v);
+      if (isnan(nu100)) {
+        assert_true(grades[g] == 13 && v > 175); /* VG220 at VI 200: above 30 cSt at 100 degC */
+        continue;
+      }
+      worst = fmax(worst, fabs(ddh_viscosity_index(nu40, nu100) - v) / fmax(v, 1.0));
+    }
+  }
+  print_message("presets VG10..VG220, VI 0..200: worst VI error %.2g\n", worst);
+  assert_true(worst < 0.01);
+}
+
 /* The heat the oil carries: a throttle passes oil from nb (its oil in tb, 60 degC) to na
  * (its oil in ta, 20 degC); tb loses rho Q c_p T_b and ta gains it, with the throttle's
  * loss heating ta as well. Over a run the two nodes' heat and the loss balance. */
@@ -951,6 +998,7 @@ int main(void) {
       cmocka_unit_test(test_shaft_nodes),
       cmocka_unit_test(test_two_motors_one_shaft),
       cmocka_unit_test(test_thermal_network), cmocka_unit_test(test_viscosity_temperature),
+      cmocka_unit_test(test_viscosity_presets),
       cmocka_unit_test(test_winding_temperature), cmocka_unit_test(test_oil_carries_heat),
       cmocka_unit_test(test_battery_discharge),
       cmocka_unit_test(test_supercapacitor),

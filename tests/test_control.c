@@ -445,6 +445,68 @@ static void pq_limit(void **state) {
 }
 
 /* arguments: --only NAME or --skip NAME (repeatable) select tests by name; none: all */
+/* the pumps' viscosity and suction ratings over a run: time beyond each, summed per kind */
+static void pump_ratings(const tu_run *r, double *inlet, double *start, double *run) {
+  *inlet = *start = *run = 0.0;
+  for (int k = 0; k < ddh_rating_count(r->m); k++) {
+    ddh_rating_stat s;
+    assert_int_equal(ddh_rating_get(r->m, r->d, k, &s), DDH_OK);
+    if (strcmp(s.component, "p1") && strcmp(s.component, "p2")) {
+      continue;
+    }
+    double *slot = !strcmp(s.name, "min_inlet_pressure")    ? inlet
+                   : !strcmp(s.name, "max_start_viscosity") ? start
+                   : !strcmp(s.name, "max_viscosity")       ? run
+                                                            : NULL;
+    if (slot) {
+      assert_false(isnan(s.limit)); /* the model rates all three */
+      *slot += s.time_beyond;
+    }
+  }
+}
+
+/* The Arctic cold start (models/prototype2-cold-start.yaml, its heat capacities scaled by
+ * 1/30 so that the warm-up takes 20 s instead of 10 min): with the warm-up no pump turns
+ * in oil thicker than its ratings and none sucks below its minimum inlet pressure, and the
+ * cycle runs after it; without it (warmup_below removed) the pumps start in 6700 cSt oil. */
+static void cold_start_warmup(void **state) {
+  (void)state;
+  static const char *const ccols[] = {"oil.temperature_K", "controller.mode_1",
+                                     "cylinder.position_m", "controller.heat_current_A", NULL};
+  const char *sets[] = {"oil.heat_capacity=0.15kJ/K", "steel.heat_capacity=0.2kJ/K",
+                        "motor_housing.heat_capacity=0.15kJ/K", "scenario.repeat=3", NULL};
+  tu_run r;
+  ddh_run_opts o = {.every = 0.1};
+  tu_simulate(&r, "prototype2-cold-start", sets, &o, ccols);
+  ddh_ctrl_status s = status_of(&r);
+  double inlet, start, run;
+  pump_ratings(&r, &inlet, &start, &run);
+  double xmax = tu_max(&r, 2, s.warmup_start + s.warmup_s, 42.0);
+  printf("# cold start -30 degC: warm-up %.2f s, %.1f kJ, oil %.2f -> %.2f degC; then lifts to "
+         "%.1f mm; pumps beyond ratings: inlet %.3g s, start viscosity %.3g s, viscosity %.3g s\n",
+         s.warmup_s, 1e-3 * s.warmup_J, s.warmup_from_K - 273.15, s.warmup_to_K - 273.15,
+         1e3 * xmax, inlet, start, run);
+  assert_int_equal(s.fault, 0);
+  assert_float_equal(s.warmup_start, 0.0, 1e-3);
+  assert_true(s.warmup_s > 5.0 && s.warmup_s < 40.0);
+  assert_true(s.warmup_J > 1e3);
+  assert_float_equal(s.warmup_from_K, 243.15, 0.06);
+  assert_true(s.warmup_to_K >= 277.6 - 0.06); /* warmup_to: 300 cSt + 1 K, 4.45 + 1 degC */
+  assert_float_equal(inlet + start + run, 0.0, 0.0);
+  assert_true(xmax > 0.29); /* the cycle ran after it */
+  tu_free(&r);
+  /* without the warm-up */
+  const char *cold[] = {"controller.warmup_below=", "scenario.repeat=1", NULL};
+  tu_simulate(&r, "prototype2-cold-start", cold, &o, ccols);
+  s = status_of(&r);
+  pump_ratings(&r, &inlet, &start, &run);
+  printf("# without the warm-up: pumps beyond ratings: start viscosity %.3g s, viscosity %.3g s; "
+         "drive: %s at %.2f s\n", start, run, s.fault_name, s.t_detect);
+  assert_true(isnan(s.warmup_s));
+  assert_true(start > 0.05 && run > 0.05);
+  tu_free(&r);
+}
+
 int main(int argc, char **argv) {
   static const struct CMUnitTest all[] = {
       cmocka_unit_test(pq_limit),
@@ -457,6 +519,7 @@ int main(int argc, char **argv) {
       cmocka_unit_test(balance_valve_stuck),
       cmocka_unit_test(faults),
       cmocka_unit_test(encoder_dropout_safe),
+      cmocka_unit_test(cold_start_warmup),
   };
   enum { NT = sizeof all / sizeof all[0] };
   struct CMUnitTest tests[NT];

@@ -441,6 +441,110 @@ static void drive_balancing(void **state) {
   assert_int_equal(ddhc_drive_init(&d, &cfg), DDHC_ERR_CONFIG);
 }
 
+/* the cold start: warm-up from 243 K on a synthetic plant whose oil warms by the heating
+ * current (0.02 K/(A^2 s)) and the circulation; the shaft follows its speed reference */
+static void warm_run(ddhc_drive *d, ddhc_drive_in *in, double *T, double *theta, int n,
+                     int *bad, int *reversals) {
+  const double ts = d->cfg.ts_speed;
+  ddhc_drive_out out = d->out;
+  for (int k = 0; k < n; k++) {
+    double w = out.speed_ref;
+    *T += ts * (0.02 * out.heat_current * out.heat_current + 0.001 * fabs(w));
+    *theta += w * ts;
+    in->enc_count = (uint32_t)(int64_t)floor(*theta * 4096.0 / 6.283185307179586);
+    in->voltage = (float)(1.3 * w);
+    in->oil_temp = (float)*T;
+    static unsigned tick;
+    float noise = (tick++ & 1u) ? 1000.0f : -1000.0f; /* live transducers */
+    in->p_cap = 0.3e6f + noise;
+    in->p_rod = 0.8e6f - noise;
+    in->p_low = 0.2e6f + noise;
+    ddhc_drive_step(d, in, &out);
+    if (out.mode == DDHC_MODE_WARMUP) {
+      /* the load held, the pumps still below warm_turn, within warmup_speed */
+      *bad |= out.valve_open;
+      *bad |= *T < d->cfg.warm_turn - 0.1 && (fabsf(out.speed_ref) > 0.5f || out.balance_open);
+      *bad |= fabsf(out.speed_ref) > d->cfg.warm_speed * 1.0001f;
+      static int last;
+      int sign = out.speed_ref > 1.0f ? 1 : (out.speed_ref < -1.0f ? -1 : 0);
+      *reversals += sign && last && sign != last;
+      last = sign ? sign : last;
+    }
+  }
+}
+
+static void drive_warmup(void **state) {
+  (void)state;
+  ddhc_drive_cfg cfg;
+  ddhc_drive_defaults(&cfg);
+  cfg.has_holding_valve = 1;
+  cfg.has_balance_valve = 1;
+  cfg.following_error = 1.0f;
+  cfg.has_warmup = 1;
+  cfg.warm_below = 273.15f;
+  cfg.warm_turn = 262.0f;
+  cfg.warm_release = 278.0f;
+  cfg.warm_current = 5.0f;
+  cfg.warm_reverse = 0.5f;
+  cfg.warm_time = 120.0f;
+  ddhc_drive d;
+  assert_int_equal(ddhc_drive_init(&d, &cfg), DDHC_OK);
+  ddhc_drive_reset(&d, 0.02f, 0u, 1.0f);
+  ddhc_drive_in in = idle_in();
+  double T = 243.15, theta = 0.0;
+  int bad = 0, rev = 0;
+  warm_run(&d, &in, &T, &theta, 4, &bad, &rev);
+  assert_int_equal(d.out.mode, DDHC_MODE_WARMUP); /* the first request found the oil cold */
+  assert_float_equal(d.out.heat_current, 5.0f, 0.0f);
+  int k = 0;
+  while (d.out.mode == DDHC_MODE_WARMUP && k++ < 200 * 4000) {
+    warm_run(&d, &in, &T, &theta, 1, &bad, &rev);
+  }
+  printf("# warm-up: 243.15 -> %.2f K in %.2f s, %d reversals (fault %s)\n", T, (double)d.t_warm, rev,
+         ddhc_fault_name(d.out.fault));
+  assert_int_equal(bad, 0);
+  assert_int_equal(d.out.mode, DDHC_MODE_POSITION);
+  assert_true(T >= cfg.warm_release && T < cfg.warm_release + 0.5);
+  assert_true(rev >= 4);
+  assert_int_equal(d.out.fault, 0);
+  assert_int_equal(d.out.balance_open, 0);
+  assert_int_equal(d.out.valve_open, 1);
+  /* keeping warm: on below warm_release + 1 K, off above + 3 K */
+  warm_run(&d, &in, &T, &theta, 1, &bad, &rev);
+  assert_true(d.out.heat_current > 4.9f);
+  T = cfg.warm_release + 3.5;
+  warm_run(&d, &in, &T, &theta, 1, &bad, &rev);
+  assert_float_equal(d.out.heat_current, 0.0f, 0.0f);
+  /* a warm start needs none, and neither does one without a reading */
+  theta = 0.0;
+  ddhc_drive_reset(&d, 0.02f, 0u, 1.0f);
+  T = 290.0;
+  warm_run(&d, &in, &T, &theta, 4, &bad, &rev);
+  assert_int_equal(d.out.mode, DDHC_MODE_POSITION);
+  ddhc_drive_reset(&d, 0.02f, 0u, 1.0f);
+  in.oil_temp = (float)NAN;
+  ddhc_drive_step(&d, &in, NULL);
+  assert_int_equal(d.out.mode, DDHC_MODE_POSITION);
+  /* a warm-up longer than warm_time is a fault: the oil never warms here */
+  cfg.warm_time = 1.0f;
+  cfg.warm_current = 0.0f;
+  assert_int_equal(ddhc_drive_init(&d, &cfg), DDHC_OK);
+  theta = 0.0;
+  ddhc_drive_reset(&d, 0.02f, 0u, 1.0f);
+  T = 243.15;
+  k = 0;
+  while (d.out.fault == 0 && k++ < 2 * 4000) {
+    warm_run(&d, &in, &T, &theta, 1, &bad, &rev);
+  }
+  assert_int_equal(d.out.fault, DDHC_FAULT_WARMUP);
+  assert_true(k * 2.5e-4 > 1.0 && k * 2.5e-4 < 1.01);
+  assert_int_equal(d.out.mode, DDHC_MODE_SAFE);
+  assert_string_equal(ddhc_fault_name(DDHC_FAULT_WARMUP), "warmup_timeout");
+  /* settings */
+  cfg.warm_turn = 280.0f; /* above warm_release */
+  assert_int_equal(ddhc_drive_init(&d, &cfg), DDHC_ERR_CONFIG);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(pi_step_response),
@@ -454,6 +558,7 @@ int main(void) {
       cmocka_unit_test(drive_faults),
       cmocka_unit_test(drive_pq_bumpless),
       cmocka_unit_test(drive_balancing),
+      cmocka_unit_test(drive_warmup),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

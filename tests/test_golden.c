@@ -348,10 +348,19 @@ static bool verdict_ok(const verdict *v) {
   return v->trace <= 1.0 && v->position <= 1.0 && v->pressure <= 1.0 && v->ledger <= 1.0;
 }
 
+/* A model whose run is long (the cold start's ten-minute warm-up, 35 s of this machine's
+ * time) is guarded by a scaled run: the same sequence, its heat capacities 1/30, 42 s */
+static const char *const *golden_sets(const char *name) {
+  static const char *const cold[] = {"oil.heat_capacity=0.15kJ/K", "steel.heat_capacity=0.2kJ/K",
+                                     "motor_housing.heat_capacity=0.15kJ/K", "scenario.repeat=3",
+                                     NULL};
+  return strcmp(name, "prototype2-cold-start") == 0 ? cold : NULL;
+}
+
 static void test_model(void **state) {
   const char *name = *state;
   run r;
-  run_model(&r, name, NULL);
+  run_model(&r, name, golden_sets(name));
   if (updating(name)) {
     write_golden(&r, name);
     free_run(&r);

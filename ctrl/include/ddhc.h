@@ -178,6 +178,7 @@ typedef enum ddhc_fault {
   DDHC_FAULT_STROKE_LIMIT,         /* position beyond the soft stroke limits */
   DDHC_FAULT_POWER_LOSS,           /* DC-bus voltage below its minimum */
   DDHC_FAULT_FOLLOWING,            /* position error above its limit (e.g. a burst hose) */
+  DDHC_FAULT_WARMUP,               /* a cold start's warm-up longer than its time limit */
   DDHC_FAULT_COUNT
 } ddhc_fault;
 
@@ -192,8 +193,10 @@ typedef enum ddhc_mode {
   DDHC_MODE_PRESSURE = 3, /* a pressure limit governs (pQ), position loop tracking */
   DDHC_MODE_HOMING = 4,   /* slow retraction into the end stop, then re-home */
   DDHC_MODE_SAFE = 5,     /* latched fault: hold the load */
-  DDHC_MODE_BALANCE = 6   /* homed at the stop: the balance valve bypasses P1 and P2
+  DDHC_MODE_BALANCE = 6,  /* homed at the stop: the balance valve bypasses P1 and P2
                              moves oil from the low line back to the rod line */
+  DDHC_MODE_WARMUP = 7    /* a cold start: the load held, the oil warmed until it is thin
+                             enough for normal operation */
 } ddhc_mode;
 
 typedef struct ddhc_drive_cfg {
@@ -257,6 +260,27 @@ typedef struct ddhc_drive_cfg {
   ddhc_real balance_target;     /* until p_low is down to this [Pa], <= balance_start */
   ddhc_real balance_speed;      /* shaft speed while balancing [rad/s], > 0 */
   ddhc_real balance_time;       /* longest balancing [s], > 0 */
+  /* cold start: a request to move with the oil below warm_below warms it first. The load
+   * is held (a fitted holding valve closes; without one the position loop holds it), the
+   * windings carry warm_current without torque, and once the oil is above warm_turn (thin
+   * enough to start the pumps) and a balance valve and a holding valve are fitted, the
+   * balance valve opens and the shaft turns at warm_speed, reversing every warm_reverse
+   * (P1 circulates through the valve, P2 shuttles oil between the low and the rod line),
+   * within warm_torque; at warm_release the shaft stops, the valve closes, and the request
+   * takes over. Longer than warm_time is a fault. Temperatures from in.oil_temp. */
+  int has_warmup;               /* a warm-up is configured */
+  ddhc_real warm_below;         /* warm up when a start finds the oil below this [K] */
+  ddhc_real warm_turn;          /* the shaft may turn above this [K], <= warm_release */
+  ddhc_real warm_release;       /* normal operation from this oil temperature [K] */
+  ddhc_real warm_speed;         /* shaft speed while circulating [rad/s], >= 0 */
+  ddhc_real warm_reverse;       /* reverse the circulation this often [s], > 0 */
+  ddhc_real warm_current;       /* torque-free heating current [A], >= 0 */
+  ddhc_real warm_torque;        /* torque limit while warming [N m], > 0 */
+  ddhc_real warm_time;          /* longest warm-up [s], > 0 */
+  int warm_keep;                /* 1: after the warm-up keep the oil warm in operation: the
+                                   heating current comes on below warm_release + 1 K and
+                                   goes off above + 3 K, within the current the torque
+                                   leaves (0.9 current_max in all) */
 } ddhc_drive_cfg;
 
 /* Sensor readings and commands, one sample */
@@ -267,6 +291,7 @@ typedef struct ddhc_drive_in {
   ddhc_real current;   /* torque-producing current [A] */
   ddhc_real voltage;   /* equivalent axis voltage [V] */
   ddhc_real v_dc;      /* DC-bus voltage [V] */
+  ddhc_real oil_temp;  /* oil temperature [K] (NAN: no sensor; a warm-up then never starts) */
   int cmd_mode;        /* requested ddhc_mode: POSITION, VELOCITY, HOMING or OFF */
   ddhc_real cmd_position; /* position set-point [m] */
   ddhc_real cmd_velocity; /* velocity set-point [m/s] */
@@ -280,6 +305,7 @@ typedef struct ddhc_drive_out {
   ddhc_real x_est;      /* position used as feedback [m] */
   ddhc_real x_sensorless; /* sensorless estimate [m] */
   ddhc_real speed;      /* observed shaft speed [rad/s] */
+  ddhc_real heat_current; /* torque-free (d-axis) current to the converter [A] */
   int valve_open;       /* load-holding valve command */
   int balance_open;     /* balance valve command (1 open) */
   int brake;            /* 1: brake engaged */
@@ -310,6 +336,13 @@ typedef struct ddhc_drive {
   int balances;              /* balancings done */
   int balance_phase;         /* balancing: 0 pumping, 1 stopping the shaft, 2 valve closing */
   ddhc_real t_pq;            /* time since a pressure limit last governed [s] (max 1) */
+  ddhc_real t_warm;          /* time warming up so far [s] */
+  ddhc_real t_reverse;       /* time since the circulation last reversed [s] */
+  ddhc_real warm_dir;        /* direction of the circulation: -1 or 1 */
+  int warm_phase;            /* warm-up: 0 warming, 1 stopping the shaft, 2 valve closing */
+  int warm_done;             /* the warm-up of this start is over (or was not needed) */
+  int warm_circ;             /* warm-up: circulating (the balance valve open) */
+  int warm_heat;             /* keeping warm: the heating current is on */
   int homing_done;
   int outside_ok;       /* homed at the stop: soft limits not checked until back inside */
 } ddhc_drive;

@@ -23,6 +23,11 @@
  * to open stalls the motor instead of cavitating the cap) until p_low <= balance_target,
  * balance_time passes or another mode is requested; then the shaft stops, the valve
  * closes and 0.1 s later the stop is held in position mode; the estimate is held meanwhile.
+ * Warm-up (a cold start, see ddhc_drive_cfg): a move requested from OFF with the oil below
+ * warm_below holds the load, heats the windings with a torque-free current and, once the
+ * oil is above warm_turn, circulates through the balance valve (the shaft reversing every
+ * warm_reverse, within warm_torque) until warm_release; then it ends as balancing does
+ * (stop, valve closes, BALANCE_SETTLE) and the request takes over.
  * Back-EMF speed for the encoder plausibility check: w_emf = (u - R i - L di/dt)/kt,
  * through a 2 ms low-pass. */
 #include "ddhc_math.h"
@@ -83,6 +88,16 @@ void ddhc_drive_defaults(ddhc_drive_cfg *c) {
   c->balance_target = R(0.24e6);
   c->balance_speed = R(52.36);
   c->balance_time = R(5.0);
+  c->has_warmup = 0;
+  c->warm_below = R(273.15);
+  c->warm_turn = R(263.15);
+  c->warm_release = R(283.15);
+  c->warm_speed = R(31.4159);
+  c->warm_reverse = R(2.0);
+  c->warm_current = R(3.5);
+  c->warm_torque = R(13.0);
+  c->warm_time = R(1800.0);
+  c->warm_keep = 1;
 }
 
 static int cfg_ok(const ddhc_drive_cfg *c) {
@@ -103,7 +118,14 @@ static int cfg_ok(const ddhc_drive_cfg *c) {
          ddhc_nonneg(c->stroke_margin) && ddhc_nonneg(c->v_dc_min) &&
          ddhc_pos(c->following_error) && ddhc_nonneg(c->balance_target) &&
          c->balance_start >= c->balance_target && ddhc_pos(c->balance_speed) &&
-         c->balance_speed <= c->speed_max && ddhc_pos(c->balance_time);
+         c->balance_speed <= c->speed_max && ddhc_pos(c->balance_time) &&
+         (c->has_warmup == 0 || c->has_warmup == 1) && ddhc_pos(c->warm_below) &&
+         ddhc_pos(c->warm_turn) && c->warm_turn <= c->warm_release &&
+         ddhc_nonneg(c->warm_speed) && c->warm_speed <= c->speed_max &&
+         ddhc_pos(c->warm_reverse) && ddhc_nonneg(c->warm_current) &&
+         c->warm_current <= c->current_max && ddhc_pos(c->warm_torque) &&
+         c->warm_torque <= c->torque_max && ddhc_pos(c->warm_time) &&
+         (c->warm_keep == 0 || c->warm_keep == 1);
 }
 
 ddhc_status ddhc_drive_init(ddhc_drive *d, const ddhc_drive_cfg *cfg) {
@@ -165,6 +187,12 @@ void ddhc_drive_reset(ddhc_drive *d, ddhc_real x0, uint32_t enc_count, ddhc_real
   d->balances = 0;
   d->balance_phase = 0;
   d->t_pq = R(1.0);
+  d->t_warm = d->t_reverse = R(0.0);
+  d->warm_dir = R(-1.0);
+  d->warm_phase = 0;
+  d->warm_done = 0;
+  d->warm_circ = 0;
+  d->warm_heat = 0;
   d->homing_done = 0;
   d->outside_ok = 0;
   d->out = (ddhc_drive_out){0};
@@ -236,8 +264,9 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
   const ddhc_real tsp = c->ts_speed * (ddhc_real)c->pos_divider;
   ddhc_real angle = encoder_bad(d) ? d->est.angle + w_fb * tsp : ddhc_encoder_angle(&d->enc);
   int homing = d->mode == DDHC_MODE_HOMING, homed = 0;
-  if (d->mode == DDHC_MODE_BALANCE) {
-    ddhc_estimator_anchor(&d->est, angle); /* the shaft turns, the cylinder sits on the stop */
+  if (d->mode == DDHC_MODE_BALANCE || (d->mode == DDHC_MODE_WARMUP && c->has_holding_valve)) {
+    /* the shaft turns, the cylinder sits on the stop or behind the closed valve */
+    ddhc_estimator_anchor(&d->est, angle);
   } else {
     homed = ddhc_estimator_step(&d->est, angle, w_fb, in->p_cap - in->p_low, homing,
                                 c->feedback == 2 ? in->wire : (ddhc_real)DDHC_NAN);
@@ -264,12 +293,52 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
       d->balances++;
     }
   }
+  /* warm-up ends (the oil warm enough, or OFF requested) like balancing: the shaft stops,
+   * the valve closes, and BALANCE_SETTLE later the request takes over from OFF */
+  if (d->mode == DDHC_MODE_WARMUP) {
+    d->t_warm += tsp;
+    if (d->warm_phase == 0 &&
+        (in->oil_temp >= c->warm_release || in->cmd_mode == DDHC_MODE_OFF)) {
+      d->warm_phase = 1;
+    }
+    if (d->warm_phase == 1 && RFABS(w_fb) < c->estimator.home_speed) {
+      d->warm_phase = 2;
+      d->t_reverse = R(0.0);
+    }
+    if (d->warm_phase == 2) {
+      d->t_reverse += tsp;
+      if (d->t_reverse >= BALANCE_SETTLE) {
+        d->warm_done = in->cmd_mode != DDHC_MODE_OFF;
+        d->mode = DDHC_MODE_OFF;
+        d->warm_circ = 0;
+        ddhc_profile_reset(&d->prof, x_fb);
+      }
+    }
+  }
+  /* a cold start: a move requested from OFF with the oil below warm_below */
+  int req_move = in->cmd_mode == DDHC_MODE_POSITION || in->cmd_mode == DDHC_MODE_VELOCITY ||
+                 in->cmd_mode == DDHC_MODE_HOMING;
+  if (d->mode == DDHC_MODE_OFF && req_move && c->has_warmup && !d->warm_done) {
+    if (in->oil_temp < c->warm_below) {
+      d->mode = DDHC_MODE_WARMUP;
+      d->t_warm = d->t_reverse = R(0.0);
+      d->warm_dir = R(-1.0);
+      d->warm_phase = 0;
+      d->warm_circ = 0;
+      d->x_hold = x_fb;
+      d->pq_home = R(0.0);
+      ddhc_pi_reset(&d->pos, R(0.0));
+    } else {
+      d->warm_done = 1; /* warm enough (or no reading): this start needs none */
+    }
+  }
   /* mode requests */
-  if (d->mode != DDHC_MODE_SAFE && d->mode != DDHC_MODE_BALANCE) {
+  if (d->mode != DDHC_MODE_SAFE && d->mode != DDHC_MODE_BALANCE && d->mode != DDHC_MODE_WARMUP) {
     int req = in->cmd_mode;
     if (req == DDHC_MODE_OFF || (req != DDHC_MODE_POSITION && req != DDHC_MODE_VELOCITY &&
                                  req != DDHC_MODE_HOMING)) {
       d->mode = DDHC_MODE_OFF;
+      d->warm_done = 0; /* the next start checks the oil again */
     } else if (req == DDHC_MODE_HOMING) {
       if (homed) {
         d->homing_done = 1;
@@ -324,6 +393,25 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
     d->out.v_ref = R(0.0);
     w = d->balance_phase ? R(0.0) : -c->balance_speed;
     d->t_balance += tsp;
+  } else if (d->mode == DDHC_MODE_WARMUP) {
+    /* circulate once the oil is thin enough to turn the pumps, with both valves fitted
+     * (the holding valve keeps the load while the balance valve bypasses P1) */
+    d->warm_circ = d->warm_circ || (c->has_balance_valve && c->has_holding_valve &&
+                                    d->warm_phase == 0 && in->oil_temp >= c->warm_turn);
+    d->out.x_ref = d->x_hold;
+    d->out.v_ref = R(0.0);
+    if (d->warm_circ && d->warm_phase == 0) {
+      d->t_reverse += tsp;
+      if (d->t_reverse >= c->warm_reverse) {
+        d->warm_dir = -d->warm_dir;
+        d->t_reverse = R(0.0);
+      }
+      w = d->warm_dir * c->warm_speed;
+    } else if (c->has_holding_valve) {
+      w = R(0.0);
+    } else {
+      w = ddhc_pi_step(&d->pos, d->x_hold - x_fb, R(0.0));
+    }
   } else if (d->mode == DDHC_MODE_SAFE && c->has_holding_valve) {
     d->out.x_ref = d->x_hold;
     d->out.v_ref = R(0.0);
@@ -339,13 +427,14 @@ static void position_layer(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_f
     w = ddhc_pi_step(&d->pos, d->prof.x - x_fb, flow_ff(c, d->prof.v, in->p_cap - in->p_low));
   }
   const ddhc_real e_hi = c->p_cap_limit - in->p_cap, e_lo = c->p_rod_limit - in->p_rod;
-  const int homing_now = d->mode == DDHC_MODE_HOMING || d->mode == DDHC_MODE_BALANCE;
+  const int homing_now = d->mode == DDHC_MODE_HOMING || d->mode == DDHC_MODE_BALANCE ||
+                         (d->mode == DDHC_MODE_WARMUP && d->warm_circ);
   ddhc_real hi = pq_bound(d, d->pq_hi, e_hi);
   ddhc_real lo_rod = -pq_bound(d, d->pq_lo, e_lo);
   ddhc_real lo_home = -c->speed_max;
   if (d->mode == DDHC_MODE_HOMING) {
     lo_home = -home_bound(d, &d->pq_home, in->p_cap - c->p_cap_home, HOME_KP);
-  } else if (d->mode == DDHC_MODE_BALANCE) {
+  } else if (homing_now) { /* balancing or circulating: the balance valve's guard */
     lo_home = -home_bound(d, &d->pq_home, in->p_cap - R(0.5) * in->p_low, BALANCE_KP);
   }
   if (!homing_now) {
@@ -409,6 +498,9 @@ static void monitor(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_fb) {
     f |= FAULT_BIT(DDHC_FAULT_OVER_CURRENT);
   }
   d->t_emf = RFABS(d->enc.speed - d->w_emf) > c->emf_tolerance ? d->t_emf + ts : R(0.0);
+  if (d->mode == DDHC_MODE_WARMUP && d->t_warm > c->warm_time) {
+    f |= FAULT_BIT(DDHC_FAULT_WARMUP);
+  }
   if (d->t_emf > c->emf_time) {
     f |= FAULT_BIT(DDHC_FAULT_ENCODER);
   }
@@ -463,6 +555,33 @@ static void monitor(ddhc_drive *d, const ddhc_drive_in *in, ddhc_real w_fb) {
   }
 }
 
+/* the torque-free heating current: while warming up, and after it, to keep the oil warm
+ * (a thermostat with 2 K of hysteresis), within the current the torque leaves */
+#define KEEP_ON R(1.0)
+#define KEEP_OFF R(3.0)
+static ddhc_real heat_current(ddhc_drive *d, const ddhc_drive_in *in, int powerless) {
+  const ddhc_drive_cfg *c = &d->cfg;
+  if (powerless || !c->has_warmup) {
+    return R(0.0);
+  }
+  if (d->mode == DDHC_MODE_WARMUP) {
+    return d->warm_phase == 0 ? c->warm_current : R(0.0);
+  }
+  int operating = d->mode != DDHC_MODE_OFF && d->mode != DDHC_MODE_SAFE;
+  if (!c->warm_keep || !d->warm_done || !operating) {
+    d->warm_heat = 0;
+    return R(0.0);
+  }
+  if (in->oil_temp < c->warm_release + KEEP_ON) {
+    d->warm_heat = 1;
+  } else if (!(in->oil_temp <= c->warm_release + KEEP_OFF)) { /* also a lost reading */
+    d->warm_heat = 0;
+  }
+  const ddhc_real imax = R(0.9) * c->current_max;
+  const ddhc_real room = imax * imax - in->current * in->current;
+  return d->warm_heat && room > R(0.0) ? ddhc_min(c->warm_current, RSQRT(room)) : R(0.0);
+}
+
 void ddhc_drive_step(ddhc_drive *d, const ddhc_drive_in *in, ddhc_drive_out *out) {
   const ddhc_drive_cfg *c = &d->cfg;
   const ddhc_real ts = c->ts_speed;
@@ -498,6 +617,10 @@ void ddhc_drive_step(ddhc_drive *d, const ddhc_drive_in *in, ddhc_drive_out *out
     d->out.speed_ref = R(0.0);
     torque = R(0.0);
   } else {
+    /* warming up, within the torque the cold oil is allowed */
+    const ddhc_real tl = d->mode == DDHC_MODE_WARMUP ? c->warm_torque : c->torque_max;
+    d->spd.cfg.out_min = -tl;
+    d->spd.cfg.out_max = tl;
     ddhc_real dw = c->speed_slew * ts;
     ddhc_real wref = d->out.speed_ref + ddhc_clamp(d->w_pos - d->out.speed_ref, -dw, dw);
     ddhc_real ff = c->inertia * (wref - d->out.speed_ref) / ts;
@@ -506,11 +629,13 @@ void ddhc_drive_step(ddhc_drive *d, const ddhc_drive_in *in, ddhc_drive_out *out
   }
   d->out.torque_ref = torque;
   d->out.speed = w_fb;
-  int hold = d->mode == DDHC_MODE_SAFE || d->mode == DDHC_MODE_OFF;
+  int hold = d->mode == DDHC_MODE_SAFE || d->mode == DDHC_MODE_OFF || d->mode == DDHC_MODE_WARMUP;
   d->out.valve_open = c->has_holding_valve ? !hold : 1;
   d->out.brake = c->has_brake && hold;
   d->out.balance_open =
-      c->has_balance_valve && d->mode == DDHC_MODE_BALANCE && d->balance_phase < 2;
+      c->has_balance_valve && ((d->mode == DDHC_MODE_BALANCE && d->balance_phase < 2) ||
+                               (d->mode == DDHC_MODE_WARMUP && d->warm_circ && d->warm_phase < 2));
+  d->out.heat_current = heat_current(d, in, powerless);
   if (d->mode == DDHC_MODE_SAFE || d->mode == DDHC_MODE_OFF) {
     d->out.mode = d->mode;
   }
@@ -565,18 +690,22 @@ ddhc_status ddhc_drive_check(const ddhc_drive *d) {
                            d->i_prev,    d->w_emf,       d->p_drain_f,   d->p_low_f,
                            d->t_balance, d->t_pq,        o->torque_ref,  o->speed_ref,
                            o->x_ref,     o->v_ref,       o->x_est,       o->x_sensorless,
-                           o->speed};
+                           o->speed,     o->heat_current, d->t_warm,     d->t_reverse,
+                           d->warm_dir};
   int ok = all_finite(prof, (int)(sizeof prof / sizeof prof[0])) &&
            all_finite(p->vbuf, DDHC_PROFILE_TAPS) && flag(p->velocity_mode) &&
            in(p->ntaps, 1, DDHC_PROFILE_TAPS) && in(p->head, 0, p->ntaps - 1) &&
            all_finite(enc, 2) && all_finite(est, (int)(sizeof est / sizeof est[0])) &&
            d->est.homed >= 0 && pi_ok(&d->pos) && pi_ok(&d->spd) &&
            all_finite(own, (int)(sizeof own / sizeof own[0])) &&
-           in(d->tick, 0, d->cfg.pos_divider - 1) && in(d->mode, DDHC_MODE_OFF, DDHC_MODE_BALANCE) &&
-           in(o->mode, DDHC_MODE_OFF, DDHC_MODE_BALANCE) &&
+           in(d->tick, 0, d->cfg.pos_divider - 1) && in(d->mode, DDHC_MODE_OFF, DDHC_MODE_WARMUP) &&
+           in(o->mode, DDHC_MODE_OFF, DDHC_MODE_WARMUP) &&
            in(o->fault, DDHC_FAULT_NONE, DDHC_FAULT_COUNT - 1) &&
            o->faults < FAULT_BIT(DDHC_FAULT_COUNT) && flag(o->valve_open) &&
            flag(o->balance_open) && flag(o->brake) && d->balances >= 0 &&
-           in(d->balance_phase, 0, 2) && flag(d->homing_done) && flag(d->outside_ok);
+           in(d->balance_phase, 0, 2) && flag(d->homing_done) && flag(d->outside_ok) &&
+           in(d->warm_phase, 0, 2) && flag(d->warm_done) && flag(d->warm_circ) &&
+           flag(d->warm_heat) &&
+           (d->warm_dir == R(1.0) || d->warm_dir == R(-1.0));
   return ok ? DDHC_OK : DDHC_ERR_CONFIG;
 }

@@ -133,7 +133,7 @@ double ddh_energy_item_value(const ddh_model *m, const ddh_data *d, int i);
 typedef struct ddh_ctrl_status {
   int active;             /* 1 if the model runs the controller */
   int mode;               /* ddhc_mode now: 0 off, 1 position, 2 velocity, 3 pressure,
-                             4 homing, 5 safe, 6 balancing */
+                             4 homing, 5 safe, 6 balancing, 7 warming up */
   int fault;              /* first latched fault (ddhc_fault), 0 none */
   const char *fault_name; /* its name, "none" */
   unsigned faults;        /* every latched fault, bit (1 << fault) */
@@ -143,6 +143,10 @@ typedef struct ddh_ctrl_status {
   double drift;           /* its estimate minus the stop at the last homing [m] */
   double x_sensorless;    /* its estimate now [m] */
   int balances;           /* balancings of the closed circuit done (balance_valve) */
+  /* a cold start's warm-up (mode 7; NaN: none): when it began [s], how long it took [s]
+   * (until now while it lasts), the motor's net electrical energy over it [J], and the oil
+   * temperature at its start and end [K] */
+  double warmup_start, warmup_s, warmup_J, warmup_from_K, warmup_to_K;
 } ddh_ctrl_status;
 /* the first drive's status (active = 0 when the model has none) */
 ddh_status ddh_ctrl_status_get(const ddh_model *m, const ddh_data *d, ddh_ctrl_status *s);

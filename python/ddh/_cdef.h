@@ -158,6 +158,7 @@ int homings;
 double drift;
 double x_sensorless;
 int balances;
+double warmup_start, warmup_s, warmup_J, warmup_from_K, warmup_to_K;
 } ddh_ctrl_status;
 ddh_status ddh_ctrl_status_get(const ddh_model *m, const ddh_data *d, ddh_ctrl_status *s);
 int ddh_drive_count(const ddh_model *m);

@@ -65,6 +65,9 @@ typedef struct ddh_drive_state {
   double cmd_pos, cmd_vel; /* commands set as inputs (NaN: the scenario's) */
   double t_detect;         /* time the first fault latched [s], NaN: none */
   double x_detect;         /* true position then [m] */
+  /* the cold start's warm-up: start and end [s] (NaN: not yet), the oil's temperature then
+   * [K], the motor's net electrical energy at its start and over it [J] */
+  double warm_t0, warm_t1, warm_T0, warm_T1, warm_e0, warm_energy;
 } ddh_drive_state;
 
 /* ---------- components ---------- */
@@ -259,6 +262,8 @@ typedef struct ddh_fluid {
   double temperature;    /* the oil's temperature where no thermal node sets it [K] */
   double specific_heat;  /* [J/(kg K)] */
   bool walther;          /* viscosity given at two temperatures: Walther's relation */
+  int grade;             /* ISO VG grade (index into fluid.c's list), 0: none */
+  double vi;             /* its viscosity index, NaN: 100 */
   double walther_a, walther_b; /* log10 log10(nu [cSt] + 0.7) = a - b log10(T [K]) */
   double ref_pressure;   /* reference (absolute) pressure of density/air fraction [Pa] */
   double vapour_pressure; /* below this a node counts as cavitating [Pa] */
@@ -273,6 +278,16 @@ void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho);
 double ddh_fluid_viscosity(const ddh_fluid *f, double T);
 /* Walther's coefficients through (T1, nu1) and (T2, nu2) [K, m^2/s] */
 void ddh_walther_fit(double t1, double nu1, double t2, double nu2, double *a, double *b);
+/* the temperature at which the fluid has kinematic viscosity nu [K]; NaN without Walther's
+ * relation (a constant viscosity) */
+double ddh_fluid_temperature_at(const ddh_fluid *f, double nu);
+/* ASTM D2270: the viscosity index of an oil of kinematic viscosities nu40 at 40 degC and
+ * nu100 at 100 degC [m^2/s], and the nu100 [m^2/s] that gives an oil of nu40 the index vi;
+ * NaN where nu100 is outside 2..30 cSt (the rows of the table ddh holds) */
+double ddh_viscosity_index(double nu40, double nu100);
+double ddh_viscosity_at_100(double nu40, double vi);
+/* the midpoint viscosity of ISO 3448 grade g (fluid.grade's index, 1 = VG2) [m^2/s] */
+double ddh_grade_viscosity(int g);
 
 /* ---------- the work area of one evaluation (part of ddh_data) ---------- */
 struct ddh_work {
@@ -299,6 +314,7 @@ struct ddh_work {
   double *sc;    /* per component scratch (flows, torques for outputs) */
   double *qd;    /* quadrature derivatives: loss powers [W] */
   double *in_speed, *in_torque; /* per component inputs, NaN = scenario */
+  double *in_heat;              /* per motor: torque-free heating current [A], NaN = none */
   double *in_cmd; /* per component command (valve opening 0..1), NaN = default */
   double *in_force, *in_mass; /* per mass: external force [N], mass [kg]; NaN = none */
   ddh_drive_state *drv; /* the drives' discrete states [ndrives] (outputs read them, the

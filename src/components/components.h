@@ -69,6 +69,8 @@ typedef struct ddh_pump {
   double max_pressure;      /* datasheet limit [Pa] */
   double min_inlet;         /* datasheet minimum inlet (suction) pressure, absolute [Pa] */
   double max_visc_start, max_visc; /* datasheet viscosity limits [m^2/s], NaN: not rated */
+  double start_speed, start_dp;    /* a start's conditions: up to this speed [rad/s] and
+                                      pressure difference [Pa] only max_visc_start applies */
   double drain_limit;       /* leakage-line pressure limit, continuous, gauge [Pa] */
   double drain_limit_short; /* leakage-line pressure limit, short-term, gauge [Pa] */
   double min_speed, max_speed; /* datasheet speed range [rad/s] */

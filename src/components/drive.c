@@ -47,11 +47,12 @@ const ddh_chan ddh_ctrl_chans[] = {
     {"torque_ref", "Nm", "torque reference to the converter"},
     {"mode", "1",
      "mode: 0 off, 1 position, 2 velocity, 3 pressure-limited, 4 homing, 5 safe, "
-     "6 balancing"},
+     "6 balancing, 7 warming up"},
     {"fault", "1", "first latched fault (0 none; see docs/controller.md)"},
     {"valve", "1", "holding-valve command (1 open)"},
     {"drift", "m", "sensorless drift found at the last homing"},
     {"balance_valve", "1", "balance-valve command (1 open)"},
+    {"heat_current", "A", "torque-free heating current commanded (a cold start's warm-up)"},
 };
 
 static int only_of(const ddh_model *m, const ddh_ctrl_par *c, const ddh_ctype *t, int *count) {
@@ -86,6 +87,68 @@ static ddh_status pick(ddh_model *m, const ddh_comp *dc, int *slot, const ddh_ct
                   "%s: %s.%s: the model has %d %s components; name the one the drive "
                   "controls",
                   m->path, dn, key, n, t->name);
+}
+
+/* The cold start's settings: the oil-temperature sensor and the temperatures, by default
+ * from the fluid's viscosity and the ratings of the pumps on the motor's shaft (the
+ * thinnest oil any of them asks for). */
+static ddh_status warmup_check(ddh_model *m, ddh_comp *dc, const ddh_pmsm *mo, ddh_error *err) {
+  ddh_ctrl_par *c = &dc->u.drive.ctrl;
+  const char *dn = dc->name;
+  if (c->temp < 0 && m->node[c->low].thermal >= 0) {
+    c->temp = m->node[c->low].thermal;
+  }
+  if (isnan(c->warm_torque)) {
+    c->warm_torque = c->torque_max;
+  }
+  if (isnan(c->warm_current)) {
+    c->warm_current = isnan(mo->torque_rated) ? 0.3 * c->current_max : mo->torque_rated / mo->kt;
+  }
+  if (isnan(c->warm_below)) {
+    return DDH_OK;
+  }
+  if (c->temp < 0) {
+    return ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s: %s.warmup_below: a warm-up needs the oil's temperature: name a thermal "
+                    "node (temperature_sensor: NODE), or give the low line \"%s\" one "
+                    "(thermal: NODE)",
+                    m->path, dn, m->node[c->low].name);
+  }
+  double nu_start = INFINITY, nu_run = INFINITY;
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *pc = &m->comp[i];
+    if (pc->type == &ddh_type_pump && pc->u.pump.shaft == mo->shaft) {
+      nu_start = fmin(nu_start, isnan(pc->u.pump.max_visc_start) ? INFINITY : pc->u.pump.max_visc_start);
+      nu_run = fmin(nu_run, isnan(pc->u.pump.max_visc) ? INFINITY : pc->u.pump.max_visc);
+    }
+  }
+  if (isnan(c->warm_to)) {
+    /* 1 K above the point, for the sensor's resolution and the spread of the oil's
+     * temperature over the circuit */
+    double t = isinf(nu_run) ? NAN : ddh_fluid_temperature_at(&m->fluid, nu_run) + 1.0;
+    c->warm_to = isnan(t) || t < c->warm_below ? c->warm_below : t;
+  }
+  if (isnan(c->warm_turn)) {
+    double t = isinf(nu_start) ? NAN : ddh_fluid_temperature_at(&m->fluid, nu_start) + 1.0;
+    c->warm_turn = isnan(t) ? 1.0 : fmin(t, c->warm_to);
+  }
+  if (c->warm_turn > c->warm_to) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s: %s: warmup_turn_above (%.6g degC) must be <= warmup_to (%.6g degC)",
+                    m->path, dn, c->warm_turn - 273.15, c->warm_to - 273.15);
+  }
+  if (c->warm_speed > c->speed_max) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s: %s.warmup_speed %.6g rpm is above the speed limit %.6g rpm (max_speed)",
+                    m->path, dn, c->warm_speed * 30.0 / DDH_PI, c->speed_max * 30.0 / DDH_PI);
+  }
+  if (c->warm_current > c->current_max || c->warm_torque > c->torque_max) {
+    return ddh_fail(err, DDH_ERR_RANGE,
+                    "%s: %s: warmup_current %.6g A and warmup_torque %.6g Nm must be at most "
+                    "max_current %.6g A and max_torque %.6g Nm",
+                    m->path, dn, c->warm_current, c->warm_torque, c->current_max, c->torque_max);
+  }
+  return DDH_OK;
 }
 
 /* Resolve the drive's components and nodes, derive what was not given, check it; then its
@@ -279,6 +342,10 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
                     "%s: %s: drain_limit_short (%g Pa) must be >= drain_limit (%g Pa)", m->path, dn,
                     c->drain_peak, c->drain_limit);
   }
+  st = warmup_check(m, dc, mo, err);
+  if (st) {
+    return st;
+  }
   ddhc_drive_cfg *d = &dc->u.drive.cfg;
   ddhc_drive_defaults(d);
   dc->u.drive.ts = 1.0 / c->speed_rate;
@@ -345,6 +412,18 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
   d->balance_target = (ddhc_real)c->bal_target;
   d->balance_speed = (ddhc_real)c->bal_speed;
   d->balance_time = (ddhc_real)c->bal_time;
+  d->has_warmup = !isnan(c->warm_below);
+  if (d->has_warmup) {
+    d->warm_below = (ddhc_real)c->warm_below;
+    d->warm_turn = (ddhc_real)c->warm_turn;
+    d->warm_release = (ddhc_real)c->warm_to;
+    d->warm_speed = (ddhc_real)c->warm_speed;
+    d->warm_reverse = (ddhc_real)c->warm_reverse;
+    d->warm_current = (ddhc_real)c->warm_current;
+    d->warm_torque = (ddhc_real)c->warm_torque;
+    d->warm_time = (ddhc_real)c->warm_time;
+    d->warm_keep = c->warm_keep;
+  }
   ddhc_drive probe;
   if (ddhc_drive_init(&probe, d) != DDHC_OK) {
     return ddh_fail(err, DDH_ERR_RANGE,
@@ -372,6 +451,7 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
   y[8] = o->valve_open;
   y[9] = s->drive.est.drift;
   y[10] = o->balance_open;
+  y[11] = o->heat_current;
 }
 
 static const ddh_input inputs[] = {

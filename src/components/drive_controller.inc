@@ -123,3 +123,30 @@
     PR(p_noise, "pressure_noise", "Pa", "kPa", 2000, 0, 1e7, 0,
        "pressure-transducer noise, RMS"),
     PR(seed, "noise_seed", "", "", 1, 0, 4294967295.0, 0, "seed of the sensor noise"),
+    PR(warm_below, "warmup_below", "K", "degC", NAN, 150, 500, OPT,
+       "cold start: a move requested with the oil below this warms the oil first (default: "
+       "no warm-up)"),
+    PR(warm_to, "warmup_to", "K", "degC", NAN, 150, 500, OPT,
+       "warm-up: normal operation from this oil temperature (default: 1 K above where the oil "
+       "is thin enough for every pump's max_viscosity, and at least warmup_below)"),
+    PR(warm_turn, "warmup_turn_above", "K", "degC", NAN, 0, 500, OPT,
+       "warm-up: the pumps may turn above this oil temperature (default: 1 K above where the "
+       "oil is thin enough for every pump's max_start_viscosity; without ratings, at once)"),
+    PR(warm_speed, "warmup_speed", "rad/s", "rpm", 31.41592653589793, 0, 1e4, PF_ANGLE,
+       "warm-up: shaft speed while circulating through the balance valve"),
+    PR(warm_reverse, "warmup_reverse_time", "s", "s", 2.0, 0, 1e4, PF_LOX,
+       "warm-up: the circulation reverses this often (P2 shuttles oil between its lines)"),
+    PR(warm_current, "warmup_current", "A", "A", NAN, 0, 1e5, OPT,
+       "warm-up: torque-free current that heats the windings (default: the motor's rated "
+       "current, rated_torque / torque_constant)"),
+    PR(warm_torque, "warmup_torque", "N.m", "Nm", NAN, 0, 1e4, OPT | PF_LOX,
+       "warm-up: torque limit while circulating (default: max_torque)"),
+    PR(warm_time, "warmup_time", "s", "min", 1800, 0, 1e6, PF_LOX,
+       "warm-up: longer than this is a fault (warmup_timeout)"),
+    {"warmup_keep_warm", P_CHOICE, OFF(warm_keep), "", "no|yes", 1, 0, 0, 0,
+     "after the warm-up, keep the oil at warmup_to with the heating current in operation "
+     "(on below warmup_to + 1 K, off above + 3 K, within the current the torque leaves)"},
+    {"temperature_sensor", P_NODE, OFF(temp), "", "", NAN, 0, 0, PF_OPT | PF_PORTOPT | PF_THERM,
+     "thermal node of the oil-temperature sensor (default: the low line's thermal node)"},
+    PR(t_res, "temperature_resolution", "K", "K", 0.1, 0, 100, PF_LOX,
+       "oil-temperature sensor resolution"),

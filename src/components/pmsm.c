@@ -182,22 +182,28 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   double tm = te - tf - tfe;
   w->tq[p->shaft] += tm;
   dx[c->x + DDH_PMSM_ANGLE] = om;
+  /* a torque-free (d-axis) heating current: its copper loss, drawn from the bus (the
+   * d-axis current loop is taken as ideal, its voltage R i_d small against the bus) */
+  double ih = w->in_heat[c - m->comp];
+  ih = isnan(ih) ? 0.0 : fabs(ih);
+  double ph = r * ih * ih, imag = ih > 0.0 ? hypot(i, ih) : i;
   /* DC bus */
-  double pconv = p->conv_idle + p->conv_switch * ddh_sabs(i, 1e-3) + p->conv_resistance * i * i;
-  double pdc = u * i + pconv;
+  double pconv =
+      p->conv_idle + p->conv_switch * ddh_sabs(imag, 1e-3) + p->conv_resistance * imag * imag;
+  double pdc = u * i + ph + pconv;
   if (p->bus >= 0) { /* the converter's DC current; a collapsed bus delivers nothing */
     w->idc[p->bus] -= vbus > 1e-3 ? pdc / vbus : 0.0;
   }
   double *q = w->qd + c->q;
   q[0] = pdc > 0 ? pdc : 0.0;
   q[1] = pdc < 0 ? -pdc : 0.0;
-  q[2] = r * i * i;
+  q[2] = r * i * i + ph;
   q[3] = tfe * om;
   q[4] = tf * om;
   q[5] = pconv;
   q[6] = tm * om;
   q[7] = te * om;
-  q[8] = u * i;
+  q[8] = u * i + ph;
   double *s = w->sc + c->s;
   /* in torque mode: the speed reference of whoever commands the torque (a drive's speed
    * loop), NaN if nobody gives one (a torque table) */
@@ -278,13 +284,15 @@ static const ddh_input inputs[] = {
      DDH_IN_OPEN_LOOP},
     {"torque_ref", NULL, "N.m", "torque reference: the motor runs in torque mode once it is set",
      0},
+    {"heating_current", NULL, "A",
+     "torque-free (d-axis) current that heats the windings (a cold start's warm-up)", 0},
 };
 
 static ddh_status input(const ddh_model *m, const ddh_comp *c, int k, double value,
                         const double *x, double *xq, ddh_work *w) {
   (void)x;
   (void)xq;
-  double *slot = k == 0 ? w->in_speed : w->in_torque;
+  double *slot = k == 0 ? w->in_speed : (k == 1 ? w->in_torque : w->in_heat);
   slot[c - m->comp] = value;
   return DDH_OK;
 }
@@ -320,7 +328,7 @@ const ddh_ctype ddh_type_pmsm = {
     .attach = attach,
     .settle = settle,
     .kinds = kinds,
-    .nin = 2,
+    .nin = 3,
     .in = inputs,
     .input = input,
     .input_range = input_range,

@@ -59,7 +59,12 @@ static const ddh_param params[] = {
        "above it is reported"),
     PR(max_visc, "max_viscosity", "m2/s", "cSt", NAN, 0, 1, PF_OPT | PF_LOX,
        "datasheet largest viscosity in operation (gear pumps: a few hundred cSt); time "
-       "turning above it is reported"),
+       "turning above it beyond the start conditions is reported"),
+    PR(start_speed, "start_max_speed", "rad/s", "rpm", 52.35987755982988, 0, 1e5, PF_ANGLE,
+       "start conditions (datasheet): up to this speed and start_max_pressure, oil up to "
+       "max_start_viscosity is allowed; beyond them, max_viscosity applies"),
+    PR(start_dp, "start_max_pressure", "Pa", "MPa", 1e6, 0, 1e9, 0,
+       "start conditions: the largest pressure difference across the pump"),
     PR(drain_limit, "drain_limit", "Pa", "MPa", 0.3e6, 0, 1e8, PF_LOX,
        "leakage-line pressure limit above ambient (gauge, as datasheets give it), continuous"),
     PR(drain_limit_short, "drain_limit_short", "Pa", "MPa", 1e6, 0, 1e8, PF_LOX,
@@ -201,8 +206,8 @@ static const ddh_rating ratings[] = {
     {"min_inlet_pressure", 0, "Pa", "suction-side pressure against the datasheet minimum"},
     {"max_start_viscosity", 1, "m2/s", "the oil's viscosity while it turns, against the largest "
                                        "to start at"},
-    {"max_viscosity", 1, "m2/s", "the oil's viscosity while it turns, against the largest in "
-                                 "operation"},
+    {"max_viscosity", 1, "m2/s", "the oil's viscosity while it turns beyond the start "
+                                 "conditions, against the largest in operation"},
 };
 
 static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double *value,
@@ -213,13 +218,17 @@ static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double 
   limit[0] = p->max_pressure;
   value[1] = pa < pb ? pa : pb;
   limit[1] = p->min_inlet;
-  /* viscosity counts while the shaft turns (above 1 rpm) */
-  bool turning = fabs(ddh_node_p(m, p->shaft, x)) > 0.1;
+  /* viscosity counts while the shaft turns (above 10 rpm: not a shaft held still by a speed
+   * loop, which trembles by a fraction of a rad/s): the start limit always, the
+   * operating limit beyond the start conditions (faster, or against more pressure) */
+  double om = fabs(ddh_node_p(m, p->shaft, x));
+  bool turning = om > 1.0;
   bool rated = !isnan(p->max_visc_start) || !isnan(p->max_visc);
   double nu = rated && turning
                   ? 0.5 * (ddh_node_viscosity(m, p->a, x) + ddh_node_viscosity(m, p->b, x))
                   : 0.0;
-  value[2] = value[3] = nu;
+  value[2] = nu;
+  value[3] = om > p->start_speed || fabs(pb - pa) > p->start_dp ? nu : 0.0;
   limit[2] = p->max_visc_start;
   limit[3] = p->max_visc;
 }

@@ -193,7 +193,12 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
     kv(f, "homings", cs.homings, true);
     kv(f, "drift", cs.drift, true);
     kv(f, "x_sensorless", cs.x_sensorless, true);
-    kv(f, "balances", cs.balances, false);
+    kv(f, "balances", cs.balances, true);
+    kv(f, "warmup_start_s", cs.warmup_start, true);
+    kv(f, "warmup_s", cs.warmup_s, true);
+    kv(f, "warmup_J", cs.warmup_J, true);
+    kv(f, "warmup_from_K", cs.warmup_from_K, true);
+    kv(f, "warmup_to_K", cs.warmup_to_K, false);
     if (k == ddh_drive_count(m) - 1) {
       fputs("}", f);
     }

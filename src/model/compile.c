@@ -419,10 +419,36 @@ static ddh_status fluid_viscosity_points(const ddh_spec *s, ddh_fluid *f, ddh_er
   const spec_block *b = &s->sec[SEC_FLUID];
   const spec_entry *e = b->name ? ddh_spec_find(b, "viscosity") : NULL;
   f->walther = false;
+  char at[600];
+  if (f->grade > 0 || !isnan(f->vi)) {
+    /* an ISO VG grade with its viscosity index: 40 and 100 degC, then as two points */
+    const spec_entry *g = ddh_spec_find(b, f->grade > 0 ? "grade" : "viscosity_index");
+    where(g, b, at, sizeof at);
+    if (f->grade == 0) {
+      return ddh_fail(err, DDH_ERR_KEY,
+                      "%s: fluid.viscosity_index: give it with an ISO grade (grade: VG46)", at);
+    }
+    if (e) {
+      return ddh_fail(err, DDH_ERR_KEY,
+                      "%s: fluid: grade and viscosity both given; give one of them", at);
+    }
+    double vi = isnan(f->vi) ? 100.0 : f->vi, nu40 = ddh_grade_viscosity(f->grade);
+    double nu100 = ddh_viscosity_at_100(nu40, vi);
+    if (isnan(nu100)) {
+      return ddh_fail(err, DDH_ERR_RANGE,
+                      "%s: fluid: grade VG%.4g with viscosity_index %g puts the viscosity at "
+                      "100 degC outside 2..30 cSt, the part of ASTM D2270's table ddh holds; give "
+                      "two points instead (viscosity: [[T, nu], [T, nu]])",
+                      at, nu40 * 1e6, vi);
+    }
+    f->walther = true;
+    ddh_walther_fit(313.15, nu40, 373.15, nu100, &f->walther_a, &f->walther_b);
+    f->viscosity = ddh_fluid_viscosity(f, f->temperature);
+    return DDH_OK;
+  }
   if (!e || e->text) {
     return DDH_OK;
   }
-  char at[600];
   where(e, b, at, sizeof at);
   if (e->nrows != 2) {
     return ddh_fail(err, DDH_ERR_UNIT,

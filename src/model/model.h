@@ -138,6 +138,14 @@ typedef struct ddh_ctrl_par {
   double wire_res;                        /* [m] */
   double p_res, p_noise;                  /* pressure transducers: resolution, RMS noise [Pa] */
   double seed;                            /* noise seed */
+  /* cold start (NaN: derived by the drive's check; warm_below NaN: no warm-up) */
+  double warm_below, warm_to, warm_turn;  /* oil temperatures [K] */
+  double warm_speed, warm_reverse;        /* [rad/s], [s] */
+  double warm_current, warm_torque;       /* [A], [N m] */
+  double warm_time;                       /* [s] */
+  int temp;                               /* thermal node of the oil-temperature sensor */
+  double t_res;                           /* its resolution [K] */
+  int warm_keep;                          /* keep warm after the warm-up: 0 no, 1 yes */
 } ddh_ctrl_par;
 
 /* Sensor and supply faults injected into the loop (section faults:), times [s], NaN: none */

@@ -220,6 +220,14 @@ ddh_status ddh_spec_set_at(ddh_spec *s, const char *assign, const char *where, i
   const char *value = eq + 1;
 
   spec_block *b = NULL;
+  /* controller.KEY and faults.KEY of a model whose controller: section became the drive
+   * component "controller" (a sub-model's, by composition) go to that component */
+  bool drive_sec = !strcmp(owner, "controller") || !strcmp(owner, "faults");
+  for (int i = 0; i < s->ncomps && drive_sec && !b; i++) {
+    if (strcmp(s->comps[i].name, "controller") == 0) {
+      b = &s->comps[i];
+    }
+  }
   for (int i = 0; i < SEC_COUNT && !b; i++) {
     if (strcmp(owner, ddh_spec_sec_names[i]) == 0) {
       b = &s->sec[i];

@@ -58,7 +58,10 @@ void ddh_ctrl_reset(const ddh_model *m, ddh_data *d) {
     ds->k = 0;
     ds->t_detect = NAN;
     ds->x_detect = NAN;
+    ds->warm_t0 = ds->warm_t1 = ds->warm_T0 = ds->warm_T1 = NAN;
+    ds->warm_e0 = ds->warm_energy = 0.0;
     d->w.in_torque[c->motor] = torque0;
+    d->w.in_heat[c->motor] = 0.0;
     d->w.in_speed[c->motor] = 0.0;
     if (c->valve >= 0) {
       d->w.in_cmd[c->valve] = 1.0;
@@ -111,6 +114,9 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   in.current = (ddhc_real)cur;
   in.voltage = (ddhc_real)volt;
   in.v_dc = (ddhc_real)vdc;
+  /* the oil-temperature sensor, quantized */
+  double oil_t = c->temp >= 0 ? floor(ddh_node_p(m, c->temp, d->x) / c->t_res + 0.5) * c->t_res : NAN;
+  in.oil_temp = (ddhc_real)oil_t;
   bool powered = isnan(f->power_loss) || t < f->power_loss;
   in.v_dc = powered ? in.v_dc : (ddhc_real)0;
   if (dr->table_home >= 0 && ddh_table_eval(&m->tables[dr->table_home], t) > 0.5) {
@@ -136,6 +142,21 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
     in.cmd_position = (ddhc_real)cy->u.cylinder.x0;
   }
   ddhc_drive_step(&ds->drive, &in, &ds->out);
+  /* the warm-up's time, energy (the motor's net draw) and temperatures */
+  const double *e = d->xq + mo->q;
+  bool warming = ds->out.mode == DDHC_MODE_WARMUP;
+  if (warming && isnan(ds->warm_t0)) {
+    ds->warm_t0 = t;
+    ds->warm_T0 = oil_t;
+    ds->warm_e0 = e[0] - e[1];
+  }
+  if (!isnan(ds->warm_t0) && isnan(ds->warm_t1)) {
+    ds->warm_energy = e[0] - e[1] - ds->warm_e0;
+    if (!warming) {
+      ds->warm_t1 = t;
+      ds->warm_T1 = oil_t;
+    }
+  }
   if (ds->out.fault != DDHC_FAULT_NONE && isnan(ds->t_detect)) {
     ds->t_detect = t;
     ds->x_detect = d->x[cy->x + DDH_CYL_POSITION];
@@ -145,6 +166,7 @@ void ddh_ctrl_sample(const ddh_model *m, ddh_data *d, int k, double t) {
   /* what the drive's speed loop aims at, for the motor's speed_ref channel (the motor runs
    * in torque mode: the torque input takes precedence) */
   d->w.in_speed[c->motor] = powered ? (double)ds->out.speed_ref : 0.0;
+  d->w.in_heat[c->motor] = powered ? (double)ds->out.heat_current : 0.0;
   if (c->valve >= 0) {
     d->w.in_cmd[c->valve] = powered && ds->out.valve_open ? 1.0 : 0.0;
   }
@@ -172,6 +194,7 @@ ddh_status ddh_drive_status_get(const ddh_model *m, const ddh_data *d, int i, dd
   s->x_detect = NAN;
   s->drift = NAN;
   s->x_sensorless = NAN;
+  s->warmup_start = s->warmup_s = s->warmup_J = s->warmup_from_K = s->warmup_to_K = NAN;
   if (i < 0 || i >= m->ndrives) {
     return m->ndrives == 0 && i == 0 ? DDH_OK : DDH_ERR_ARG;
   }
@@ -188,6 +211,11 @@ ddh_status ddh_drive_status_get(const ddh_model *m, const ddh_data *d, int i, dd
   s->drift = ds->drive.est.drift;
   s->x_sensorless = o->x_sensorless;
   s->balances = ds->drive.balances;
+  s->warmup_start = ds->warm_t0;
+  s->warmup_s = isnan(ds->warm_t0) ? NAN : (isnan(ds->warm_t1) ? (double)ds->k * m->comp[m->drives[i]].u.drive.ts : ds->warm_t1) - ds->warm_t0;
+  s->warmup_J = isnan(ds->warm_t0) ? NAN : ds->warm_energy;
+  s->warmup_from_K = ds->warm_T0;
+  s->warmup_to_K = ds->warm_T1;
   return DDH_OK;
 }
 

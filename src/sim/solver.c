@@ -100,6 +100,7 @@ static data_lens lens_of(const ddh_model *m) {
   X(w.sc, z.ns, 0, V_NONE)                                                                 \
   X(w.in_speed, z.nc, z.nc, V_NOTINF) /* inputs */                                         \
   X(w.in_torque, z.nc, z.nc, V_NOTINF)                                                     \
+  X(w.in_heat, z.nc, z.nc, V_NOTINF)                                                       \
   X(w.in_cmd, z.nc, z.nc, V_NOTINF)                                                        \
   X(w.in_force, z.nc, z.nc, V_NOTINF)                                                      \
   X(w.in_mass, z.nc, z.nc, V_NOTINF)                                                       \
@@ -163,6 +164,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   for (size_t i = 0; i < nc; i++) {
     w->in_speed[i] = NAN;
     w->in_torque[i] = NAN;
+    w->in_heat[i] = NAN;
     w->in_cmd[i] = NAN;
     w->in_force[i] = NAN;
     w->in_mass[i] = NAN;
@@ -815,7 +817,9 @@ static bool drive_state_ok(const ddh_model *m, int k, ddh_drive_state *ds) {
   bool ok = ddhc_drive_check(&ds->drive) == DDHC_OK && ddhc_drive_check(&probe) == DDHC_OK &&
             ds->k >= 0 && ds->k <= DDH_MAX_FIXED_STEPS && nan_or_finite(ds->cmd_pos) &&
             nan_or_finite(ds->cmd_vel) && nan_or_finite(ds->t_detect) &&
-            nan_or_finite(ds->x_detect);
+            nan_or_finite(ds->x_detect) && nan_or_finite(ds->warm_t0) &&
+            nan_or_finite(ds->warm_t1) && nan_or_finite(ds->warm_T0) &&
+            nan_or_finite(ds->warm_T1) && isfinite(ds->warm_e0) && isfinite(ds->warm_energy);
   for (int i = 0; i < 4; i++) {
     ok = ok && isfinite(ds->stuck[i]);
   }
