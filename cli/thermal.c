@@ -17,13 +17,21 @@ static const char help[] =
     "changing faster than --rate over ten minutes of duty), or --cycles (default 2000) or\n"
     "--hours run out; then print each thermal node's equilibrium (with what is left of its\n"
     "rise), the time it took to cover 95 % of its rise, the mean loss power, and the cooling\n"
-    "power that would hold the oil (the thermal node its lines name) under --limit. The model\n"
-    "needs a thermal network: see models/prototype2-thermal.yaml.\n\n"
+    "power that would hold the oil (the thermal node its lines name) under --limit.\n"
+    "A model without a thermal network (no thermal node) gets a lumped one: all its oil one\n"
+    "node at --ambient through --conductance, heated by the hydraulic side's losses (pumps,\n"
+    "cylinders, valves, accumulators); each P(T) is one cycle run with the oil at T, and the\n"
+    "equilibrium solves T = T_a + P(T)/G (quasi-static: the cycle is short against C/G).\n\n"
     "options:\n"
     "  --cycles N      at most N cycles (default 2000)\n"
     "  --hours H       at most H hours of simulated duty (e.g. 8h, 30min)\n"
     "  --rate R        settled below this change (default 1 K/h: machine standards allow 2)\n"
     "  --limit T       the oil's limit for the cooling power (default 60 degC)\n"
+    "  --ambient T     lumped network: the air's temperature (default 20 degC)\n"
+    "  --conductance G lumped network: oil to air (default 3 W/K, natural convection from\n"
+    "                  about 0.4 m2 of a compact unit)\n"
+    "  --heat-capacity C  lumped network: the oil's and what warms with it (default: the\n"
+    "                  oil's mass times its specific heat)\n"
     "  --plot FILE     the temperatures over time (PNG, SVG or PDF)\n"
     "  --json          machine-readable result\n";
 
@@ -50,7 +58,10 @@ static int plot(const char *path, const char *model, const ddh_thermal_result *r
     p.line[j] = (ddh_plot_line){t, y + (size_t)j * (size_t)n, n, r->node[j].name, 0};
   }
   char title[300];
-  snprintf(title, sizeof title, "%s: temperatures at the end of each cycle", model);
+  snprintf(title, sizeof title,
+           r->method ? "%s: the lumped oil's temperature, first-order approach"
+                     : "%s: temperatures at the end of each cycle",
+           model);
   ddh_status st = ddh_plot_panels(path, title, "time [h]", &p, 1, 900, 450, err);
   free(t);
   free(y);
@@ -93,6 +104,18 @@ int cmd_thermal(int argc, char **argv) {
       if (ddh_parse_quantity(v, "K", &o.limit, &err) || !(o.limit > 0)) {
         return cli_usage_error("thermal", "--limit %s: a temperature, e.g. 60degC", v);
       }
+    } else if ((v = cli_value(argc, argv, &i, "--ambient"))) {
+      if (ddh_parse_quantity(v, "K", &o.ambient, &err) || !(o.ambient > 0)) {
+        return cli_usage_error("thermal", "--ambient %s: a temperature, e.g. 20degC", v);
+      }
+    } else if ((v = cli_value(argc, argv, &i, "--conductance"))) {
+      if (ddh_parse_quantity(v, "W/K", &o.conductance, &err) || !(o.conductance > 0)) {
+        return cli_usage_error("thermal", "--conductance %s: a conductance above 0, e.g. 3W/K", v);
+      }
+    } else if ((v = cli_value(argc, argv, &i, "--heat-capacity"))) {
+      if (ddh_parse_quantity(v, "J/K", &o.heat_capacity, &err) || !(o.heat_capacity > 0)) {
+        return cli_usage_error("thermal", "--heat-capacity %s: above 0, e.g. 8kJ/K", v);
+      }
     } else if ((v = cli_value(argc, argv, &i, "--plot"))) {
       plot_path = v;
     } else if (argv[i][0] == '-') {
@@ -123,10 +146,16 @@ int cmd_thermal(int argc, char **argv) {
     printf("{\"model\": \"%s\", \"cycle_s\": %.10g, \"cycles\": %d, \"time_s\": %.10g, "
            "\"settled\": %s, \"ambient_K\": %.10g, \"loss_power_W\": %.10g, "
            "\"oil_heat_W\": %.10g, \"oil\": %s%s%s, \"limit_K\": %.10g, \"cooling_W\": %.10g, "
-           "\"nodes\": {",
+           "\"method\": \"%s\", \"runs\": %d, ",
            mo.model, r.cycle, r.cycles, r.time, r.settled ? "true" : "false", r.ambient,
            r.loss_power, r.oil_heat, r.oil >= 0 ? "\"" : "",
-           r.oil >= 0 ? r.node[r.oil].name : "null", r.oil >= 0 ? "\"" : "", r.limit, r.cooling);
+           r.oil >= 0 ? r.node[r.oil].name : "null", r.oil >= 0 ? "\"" : "", r.limit, r.cooling,
+           r.method ? "lumped" : "transient", r.runs);
+    if (r.method) {
+      printf("\"conductance_W_K\": %.10g, \"heat_capacity_J_K\": %.10g, ", r.conductance,
+             r.heat_capacity);
+    }
+    printf("\"nodes\": {");
     for (int j = 0; j < r.nnodes; j++) {
       char t95[32];
       snprintf(t95, sizeof t95, isnan(r.node[j].t95) ? "null" : "%.10g", r.node[j].t95);
@@ -137,8 +166,17 @@ int cmd_thermal(int argc, char **argv) {
     }
     printf("}}\n");
   } else if (!rc) {
-    printf("%s: %d cycles of %.4g s (%.3g h)%s\n", mo.model, r.cycles, r.cycle, r.time / 3600.0,
-           r.settled ? ", settled" : ", not settled within the limit");
+    if (r.method) {
+      printf("%s: no thermal network; lumped: the oil (%.3g kJ/K) through %.3g W/K to %.2f C;\n"
+             "  the equilibrium from %d cycle run%s with the oil held at a temperature%s,\n"
+             "  its approach over %d cycles of %.4g s (%.3g h)%s\n",
+             mo.model, 1e-3 * r.heat_capacity, r.conductance, degc(r.ambient), r.runs,
+             r.runs == 1 ? "" : "s", r.runs == 1 ? " (a constant viscosity)" : "", r.cycles,
+             r.cycle, r.time / 3600.0, r.settled ? ", settled" : ", not settled within the limit");
+    } else {
+      printf("%s: %d cycles of %.4g s (%.3g h)%s\n", mo.model, r.cycles, r.cycle,
+             r.time / 3600.0, r.settled ? ", settled" : ", not settled within the limit");
+    }
     printf("  %-16s %9s %9s %12s %12s\n", "thermal node", "start", "end", "equilibrium",
            "95 % after");
     for (int j = 0; j < r.nnodes; j++) {

@@ -68,7 +68,7 @@ static void test_check(void **state) {
 }
 
 /* ddh thermal: a few cycles, as JSON and with its figure; usage errors; a model without a
- * thermal network */
+ * thermal network (the lumped estimate) */
 static void test_thermal_command(void **state) {
   (void)state;
   char dir[] = "/tmp/ddh-th-XXXXXX";
@@ -96,8 +96,20 @@ static void test_thermal_command(void **state) {
   assert_int_equal(tu_sh(out, sizeof out, "%s thermal %s --rate 5kg", DDH_EXE,
                          tu_model("prototype2-thermal")),
                    2);
-  assert_int_equal(tu_sh(out, sizeof out, "%s thermal %s", DDH_EXE, tu_model("prototype2")), 1);
-  assert_non_null(strstr(out, "no thermal node with a heat capacity"));
+  /* without a network: the lumped oil, its options */
+  assert_int_equal(tu_sh(out, sizeof out, "%s thermal %s --conductance 6W/K --ambient 0degC --json",
+                         DDH_EXE, tu_model("prototype2")),
+                   0);
+  const char *lk[] = {"\"method\": \"lumped\"", "\"runs\": 1", "\"conductance_W_K\": 6",
+                      "\"ambient_K\": 273.15"};
+  for (int i = 0; i < 4; i++) {
+    if (!strstr(out, lk[i])) {
+      fail_msg("ddh thermal (lumped) --json lacks %s: %s", lk[i], out);
+    }
+  }
+  assert_int_equal(tu_sh(out, sizeof out, "%s thermal %s --conductance -1W/K", DDH_EXE,
+                         tu_model("prototype2")),
+                   2);
 }
 
 /* --out NAME.mat: a MATLAB level-5 MAT-file; a failing run leaves nothing behind */

@@ -458,6 +458,99 @@ static void test_viscosity_presets(void **state) {
   assert_true(worst < 0.01);
 }
 
+/* The oil's thermal expansion: 1 L of air-free oil trapped behind a check valve, at 1 MPa
+ * and 20 degC, warmed through 20 W/K from 30 degC air. Its mass and volume fixed, its
+ * specific volume (1 + alpha dT) exp(-(p - p_r)/K(T)) stays put, so by hand
+ * p = p_r + K(T) ((p0 - p_r)/K + ln(1 + alpha dT)), K(T) = K exp(-c dT): trapped oil gains
+ * about K alpha = 1 MPa per kelvin. Without the coefficients the pressure does not move. */
+static void test_thermal_expansion(void **state) {
+  (void)state;
+  static const char *trap =
+      "fluid: {air_fraction: 0, thermal_expansion: %s, bulk_modulus_temperature_coefficient: "
+      "%s, reference_temperature: 20 degC}\n"
+      "nodes:\n  n: {volume: 1 L, initial_pressure: 1 MPa, thermal: oil}\n  t: {}\n"
+      "  oil: {domain: thermal, heat_capacity: 2 kJ/K, initial_temperature: 20 degC}\n"
+      "  hot: {domain: thermal}\n"
+      "components:\n  v: {type: check_valve, a: t, b: n, area: 1 mm2, leakage_fraction: 0}\n"
+      "  tk: {type: tank, port: t, pressure: 0.1 MPa}\n"
+      "  heater: {type: ambient, port: hot, temperature: 30 degC}\n"
+      "  g: {type: thermal_conductance, a: hot, b: oil, conductance: 20 W/K}\n"
+      "scenario: {duration: 100 s}\n";
+  char text[1500];
+  snprintf(text, sizeof text, trap, "7e-4 1/K", "0.005 1/K");
+  rig r = rig_make(text);
+  double m0 = ddh_oil_mass(r.m, r.d);
+  rig_run(&r, 1e-8);
+  double T = rig_out(&r, "oil.temperature_K"), p = rig_out(&r, "n.p_Pa");
+  double dT = T - 293.15, kt = 1.5e9 * exp(-0.005 * dT);
+  double hand = 101325.0 + kt * ((1e6 - 101325.0) / 1.5e9 + log(1.0 + 7e-4 * dT));
+  double dm = ddh_oil_mass(r.m, r.d) / m0 - 1.0;
+  print_message("trapped oil warmed by %.3f K: %.6f MPa, by hand %.6f MPa; oil mass %.2g\n", dT,
+                1e-6 * p, 1e-6 * hand, dm);
+  assert_true(dT > 5.0);
+  assert_near(p, hand, 1e-6 * (hand - 1e6));
+  assert_true(fabs(dm) < 1e-12);
+  rig_free(&r);
+  snprintf(text, sizeof text, trap, "0", "0");
+  r = rig_make(text);
+  rig_run(&r, 1e-8);
+  assert_near(rig_out(&r, "n.p_Pa"), 1e6, 1e-6);
+  rig_free(&r);
+}
+
+/* `ddh thermal` on a model without a thermal network (the lumped oil): prototype2, whose
+ * viscosity is constant, settles at T_a + P/G with P the mean of its hydraulic side's
+ * losses over one cycle (p1, p2, the cylinder, the accumulators; summed here by name) and
+ * G 3 W/K; with prototype2-thermal's fluid and pumps set by overrides it lands within 5 %
+ * (of the rise) of the transient method on prototype2-thermal itself. */
+static void test_thermal_lumped(void **state) {
+  (void)state;
+  ddh_model *m = tu_load("prototype2", NULL);
+  ddh_data *d = NULL;
+  ddh_error err;
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  assert_int_equal(ddh_simulate(m, d, NULL, NULL, NULL, &err), DDH_OK);
+  const char *hyd[] = {"p1.", "p2.", "cylinder.", "acc_a.", "acc_b."};
+  double e = 0.0;
+  for (int i = 0; i < ddh_energy_item_count(m); i++) {
+    const char *n = ddh_energy_item_name(m, i);
+    for (int k = 0; k < 5; k++) {
+      if (!strncmp(n, hyd[k], strlen(hyd[k])) && !strcmp(ddh_energy_item_kind(m, i), "loss")) {
+        e += ddh_energy_item_value(m, d, i);
+      }
+    }
+  }
+  ddh_data_free(d);
+  ddh_model_free(m);
+  double hand = 293.15 + e / 14.0 / 3.0;
+  ddh_thermal_result r;
+  assert_int_equal(ddh_thermal_simulate(tu_model("prototype2"), NULL, 0, NULL, &r, &err), DDH_OK);
+  print_message("lumped prototype2: %.4f degC, by hand %.4f degC (%.3f W into the oil), %d run\n",
+                r.node[0].t_eq - 273.15, hand - 273.15, e / 14.0, r.runs);
+  assert_int_equal(r.method, 1);
+  assert_int_equal(r.runs, 1);
+  assert_near(r.node[0].t_eq, hand, 1e-6 * (hand - 293.15));
+  assert_true(r.settled && r.node[0].t_end < r.node[0].t_eq && r.node[0].t95 > 0);
+  ddh_thermal_result_free(&r);
+  const char *sets[] = {"fluid.viscosity=[[40 degC, 46 cSt], [100 degC, 8 cSt]]",
+                        "p1.volumetric_efficiency=1", "p2.volumetric_efficiency=1",
+                        "p1.viscous_friction=0.0008 Nm.s/rad", "p2.viscous_friction=0.0006 Nm.s/rad"};
+  ddh_thermal_opts o = {.max_cycles = 2000, .rate = 1.0 / 3600.0, .limit = 333.15,
+                        .heat_capacity = 8e3};
+  assert_int_equal(ddh_thermal_simulate(tu_model("prototype2"), sets, 5, &o, &r, &err), DDH_OK);
+  double lumped = r.node[0].t_eq - 293.15;
+  int runs = r.runs;
+  ddh_thermal_result_free(&r);
+  assert_int_equal(ddh_thermal_simulate(tu_model("prototype2-thermal"), NULL, 0, NULL, &r, &err),
+                   DDH_OK);
+  double transient = r.node[r.oil].t_eq - 293.15;
+  ddh_thermal_result_free(&r);
+  print_message("with Walther: lumped +%.3f K (%d runs), transient (prototype2-thermal) +%.3f K\n",
+                lumped, runs, transient);
+  assert_true(runs >= 2);
+  assert_near(lumped, transient, 0.05 * transient);
+}
+
 /* The heat the oil carries: a throttle passes oil from nb (its oil in tb, 60 degC) to na
  * (its oil in ta, 20 degC); tb loses rho Q c_p T_b and ta gains it, with the throttle's
  * loss heating ta as well. Over a run the two nodes' heat and the loss balance. */
@@ -998,7 +1091,8 @@ int main(void) {
       cmocka_unit_test(test_shaft_nodes),
       cmocka_unit_test(test_two_motors_one_shaft),
       cmocka_unit_test(test_thermal_network), cmocka_unit_test(test_viscosity_temperature),
-      cmocka_unit_test(test_viscosity_presets),
+      cmocka_unit_test(test_viscosity_presets), cmocka_unit_test(test_thermal_lumped),
+      cmocka_unit_test(test_thermal_expansion),
       cmocka_unit_test(test_winding_temperature), cmocka_unit_test(test_oil_carries_heat),
       cmocka_unit_test(test_battery_discharge),
       cmocka_unit_test(test_supercapacitor),

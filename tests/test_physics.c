@@ -476,10 +476,10 @@ static void test_thermal_equilibrium(void **state) {
   }
   assert_near(r.cooling, r.oil_heat * 4.0 / (r.node[r.oil].t_eq - Ta), 1e-9 * r.oil_heat);
   ddh_thermal_result_free(&r);
-  /* a model without a thermal network is refused, with the reason */
-  assert_int_equal(ddh_thermal_simulate(tu_model("prototype2"), NULL, 0, NULL, &r, &err),
-                   DDH_ERR_NETLIST);
-  assert_non_null(strstr(err.msg, "no thermal node with a heat capacity"));
+  /* a model without a thermal network gets the lumped oil (test_components checks it) */
+  assert_int_equal(ddh_thermal_simulate(tu_model("prototype2"), NULL, 0, NULL, &r, &err), DDH_OK);
+  assert_int_equal(r.method, 1);
+  ddh_thermal_result_free(&r);
 }
 
 int main(void) {

@@ -334,8 +334,8 @@ static int thermal_state(const ddh_model *m, int k) {
  * share no row; every entry lies within one block but those between a thermal state and
  * another kind (thermal states make blocks of their own: the Newton matrix leaves their
  * weak coupling out). */
-static void check_pattern(const char *name) {
-  ddh_model *m = tu_load(name, NULL);
+static void check_pattern(const char *name, const char *const *sets) {
+  ddh_model *m = tu_load(name, sets);
   const ddh_jstruct *js = &m->jac;
   const int n = m->nx;
   unsigned char *in = calloc((size_t)n * (size_t)n, 1);
@@ -406,8 +406,12 @@ static void test_jacobian_pattern(void **state) {
                           "bench/zones-4",
                           "prototype2-thermal"};
   for (size_t i = 0; i < sizeof models / sizeof *models; i++) {
-    check_pattern(models[i]);
+    check_pattern(models[i], NULL);
   }
+  /* with the oil's thermal expansion: the lines' dp/dt take the oil's dT/dt */
+  const char *expanding[] = {"fluid.thermal_expansion=7e-4 1/K",
+                             "fluid.bulk_modulus_temperature_coefficient=0.005 1/K", NULL};
+  check_pattern("prototype2-thermal", expanding);
 }
 
 /* The sparse LU (KLU) of the Newton matrix gives the dense inverse's answer: on prototype2

@@ -174,6 +174,10 @@ typedef struct ddh_thermal_opts {
   double max_time; /* and at most this much simulated time [s] (0: no limit) */
   double rate;     /* settled when no node changes faster than this [K/s] (1 K/h) */
   double limit;    /* the oil's temperature limit that the cooling power holds [K] */
+  /* a model without a thermal network: its lumped oil (0: the defaults) */
+  double ambient;       /* the air [K] (20 degC) */
+  double conductance;   /* oil to air [W/K] (3 W/K) */
+  double heat_capacity; /* the oil's and what warms with it [J/K] (oil mass x c_p) */
 } ddh_thermal_opts;
 typedef struct ddh_thermal_node {
   const char *name;   /* the thermal node (points into name_buf) */
@@ -199,9 +203,15 @@ typedef struct ddh_thermal_result {
   double limit;             /* the oil's limit [K] */
   double cooling;           /* cooling power that holds the oil at the limit [W] (0: it
                                stays below) */
+  int method;               /* 0: transient (the model's network, cycles simulated); 1:
+                               lumped (no network: one oil node, the equilibrium from cycles
+                               run at fixed oil temperatures, its first-order approach) */
+  int runs;                 /* lumped: the cycles simulated */
+  double conductance, heat_capacity; /* lumped: G [W/K] and C [J/K] used */
 } ddh_thermal_result;
 /* Repeat the model's scenario (scenario.repeat) until its thermal nodes settle or a limit
- * comes (opts NULL: 2000 cycles, 1 K/h, 60 degC). */
+ * comes (opts NULL: 2000 cycles, 1 K/h, 60 degC). A model without a thermal node gets the
+ * lumped estimate (method 1, docs/thermal.md). */
 ddh_status ddh_thermal_simulate(const char *path, const char *const *sets, int nsets,
                                 const ddh_thermal_opts *opts, ddh_thermal_result *out,
                                 ddh_error *err);

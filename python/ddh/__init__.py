@@ -767,12 +767,15 @@ def energy(model, cylinder=None, threshold="1 mm/s", machine=False, every=None, 
             "zone": a.zone, "phases": phases}
 
 
-def thermal(model, cycles=2000, hours=None, rate="1 K/h", limit="60 degC"):
+def thermal(model, cycles=2000, hours=None, rate="1 K/h", limit="60 degC", ambient=None,
+            conductance=None, heat_capacity=None):
     """The duty cycle's thermal equilibrium, as `ddh thermal`: the scenario repeated until no
     thermal node changes faster than `rate`, or `cycles` or `hours` run out. Returns the
     equilibrium per thermal node (K), the time to 95 % of each rise, the mean loss power,
     the heat into the oil, the cooling power that holds the oil at `limit`, and `trace`:
-    the temperatures at t = 0 and at every cycle's end (a NumPy array, cycles + 1 rows)."""
+    the temperatures at t = 0 and at every cycle's end (a NumPy array, cycles + 1 rows).
+    A model without a thermal network gets the lumped estimate (`method` "lumped"): its oil
+    through `conductance` (default 3 W/K) to `ambient` (20 degC)."""
     if not isinstance(model, Model):
         model = load(model)
     o = ffi.new("ddh_thermal_opts *")
@@ -780,6 +783,9 @@ def thermal(model, cycles=2000, hours=None, rate="1 K/h", limit="60 degC"):
     o.max_time = quantity(hours, "s") if hours is not None else 0.0
     o.rate = quantity(rate, "K/s")
     o.limit = quantity(limit, "K")
+    o.ambient = quantity(ambient, "K") if ambient is not None else 0.0
+    o.conductance = quantity(conductance, "W/K") if conductance is not None else 0.0
+    o.heat_capacity = quantity(heat_capacity, "J/K") if heat_capacity is not None else 0.0
     r = ffi.new("ddh_thermal_result *")
     err = ffi.new("ddh_error *")
     sets, keep = _cstrings(model.sets)
@@ -799,6 +805,7 @@ def thermal(model, cycles=2000, hours=None, rate="1 K/h", limit="60 degC"):
                 "loss_power_W": r.loss_power, "oil_heat_W": r.oil_heat,
                 "oil": _str(r.node[r.oil].name) if r.oil >= 0 else None,
                 "limit_K": r.limit, "cooling_W": r.cooling, "nodes": nodes,
+                "method": "lumped" if r.method else "transient", "runs": r.runs,
                 "trace": trace.reshape(r.cycles + 1, r.nnodes)}
     finally:
         lib.ddh_thermal_result_free(r)

@@ -303,6 +303,9 @@ int max_cycles;
 double max_time;
 double rate;
 double limit;
+double ambient;
+double conductance;
+double heat_capacity;
 } ddh_thermal_opts;
 typedef struct ddh_thermal_node {
 const char *name;
@@ -325,6 +328,9 @@ double loss_power;
 double oil_heat;
 double limit;
 double cooling;
+int method;
+int runs;
+double conductance, heat_capacity;
 } ddh_thermal_result;
 ddh_status ddh_thermal_simulate(const char *path, const char *const *sets, int nsets,
 const ddh_thermal_opts *opts, ddh_thermal_result *out,

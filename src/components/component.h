@@ -265,6 +265,10 @@ typedef struct ddh_fluid {
   int grade;             /* ISO VG grade (index into fluid.c's list), 0: none */
   double vi;             /* its viscosity index, NaN: 100 */
   double walther_a, walther_b; /* log10 log10(nu [cSt] + 0.7) = a - b log10(T [K]) */
+  double expansion;      /* volumetric thermal expansion of the liquid [1/K] */
+  double bulk_tc;        /* the bulk modulus's temperature coefficient [1/K] */
+  double t_ref;          /* temperature of density and bulk_modulus [K] */
+  bool thermal_props;    /* derived: expansion or bulk_tc set, and oil with a temperature */
   double ref_pressure;   /* reference (absolute) pressure of density/air fraction [Pa] */
   double vapour_pressure; /* below this a node counts as cavitating [Pa] */
   double air_release;    /* below this dissolved air comes out of the oil [Pa] */
@@ -273,6 +277,9 @@ typedef struct ddh_fluid {
 
 /* fluid properties at absolute pressure p: mixture density [kg/m^3], d(rho)/dp */
 void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho);
+/* the same at temperature T [K], and d(rho)/dT at p [kg/(m^3 K)] */
+void ddh_fluid_props_t(const ddh_fluid *f, double p, double T, double *rho, double *drho,
+                       double *drhot);
 /* kinematic viscosity at temperature T [K] (the constant viscosity unless given at two
  * temperatures) [m^2/s] */
 double ddh_fluid_viscosity(const ddh_fluid *f, double T);
@@ -315,6 +322,7 @@ struct ddh_work {
   double *qd;    /* quadrature derivatives: loss powers [W] */
   double *in_speed, *in_torque; /* per component inputs, NaN = scenario */
   double *in_heat;              /* per motor: torque-free heating current [A], NaN = none */
+  double *drhot;                /* per node: d(rho)/dT at its pressure (thermal_props) */
   double *in_cmd; /* per component command (valve opening 0..1), NaN = default */
   double *in_force, *in_mass; /* per mass: external force [N], mass [kg]; NaN = none */
   ddh_drive_state *drv; /* the drives' discrete states [ndrives] (outputs read them, the

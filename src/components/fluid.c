@@ -4,6 +4,10 @@
  *   rho = 1/v,  d(rho)/dp = -rho^2 dv/dp,  K_eff = rho / (d(rho)/dp)
  * The air term makes the effective bulk modulus fall steeply below ~1 MPa (it matters on
  * the low-pressure side of a DDH) and keeps the pressure positive when a volume expands.
+ * With thermal_expansion or the bulk modulus's temperature coefficient, on nodes whose oil
+ * has a thermal node's temperature T, the liquid's term is (1 + alpha (T - T_r))
+ * exp(-(p - p_r)/K(T)), K(T) = K exp(-c (T - T_r)), and the nodes' equations take
+ * -V d(rho)/dT dT/dt (rhs.c).
  * Viscosity: constant, or given at two temperatures (or as an ISO VG grade with its
  * viscosity index, ASTM D2270) and then by Walther's relation (ASTM D341),
  * log10 log10(nu + 0.7) = A - B log10 T with nu in cSt and T in K, at the
@@ -41,6 +45,16 @@ const ddh_param ddh_fluid_params[] = {
     PR(specific_heat, "specific_heat", "J/(kg.K)", "J/(kg.K)", 1900, 100, 1e4, 0,
        "the oil's specific heat (mineral oil: about 1.9 kJ/(kg K)): the heat flows between "
        "nodes with oil temperatures of their own carry"),
+    PR(expansion, "thermal_expansion", "1/K", "1/K", 0, 0, 0.01, 0,
+       "volumetric thermal expansion of the liquid, (1/v) dv/dT (mineral oil: about 7e-4); "
+       "with the oil's temperature from a thermal node, heating trapped oil raises its "
+       "pressure"),
+    PR(bulk_tc, "bulk_modulus_temperature_coefficient", "1/K", "1/K", 0, 0, 0.1, 0,
+       "the bulk modulus's fall with temperature, K(T) = K exp(-c (T - reference_temperature)) "
+       "(mineral oil: about 0.005)"),
+    PR(t_ref, "reference_temperature", "K", "degC", 313.15, 150, 600, 0,
+       "the temperature at which density and bulk_modulus are given (with thermal_expansion or "
+       "the coefficient)"),
     PR(ref_pressure, "reference_pressure", "Pa", "MPa", 101325, 1e3, 1e7, 0,
        "absolute pressure at which density and air fraction are given"),
     PR(vapour_pressure, "cavitation_pressure", "Pa", "kPa", 2e3, 1, 1e5, 0,
@@ -149,6 +163,24 @@ double ddh_viscosity_at_100(double nu40, double vi) {
     }
   }
   return exp(0.5 * (lo + hi));
+}
+
+/* at temperature T: the liquid's specific volume (1 + alpha (T - T_r)) exp(-(p - p_r)/K(T)),
+ * K(T) = K exp(-c (T - T_r)); the air as at the reference temperature; d(rho)/dT at p */
+void ddh_fluid_props_t(const ddh_fluid *f, double p, double T, double *rho, double *drho,
+                       double *drhot) {
+  const double dt = T - f->t_ref, k = f->bulk_modulus * exp(-f->bulk_tc * dt);
+  const double z = (p - f->ref_pressure) / k, el = exp_neg(z) * (1.0 + f->expansion * dt);
+  double ratio = f->ref_pressure / p;
+  double air = f->air_ratio * (f->air_index == 1.0 ? ratio : pow(ratio, 1.0 / f->air_index));
+  double v = (el + air) / f->density;
+  double dv = (-el / k - air / (f->air_index * p)) / f->density;
+  /* dv_l/dT = v_l (alpha / (1 + alpha dT) - c z) */
+  double dvt = el / f->density * (f->expansion / (1.0 + f->expansion * dt) - f->bulk_tc * z);
+  double r = 1.0 / v;
+  *rho = r;
+  *drho = -r * r * dv;
+  *drhot = -r * r * dvt;
 }
 
 void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho) {

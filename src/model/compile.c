@@ -1032,17 +1032,24 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   if (!m->heat_q || !m->oil_list) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
+  /* the components without a post pass first: their losses are known before the nodes'
+   * equations (the oil's thermal expansion needs the temperatures' rates there) */
   m->nheat_q = 0;
-  for (int i = 0; i < m->ncomps; i++) {
-    const ddh_comp *c = &m->comp[i];
-    for (int j = 0; c->heat >= 0 && j < c->type->nq; j++) {
-      if (m->qkind[c->q + j] == EQ_LOSS) {
-        m->heat_q[2 * m->nheat_q] = c->q + j;
-        m->heat_q[2 * m->nheat_q + 1] = c->heat;
-        m->nheat_q++;
+  for (int pass = 0; pass < 2; pass++) {
+    for (int i = 0; i < m->ncomps; i++) {
+      const ddh_comp *c = &m->comp[i];
+      for (int j = 0; c->heat >= 0 && (c->type->post != NULL) == (pass == 1) && j < c->type->nq;
+           j++) {
+        if (m->qkind[c->q + j] == EQ_LOSS) {
+          m->heat_q[2 * m->nheat_q] = c->q + j;
+          m->heat_q[2 * m->nheat_q + 1] = c->heat;
+          m->nheat_q++;
+        }
       }
     }
+    m->nheat_pre = pass == 0 ? m->nheat_q : m->nheat_pre;
   }
+  m->fluid.thermal_props = (m->fluid.expansion != 0.0 || m->fluid.bulk_tc != 0.0) && m->noil > 0;
   m->noil_th = 0;
   for (int i = 0; i < m->nnodes; i++) {
     if (m->node[i].domain == DDH_DOMAIN_THERMAL && m->node[i].oil) {

@@ -335,6 +335,7 @@ struct ddh_model {
   int *node_th;           /* per node: the thermal node of its oil, -1 (NULL: noil = 0) */
   int nheat_q;            /* loss items that heat a thermal node */
   int *heat_q;            /* [nheat_q][2]: the item's quadrature index, the thermal node */
+  int nheat_pre;          /* the first nheat_pre of them: components without a post pass */
   int nds;                /* the sampled controllers' discrete state, all of them */
   int nsamplers;          /* components with a sample hook (energy management) */
   int *samplers;          /* their indices [nsamplers] */

@@ -11,7 +11,8 @@
  * load and component references, with everything those components couple; a component's
  * post pass reads its nodes' pressure
  * derivatives, so its rows take theirs; a hydraulic node's oil at a thermal node's
- * temperature brings that node's state (the viscosity). The pattern is a superset of the true one;
+ * temperature brings that node's state (the viscosity), and with the fluid's thermal
+ * expansion the thermal node's whole row (its dT/dt). The pattern is a superset of the true one;
  * test_solver checks it against dense finite differences on the shipped models. Building
  * it is linear in the number of entries (lists and counting sorts, no n x n array), so a
  * model of thousands of states compiles in milliseconds. */
@@ -232,6 +233,26 @@ ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
   if (pp.failed || !compress(&pp, n, true, &rowptr, &colidx, &js->nnz)) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
     goto done;
+  }
+  /* with the fluid's thermal expansion a hydraulic node's dp/dt takes its oil's dT/dt: its
+   * row takes the row of that thermal node (before the post passes take the nodes' rows) */
+  if (m->fluid.thermal_props) {
+    for (int i = 0; i < m->nnodes; i++) {
+      const ddh_node *nd = &m->node[i];
+      int xi = nd->x;
+      int xt = nd->domain == DDH_DOMAIN_HYDRAULIC && nd->thermal >= 0 ? m->node[nd->thermal].x : -1;
+      for (int z = xi >= 0 && xt >= 0 ? rowptr[xt] : 0; xi >= 0 && xt >= 0 && z < rowptr[xt + 1];
+           z++) {
+        add(&pp, xi, colidx[z]);
+      }
+    }
+    free(rowptr);
+    free(colidx);
+    rowptr = colidx = NULL;
+    if (pp.failed || !compress(&pp, n, true, &rowptr, &colidx, &js->nnz)) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      goto done;
+    }
   }
   /* a component with a post pass (an accumulator's oil flow is its node's dp/dt times its
    * capacitance) reads the derivatives of its nodes: its rows take their rows, and so does

@@ -1,7 +1,9 @@
 /* rhs.c - one evaluation of the network: the nodes' states, the components' kinematics,
  * flows, forces, torques and currents in evaluation order, then each domain's assembly of
  * its node equations
- *   hydraulic:  dp/dt = (sum(mdot) - rho dV_ch/dt) / (V d(rho)/dp + rho (C_acc + V_line/K_wall))
+ *   hydraulic:  dp/dt = (sum(mdot) - rho dV_ch/dt - V d(rho)/dT dT/dt)
+ *                       / (V d(rho)/dp + rho (C_acc + V_line/K_wall))
+ *               (the dT/dt term with the fluid's thermal expansion: the oil's thermal node's)
  *   DC:         dV/dt = sum(i) / C
  *   rotational: dw/dt = sum(T) / J_total   (a driven shaft: no equation of its own)
  * and the components that need dp/dt (accumulator flows, tank balances); last the heat of
@@ -39,11 +41,12 @@ static int other_begin(const ddh_model *m, int i, const double *x, ddh_work *w) 
   return isfinite(w->p[i]) ? 0 : 1;
 }
 
-/* each domain's node equation, and the power into its store (the ledger) */
-static void hydraulic_finish(const ddh_node *n, int i, double *dx, ddh_work *w) {
+/* each domain's node equation, and the power into its store (the ledger); dTdt: the rate
+ * of the oil's temperature, with the fluid's thermal properties (0 without) */
+static void hydraulic_finish(const ddh_node *n, int i, double dTdt, double *dx, ddh_work *w) {
   double cwall = isnan(n->wall_modulus) ? 0.0 : n->volume / n->wall_modulus;
   double denom = w->drho[i] * w->vsp[i] + w->rho[i] * (w->cacc[i] + cwall);
-  double pd = (w->mdot[i] - w->rho[i] * w->dvdt[i]) / denom;
+  double pd = (w->mdot[i] - w->rho[i] * w->dvdt[i] - (dTdt != 0.0 ? w->vsp[i] * w->drhot[i] * dTdt : 0.0)) / denom;
   w->pdot[i] = pd;
   dx[n->x] = pd;
   w->qd[n->q] = w->p[i] * (w->qvol[i] - w->dvdt[i] - w->cacc[i] * pd);
@@ -94,11 +97,33 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
     int i = m->oil_list[k];
     w->nu[i] = w->nu[m->node[i].thermal];
   }
+  /* and its density and bulk modulus, with the fluid's thermal properties */
+  const bool tprops = m->fluid.thermal_props;
+  for (int k = m->noil_th; tprops && k < m->noil_th + m->noil; k++) {
+    int i = m->oil_list[k];
+    ddh_fluid_props_t(&m->fluid, w->p[i], w->p[m->node[i].thermal], &w->rho[i], &w->drho[i],
+                      &w->drhot[i]);
+  }
   for (int k = 0; k < m->npass[0]; k++) {
     m->pass[0][k]->type->pre(m, m->pass[0][k], x, w);
   }
   for (int k = 0; k < m->npass[1]; k++) {
     m->pass[1][k]->type->eval(m, m->pass[1][k], t, x, dx, w);
+  }
+  /* the oil's thermal expansion takes its temperature's rate: the heat of the losses known
+   * by now (every component's but those with a post pass, whose are tiny: an accumulator's
+   * regularization) gives it before the nodes' equations */
+  int routed = 0;
+  if (tprops && m->nthermal > 0) {
+    for (; routed < m->nheat_pre; routed++) {
+      w->heat[m->heat_q[2 * routed + 1]] += w->qd[m->heat_q[2 * routed]];
+    }
+    for (int i = 0; i < nn; i++) {
+      const ddh_node *n = &m->node[i];
+      if (n->domain == DDH_DOMAIN_THERMAL) {
+        w->pdot[i] = n->x >= 0 ? w->heat[i] / n->heat_capacity : 0.0;
+      }
+    }
   }
   for (int i = 0; i < nn; i++) {
     const ddh_node *n = &m->node[i];
@@ -106,7 +131,7 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
       continue; /* held by a tank, or driven by a gearbox */
     }
     if (n->domain == DDH_DOMAIN_HYDRAULIC) {
-      hydraulic_finish(n, i, dx, w);
+      hydraulic_finish(n, i, tprops && n->thermal >= 0 ? w->pdot[n->thermal] : 0.0, dx, w);
     } else if (n->domain == DDH_DOMAIN_DC) {
       dc_finish(n, i, dx, w);
     } else if (n->domain == DDH_DOMAIN_ROTATIONAL) {
@@ -117,7 +142,7 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
     m->pass[2][k]->type->post(m, m->pass[2][k], x, w);
   }
   if (m->nthermal > 0) {
-    for (int k = 0; k < m->nheat_q; k++) { /* every loss heats the node its component names */
+    for (int k = routed; k < m->nheat_q; k++) { /* every loss heats the node its component names */
       w->heat[m->heat_q[2 * k + 1]] += w->qd[m->heat_q[2 * k]];
     }
     for (int i = 0; i < nn; i++) {

@@ -94,6 +94,7 @@ static data_lens lens_of(const ddh_model *m) {
   X(w.tq, z.nn, 0, V_NONE)                                                                 \
   X(w.heat, z.nn, 0, V_NONE)                                                               \
   X(w.nu, z.nn, 0, V_NONE)                                                                 \
+  X(w.drhot, z.nn, 0, V_NONE)                                                              \
   X(w.lm, z.nc, 0, V_NONE)                                                                 \
   X(w.ldm, z.nc, 0, V_NONE)                                                                \
   X(w.lf, z.nc, 0, V_NONE)                                                                 \
