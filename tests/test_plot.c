@@ -281,7 +281,8 @@ static void drawn(const char *dir, const char *const *names, int n) {
 static void test_figures(void **state) {
   (void)state;
   char out[4096];
-  const char *dir = "/tmp/ddh-test-figures";
+  char dir[] = "/tmp/ddh-test-figures-XXXXXX"; /* its own: suites may run side by side */
+  assert_non_null(mkdtemp(dir));
   assert_int_equal(tu_sh(out, sizeof out, "rm -rf %s && %s figures %s -o %s", dir, DDH_EXE,
                          tu_model("prototype2"), dir),
                    0);
@@ -303,14 +304,16 @@ static void test_figures(void **state) {
 static void test_machine_figures(void **state) {
   (void)state;
   char out[4096];
-  const char *dir = "/tmp/ddh-test-machine-figures";
+  char dir[] = "/tmp/ddh-test-machine-figures-XXXXXX";
+  assert_non_null(mkdtemp(dir));
   assert_int_equal(tu_sh(out, sizeof out, "rm -rf %s && %s figures %s -o %s", dir, DDH_EXE,
                          tu_model("zonal-two-axes-genset"), dir),
                    0);
   assert_non_null(strstr(out, "3 figures"));
   const char *names[] = {"machine-power", "machine-storage", "machine-sankey"};
   drawn(dir, names, 3);
-  const char *html = "/tmp/ddh-test-machine-report.html";
+  char html[64];
+  snprintf(html, sizeof html, "%s/report.html", dir);
   assert_int_equal(tu_sh(out, sizeof out, "%s report %s -o %s", DDH_EXE,
                          tu_model("zonal-two-axes"), html),
                    0);
@@ -327,7 +330,10 @@ static void test_machine_figures(void **state) {
 static void test_report(void **state) {
   (void)state;
   char out[4096];
-  const char *html = "/tmp/ddh-test-report.html", *shot = "/tmp/ddh-test-report.png";
+  char dir[] = "/tmp/ddh-test-report-XXXXXX", html[64], shot[64];
+  assert_non_null(mkdtemp(dir));
+  snprintf(html, sizeof html, "%s/report.html", dir);
+  snprintf(shot, sizeof shot, "%s/report.png", dir);
   assert_int_equal(tu_sh(out, sizeof out, "%s report %s -o %s", DDH_EXE, tu_model("prototype2"),
                          html),
                    0);
@@ -348,14 +354,15 @@ static void test_report(void **state) {
   if (access("/usr/bin/chromium", X_OK) != 0) {
     print_message("skipped: Chromium is not installed (Debian package chromium)\n");
     unlink(html);
+    rmdir(dir);
     skip();
   }
   int rc = tu_sh(out, sizeof out,
-                 "rm -rf /tmp/ddh-test-chromium && timeout 120 /usr/bin/chromium --headless "
+                 "timeout 120 /usr/bin/chromium --headless "
                  "--no-sandbox --disable-gpu --no-first-run --disable-background-networking "
-                 "--disable-component-update --disable-sync --user-data-dir=/tmp/ddh-test-chromium "
+                 "--disable-component-update --disable-sync --user-data-dir=%s/chromium "
                  "--window-size=1100,3000 --screenshot=%s file://%s",
-                 shot, html);
+                 dir, shot, html);
   if (rc != 0) {
     fail_msg("chromium: %s", out);
   }
@@ -363,8 +370,7 @@ static void test_report(void **state) {
   double fr = ink(shot, &w, &h);
   print_message("report rendered by Chromium: %dx%d, %.1f %% drawn\n", w, h, 100 * fr);
   assert_true(w == 1100 && h == 3000 && fr > 0.03);
-  unlink(html);
-  unlink(shot);
+  tu_sh(out, sizeof out, "rm -rf %s", dir);
 }
 
 int main(void) {
