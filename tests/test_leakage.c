@@ -119,6 +119,26 @@ static void test_wrong_topology(void **state) {
   ddh_model_free(m);
 }
 
+/* behind a holding valve (prototype2-position: P1 feeds line_c, the valve joins it to the
+ * cylinder's cap) the unit is found all the same, and the analysis runs */
+static void test_through_a_valve(void **state) {
+  (void)state;
+  ddh_model *m = tu_load("prototype2-position", NULL);
+  ddh_ddh_topology t;
+  ddh_error err = {0};
+  assert_int_equal(ddh_ddh_find(m, &t, &err), DDH_OK);
+  assert_string_equal(ddh_model_node_name(m, t.node_c), "cap");
+  assert_string_equal(ddh_model_node_name(m, t.node_a), "line_a");
+  assert_string_equal(ddh_model_node_name(m, t.node_b), "line_b");
+  assert_float_equal(t.rq, 8.0 / 11.0, 1e-12);
+  assert_string_equal(ddh_model_component_name(m, t.p1), "p1");
+  ddh_model_free(m);
+  char out[1 << 12];
+  assert_int_equal(tu_sh(out, sizeof out, "%s leakage %s", DDH_EXE, tu_model("prototype2-position")),
+                   0);
+  assert_non_null(strstr(out, "R_Q = 0.7273"));
+}
+
 static void test_cli(void **state) {
   (void)state;
   char out[1 << 15];
@@ -171,7 +191,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_closed_forms),    cmocka_unit_test(test_case_iv_identity),
       cmocka_unit_test(test_simulated_drift_matches), cmocka_unit_test(test_only_case_i),
-      cmocka_unit_test(test_wrong_topology),  cmocka_unit_test(test_cli),
+      cmocka_unit_test(test_wrong_topology),  cmocka_unit_test(test_through_a_valve),
+      cmocka_unit_test(test_cli),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

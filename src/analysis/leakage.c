@@ -14,6 +14,54 @@ const char *const ddh_leakage_case_name[DDH_LEAKAGE_CASES] = {"I", "II", "III", 
 /* drain of P1, drain of P2: 0 = line A (accumulator A), 1 = line B (rod side) */
 const int ddh_leakage_case_drain[DDH_LEAKAGE_CASES][2] = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
 
+/* the hydraulic nodes component c's ports name, at most max of them; their count */
+static int hydraulic_ports(const ddh_model *m, const ddh_comp *c, int *nodes, int max) {
+  int k = 0;
+  for (int q = 0; q < c->type->npar; q++) {
+    const ddh_param *p = &c->type->par[q];
+    int idx = p->kind == P_NODE ? ddh_comp_ref(c, p) : -1;
+    if (idx >= 0 && idx < m->nnodes && m->node[idx].domain == DDH_DOMAIN_HYDRAULIC) {
+      if (k < max) {
+        nodes[k] = idx;
+      }
+      k++;
+    }
+  }
+  return k;
+}
+
+/* the node a pump serves a cylinder side through: the side's node itself, or, where no pump
+ * sits on it, the other end of one series element (a holding valve, a hose: any component
+ * but the cylinder with two hydraulic ports) that has a pump */
+static int pump_side(const ddh_model *m, const ddh_ddh_topology *t, int side) {
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    if ((c->type->roles & DDH_ROLE_PUMP) && (c->u.pump.a == side || c->u.pump.b == side)) {
+      return side;
+    }
+  }
+  int found = -1;
+  for (int i = 0; i < m->ncomps; i++) {
+    const ddh_comp *c = &m->comp[i];
+    int nodes[2];
+    if (i == t->cylinder || (c->type->roles & DDH_ROLE_PUMP) ||
+        hydraulic_ports(m, c, nodes, 2) != 2 || (nodes[0] != side && nodes[1] != side)) {
+      continue;
+    }
+    int other = nodes[0] == side ? nodes[1] : nodes[0];
+    for (int j = 0; other != t->node_b && other != t->node_c && j < m->ncomps; j++) {
+      const ddh_comp *p = &m->comp[j];
+      if ((p->type->roles & DDH_ROLE_PUMP) && (p->u.pump.a == other || p->u.pump.b == other)) {
+        if (found >= 0 && found != other) {
+          return side; /* two ways: ambiguous, the side itself */
+        }
+        found = other;
+      }
+    }
+  }
+  return found >= 0 ? found : side;
+}
+
 ddh_status ddh_ddh_find(const ddh_model *m, ddh_ddh_topology *t, ddh_error *err) {
   return ddh_ddh_find_cylinder(m, NULL, t, err);
 }
@@ -29,6 +77,8 @@ ddh_status ddh_ddh_find_cylinder(const ddh_model *m, const char *cylinder, ddh_d
   t->node_c = cy->cap;
   t->node_b = cy->rod;
   t->p1 = t->p2 = -1;
+  /* the pumps' ends of the two sides (behind a holding valve or a hose, if there is one) */
+  const int sc = pump_side(m, t, t->node_c), sb = pump_side(m, t, t->node_b);
   for (int i = 0; i < m->ncomps; i++) {
     const ddh_comp *c = &m->comp[i];
     if (!(c->type->roles & DDH_ROLE_PUMP)) {
@@ -37,12 +87,12 @@ ddh_status ddh_ddh_find_cylinder(const ddh_model *m, const char *cylinder, ddh_d
     const ddh_pump *p = &c->u.pump;
     int *slot = NULL;
     int other = -1;
-    if (p->a == t->node_c || p->b == t->node_c) {
+    if (p->a == sc || p->b == sc) {
       slot = &t->p1;
-      other = p->a == t->node_c ? p->b : p->a;
-    } else if (p->a == t->node_b || p->b == t->node_b) {
+      other = p->a == sc ? p->b : p->a;
+    } else if (p->a == sb || p->b == sb) {
       slot = &t->p2;
-      other = p->a == t->node_b ? p->b : p->a;
+      other = p->a == sb ? p->b : p->a;
     }
     if (!slot) {
       continue;
@@ -57,12 +107,13 @@ ddh_status ddh_ddh_find_cylinder(const ddh_model *m, const char *cylinder, ddh_d
   if (t->p1 < 0 || t->p2 < 0) {
     return ddh_fail(err, DDH_ERR_NETLIST,
                     "%s: the leakage analysis needs the paper's DDH: a pump P1 between line A "
-                    "and the cap side \"%s\", a pump P2 between the rod side \"%s\" and line A",
+                    "and the cap side \"%s\", a pump P2 between the rod side \"%s\" and line A "
+                    "(directly, or through one holding valve or hose)",
                     m->path, m->node[t->node_c].name, m->node[t->node_b].name);
   }
   const ddh_pump *p1 = &m->comp[t->p1].u.pump, *p2 = &m->comp[t->p2].u.pump;
-  int o1 = p1->a == t->node_c ? p1->b : p1->a, o2 = p2->a == t->node_b ? p2->b : p2->a;
-  if (o1 != o2 || o1 == t->node_b || o1 == t->node_c) {
+  int o1 = p1->a == sc ? p1->b : p1->a, o2 = p2->a == sb ? p2->b : p2->a;
+  if (o1 != o2 || o1 == t->node_b || o1 == t->node_c || o1 == sb || o1 == sc) {
     return ddh_fail(err, DDH_ERR_NETLIST, "%s: %s and %s do not share a line A between them",
                     m->path, m->comp[t->p1].name, m->comp[t->p2].name);
   }
