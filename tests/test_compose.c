@@ -83,6 +83,11 @@ static void test_alias_bomb(void **state) {
     strcat(text, row);
   }
   expect_error(text, "expand to more than");
+  /* an alias without its anchor is said as such, with its line; a bad merge key with
+   * line and column */
+  expect_error("nodes:\n  n: {volume: 1 L}\nx: *nowhere\n", ":3: YAML alias *nowhere: no anchor");
+  expect_error("x: &a 1\n<<: *a\n", ":2:6: YAML anchors and aliases could not be resolved: "
+                                      "invalid merge key value");
 }
 
 /* two instances of prototype2: prefixed names, each unit's overrides only in that unit, and

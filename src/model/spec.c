@@ -339,20 +339,26 @@ ddh_status ddh_yaml_read(const char *path, const char *what, char **out, ddh_err
 }
 
 /* the number of nodes under n with aliases expanded, counting stops past limit */
-static long expanded_size(struct fy_node *n, long limit, int depth, long *aliases) {
+static long expanded_size(struct fy_node *n, long limit, int depth, long *aliases,
+                          struct fy_node **unresolved) {
   if (!n || depth > 64) {
     return limit + 1;
   }
   if (fy_node_is_alias(n)) {
     ++*aliases;
-    return expanded_size(fy_node_resolve_alias(n), limit, depth + 1, aliases);
+    struct fy_node *to = fy_node_resolve_alias(n);
+    if (!to) { /* no anchor of that name before it: reported as such, not as a bomb */
+      *unresolved = *unresolved ? *unresolved : n;
+      return 1;
+    }
+    return expanded_size(to, limit, depth + 1, aliases, unresolved);
   }
   long count = 1;
   void *it = NULL;
   if (fy_node_get_type(n) == FYNT_SEQUENCE) {
     struct fy_node *c;
     while (count <= limit && (c = fy_node_sequence_iterate(n, &it)) != NULL) {
-      count += expanded_size(c, limit - count, depth + 1, aliases);
+      count += expanded_size(c, limit - count, depth + 1, aliases, unresolved);
     }
   } else if (fy_node_get_type(n) == FYNT_MAPPING) {
     struct fy_node_pair *pr;
@@ -363,8 +369,8 @@ static long expanded_size(struct fy_node *n, long limit, int depth, long *aliase
       if (kt && kl == 2 && memcmp(kt, "<<", 2) == 0) {
         ++*aliases; /* a merge key, even of a plain mapping, needs resolving */
       }
-      count += expanded_size(key, limit - count, depth + 1, aliases);
-      count += expanded_size(fy_node_pair_value(pr), limit - count, depth + 1, aliases);
+      count += expanded_size(key, limit - count, depth + 1, aliases, unresolved);
+      count += expanded_size(fy_node_pair_value(pr), limit - count, depth + 1, aliases, unresolved);
     }
   }
   return count;
@@ -597,6 +603,39 @@ out:
   return st;
 }
 
+/* libfyaml writes "line:col: error: message" after the file's name or "<memory-@...>":
+ * the message, its line and column (0 if none) */
+static const char *diag_where(const char *path, const char *msg, int *line, int *col) {
+  const char *m = msg;
+  const char *base = strrchr(path, '/');
+  base = base ? base + 1 : path;
+  if (strncmp(m, path, strlen(path)) == 0) {
+    m += strlen(path);
+  } else if (strncmp(m, base, strlen(base)) == 0) {
+    m += strlen(base);
+  } else if (*m == '<' && strchr(m, '>')) {
+    m = strchr(m, '>') + 1; /* the buffer libfyaml read */
+  }
+  while (*m == ':' || *m == ' ') {
+    m++;
+  }
+  int used = 0;
+  *line = *col = 0;
+  if (sscanf(m, "%d:%d:%n", line, col, &used) == 2 && used > 0) {
+    m += used;
+  }
+  while (*m == ' ') {
+    m++;
+  }
+  if (strncmp(m, "error:", 6) == 0) {
+    m += 6;
+  }
+  while (*m == ' ') {
+    m++;
+  }
+  return m;
+}
+
 static ddh_status build(const char *text, const char *path, int depth, ddh_spec **out,
                         ddh_error *err) {
   *out = NULL;
@@ -645,33 +684,8 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
   struct fy_document *doc = fy_document_build_from_string(&cfg, text ? text : owned, FY_NT);
   if (!doc) {
     if (dt.msg[0]) {
-      /* libfyaml writes "line:col: message" (or "file:line:col: message") */
-      const char *m = dt.msg;
-      const char *base = strrchr(path, '/');
-      base = base ? base + 1 : path;
-      if (strncmp(m, path, strlen(path)) == 0) {
-        m += strlen(path);
-      } else if (strncmp(m, base, strlen(base)) == 0) {
-        m += strlen(base);
-      } else if (*m == '<' && strchr(m, '>')) {
-        m = strchr(m, '>') + 1; /* the buffer libfyaml read: "<memory-@...>" */
-      }
-      while (*m == ':' || *m == ' ') {
-        m++;
-      }
-      int line = 0, col = 0, used = 0;
-      if (sscanf(m, "%d:%d:%n", &line, &col, &used) == 2 && used > 0) {
-        m += used;
-      }
-      while (*m == ' ') {
-        m++;
-      }
-      if (strncmp(m, "error:", 6) == 0) {
-        m += 6;
-      }
-      while (*m == ' ') {
-        m++;
-      }
+      int line, col;
+      const char *m = diag_where(path, dt.msg, &line, &col);
       st = ddh_fail(err, DDH_ERR_SYNTAX, "%s:%d:%d: YAML syntax: %s", path, line, col, m);
     } else {
       st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: not a valid YAML document", path);
@@ -686,7 +700,19 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
   if (root && (st = check_duplicates(root, path, 0, err)) != DDH_OK) {
     goto done;
   }
-  if (root && expanded_size(root, DDH_YAML_MAX_NODES, 0, &aliases) > DDH_YAML_MAX_NODES) {
+  struct fy_node *unresolved = NULL;
+  long expanded = root ? expanded_size(root, DDH_YAML_MAX_NODES, 0, &aliases, &unresolved) : 0;
+  if (unresolved) {
+    size_t al = 0;
+    const char *an = fy_node_get_scalar(unresolved, &al);
+    st = ddh_fail(err, DDH_ERR_SYNTAX,
+                  "%s:%d: YAML alias *%.*s: no anchor &%.*s before it (an anchor must come "
+                  "first, in the same file)",
+                  path, node_line(unresolved), an ? (int)(al < 60 ? al : 60) : 1, an ? an : "?",
+                  an ? (int)(al < 60 ? al : 60) : 1, an ? an : "?");
+    goto done;
+  }
+  if (expanded > DDH_YAML_MAX_NODES) {
     st = ddh_fail(err, DDH_ERR_SYNTAX,
                   "%s: its YAML aliases expand to more than %ld nodes (nested aliases of "
                   "aliases?)",
@@ -710,8 +736,13 @@ static ddh_status build(const char *text, const char *path, int depth, ddh_spec 
     }
   }
   if (root && aliases > 0 && fy_document_resolve(doc) != 0) {
-    st = ddh_fail(err, DDH_ERR_SYNTAX, "%s: YAML anchors and aliases could not be resolved%s%s",
-                  path, dt.msg[0] ? ": " : "", dt.msg);
+    int line, col;
+    const char *m = diag_where(path, dt.msg, &line, &col);
+    st = dt.msg[0] ? ddh_fail(err, DDH_ERR_SYNTAX,
+                              "%s:%d:%d: YAML anchors and aliases could not be resolved: %s", path,
+                              line, col, m)
+                   : ddh_fail(err, DDH_ERR_SYNTAX,
+                              "%s: YAML anchors and aliases could not be resolved", path);
     goto done;
   }
   root = fy_document_root(doc);
