@@ -166,31 +166,33 @@ double ddh_viscosity_at_100(double nu40, double vi) {
 }
 
 /* at temperature T: the liquid's specific volume (1 + alpha (T - T_r)) exp(-(p - p_r)/K(T)),
- * K(T) = K exp(-c (T - T_r)); the air as at the reference temperature; d(rho)/dT at p */
-void ddh_fluid_props_t(const ddh_fluid *f, double p, double T, double *rho, double *drho,
-                       double *drhot) {
-  const double dt = T - f->t_ref, k = f->bulk_modulus * exp(-f->bulk_tc * dt);
+ * K(T) = K exp(-c (T - T_r)); the air as at the reference temperature; d(rho)/dT at p
+ * (drhot NULL: not wanted). At T_r, or without the coefficients, it is the isothermal law
+ * bit for bit. */
+static void props(const ddh_fluid *f, double p, double T, double *rho, double *drho,
+                  double *drhot) {
+  const double dt = T - f->t_ref;
+  const double k = f->bulk_tc != 0.0 ? f->bulk_modulus * exp(-f->bulk_tc * dt) : f->bulk_modulus;
   const double z = (p - f->ref_pressure) / k, el = exp_neg(z) * (1.0 + f->expansion * dt);
-  double ratio = f->ref_pressure / p;
-  double air = f->air_ratio * (f->air_index == 1.0 ? ratio : pow(ratio, 1.0 / f->air_index));
-  double v = (el + air) / f->density;
-  double dv = (-el / k - air / (f->air_index * p)) / f->density;
-  /* dv_l/dT = v_l (alpha / (1 + alpha dT) - c z) */
-  double dvt = el / f->density * (f->expansion / (1.0 + f->expansion * dt) - f->bulk_tc * z);
-  double r = 1.0 / v;
-  *rho = r;
-  *drho = -r * r * dv;
-  *drhot = -r * r * dvt;
-}
-
-void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho) {
-  double el = exp_neg((p - f->ref_pressure) / f->bulk_modulus);
   double ratio = f->ref_pressure / p;
   /* isothermal air (the default) needs no pow() */
   double air = f->air_ratio * (f->air_index == 1.0 ? ratio : pow(ratio, 1.0 / f->air_index));
   double v = (el + air) / f->density;
-  double dv = (-el / f->bulk_modulus - air / (f->air_index * p)) / f->density;
+  double dv = (-el / k - air / (f->air_index * p)) / f->density;
   double r = 1.0 / v;
   *rho = r;
   *drho = -r * r * dv;
+  if (drhot) { /* dv_l/dT = v_l (alpha / (1 + alpha dT) - c z) */
+    double dvt = el / f->density * (f->expansion / (1.0 + f->expansion * dt) - f->bulk_tc * z);
+    *drhot = -r * r * dvt;
+  }
+}
+
+void ddh_fluid_props_t(const ddh_fluid *f, double p, double T, double *rho, double *drho,
+                       double *drhot) {
+  props(f, p, T, rho, drho, drhot);
+}
+
+void ddh_fluid_props(const ddh_fluid *f, double p, double *rho, double *drho) {
+  props(f, p, f->t_ref, rho, drho, NULL);
 }

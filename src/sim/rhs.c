@@ -23,7 +23,9 @@ static int hydraulic_begin(const ddh_model *m, const ddh_node *n, int i, const d
     return 1;
   }
   w->p[i] = p;
-  ddh_fluid_props(&m->fluid, p, &w->rho[i], &w->drho[i]);
+  if (!(m->fluid.thermal_props && n->thermal >= 0)) { /* else at its temperature, below */
+    ddh_fluid_props(&m->fluid, p, &w->rho[i], &w->drho[i]);
+  }
   w->nu[i] = m->fluid.viscosity; /* a thermal node's, below, where it names one */
   w->mdot[i] = w->qvol[i] = w->dvdt[i] = w->cacc[i] = w->pdot[i] = 0.0;
   w->vsp[i] = n->fixed ? 0.0
