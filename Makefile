@@ -74,6 +74,7 @@ fuzz: deps-test
 bench: build
 	$(BUILD)/ddh-bench models/prototype2.yaml
 	$(BUILD)/ddh-bench models/prototype2-thermal.yaml
+	$(BUILD)/ddh-bench --pair models/prototype2-thermal.yaml models/bench/prototype2-isothermal.yaml
 	$(BUILD)/ddh-bench models/prototype1.yaml
 	$(BUILD)/ddh-bench models/prototype2-position.yaml 20
 	$(BUILD)/ddh-bench --zones models/bench/zones-%d.yaml

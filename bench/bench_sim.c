@@ -87,6 +87,61 @@ static int zones(const char *pattern, double rtol, int runs_max) {
   return 0;
 }
 
+/* --pair A B [RUNS]: what model A costs against model B (the same circuit, say, with and
+ * without its thermal network): both loaded, then their runs in turns so that the host's
+ * drift hits both alike; medians and their ratio */
+static int pair(const char *pa, const char *pb, int runs) {
+  const char *path[2] = {pa, pb};
+  ddh_model *m[2] = {NULL, NULL};
+  ddh_data *d[2] = {NULL, NULL};
+  double *t[2] = {NULL, NULL}, q[2][4];
+  ddh_solver_stats s[2];
+  ddh_error err = {0};
+  ddh_run_opts o = {.rtol = 1e-6};
+  int rc = 1;
+  for (int k = 0; k < 2; k++) {
+    if (ddh_model_load(path[k], NULL, 0, &m[k], &err) || ddh_data_create(m[k], &d[k], &err)) {
+      fprintf(stderr, "bench: %s\n", err.msg);
+      goto done;
+    }
+    t[k] = malloc((size_t)runs * sizeof *t[k]);
+    if (!t[k]) {
+      goto done;
+    }
+  }
+  for (int i = 0; i < runs + 3; i++) {
+    for (int k = 0; k < 2; k++) {
+      double a = bench_now_s();
+      if (ddh_simulate(m[k], d[k], &o, NULL, NULL, &err)) {
+        fprintf(stderr, "bench: %s: %s\n", path[k], err.msg);
+        goto done;
+      }
+      if (i >= 3) {
+        t[k][i - 3] = bench_now_s() - a;
+      }
+    }
+  }
+  printf("ddh bench: %s against %s, in turns, %d runs each, rtol 1e-06\n", pa, pb, runs);
+  for (int k = 0; k < 2; k++) {
+    ddh_solver_stats_get(d[k], &s[k]);
+    bench_quartiles(t[k], runs, q[k]);
+    ddh_structure js = ddh_model_structure(m[k]);
+    printf("  %-44s %2d states, %5ld steps, %6ld RHS evals, median %.3f ms (q1 %.3f, q3 %.3f)\n",
+           path[k], js.states, s[k].steps, s[k].rhs_evals + s[k].lin_rhs_evals, 1e3 * q[k][1],
+           1e3 * q[k][0], 1e3 * q[k][2]);
+  }
+  printf("  ratio of the medians  %.3f (%+.1f %%)\n", q[0][1] / q[1][1],
+         100.0 * (q[0][1] / q[1][1] - 1.0));
+  rc = 0;
+done:
+  for (int k = 0; k < 2; k++) {
+    free(t[k]);
+    ddh_data_free(d[k]);
+    ddh_model_free(m[k]);
+  }
+  return rc;
+}
+
 /* --netlist: load+compile of a chain of N hoses between N + 1 nodes (a tank at one end),
  * N = 1000 .. 16000: the cost per element should stay flat (loading is near-linear) */
 static int netlist(void) {
@@ -215,6 +270,9 @@ int main(int argc, char **argv) {
   if (argc > 2 && strcmp(argv[1], "--csv") == 0) {
     return csv_cost(argv[2], argc > 3 ? atof(argv[3]) : 1e-3, argc > 4 ? atoi(argv[4]) : 20,
                     argc > 5 ? argv[5] : NULL);
+  }
+  if (argc > 3 && strcmp(argv[1], "--pair") == 0) {
+    return pair(argv[2], argv[3], argc > 4 ? atoi(argv[4]) : 200);
   }
   if (argc > 2 && strcmp(argv[1], "--zones") == 0) {
     return zones(argv[2], argc > 3 ? atof(argv[3]) : 1e-6, argc > 4 ? atoi(argv[4]) : 60);

@@ -503,6 +503,30 @@ static void test_thermal_expansion(void **state) {
  * losses over one cycle (p1, p2, the cylinder, the accumulators; summed here by name) and
  * G 3 W/K; with prototype2-thermal's fluid and pumps set by overrides it lands within 5 %
  * (of the rise) of the transient method on prototype2-thermal itself. */
+/* The cost of the thermal states (`make bench`) is priced against
+ * models/bench/prototype2-isothermal.yaml: it must be prototype2-thermal's circuit. With
+ * heat capacities that hold the temperatures at their initial 20 degC and the fluid's
+ * coefficients given there, prototype2-thermal runs as that model does. */
+static void test_isothermal_twin(void **state) {
+  (void)state;
+  const char *cols[] = {"cylinder.position_m", "line_c.p_Pa", "motor_shaft.speed_rad_s", NULL};
+  const char *held[] = {"fluid.temperature=20 degC", "oil.heat_capacity=1e9 J/K",
+                        "motor_housing.heat_capacity=1e9 J/K", NULL};
+  const char *at20[] = {"fluid.temperature=20 degC", NULL};
+  tu_run a, b;
+  tu_simulate(&a, "prototype2-thermal", held, NULL, cols);
+  tu_simulate(&b, "bench/prototype2-isothermal", at20, NULL, cols);
+  assert_int_equal(ddh_model_structure(a.m).states, ddh_model_structure(b.m).states + 2);
+  for (int c = 0; c < 3; c++) {
+    double ma = tu_max(&a, c, 0, 14), mb = tu_max(&b, c, 0, 14);
+    print_message("%s: peak %.9g held at 20 degC, %.9g isothermal\n", cols[c], ma, mb);
+    assert_near(ma, mb, 1e-6 * fabs(mb));
+    assert_near(tu_at(&a, c, 14), tu_at(&b, c, 14), 1e-6 * fabs(mb));
+  }
+  tu_free(&a);
+  tu_free(&b);
+}
+
 static void test_thermal_lumped(void **state) {
   (void)state;
   ddh_model *m = tu_load("prototype2", NULL);
@@ -1092,7 +1116,7 @@ int main(void) {
       cmocka_unit_test(test_two_motors_one_shaft),
       cmocka_unit_test(test_thermal_network), cmocka_unit_test(test_viscosity_temperature),
       cmocka_unit_test(test_viscosity_presets), cmocka_unit_test(test_thermal_lumped),
-      cmocka_unit_test(test_thermal_expansion),
+      cmocka_unit_test(test_thermal_expansion), cmocka_unit_test(test_isothermal_twin),
       cmocka_unit_test(test_winding_temperature), cmocka_unit_test(test_oil_carries_heat),
       cmocka_unit_test(test_battery_discharge),
       cmocka_unit_test(test_supercapacitor),

@@ -1027,7 +1027,7 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   for (int i = 0; i < m->ncomps; i++) {
     nh += m->comp[i].heat >= 0 ? m->comp[i].type->nq : 0;
   }
-  m->heat_q = malloc(((size_t)nh + 1) * 2 * sizeof *m->heat_q);
+  m->heat_q = malloc(((size_t)nh + 1) * 3 * sizeof *m->heat_q);
   m->oil_list = malloc(((size_t)m->nnodes + 1) * 2 * sizeof *m->oil_list);
   if (!m->heat_q || !m->oil_list) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
@@ -1040,9 +1040,17 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
       const ddh_comp *c = &m->comp[i];
       for (int j = 0; c->heat >= 0 && (c->type->post != NULL) == (pass == 1) && j < c->type->nq;
            j++) {
-        if (m->qkind[c->q + j] == EQ_LOSS) {
-          m->heat_q[2 * m->nheat_q] = c->q + j;
-          m->heat_q[2 * m->nheat_q + 1] = c->heat;
+        if (m->qkind[c->q + j] != EQ_LOSS) {
+          continue;
+        }
+        int *r = m->heat_q + 3 * m->nheat_q; /* a new run, or the last extended */
+        if (m->nheat_q > (pass == 1 ? m->nheat_pre : 0) && r[-3] + r[-2] == c->q + j &&
+            r[-1] == c->heat) {
+          r[-2]++;
+        } else {
+          r[0] = c->q + j;
+          r[1] = 1;
+          r[2] = c->heat;
           m->nheat_q++;
         }
       }
@@ -1062,7 +1070,16 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
       m->oil_list[k++] = i;
     }
   }
-  if (m->noil > 0) {
+  /* the heat the oil carries between two thermal nodes: only where two hydraulic nodes
+   * name different ones (else every flow's check would be for nothing) */
+  int th0 = -1;
+  bool carries = false;
+  for (int i = 0; i < m->nnodes; i++) {
+    int th = m->node[i].domain == DDH_DOMAIN_HYDRAULIC ? m->node[i].thermal : -1;
+    carries = carries || (th >= 0 && th0 >= 0 && th != th0);
+    th0 = th >= 0 ? th : th0;
+  }
+  if (carries) {
     m->node_th = malloc((size_t)m->nnodes * sizeof *m->node_th);
     if (!m->node_th) {
       return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");

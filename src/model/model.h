@@ -306,6 +306,7 @@ typedef struct ddh_jstruct {
   int *bstate;   /* the states of block b: bstate[bstart[b] .. bstart[b+1]) [nx] */
   int *bstart;   /* [nblocks + 1] */
   int *boff;     /* offset of block b's dense b x b matrix in a packed array [nblocks + 1] */
+  bool in_order; /* every block's states contiguous, in the states' order (bstate[i] = i) */
 } ddh_jstruct;
 ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err);
 /* zones.c: the zones of the netlist; whether component comp counts in zone (-1: every
@@ -332,10 +333,11 @@ struct ddh_model {
   int noil;               /* hydraulic nodes whose oil has a thermal node's temperature */
   int noil_th;            /* thermal nodes whose temperature some oil has */
   int *oil_list;          /* those noil_th thermal nodes, then the noil hydraulic nodes */
-  int *node_th;           /* per node: the thermal node of its oil, -1 (NULL: noil = 0) */
-  int nheat_q;            /* loss items that heat a thermal node */
-  int *heat_q;            /* [nheat_q][2]: the item's quadrature index, the thermal node */
-  int nheat_pre;          /* the first nheat_pre of them: components without a post pass */
+  int *node_th;           /* per node: the thermal node of its oil, -1 (NULL: one at most) */
+  int nheat_q;            /* runs of loss items that heat a thermal node */
+  int *heat_q;            /* [nheat_q][3]: a run's first quadrature index, its length, the
+                             thermal node its items heat */
+  int nheat_pre;          /* the first nheat_pre runs: components without a post pass */
   int nds;                /* the sampled controllers' discrete state, all of them */
   int nsamplers;          /* components with a sample hook (energy management) */
   int *samplers;          /* their indices [nsamplers] */

@@ -351,6 +351,10 @@ ddh_status ddh_model_sparsity(ddh_model *m, ddh_error *err) {
     int size = js->bstart[b + 1] - js->bstart[b];
     js->boff[b + 1] = js->boff[b] + size * size;
   }
+  js->in_order = true;
+  for (int i = 0; i < n; i++) {
+    js->in_order = js->in_order && js->bstate[i] == i;
+  }
 done:
   free(pp.r);
   free(pp.c);

@@ -174,6 +174,19 @@ int ddh_nw_factor(ddh_data *d, double gh) {
     }
 #endif
     double *v = d->nw.Mi + js->boff[b];
+    if (nb == 1) { /* (1 - gh J_jj)^-1 */
+      int j = js->bstate[n0];
+      double a = 1.0;
+      for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
+        a -= js->rowidx[z] == j ? gh * d->nw.J[z] : 0.0;
+      }
+      if (!(fabs(a) > 0.0) || !isfinite(a)) {
+        d->nw.gh = NAN;
+        return 1;
+      }
+      v[0] = 1.0 / a;
+      continue;
+    }
     memset(v, 0, (size_t)nb * (size_t)nb * sizeof *v);
     for (int k = 0; k < nb; k++) {
       int j = js->bstate[n0 + k];
@@ -223,6 +236,18 @@ void ddh_nw_solve(const ddh_data *d, double *restrict b) {
   double *restrict y = d->nw.sol;
   if (js->nblocks == 1 && !d->nw.use_klu) { /* one connected circuit: states in their order */
     matvec(d->nw.Mi, d->m->nx, b, y);
+    memcpy(b, y, (size_t)d->m->nx * sizeof *b);
+    return;
+  }
+  if (js->in_order && !d->nw.use_klu) { /* blocks of consecutive states: no gather */
+    for (int bl = 0; bl < js->nblocks; bl++) {
+      const int n0 = js->bstart[bl], nb = js->bstart[bl + 1] - n0;
+      if (nb == 1) {
+        y[n0] = d->nw.Mi[js->boff[bl]] * b[n0];
+      } else {
+        matvec(d->nw.Mi + js->boff[bl], nb, b + n0, y + n0);
+      }
+    }
     memcpy(b, y, (size_t)d->m->nx * sizeof *b);
     return;
   }

@@ -75,6 +75,18 @@ static void thermal_finish(const ddh_node *n, int i, double *dx, ddh_work *w) {
   w->qd[n->q] = w->heat[i];
 }
 
+/* the loss items of runs k0 .. k1 into the heat of their thermal nodes */
+static void route_heat(const ddh_model *m, ddh_work *w, int k0, int k1) {
+  for (int k = k0; k < k1; k++) {
+    const int *r = m->heat_q + 3 * k;
+    double *restrict h = &w->heat[r[2]];
+    const double *restrict q = w->qd + r[0];
+    for (int j = 0; j < r[1]; j++) {
+      *h += q[j];
+    }
+  }
+}
+
 int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, double *dx) {
   const int nn = m->nnodes;
   w->t = t;
@@ -117,9 +129,8 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
    * regularization) gives it before the nodes' equations */
   int routed = 0;
   if (tprops && m->nthermal > 0) {
-    for (; routed < m->nheat_pre; routed++) {
-      w->heat[m->heat_q[2 * routed + 1]] += w->qd[m->heat_q[2 * routed]];
-    }
+    route_heat(m, w, 0, m->nheat_pre);
+    routed = m->nheat_pre;
     for (int i = 0; i < nn; i++) {
       const ddh_node *n = &m->node[i];
       if (n->domain == DDH_DOMAIN_THERMAL) {
@@ -144,9 +155,7 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
     m->pass[2][k]->type->post(m, m->pass[2][k], x, w);
   }
   if (m->nthermal > 0) {
-    for (int k = routed; k < m->nheat_q; k++) { /* every loss heats the node its component names */
-      w->heat[m->heat_q[2 * k + 1]] += w->qd[m->heat_q[2 * k]];
-    }
+    route_heat(m, w, routed, m->nheat_q); /* every loss heats the node its component names */
     for (int i = 0; i < nn; i++) {
       if (m->node[i].domain == DDH_DOMAIN_THERMAL) {
         thermal_finish(&m->node[i], i, dx, w);
