@@ -514,14 +514,15 @@ static void test_isothermal_twin(void **state) {
                         "motor_housing.heat_capacity=1e9 J/K", NULL};
   const char *at20[] = {"fluid.temperature=20 degC", NULL};
   tu_run a, b;
-  tu_simulate(&a, "prototype2-thermal", held, NULL, cols);
-  tu_simulate(&b, "bench/prototype2-isothermal", at20, NULL, cols);
+  ddh_run_opts o = {.rtol = 1e-8}; /* the two models' own difference, not their steps' */
+  tu_simulate(&a, "prototype2-thermal", held, &o, cols);
+  tu_simulate(&b, "bench/prototype2-isothermal", at20, &o, cols);
   assert_int_equal(ddh_model_structure(a.m).states, ddh_model_structure(b.m).states + 2);
   for (int c = 0; c < 3; c++) {
     double ma = tu_max(&a, c, 0, 14), mb = tu_max(&b, c, 0, 14);
     print_message("%s: peak %.9g held at 20 degC, %.9g isothermal\n", cols[c], ma, mb);
-    assert_near(ma, mb, 1e-6 * fabs(mb));
-    assert_near(tu_at(&a, c, 14), tu_at(&b, c, 14), 1e-6 * fabs(mb));
+    assert_near(ma, mb, 1e-7 * fabs(mb));
+    assert_near(tu_at(&a, c, 14), tu_at(&b, c, 14), 1e-7 * fabs(mb));
   }
   tu_free(&a);
   tu_free(&b);
@@ -613,6 +614,56 @@ static void test_oil_carries_heat(void **state) {
 /* The winding's copper at its heat node's temperature: R(T) = R (1 + 0.00393 (T - 20 degC)).
  * At 10 A and rest, L di/dt differs between 20 and 100 degC by -1.5 R 0.00393 80 i, and the
  * copper loss by the same factor. */
+/* The cylinder's seals and a wet motor in cold oil: the viscous seal friction and a wet
+ * motor's viscous drag go as the viscosity at the oil's temperature, the piston's laminar
+ * leakage as its inverse, against their values at the fluid's 40 degC; a greased motor's
+ * drag does not move. Hand values: Walther through 46 cSt at 40 degC and 8 at 100 degC. */
+static void test_cold_seals_wet_motor(void **state) {
+  (void)state;
+  const double tc[] = {40, 0, -30}, nu[] = {46.0, 409.5698668, 6709.497786};
+  for (int k = 0; k < 3; k++) {
+    for (int wet = 0; wet < 2; wet++) {
+      char text[1400];
+      snprintf(text, sizeof text,
+               "fluid: {viscosity: [[40 degC, 46 cSt], [100 degC, 8 cSt]]}\n"
+               "nodes:\n  nc: {thermal: oil}\n  nr: {thermal: oil}\n  oil: {domain: thermal}\n"
+               "  s: {domain: rotational, inertia: 0.01 kg.m2}\n"
+               "components:\n"
+               "  tc: {type: tank, port: nc, pressure: 5.1 MPa}\n"
+               "  tr: {type: tank, port: nr, pressure: 1.1 MPa}\n"
+               "  payload: {type: mass, mass: 100 kg}\n"
+               "  cyl: {type: cylinder, cap: nc, rod: nr, load: payload, piston_diameter: 60 mm,\n"
+               "        rod_diameter: 30 mm, stroke: 400 mm, initial_position: 200 mm,\n"
+               "        friction_coulomb: 0 N, friction_static: 0 N, friction_viscous: 1000 N.s/m,\n"
+               "        leakage: 1e-12 m3/(s.Pa)}\n"
+               "  m: {type: pmsm, shaft: s, torque_constant: 1 Nm/A, resistance: 1 ohm,\n"
+               "      inductance: 1 mH, inertia: 0.01 kg.m2, friction_torque: 0 Nm,\n"
+               "      viscous_friction: 0.01 Nm.s/rad, iron_loss_torque: 0 Nm,\n"
+               "      iron_loss_viscous: 0 Nm.s/rad, max_torque: 100 Nm, max_speed: 10000 rpm,\n"
+               "      heat: oil, lubrication: %s}\n"
+               "  env: {type: ambient, port: oil, temperature: %g degC}\n"
+               "scenario: {duration: 1 s}\n",
+               wet ? "oil" : "grease", tc[k]);
+      rig r = rig_make(text);
+      rig_state(&r, "cyl", DDH_CYL_VELOCITY, 0.1);
+      r.d->x[r.m->node[rig_node(&r, "s")].x] = 100.0;
+      const double ratio = nu[k] / 46.0;
+      assert_near(rig_out(&r, "cyl.friction_N"), 1000.0 * 0.1 * ratio, 1e-6 * ratio);
+      const ddh_comp *c = &r.m->comp[ddh_model_component_index(r.m, "cyl")];
+      assert_near(r.d->w.qd[c->q + 1], 1e-12 * 4e6 * 4e6 / ratio, 1e-9 * 16.0 / ratio);
+      const ddh_comp *mc = &r.m->comp[ddh_model_component_index(r.m, "m")];
+      double drag = r.d->w.qd[mc->q + 4] / 100.0; /* its friction's power T_f w */
+      assert_near(drag, 0.01 * 100.0 * (wet ? ratio : 1.0), 1e-9 * drag);
+      if (wet && k == 2) {
+        print_message("at -30 degC (%.1f times 40 degC's viscosity): seal friction %.1f N, "
+                      "leakage power %.3f W, wet motor's drag %.2f Nm\n",
+                      ratio, rig_out(&r, "cyl.friction_N"), r.d->w.qd[c->q + 1], drag);
+      }
+      rig_free(&r);
+    }
+  }
+}
+
 static void test_winding_temperature(void **state) {
   (void)state;
   double didt[2], loss[2];
@@ -1118,6 +1169,7 @@ int main(void) {
       cmocka_unit_test(test_viscosity_presets), cmocka_unit_test(test_thermal_lumped),
       cmocka_unit_test(test_thermal_expansion), cmocka_unit_test(test_isothermal_twin),
       cmocka_unit_test(test_winding_temperature), cmocka_unit_test(test_oil_carries_heat),
+      cmocka_unit_test(test_cold_seals_wet_motor),
       cmocka_unit_test(test_battery_discharge),
       cmocka_unit_test(test_supercapacitor),
       cmocka_unit_test(test_dc_dc),

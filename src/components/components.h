@@ -30,6 +30,7 @@ typedef struct ddh_pmsm {
   double speed_rated;      /* nominal speed [rad/s] */
   double friction_torque;  /* bearing Coulomb friction [N m] */
   double viscous_friction; /* bearing viscous friction [N m s/rad] */
+  int oil_lubricated;      /* 1: a wet motor, its viscous friction follows the oil's viscosity */
   double iron_hysteresis;  /* hysteresis iron loss as a torque [N m] */
   double iron_eddy;        /* eddy-current iron loss as a torque per speed [N m s/rad] */
   double speed_smoothing;  /* regularization speed of sign(omega) [rad/s] */

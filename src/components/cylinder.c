@@ -1,7 +1,8 @@
 /* cylinder.c - asymmetric double-acting cylinder carrying a load.
  *   V_cap = V_0,cap + A1 x,  V_rod = V_0,rod + A3 (L - x)
  *   M(x) dv/dt = p_cap A1 - p_rod A3 - p_amb A_rod - F_f(v) + F_stop - F_load(x) - M'(x) v^2/2
- *   F_f = (F_c + (F_s - F_c) exp(-(v/v_s)^2)) tanh(v/v_eps) + b v
+ *   F_f = (F_c + (F_s - F_c) exp(-(v/v_s)^2)) tanh(v/v_eps) + b (nu/nu_f) v,
+ *   leakage Q = K (nu_f/nu) (p_cap - p_rod), nu the chambers' mean viscosity, nu_f the fluid's
  *   end stops (Hunt-Crossley): F = delta (k + c d(delta)/dt) >= 0 beyond 0 and L,
  *   located as events (root functions at x = 0 and x = L).
  * M(x), M'(x), F_load(x) come from the load (mass or boom). See docs/components/cylinder.md. */
@@ -30,11 +31,12 @@ static const ddh_param params[] = {
     PR(fs, "friction_static", "N", "N", 80, 0, 1e7, 0,
        "breakaway friction (Stribeck peak), >= friction_coulomb"),
     PR(vs, "stribeck_velocity", "m/s", "mm/s", 10e-3, 0, 10, PF_LOX, "Stribeck velocity"),
-    PR(bv, "friction_viscous", "N.s/m", "N.s/m", 1000, 0, 1e8, 0, "viscous friction"),
+    PR(bv, "friction_viscous", "N.s/m", "N.s/m", 1000, 0, 1e8, 0,
+       "viscous seal friction at the fluid's viscosity; goes as the chambers' viscosity"),
     PR(v_eps, "friction_smoothing", "m/s", "mm/s", 1e-3, 0, 1, PF_LOX,
        "velocity over which sign(v) is smoothed (tanh)"),
     PR(leakage, "leakage", "m3/(s.Pa)", "m3/(s.Pa)", 0, 0, 1e-6, 0,
-       "laminar leakage across the piston"),
+       "laminar leakage across the piston at the fluid's viscosity; goes as 1/viscosity"),
     PR(k_stop, "stop_stiffness", "N/m", "N/m", 1e8, 0, 1e12, PF_LOX, "end-stop stiffness"),
     PR(c_stop, "stop_damping", "N.s/m2", "N.s/m2", 1e9, 0, 1e14, 0,
        "end-stop Hunt-Crossley damping"),
@@ -124,11 +126,14 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   w->vsp[p->rod] += p->dead_rod + p->a3 * (p->stroke - pos);
   w->dvdt[p->cap] += p->a1 * v;
   w->dvdt[p->rod] -= p->a3 * v;
-  double ql = p->leakage * (pc - pr);
+  /* the oil's viscosity in the chambers against the fluid's (where the coefficients are
+   * given): the laminar leakage goes as 1/nu, the seals' viscous friction as nu */
+  double nr = 0.5 * (w->nu[p->cap] + w->nu[p->rod]) / m->fluid.viscosity;
+  double ql = p->leakage / nr * (pc - pr);
   ddh_flow(w, p->cap, p->rod, ql);
   double fh = pc * p->a1 - pr * p->a3 - m->env.ambient_pressure * p->arod;
   double ff = (p->fc + (p->fs - p->fc) * exp(-(v / p->vs) * (v / p->vs))) * tanh(v / p->v_eps) +
-              p->bv * v;
+              p->bv * nr * v;
   double sloss, sstore;
   double fs = stop_force(p, pos, v, &sloss, &sstore);
   double mass = p->piston_mass + w->lm[p->load];

@@ -39,7 +39,11 @@ static const ddh_param params[] = {
     PR(friction_torque, "friction_torque", "N.m", "Nm", 0.02, 0, 100, 0,
        "bearing Coulomb friction torque"),
     PR(viscous_friction, "viscous_friction", "N.m.s", "Nm.s/rad", 1e-5, 0, 10, PF_ANGLE,
-       "bearing viscous friction"),
+       "bearing viscous friction (with lubrication: oil, at the fluid's viscosity)"),
+    {"lubrication", P_CHOICE, offsetof(S, oil_lubricated), "", "grease|oil", 0, 0, 0, 0,
+     "grease: the viscous friction as given; oil: a wet motor (rotor and bearings in the "
+     "circuit's oil), its viscous friction goes as the fluid's viscosity at the temperature of "
+     "the thermal node its heat: names"},
     PR(iron_hysteresis, "iron_loss_torque", "N.m", "Nm", 0.02, 0, 100, 0,
        "hysteresis iron loss, as a speed-independent drag torque"),
     PR(iron_eddy, "iron_loss_viscous", "N.m.s", "Nm.s/rad", 2e-5, 0, 10, PF_ANGLE,
@@ -177,7 +181,11 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   /* the torque it applies to its shaft node */
   double te = p->kt * i;
   double sgn = ddh_ssign(om, p->speed_smoothing);
-  double tf = p->friction_torque * sgn + p->viscous_friction * om;
+  double vf = p->viscous_friction; /* a wet motor's drag at its oil's viscosity */
+  if (p->oil_lubricated && c->heat >= 0) {
+    vf *= ddh_fluid_viscosity(&m->fluid, w->p[c->heat]) / m->fluid.viscosity;
+  }
+  double tf = p->friction_torque * sgn + vf * om;
   double tfe = p->iron_hysteresis * sgn + p->iron_eddy * om;
   double tm = te - tf - tfe;
   w->tq[p->shaft] += tm;
