@@ -504,19 +504,18 @@ static void test_thermal_expansion(void **state) {
  * G 3 W/K; with prototype2-thermal's fluid and pumps set by overrides it lands within 5 %
  * (of the rise) of the transient method on prototype2-thermal itself. */
 /* The cost of the thermal states (`make bench`) is priced against
- * models/bench/prototype2-isothermal.yaml: it must be prototype2-thermal's circuit. With
- * heat capacities that hold the temperatures at their initial 20 degC and the fluid's
- * coefficients given there, prototype2-thermal runs as that model does. */
+ * models/bench/prototype2-isothermal.yaml: it must be prototype2-thermal's circuit at its
+ * initial 20 degC. With heat capacities that hold the temperatures there, prototype2-thermal
+ * runs as that model does. */
 static void test_isothermal_twin(void **state) {
   (void)state;
   const char *cols[] = {"cylinder.position_m", "line_c.p_Pa", "motor_shaft.speed_rad_s", NULL};
-  const char *held[] = {"fluid.temperature=20 degC", "oil.heat_capacity=1e9 J/K",
-                        "motor_housing.heat_capacity=1e9 J/K", NULL};
-  const char *at20[] = {"fluid.temperature=20 degC", NULL};
+  const char *held[] = {"oil.heat_capacity=1e9 J/K", "motor_housing.heat_capacity=1e9 J/K",
+                        NULL};
   tu_run a, b;
   ddh_run_opts o = {.rtol = 1e-8}; /* the two models' own difference, not their steps' */
   tu_simulate(&a, "prototype2-thermal", held, &o, cols);
-  tu_simulate(&b, "bench/prototype2-isothermal", at20, &o, cols);
+  tu_simulate(&b, "bench/prototype2-isothermal", NULL, &o, cols);
   assert_int_equal(ddh_model_structure(a.m).states, ddh_model_structure(b.m).states + 2);
   for (int c = 0; c < 3; c++) {
     double ma = tu_max(&a, c, 0, 14), mb = tu_max(&b, c, 0, 14);

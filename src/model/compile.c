@@ -1060,8 +1060,10 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   m->fluid.thermal_props = (m->fluid.expansion != 0.0 || m->fluid.bulk_tc != 0.0) && m->noil > 0;
   m->noil_th = 0;
   for (int i = 0; i < m->nnodes; i++) {
-    if (m->node[i].domain == DDH_DOMAIN_THERMAL && m->node[i].oil) {
+    ddh_node *n = &m->node[i];
+    if (n->domain == DDH_DOMAIN_THERMAL && n->oil) {
       m->oil_list[m->noil_th++] = i;
+      n->nu_held = n->fixed ? ddh_fluid_viscosity(&m->fluid, n->p_fixed) : NAN;
     }
   }
   int k = m->noil_th;

@@ -212,6 +212,7 @@ typedef struct ddh_node {
   double wall_modulus; /* effective bulk modulus of the hose walls [Pa], NaN: rigid */
   int thermal;         /* hydraulic node: the thermal node of its oil's temperature, or -1 */
   bool oil;            /* thermal node: some hydraulic node's oil has its temperature */
+  double nu_held;      /* such a node held by an ambient: the oil's viscosity there [m^2/s] */
   int fixed;           /* held at p_fixed by a tank */
   double p_fixed;      /* [Pa] */
   int nports;          /* how many component ports name this node */

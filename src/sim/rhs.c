@@ -105,7 +105,7 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
    * the hydraulic nodes that name it */
   for (int k = 0; k < m->noil_th; k++) {
     int i = m->oil_list[k];
-    w->nu[i] = ddh_fluid_viscosity(&m->fluid, w->p[i]);
+    w->nu[i] = m->node[i].fixed ? m->node[i].nu_held : ddh_fluid_viscosity(&m->fluid, w->p[i]);
   }
   for (int k = m->noil_th; k < m->noil_th + m->noil; k++) {
     int i = m->oil_list[k];
