@@ -6,8 +6,9 @@
 # the drive pumps the oil that leakage moves into line A (the Case I leakage line) back
 # to line B after a homing, so line A stays below the pumps' 0.3 MPa limit cycle after
 # cycle. The drive program is ctrl/ (docs/controller.md), run at 1 kHz (position) and
-# 4 kHz (speed) with modelled sensors. Scenario: lift 20 -> 300 mm and lower again, like
-# the paper's cycle (add scenario.homing to home and balance).
+# 4 kHz (speed) with modelled sensors; the converter's current loop at 16 kHz. Scenario:
+# lift 20 -> 300 mm and lower again, like the paper's cycle (add scenario.homing to home
+# and balance).
 #
 # prototype2.yaml is the seed paper's second DDH prototype (its Figure 6): a closed,
 # tankless circuit. One IndraDyn T MST130A torque motor (Table 1) turns two Bosch Rexroth
@@ -45,6 +46,7 @@ components:
     max_speed: 4000 rpm
     rated_speed: 2500 rpm
     dc_voltage: 560 V
+    current_sample_time: 62.5 us      # the converter's current loop at 16 kHz, as IndraDrive's
   p1:                                 # AZMF-12-011U, Table 2
     type: pump
     shaft: motor

@@ -225,6 +225,47 @@ static void test_shaft_nodes(void **state) {
   rig_free(&r);
 }
 
+/* A sampled current loop (current_sample_time 250 us) on a locked rotor, stepped to 5 Nm:
+ * at every sample the current is the hand recursion of the converter's PI with the
+ * winding's exact zero-order-hold response, i+ = a i + (1 - a) u/R, a = exp(-T R/L)
+ * (R, L the equivalent axis's 1.5 R_ll, 1.5 L_ll), and the voltage is held in between. */
+static void test_sampled_current_loop(void **state) {
+  (void)state;
+  rig r = rig_make(
+      "nodes: {na: {}, nb: {}, nd: {}, s: {domain: rotational, inertia: 100 kg.m2}}\n"
+      "components:\n"
+      "  m: {type: pmsm, shaft: s, torque_constant: 1.3 Nm/A, resistance: 5.9 ohm, inductance: "
+      "17.5 mH, inertia: 0.002 kg.m2, max_torque: 13 Nm, max_speed: 4000 rpm,"
+      " current_sample_time: 250 us}\n" TANKS
+      "scenario: {duration: 5 ms, motor_torque: [[0 s, 5 Nm], [1 s, 5 Nm]]}\n");
+  const double T = 250e-6, R = 1.5 * 5.9, L = 1.5 * 17.5e-3, kt = 1.3;
+  const double wc = 2.0 * DDH_PI * 500.0, kp = L * wc, ki = R * wc, a = exp(-T * R / L);
+  double i = 0.0, z = 0.0, worst = 0.0, u = 0.0;
+  ddh_error err;
+  ddh_run_opts o = {.rtol = 1e-10};
+  ddh_data_free(r.d);
+  assert_int_equal(ddh_data_create(r.m, &r.d, &err), DDH_OK);
+  assert_int_equal(ddh_reset(r.m, r.d, &o, &err), DDH_OK);
+  for (int k = 1; k <= 20; k++) {
+    double e = 5.0 / kt - i;
+    u = kp * e + z; /* the rotor is locked: no back-EMF */
+    z += T * ki * e;
+    i = a * i + (1.0 - a) * u / R;
+    assert_int_equal(ddh_advance(r.m, r.d, k * T, &err), DDH_OK);
+    double sim = rig_out(&r, "m.current_A");
+    worst = fmax(worst, fabs(sim - i));
+  }
+  print_message("sampled current loop: 20 samples of 250 us within %.2e A of the hand recursion "
+                "(%.4f A at 5 ms, reference %.4f A)\n", worst, i, 5.0 / kt);
+  assert_true(worst < 1e-6);
+  /* the voltage held since the last sample, less its back-EMF feed-forward: the rotor
+   * (100 kg m2) has reached 2.5e-4 rad/s, kt w = 0.3 mV */
+  double w = rig_out(&r, "m.speed_rad_s");
+  assert_true(w > 0.0 && w < 3e-4);
+  assert_near(rig_out(&r, "m.voltage_V"), u, 1.3 * w + 1e-9 * fabs(u));
+  rig_free(&r);
+}
+
 /* Two motors on one shaft: their torques add on the node; a motor's shaft_torque is what
  * the rest of the node draws (the pump less the other motor). Over a run, the ledger
  * closes with the shaft's kinetic energy as a store. */
@@ -1168,7 +1209,7 @@ int main(void) {
       cmocka_unit_test(test_viscosity_presets), cmocka_unit_test(test_thermal_lumped),
       cmocka_unit_test(test_thermal_expansion), cmocka_unit_test(test_isothermal_twin),
       cmocka_unit_test(test_winding_temperature), cmocka_unit_test(test_oil_carries_heat),
-      cmocka_unit_test(test_cold_seals_wet_motor),
+      cmocka_unit_test(test_cold_seals_wet_motor), cmocka_unit_test(test_sampled_current_loop),
       cmocka_unit_test(test_battery_discharge),
       cmocka_unit_test(test_supercapacitor),
       cmocka_unit_test(test_dc_dc),

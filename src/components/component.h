@@ -325,6 +325,7 @@ struct ddh_work {
   double *drhot;                /* per node: d(rho)/dT at its pressure (thermal_props) */
   double *in_cmd; /* per component command (valve opening 0..1), NaN = default */
   double *in_force, *in_mass; /* per mass: external force [N], mass [kg]; NaN = none */
+  const double *ds; /* the sampled components' discrete states (what each sample holds) */
   ddh_drive_state *drv; /* the drives' discrete states [ndrives] (outputs read them, the
                            drives' inputs set their commands) */
 };

@@ -41,6 +41,7 @@ typedef struct ddh_pmsm {
   double conv_switch;      /* converter switching loss per amp [W/A] */
   double conv_resistance;  /* converter conduction loss resistance [ohm] */
   double current_bw;       /* current-loop bandwidth [1/s] (given in Hz) */
+  double current_ts;       /* the current loop's sample time [s]; 0: continuous */
   double speed_kp;         /* speed-loop proportional gain [N m s/rad] */
   double speed_ki;         /* speed-loop integral gain [N m/rad] */
   /* derived */

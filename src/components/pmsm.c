@@ -65,6 +65,9 @@ static const ddh_param params[] = {
        "converter conduction-loss resistance"),
     PR(current_bw, "current_bandwidth", "1/s", "Hz", 500, 1, 1e5, 0,
        "bandwidth of the converter's current loop"),
+    PR(current_ts, "current_sample_time", "s", "us", 0, 0, 0.01, 0,
+       "0: the current loop is continuous; else the converter runs it at this sample time, "
+       "its voltage held in between (pmsm.md, \"A sampled current loop\")"),
     PR(speed_kp, "speed_kp", "N.m.s", "Nm.s/rad", 0.5, 0, 1e3, PF_LOX | PF_ANGLE,
        "speed-loop proportional gain"),
     PR(speed_ki, "speed_ki", "N.m", "Nm/rad", 10, 0, 1e6, PF_ANGLE, "speed-loop integral gain"),
@@ -146,11 +149,11 @@ static drive_cmd command(const ddh_model *m, const ddh_comp *c, double t, const 
 /* the current loop's voltage command: PI on the current error + back-EMF feed-forward,
  * limited by the DC voltage (vnode: the bus node's, when there is one); the error, the
  * unlimited command and the DC voltage on the side */
-static double voltage(const ddh_comp *c, const drive_cmd *d, const double *x, double om,
+static double voltage(const ddh_comp *c, const drive_cmd *d, double i, double z, double om,
                       double vnode, double *ei, double *uraw, double *vbus) {
   const S *p = &c->u.pmsm;
-  *ei = d->tref / p->kt - x[c->x + DDH_PMSM_CURRENT];
-  *uraw = p->kp_i * *ei + x[c->x + DDH_PMSM_CURRENT_INTEGRAL] + p->kt * om;
+  *ei = d->tref / p->kt - i;
+  *uraw = p->kp_i * *ei + z + p->kt * om;
   *vbus = p->bus >= 0 ? vnode : p->dc_voltage;
   return clampd(*uraw, p->bus >= 0 ? sqrt(1.5) * (*vbus > 0.0 ? *vbus : 0.0) : p->u_max);
 }
@@ -171,10 +174,18 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   dx[c->x + DDH_PMSM_SPEED_INTEGRAL] = d.torque_mode ? 0.0
                                : p->speed_ki * (d.wref - om) +
                                      (d.tref - d.traw) * (p->speed_ki / p->speed_kp);
-  /* current loop: PI + back-EMF feed-forward, voltage-limited */
-  double ei, uraw, vbus;
-  double u = voltage(c, &d, x, om, p->bus >= 0 ? w->p[p->bus] : 0.0, &ei, &uraw, &vbus);
-  dx[c->x + DDH_PMSM_CURRENT_INTEGRAL] = p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i);
+  /* current loop: PI + back-EMF feed-forward, voltage-limited; or, sampled, the voltage
+   * its last sample holds */
+  double ei, uraw, vbus, u;
+  if (p->current_ts > 0.0) {
+    u = w->ds[c->ds + 0];
+    vbus = p->bus >= 0 ? w->p[p->bus] : p->dc_voltage;
+    dx[c->x + DDH_PMSM_CURRENT_INTEGRAL] = 0.0;
+  } else {
+    u = voltage(c, &d, i, x[c->x + DDH_PMSM_CURRENT_INTEGRAL], om,
+                p->bus >= 0 ? w->p[p->bus] : 0.0, &ei, &uraw, &vbus);
+    dx[c->x + DDH_PMSM_CURRENT_INTEGRAL] = p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i);
+  }
   /* the winding at the temperature of its heat node (resistance_temperature without one) */
   double r = c->heat >= 0 ? p->r_eq * (1.0 + p->r_alpha * (w->p[c->heat] - p->r_temp)) : p->r_eq;
   dx[c->x + DDH_PMSM_CURRENT] = (u - r * i - p->kt * om) / p->l_eq;
@@ -260,8 +271,36 @@ void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const do
   drive_cmd d = command(m, c, t, x, w);
   double ei, uraw;
   *current = x[c->x + DDH_PMSM_CURRENT];
-  *voltage_out = voltage(c, &d, x, ddh_node_p(m, p->shaft, x),
-                         p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, v_dc);
+  *voltage_out = voltage(c, &d, *current, x[c->x + DDH_PMSM_CURRENT_INTEGRAL],
+                         ddh_node_p(m, p->shaft, x), p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0,
+                         &ei, &uraw, v_dc);
+  if (p->current_ts > 0.0) {
+    *voltage_out = w->ds[c->ds + 0];
+  }
+}
+
+/* A sampled current loop (current_sample_time > 0): the converter's PI at its sample, the
+ * voltage held until the next; discrete state: the voltage, the integrator, and whether it
+ * has started (the first sample takes the integrator the start's settling gave x) */
+static double period(const ddh_comp *c) { return c->u.pmsm.current_ts; }
+
+static void sample_reset(const ddh_model *m, const ddh_comp *c, double *ds) {
+  (void)m;
+  (void)c;
+  ds[0] = ds[1] = ds[2] = 0.0;
+}
+
+static void sample(const ddh_model *m, const ddh_comp *c, double t, const double *x, ddh_work *w,
+                   double *ds) {
+  const S *p = &c->u.pmsm;
+  drive_cmd d = command(m, c, t, x, w);
+  double z = ds[2] != 0.0 ? ds[1] : x[c->x + DDH_PMSM_CURRENT_INTEGRAL];
+  double ei, uraw, vbus;
+  double u = voltage(c, &d, x[c->x + DDH_PMSM_CURRENT], z, ddh_node_p(m, p->shaft, x),
+                     p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, &vbus);
+  ds[0] = u;
+  ds[1] = z + p->current_ts * (p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i));
+  ds[2] = 1.0;
 }
 
 /* on a bus node, the motor's DC power is a transfer within the model, not its supply */
@@ -340,4 +379,8 @@ const ddh_ctype ddh_type_pmsm = {
     .in = inputs,
     .input = input,
     .input_range = input_range,
+    .nds = 3,
+    .period = period,
+    .sample_reset = sample_reset,
+    .sample = sample,
 };

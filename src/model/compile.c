@@ -911,7 +911,8 @@ static ddh_status layout(ddh_model *m, ddh_error *err) {
   }
   m->nsamplers = 0;
   for (int j = 0; j < m->ncomps; j++) {
-    if (m->comp[j].type->sample) {
+    const ddh_ctype *t = m->comp[j].type;
+    if (t->sample && t->period(&m->comp[j]) > 0.0) { /* (a pmsm's current loop: if sampled) */
       m->samplers[m->nsamplers++] = j;
     }
   }

@@ -158,6 +158,7 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   }
   ddh_work *w = &d->w;
   w->drv = d->drv;
+  w->ds = d->ds;
   w->th = m->node_th;
   w->cp = m->fluid.specific_heat;
   const size_t nc = z.nc;
