@@ -199,10 +199,9 @@ static void test_machine_audit(void **state) {
                   "reused by the other zone, %.1f retaken, %.1f to the sources\n",
                   names[k], net, a.electrical - a.taken_back, a.fuel, bus_loss, a.bus_stored, bus,
                   a.regenerated, a.reused, a.retaken, a.taken_back);
-    /* the battery machine's bus closes to 1e-9; the genset's holds a supercapacitor, whose
-     * stored energy is its state's (C v^2 / 2) while its current is booked at each stage's
-     * last Newton iterate by the closed loop's fixed-step integrator: 1e-5 */
-    assert_true(fabs(bus) <= (k == 0 ? 1e-9 : 2e-5) * moved);
+    /* both buses close to 1e-9 (the supercapacitor's store, as the DC node's, is the
+     * integral of the power into it) */
+    assert_true(fabs(bus) <= 1e-9 * moved);
     assert_true(a.reused > 0.3 * a.regenerated);
     assert_true(split >= -1e-9 * a.regenerated); /* the rest went to the sources or a store */
     if (k == 1) {

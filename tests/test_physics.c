@@ -238,19 +238,18 @@ static void test_zonal_two_axes(void **state) {
   assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
   print_message("zonal-two-axes: battery %.1f J out, %.1f J back, loss %.2f J; the units draw "
                 "%.1f J and regenerate %.1f J, of which %.1f %% the other unit reused; bus "
-                "balance %.3g J (%.2g of %.1f J moved); charge %.4f C against Q dSOC %.4f C; "
+                "balance %.3g J (%.2g of %.1f J moved); charge %.7f C against Q dSOC %.7f C; "
                 "battery %.2f C against the converters' %.2f C; machine residual %.3g %%\n",
                 sup, abs_, loss, in1 + in2, re1 + re2, 100 * reused, bus_residual,
                 bus_residual / moved, moved, charge, 36000.0 * dsoc, q_batt, q_units,
                 100 * e.residual / e.electrical_in);
   assert_true(fabs(bus_residual) <= 1e-6 * moved);
-  /* with the drives in the loop the fixed-step method books the ledger at each stage's
-   * last Newton iterate: the charge agrees with the SOC to ~2e-4 (a variable-step run of a
-   * battery alone, test_components, to 1e-10) */
-  assert_near(charge, 36000.0 * dsoc, 1e-3 * fabs(charge));
+  /* the fixed-step method books the ledger at each stage's last evaluation and moves the
+   * non-stiff states (the SOC) by that evaluation's derivative: the charge is the SOC's */
+  assert_near(charge, 36000.0 * dsoc, 1e-6 * fabs(charge));
   assert_true(q_batt < 0.8 * q_units);
   assert_true(reused > 0.5);
-  assert_true(fabs(e.residual) < 5e-3 * e.electrical_in);
+  assert_true(fabs(e.residual) < 1e-3 * e.electrical_in); /* the machine's ledger: < 0.1 % */
   tu_free(&r);
 }
 

@@ -1,8 +1,9 @@
 /* supercapacitor.c - a double-layer capacitor bank on a DC node, behind its equivalent
  * series resistance:
  *   i = (v_c - V_bus) / ESR  into the node,   C dv_c/dt = -i
- * C v_c^2 / 2 is its stored energy, ESR i^2 its loss; its voltage limit is a rating
- * (docs/components/supercapacitor.md). */
+ * ESR i^2 is its loss; its stored energy in the ledger is, as a DC node's capacitance's,
+ * the integral of the power into it, -v_c i (C v_c^2 / 2 its `energy` output); its voltage
+ * limit is a rating (docs/components/supercapacitor.md). */
 #include "internal.h"
 
 #define S ddh_supercap
@@ -21,6 +22,7 @@ static const char *const xname[] = {"voltage"};
 static const double xnom[] = {1.0}; /* V */
 static const ddh_equant quants[] = {
     {"esr", EQ_LOSS, "loss in its series resistance ESR i^2", DDH_LG(DDH_LOSS_STORAGE)},
+    {"capacitance", EQ_STORE, "energy into its capacitance, the integral of -v_c i", 0},
 };
 static const ddh_chan chans[] = {
     {"voltage", "V", "voltage of the capacitance"},
@@ -43,6 +45,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   w->idc[s->port] += i;
   dx[c->x] = -i / s->capacitance;
   w->qd[c->q] = s->esr * i * i;
+  w->qd[c->q + 1] = -x[c->x] * i;
   w->sc[c->s] = i;
 }
 
@@ -55,11 +58,6 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
   y[2] = 0.5 * c->u.supercap.capacitance * v * v;
 }
 
-static double stored(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w) {
-  (void)m;
-  (void)w;
-  return 0.5 * c->u.supercap.capacitance * x[c->x] * x[c->x];
-}
 
 static void rate(const ddh_model *m, const ddh_comp *c, const double *x, double *value,
                  double *limit) {
@@ -76,7 +74,7 @@ const ddh_ctype ddh_type_supercapacitor = {
     .nx = 1,
     .xname = xname,
     .xnom = xnom,
-    .nq = 1,
+    .nq = 2,
     .q = quants,
     .ny = 3,
     .y = chans,
@@ -84,7 +82,6 @@ const ddh_ctype ddh_type_supercapacitor = {
     .init = init,
     .eval = eval,
     .out = out,
-    .stored = stored,
     .nrat = 1,
     .rat = ratings,
     .rate = rate,

@@ -24,6 +24,8 @@ typedef struct ddh_newton {
   double *gb;      /* solve scratch: a block's part of the right-hand side [nx] */
   int *piv;        /* the inversion's row swaps [nx] */
   double *tmp, *g; /* [nx] */
+  double *expl;    /* per state: 1 where its row of g h J is negligible (a non-stiff state,
+                      whose converged stage value is taken explicitly) [nx] */
   double *y1, *f1, *y2, *f2, *base; /* stage scratch [nx] */
   ddh_klu **klu;   /* per block: its sparse LU, or NULL (dense inverse) [nblocks] */
   bool use_klu;    /* some block is factored by KLU */

@@ -202,6 +202,22 @@ int ddh_nw_factor(ddh_data *d, double gh) {
       return 1;
     }
   }
+  /* the states whose row of gh J, in their nominal scales, is negligible: a converged
+   * stage takes their value from its last evaluation (sdirk.c) */
+  const ddh_model *m = d->m;
+  double *s = d->nw.expl;
+  for (int i = 0; i < m->nx; i++) {
+    s[i] = 0.0;
+  }
+  for (int j = 0; j < m->nx; j++) {
+    for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
+      int i = js->rowidx[z];
+      s[i] += fabs(gh * d->nw.J[z]) * m->xnom[j] / m->xnom[i];
+    }
+  }
+  for (int i = 0; i < m->nx; i++) {
+    s[i] = s[i] < 1e-4 ? 1.0 : 0.0;
+  }
   d->nw.gh = gh;
   return 0;
 }

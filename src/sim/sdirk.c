@@ -43,7 +43,14 @@ static int stage(ddh_data *d, double t, double gh, const double *base, double *Y
     }
     if (nrm < 0.05) {
       /* converged: f and q are those at Y before this last correction, which is below a
-       * twentieth of the tolerance (the stage's derivative is taken from Y itself) */
+       * twentieth of the tolerance (the stage's derivative is taken from Y itself). The
+       * non-stiff states take the value that derivative gives, base + gh f: a state that
+       * integrates a ledger power (a battery's charge, a heat) then moves by what the
+       * ledger books, to rounding */
+      const double *ex = d->nw.expl;
+      for (int i = 0; i < n; i++) {
+        Y[i] = ex[i] != 0.0 ? base[i] + gh * f[i] : Y[i];
+      }
       return 0;
     }
     prev = nrm;

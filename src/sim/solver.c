@@ -108,6 +108,7 @@ static data_lens lens_of(const ddh_model *m) {
   X(nw.J, z.njac, 0, V_NONE) /* the one-step integrators' Newton machinery */              \
   X(nw.Mi, z.ninv, 0, V_NONE)                                                              \
   X(nw.tmp, z.nx, 0, V_NONE)                                                               \
+  X(nw.expl, z.nx, 0, V_NONE)                                                              \
   X(nw.gb, z.nx, 0, V_NONE)                                                                \
   X(nw.g, z.nx, 0, V_NONE)                                                                 \
   X(nw.y1, z.nx, 0, V_NONE)                                                                \
