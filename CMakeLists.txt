@@ -63,7 +63,8 @@ set(DDH_CORE_SOURCES
   src/components/mass.c src/components/boom.c src/components/check_valve.c
   src/components/relief_valve.c src/components/orifice.c src/components/hose.c
   src/components/tank.c src/components/holding_valve.c src/components/dc_source.c
-  src/components/ambient.c src/components/thermal_conductance.c src/components/battery.c
+  src/components/ambient.c src/components/thermal_conductance.c src/components/cooler.c
+  src/components/battery.c
   src/components/supercapacitor.c src/components/dc_dc.c src/components/brake_chopper.c
   src/components/dc_load.c src/components/engine.c src/components/generator.c
   src/components/ems.c

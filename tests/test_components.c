@@ -704,6 +704,48 @@ static void test_cold_seals_wet_motor(void **state) {
   }
 }
 
+/* A cooler with a thermostat: 10 kJ/K of oil at 70 degC, 20-degC air, 100 W/K with the fan
+ * on, 10 W/K off, the fan on above 60 degC and off below 55, sampled every second. By
+ * hand: T = 20 + 50 exp(-t/100 s) until the first sample below 55 degC (t = 36 s, the
+ * crossing at 35.67 s), then the 1000-s decay from there. The heat the oil lost is what the
+ * air took. */
+static void test_cooler_thermostat(void **state) {
+  (void)state;
+  rig r = rig_make(
+      "nodes:\n  oil: {domain: thermal, heat_capacity: 10 kJ/K, initial_temperature: 70 degC}\n"
+      "  air: {domain: thermal}\n"
+      "components:\n"
+      "  env: {type: ambient, port: air, temperature: 20 degC}\n"
+      "  ac: {type: cooler, oil: oil, air: air, cooling_power: 100 W/K,"
+      " still_cooling_power: 10 W/K, fan_on: 60 degC, fan_band: 5 K}\n"
+      "scenario: {duration: 600 s}\n");
+  ddh_error err;
+  ddh_run_opts o = {.rtol = 1e-10};
+  ddh_data_free(r.d);
+  assert_int_equal(ddh_data_create(r.m, &r.d, &err), DDH_OK);
+  assert_int_equal(ddh_reset(r.m, r.d, &o, &err), DDH_OK);
+  const double t_off = 100.0 * log(50.0 / 35.0);
+  assert_true(t_off > 35.0 && t_off < 36.0);
+  double hand30 = 20.0 + 50.0 * exp(-0.3), at36 = 20.0 + 50.0 * exp(-0.36);
+  double hand600 = 20.0 + (at36 - 20.0) * exp(-(600.0 - 36.0) / 1000.0);
+  assert_int_equal(ddh_advance(r.m, r.d, 30.0, &err), DDH_OK);
+  double t30 = rig_out(&r, "oil.temperature_K") - 273.15;
+  assert_near(rig_out(&r, "ac.fan_1"), 1.0, 0.0);
+  assert_near(t30, hand30, 1e-6);
+  assert_near(rig_out(&r, "ac.heat_flow_W"), 100.0 * (t30 - 20.0), 1e-6);
+  assert_int_equal(ddh_advance(r.m, r.d, 36.5, &err), DDH_OK);
+  assert_near(rig_out(&r, "ac.fan_1"), 0.0, 0.0);
+  assert_int_equal(ddh_advance(r.m, r.d, 600.0, &err), DDH_OK);
+  double t600 = rig_out(&r, "oil.temperature_K") - 273.15;
+  double lost = 10e3 * (70.0 - t600), taken = tu_item(r.m, r.d, "air.heat");
+  print_message("cooler: %.6f degC at 30 s (hand %.6f), fan off at 36 s, %.6f degC at 600 s "
+                "(hand %.6f); the oil lost %.3f J, the air took %.3f J\n",
+                t30, hand30, t600, hand600, lost, taken);
+  assert_near(t600, hand600, 1e-6);
+  assert_near(taken, lost, 1e-6 * lost);
+  rig_free(&r);
+}
+
 static void test_winding_temperature(void **state) {
   (void)state;
   double didt[2], loss[2];
@@ -1210,6 +1252,7 @@ int main(void) {
       cmocka_unit_test(test_thermal_expansion), cmocka_unit_test(test_isothermal_twin),
       cmocka_unit_test(test_winding_temperature), cmocka_unit_test(test_oil_carries_heat),
       cmocka_unit_test(test_cold_seals_wet_motor), cmocka_unit_test(test_sampled_current_loop),
+      cmocka_unit_test(test_cooler_thermostat),
       cmocka_unit_test(test_battery_discharge),
       cmocka_unit_test(test_supercapacitor),
       cmocka_unit_test(test_dc_dc),

@@ -293,4 +293,13 @@ typedef struct ddh_conductance {
   double conductance; /* [W/K] */
 } ddh_conductance;
 
+/* An oil cooler with a thermostat-switched fan (cooler.c) */
+typedef struct ddh_cooler {
+  int oil, air;         /* thermal nodes */
+  double ua_fan;        /* specific cooling power with the fan on [W/K] */
+  double ua_still;      /* with the fan off (natural convection) [W/K] */
+  double t_on, band;    /* the thermostat: on above t_on, off below t_on - band [K] */
+  double ts;            /* the thermostat's sample time [s] */
+} ddh_cooler;
+
 #endif

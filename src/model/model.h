@@ -286,6 +286,7 @@ struct ddh_comp {
     ddh_generator generator;
     ddh_ems ems;
     ddh_conductance conductance;
+    ddh_cooler cooler;
     ddh_drive drive;
   } u;
   unsigned char given[DDH_PAR_MAX]; /* per parameter: 1 if the model file (or --set) gave it,
