@@ -353,6 +353,10 @@ static inline double ddh_ssign(double v, double eps) {
   return a > 22.0 ? 1.0 : a < -22.0 ? -1.0 : tanh(a);
 }
 static inline double ddh_sabs(double v, double eps) { return sqrt(v * v + eps * eps) - eps; }
+/* a two-port component's setup: DDH_OK if its ports (named `ports`, "a and b") name two
+ * nodes, else the netlist error that says which (node.c) */
+ddh_status ddh_two_nodes(const ddh_model *m, const ddh_comp *c, int a, int b, const char *ports,
+                         ddh_error *err);
 
 
 #endif

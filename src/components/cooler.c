@@ -30,12 +30,7 @@ static const ddh_chan chans[] = {
 };
 
 static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
-  const S *k = &c->u.cooler;
-  if (k->oil == k->air) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: oil and air are the same node \"%s\"",
-                    m->path, c->line, c->name, m->node[k->oil].name);
-  }
-  return DDH_OK;
+  return ddh_two_nodes(m, c, c->u.cooler.oil, c->u.cooler.air, "oil and air", err);
 }
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,

@@ -34,11 +34,7 @@ static const ddh_chan chans[] = {
 };
 
 static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
-  if (c->u.dcdc.a == c->u.dcdc.b) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: a and b are the same node \"%s\"", m->path,
-                    c->line, c->name, m->node[c->u.dcdc.a].name);
-  }
-  return DDH_OK;
+  return ddh_two_nodes(m, c, c->u.dcdc.a, c->u.dcdc.b, "a and b", err);
 }
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,

@@ -51,6 +51,15 @@ const signed char ddh_node_param_domain[] = {
 _Static_assert(sizeof ddh_node_param_domain == sizeof ddh_node_params / sizeof ddh_node_params[0],
                "a domain for every node key");
 
+ddh_status ddh_two_nodes(const ddh_model *m, const ddh_comp *c, int a, int b, const char *ports,
+                         ddh_error *err) {
+  if (a != b) {
+    return DDH_OK;
+  }
+  return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: %s are the same node \"%s\"", m->path,
+                  c->line, c->name, ports, m->node[a].name);
+}
+
 const ddh_domain ddh_domains[DDH_NDOMAINS] = {
     {"hydraulic",
      {"p", "oil_mass"},

@@ -26,11 +26,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
 }
 
 static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
-  if (c->u.conductance.a == c->u.conductance.b) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: a and b are the same node \"%s\"", m->path,
-                    c->line, c->name, m->node[c->u.conductance.a].name);
-  }
-  return DDH_OK;
+  return ddh_two_nodes(m, c, c->u.conductance.a, c->u.conductance.b, "a and b", err);
 }
 
 const ddh_ctype ddh_type_thermal_conductance = {
