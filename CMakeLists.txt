@@ -69,6 +69,7 @@ set(DDH_CORE_SOURCES
   src/components/dc_load.c src/components/engine.c src/components/generator.c
   src/components/ems.c src/components/excavator.c src/components/ls_pump.c
   src/components/ls_valve.c src/components/operator.c
+  src/components/swing.c
   src/components/drive.c src/components/types.c
   src/sim/rhs.c src/sim/solver.c src/sim/control.c src/sim/sdirk.c
   src/sim/newton.c src/sim/esdirk.c src/sim/cvode.c)

@@ -19,8 +19,8 @@ static const char help[] =
     "the same for what the prime movers and stores delivered to the machines (the energy\n"
     "from the sources less the engines' and the batteries' own losses),\n"
     "the largest power the sources gave over an output interval, the losses by kind, and per\n"
-    "cylinder (matched by name) the hydraulic work it took and returned and its largest and\n"
-    "RMS error against the reference its drive or operator follows.\n\n"
+    "actuator (a cylinder or a swing, matched by name) the work it took and returned and its\n"
+    "largest and RMS error against the reference its drive or operator follows.\n\n"
     "options:\n"
     "  --set-a, --set-b NAME.KEY=VALUE   an override of A or of B (repeatable)\n"
     "  --rtol R        relative tolerance of both runs (default: each model's)\n"
@@ -119,10 +119,13 @@ static void print_text(const side *s) {
     row(lab, "%.2f", kj(a->returned), b ? kj(b->returned) : NAN);
     snprintf(lab, sizeof lab, "  %s peak power [kW]", nm);
     row(lab, "%.2f", kj(a->peak_power), b ? kj(b->peak_power) : NAN);
-    snprintf(lab, sizeof lab, "  %s error max [mm]", nm);
-    row(lab, "%.2f", 1e3 * a->err_max, b ? 1e3 * b->err_max : NAN);
-    snprintf(lab, sizeof lab, "  %s error RMS [mm]", nm);
-    row(lab, "%.3f", 1e3 * a->err_rms, b ? 1e3 * b->err_rms : NAN);
+    /* a rotary actuator's (a swing's) errors in degrees, a cylinder's in mm */
+    const double sc = a->rotary ? 57.29577951308232 : 1e3;
+    const char *u = a->rotary ? "deg" : "mm";
+    snprintf(lab, sizeof lab, "  %s error max [%s]", nm, u);
+    row(lab, "%.2f", sc * a->err_max, b ? sc * b->err_max : NAN);
+    snprintf(lab, sizeof lab, "  %s error RMS [%s]", nm, u);
+    row(lab, "%.3f", sc * a->err_rms, b ? sc * b->err_rms : NAN);
   }
 }
 
@@ -163,13 +166,18 @@ static void print_json_side(const side *s) {
   printf("}, \"actuators\": {");
   for (int k = 0; k < c->ncyl; k++) {
     const ddh_cycle_cyl *a = &c->cyl[k];
-    printf("%s\"%s\": {\"stroke_m\": ", k ? ", " : "", ddh_model_component_name(s->m, a->cylinder));
+    const char *u = a->rotary ? "rad" : "m";
+    char key[32];
+    printf("%s\"%s\": {\"%s\": ", k ? ", " : "", ddh_model_component_name(s->m, a->cylinder),
+           a->rotary ? "travel_rad" : "stroke_m");
     jnum(a->stroke);
     jfield("took_J", a->took);
     jfield("returned_J", a->returned);
     jfield("peak_power_W", a->peak_power);
-    jfield("error_max_m", a->err_max);
-    jfield("error_rms_m", a->err_rms);
+    snprintf(key, sizeof key, "error_max_%s", u);
+    jfield(key, a->err_max);
+    snprintf(key, sizeof key, "error_rms_%s", u);
+    jfield(key, a->err_rms);
     printf("}");
   }
   printf("}}");

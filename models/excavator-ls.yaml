@@ -39,6 +39,9 @@ nodes:
   arm_rod: {volume: 1 L}
   bucket_cap: {volume: 0.5 L, initial_pressure: 1.0 MPa}
   bucket_rod: {volume: 0.5 L}
+  swing_a: {volume: 1.4 L, initial_pressure: 1.0 MPa}  # OpenHydraulics' swing lines: 2 m x 30 mm
+  swing_b: {volume: 1.4 L, initial_pressure: 1.0 MPa}
+  swing_motor_shaft: {domain: rotational}
 
 components:
   diesel:                         # a 100-kW class excavator engine (typical data)
@@ -127,6 +130,59 @@ components:
     friction_viscous: 2000 N.s/m
     max_pressure: 28 MPa
 
+
+  # ---- the swing: a 130 cm3/rev fixed motor through a 1:200 swing gear on its own section,
+  # with crossover reliefs (the section's port reliefs) and anti-cavitation checks
+  swing_motor:                    # a swing motor of this class (typical data)
+    type: pump
+    shaft: swing_motor_shaft
+    displacement: 130 cm3/rev
+    a: swing_a
+    b: swing_b
+    drain: tank_line
+    volumetric_efficiency: 0.95
+    hydromechanical_efficiency: 0.92
+    rated_speed: 1500 rpm
+    rated_pressure: 25 MPa
+    max_pressure: 32 MPa
+    inertia: 0.02 kg.m2
+  swing_gear: {type: gearbox, input: swing_motor_shaft, ratio: 200, efficiency: 0.95, inertia: 0.01 kg.m2}
+  swing:                          # as in the zonal machine (units/excavator-front-ddh.yaml)
+    type: swing
+    shaft: swing_gear
+    inertia: 170000 kg.m2
+    friction_torque: 1.5 kNm
+  swing_v: {<<: *section, a: swing_a, b: swing_b, area: 180 mm2, meter_out_a: 0.3, meter_out_b: 0.3,
+            port_relief: 25 MPa}
+  swing_op:
+    <<: *operator
+    valve: swing_v
+    swing: swing
+    angle_gain: 5 1/rad
+    angle_feedforward: 1.2 s/rad
+    response_time: 0.1 s
+    # 0 to 90 degrees in 4.5 s from 9 s and back from 15 s, each a half cosine sampled
+    # every 0.1 s, in degrees
+    angle_reference:
+      [[0.0 s, 0 deg], [9.0 s, 0 deg], [9.1 s, 0.11 deg], [9.2 s, 0.44 deg], [9.3 s, 0.98 deg],
+       [9.4 s, 1.74 deg], [9.5 s, 2.71 deg], [9.6 s, 3.89 deg], [9.7 s, 5.27 deg], [9.8 s, 6.84 deg],
+       [9.9 s, 8.59 deg], [10.0 s, 10.53 deg], [10.1 s, 12.63 deg], [10.2 s, 14.89 deg], [10.3 s, 17.3 deg],
+       [10.4 s, 19.84 deg], [10.5 s, 22.5 deg], [10.6 s, 25.27 deg], [10.7 s, 28.14 deg], [10.8 s, 31.09 deg],
+       [10.9 s, 34.11 deg], [11.0 s, 37.19 deg], [11.1 s, 40.3 deg], [11.2 s, 43.43 deg], [11.3 s, 46.57 deg],
+       [11.4 s, 49.7 deg], [11.5 s, 52.81 deg], [11.6 s, 55.89 deg], [11.7 s, 58.91 deg], [11.8 s, 61.86 deg],
+       [11.9 s, 64.73 deg], [12.0 s, 67.5 deg], [12.1 s, 70.16 deg], [12.2 s, 72.7 deg], [12.3 s, 75.11 deg],
+       [12.4 s, 77.37 deg], [12.5 s, 79.47 deg], [12.6 s, 81.41 deg], [12.7 s, 83.16 deg], [12.8 s, 84.73 deg],
+       [12.9 s, 86.11 deg], [13.0 s, 87.29 deg], [13.1 s, 88.26 deg], [13.2 s, 89.02 deg], [13.3 s, 89.56 deg],
+       [13.4 s, 89.89 deg], [13.5 s, 90 deg], [15.0 s, 90 deg], [15.1 s, 89.89 deg], [15.2 s, 89.56 deg],
+       [15.3 s, 89.02 deg], [15.4 s, 88.26 deg], [15.5 s, 87.29 deg], [15.6 s, 86.11 deg], [15.7 s, 84.73 deg],
+       [15.8 s, 83.16 deg], [15.9 s, 81.41 deg], [16.0 s, 79.47 deg], [16.1 s, 77.37 deg], [16.2 s, 75.11 deg],
+       [16.3 s, 72.7 deg], [16.4 s, 70.16 deg], [16.5 s, 67.5 deg], [16.6 s, 64.73 deg], [16.7 s, 61.86 deg],
+       [16.8 s, 58.91 deg], [16.9 s, 55.89 deg], [17.0 s, 52.81 deg], [17.1 s, 49.7 deg], [17.2 s, 46.57 deg],
+       [17.3 s, 43.43 deg], [17.4 s, 40.3 deg], [17.5 s, 37.19 deg], [17.6 s, 34.11 deg], [17.7 s, 31.09 deg],
+       [17.8 s, 28.14 deg], [17.9 s, 25.27 deg], [18.0 s, 22.5 deg], [18.1 s, 19.84 deg], [18.2 s, 17.3 deg],
+       [18.3 s, 14.89 deg], [18.4 s, 12.63 deg], [18.5 s, 10.53 deg], [18.6 s, 8.59 deg], [18.7 s, 6.84 deg],
+       [18.8 s, 5.27 deg], [18.9 s, 3.89 deg], [19.0 s, 2.71 deg], [19.1 s, 1.74 deg], [19.2 s, 0.98 deg],
+       [19.3 s, 0.44 deg], [19.4 s, 0.11 deg], [19.5 s, 0 deg]]
   front:
     type: excavator
     boom_cylinder: boom_cyl

@@ -40,4 +40,5 @@ instances:
   machine:
     model: units/excavator-front-ddh.yaml
     prefix: ""
-    connect: {boom_motor.bus: bus, arm_motor.bus: bus, bucket_motor.bus: bus}
+    connect: {boom_motor.bus: bus, arm_motor.bus: bus, bucket_motor.bus: bus,
+              swing_motor.bus: bus}

@@ -10,6 +10,7 @@ instances:
     model: excavator-zonal.yaml
     prefix: ""
     set:
+      swing_op.angle_reference: [[0 s, 0 deg], [20 s, 0 deg]]  # the swing held
       boom_cyl.initial_position: 0.457 m
       arm_cyl.initial_position: 0.3 m
       bucket_cyl.initial_position: 0.5684 m

@@ -411,6 +411,13 @@ static void test_excavator_refusals(void **state) {
       {"boom_op.valve=pump", "boom_op.valve: \"pump\" is a ls_pump, not an ls_valve"},
       {"boom_op.cylinder=boom_v", "boom_op.cylinder: \"boom_v\" is a ls_valve, not a cylinder"},
       {"pump.ls=pump_line", "inlet, outlet and ls must name three different nodes"},
+      /* the swing and its operator */
+      {"swing_op.valve=boom_lhv", "swing_op: give only one of valve: or motor:"},
+      {"swing_op.motor=", "swing_op: give one of valve: or motor:"},
+      {"swing_op.swing=boom_cyl", "swing_op.swing: \"boom_cyl\" is a cylinder, not a swing"},
+      {"swing_op.motor=swing_gear", "\"swing_gear\" is a gearbox, not an electric motor"},
+      {"swing_op.angle_reference=", "give angle_reference, the swing's angle the cycle asks for"},
+      {"swing.shaft=bus", "swing.shaft: \"bus\" is a dc node; the shaft port of a swing takes"},
   };
   for (size_t i = 0; i < sizeof xcases / sizeof xcases[0]; i++) {
     const char *sets[1] = {xcases[i].set};
@@ -424,9 +431,12 @@ static void test_excavator_refusals(void **state) {
     assert_int_not_equal(ddh_model_load(tu_model(model), sets, 1, &m, &err), DDH_OK);
     assert_null(m);
     printf("%-34s -> %s\n", xcases[i].set, err.msg);
-    if (!strstr(err.msg, xcases[i].expect) || !strstr(err.msg, ".yaml:")) {
-      fail_msg("--set %s: message \"%s\" lacks \"%s\" or the file's line", xcases[i].set,
-               err.msg, xcases[i].expect);
+    /* the zonal machine's parts are an instance's: the message names the unit's file */
+    const char *file = strcmp(model, "excavator-ls") == 0 ? "excavator-ls.yaml:"
+                                                          : "units/excavator-front-ddh.yaml:";
+    if (!strstr(err.msg, xcases[i].expect) || !strstr(err.msg, file)) {
+      fail_msg("--set %s: message \"%s\" lacks \"%s\" or %s and its line", xcases[i].set,
+               err.msg, xcases[i].expect, file);
     }
   }
 }

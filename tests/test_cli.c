@@ -387,6 +387,26 @@ static void test_compare(void **state) {
   double ea = tu_json_number(out, "\"a\"", "error_max_m");
   double eb = tu_json_number(out, "\"b\"", "error_max_m");
   assert_true(ea > 0 && ea < 0.02 * 1.25 && eb > 0 && eb < 0.01 * 1.25);
+  /* the swings, a rotary actuator each: a 20-degree turn put on both; its travel is its
+   * reference's span, its error in rad, the electric swing's the smaller */
+  const char *turn = "swing_op.angle_reference=[[0 s, 0 deg], [0.5 s, 0 deg], [2.5 s, 20 deg]]";
+  assert_int_equal(tu_sh(out, sizeof out,
+                         "%s compare %s %s --set-a scenario.duration=3s --set-b "
+                         "scenario.duration=3s --set-a '%s' --set-b '%s' --json",
+                         DDH_EXE, ls, zonal, turn, turn),
+                   0);
+  double es[2];
+  for (int k = 0; k < 2; k++) { /* a's swing comes first in the text, then b's */
+    const char *sw = strstr(k ? strstr(out, "\"b\": {") : out, "\"swing\": {");
+    assert_non_null(sw);
+    assert_near(tu_json_number(sw, "{", "travel_rad"), 20 * DDH_PI / 180, 1e-9);
+    double took = tu_json_number(sw, "{", "took_J");
+    es[k] = tu_json_number(sw, "{", "error_max_rad");
+    print_message("compare, swing %c: took %.2f kJ, largest error %.2f deg\n", k ? 'B' : 'A',
+                  1e-3 * took, es[k] * 180 / DDH_PI);
+    assert_true(took > 0 && es[k] > 0 && es[k] < 0.25 * 20 * DDH_PI / 180);
+  }
+  assert_true(es[1] < es[0]);
   /* the text form names the saving and the machines */
   assert_int_equal(tu_sh(out, sizeof out,
                          "%s compare %s %s --set-a scenario.duration=2s --set-b "
@@ -396,6 +416,7 @@ static void test_compare(void **state) {
   assert_non_null(strstr(out, "saving of B against A"));
   assert_non_null(strstr(out, "excavator-ls"));
   assert_non_null(strstr(out, "boom_cyl error max [mm]"));
+  assert_non_null(strstr(out, "swing error max [deg]"));
   assert_int_equal(tu_sh(out, sizeof out, "%s compare %s", DDH_EXE, ls), 2);
   assert_non_null(strstr(out, "two models are needed"));
   assert_int_equal(tu_sh(out, sizeof out, "%s compare %s %s --frobnicate", DDH_EXE, ls, zonal), 2);

@@ -212,15 +212,29 @@ static void test_shaft_nodes(void **state) {
   /* the pump's torque at the default losses, read back; the gearbox's on the input */
   double tp = rig_out(&r, "p.torque_Nm");
   assert_near(tp, D * 1e6, 0.1 * D * 1e6);
-  double tin = tp / 2 + (1 / 0.9 - 1) * (sqrt(tp * tp / 4 + 1e-6) - 1e-3) * tanh(w);
-  assert_near(rig_out(&r, "m.shaft_torque_Nm"), tin, 1e-12);
-  assert_near(rig_out(&r, "g.torque_Nm"), tp, 1e-12);
-  assert_near(rig_out(&r, "out.torque_Nm"), tp, 1e-12); /* what its driver delivers */
-  /* the input's torque balance: J dw/dt = kt i - T_in */
-  assert_near(rig_out(&r, "s.torque_Nm"), 1.0 * i - tin, 1e-12);
+  const double k = 1 / 0.9 - 1, tr = tp / 2;
+  double tin = tr + k * (sqrt(tr * tr + 1e-6) - 1e-3) * tanh(w);
+  /* the torque that accelerates the driven side (J_o = 0.002 + 1e-4) passes through the
+   * gear with its loss: J a = kt i - T_in - dL(a), dL = k (|T_r + J_o a / i^2| - |T_r|),
+   * solved here by bisection */
+  const double jo = 0.002 + 1e-4, beta = jo / 4;
+  double lo = -1e6, hi = 1e6;
+  for (int it = 0; it < 200; it++) {
+    double a = 0.5 * (lo + hi), u = tr + beta * a;
+    double dl = k * tanh(w) * ((sqrt(u * u + 1e-6) - 1e-3) - (sqrt(tr * tr + 1e-6) - 1e-3));
+    *(J * a + dl - (1.0 * i - tin) > 0 ? &hi : &lo) = a;
+  }
+  const double a = 0.5 * (lo + hi), u = tr + beta * a;
+  const double dl = k * tanh(w) * ((sqrt(u * u + 1e-6) - 1e-3) - (sqrt(tr * tr + 1e-6) - 1e-3));
+  assert_true(dl > 0 && a > 0); /* accelerating: the loss grows */
+  assert_near(rig_out(&r, "m.shaft_torque_Nm"), tin + dl, 1e-9);
+  assert_near(rig_out(&r, "g.torque_Nm"), tp + jo * a / 2, 1e-9);
+  assert_near(rig_out(&r, "out.torque_Nm"), tp + jo * a / 2, 1e-9); /* its driver's */
+  /* the input's torque balance: J dw/dt = kt i - T_in - dL */
+  assert_near(rig_out(&r, "s.torque_Nm"), 1.0 * i - tin - dl, 1e-9);
   double *dx = calloc((size_t)m->nx + 1, sizeof *dx);
   assert_int_equal(ddh_rhs_eval(m, &r.d->w, 0.0, r.d->x, dx), 0);
-  assert_near(dx[m->node[s].x], (1.0 * i - tin) / J, 1e-9);
+  assert_near(dx[m->node[s].x], a, 1e-9 * a);
   free(dx);
   rig_free(&r);
 }
@@ -312,6 +326,70 @@ static void test_two_motors_one_shaft(void **state) {
                 e.electrical_in, e.regenerated, kin, 0.5 * m->node[s].j_total * w1 * w1,
                 e.residual);
   assert_near(kin, 0.5 * m->node[s].j_total * w1 * w1, 1e-6 * e.electrical_in);
+  assert_true(fabs(e.residual) < 1e-6 * e.electrical_in);
+  rig_free(&r);
+}
+
+/* A swing on a gear: a motor in torque mode, a 1:10 gear of efficiency 0.9, the swing's
+ * inertia J and Coulomb friction T_c behind it. The gear carries the torque that
+ * accelerates J as well as the friction, with its loss, so with every sign saturated
+ *   accelerating (T_r > 0):  T_m = J_in i a + (T_c + J a) / (i eta) - k eps
+ *   braking (T_r < 0):       T_m = J_in i a + (1 - k) (T_c + J a) / i - k eps
+ * (a the swing's acceleration, J_in what turns with the motor, k = 1/eta - 1, eps = 1e-3
+ * N m the gear's smoothing of |T|: sqrt(T^2 + eps^2) - eps = |T| - eps to 1e-8 here);
+ * the swing's torque channel is J a + T_c, and the ledger closes with the kinetic energy of
+ * the motor's shaft, which carries J / i^2, and the gear's loss. */
+static void test_swing_gear(void **state) {
+  (void)state;
+  rig r = rig_make(
+      "nodes: {ms: {domain: rotational}}\ncomponents:\n"
+      "  m: {type: pmsm, shaft: ms, torque_constant: 1 Nm/A, resistance: 0.1 ohm, inductance: 1 mH,"
+      " inertia: 0.01 kg.m2, max_torque: 100 Nm, max_speed: 10000 rpm, friction_torque: 0 Nm,"
+      " viscous_friction: 0, iron_loss_torque: 0 Nm, iron_loss_viscous: 0}\n"
+      "  g: {type: gearbox, input: m, ratio: 10, efficiency: 0.9, inertia: 0.001 kg.m2,"
+      " speed_smoothing: 0.01 rad/s}\n"
+      "  sw: {type: swing, shaft: g, inertia: 100 kg.m2, friction_torque: 10 Nm,"
+      " initial_angle: 10 deg}\n"
+      "scenario: {duration: 2 s, output_interval: 10 ms,"
+      " motor_torque: [[0 s, 20 Nm], [1 s, 20 Nm], [1.01 s, -20 Nm], [2 s, -20 Nm]]}\n");
+  const ddh_model *m = r.m;
+  const double i = 10, eta = 0.9, k = 1 / eta - 1, J = 100, tc = 10;
+  const double jin = 0.01 + 0.001;
+  assert_near(m->node[rig_node(&r, "ms")].j_total, jin + J / (i * i), 1e-12);
+  ddh_run_opts o = {.rtol = 1e-8};
+  ddh_error err;
+  assert_int_equal(ddh_reset(m, r.d, &o, &err), DDH_OK);
+  assert_int_equal(ddh_advance(m, r.d, 0.5, &err), DDH_OK);
+  double tm = rig_out(&r, "m.torque_Nm");
+  const double eps = 1e-3;
+  double a = (tm + k * eps - tc / (i * eta)) / (jin * i + J / (i * eta));
+  assert_true(rig_out(&r, "sw.speed_rad_s") > 0.1);
+  assert_near(rig_out(&r, "sw.torque_Nm"), J * a + tc, 1e-9 * (J * a + tc));
+  assert_near(rig_out(&r, "g.torque_Nm"), J * a + tc, 1e-9 * (J * a + tc));
+  assert_near(rig_out(&r, "sw.friction_Nm"), tc, 1e-9);
+  assert_int_equal(ddh_advance(m, r.d, 1.5, &err), DDH_OK); /* braking, still turning */
+  assert_true(rig_out(&r, "sw.speed_rad_s") > 0.1);
+  tm = rig_out(&r, "m.torque_Nm");
+  a = (tm + k * eps - (1 - k) * tc / i) / (jin * i + (1 - k) * J / i);
+  assert_true(J * a + tc < 0);
+  assert_near(rig_out(&r, "sw.torque_Nm"), J * a + tc, 1e-9 * fabs(J * a + tc));
+  assert_int_equal(ddh_advance(m, r.d, 2.0, &err), DDH_OK);
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(m, r.d, &e), DDH_OK);
+  double gear = 0, fric = 0, kin = 0;
+  for (int q = 0; q < ddh_energy_item_count(m); q++) {
+    const char *nm = ddh_energy_item_name(m, q);
+    double v = ddh_energy_item_value(m, r.d, q);
+    gear = !strcmp(nm, "g.loss") ? v : gear;
+    fric = !strcmp(nm, "sw.friction") ? v : fric;
+    kin = !strcmp(nm, "ms.kinetic") ? v : kin;
+  }
+  double w = rig_out(&r, "sw.speed_rad_s");
+  print_message("swing on a gear: in %.3f J, regenerated %.3f J, gear loss %.3f J, ring "
+                "friction %.3f J, kinetic %.4f J, residual %.3g J\n",
+                e.electrical_in, e.regenerated, gear, fric, kin, e.residual);
+  assert_near(kin, 0.5 * (jin * i * i + J) * w * w, 1e-6 * e.electrical_in);
+  assert_true(gear > 0.05 * (e.electrical_in - e.regenerated));
   assert_true(fabs(e.residual) < 1e-6 * e.electrical_in);
   rig_free(&r);
 }
@@ -1554,6 +1632,7 @@ int main(void) {
       cmocka_unit_test(test_pump_datasheet),
       cmocka_unit_test(test_gearbox),
       cmocka_unit_test(test_shaft_nodes),
+      cmocka_unit_test(test_swing_gear),
       cmocka_unit_test(test_two_motors_one_shaft),
       cmocka_unit_test(test_thermal_network), cmocka_unit_test(test_viscosity_temperature),
       cmocka_unit_test(test_viscosity_presets), cmocka_unit_test(test_thermal_lumped),

@@ -508,9 +508,12 @@ static void cold_start_warmup(void **state) {
 }
 
 /* 5. the excavators: in the zonal machine's dig and levelling cycles every joint follows
- * its drive's reference within 1 % of its stroke, without a drive fault; the conventional
- * machine's operators keep theirs within 2 %; both ledgers close */
-static void excavator_cycle(const char *model, double within) {
+ * its drive's reference within 1 % of its stroke, without a drive fault, and the swing its
+ * operator's within 1 % of the 90 degrees it swings; the conventional machine's operators
+ * keep the cylinders within 2 % and the swing, whose hydraulic motor the pump's power limit
+ * starves while the boom rises and its crossover reliefs brake, within 20 %; the levelling
+ * cycles hold the swing still; both ledgers close */
+static void excavator_cycle(const char *model, double within, double swing_within) {
   static const char *const names[3] = {"boom", "arm", "bucket"};
   static const double stroke[3] = {1.25, 1.64, 0.9};
   const bool ls = strstr(model, "-ls") != NULL; /* operators at valves, not drives */
@@ -521,6 +524,8 @@ static void excavator_cycle(const char *model, double within) {
                          "bucket_cyl.position_m",
                          ls ? "bucket_op.reference_m" : "bucket_drive.x_ref_m",
                          "front.tip_y_m",
+                         "swing.angle_rad",
+                         "swing_op.angle_reference_rad",
                          NULL};
   tu_run r;
   ddh_run_opts o = {.every = 1e-2};
@@ -542,6 +547,19 @@ static void excavator_cycle(const char *model, double within) {
     assert_true(moved > 0.2);
     assert_true(worst < within * stroke[k]);
   }
+  double sworst = 0.0, travel = 0.0;
+  for (int i = 0; i < r.n; i++) {
+    sworst = fmax(sworst, fabs(r.y[7][i] - r.y[8][i]));
+    travel = fmax(travel, fabs(r.y[8][i] - r.y[8][0]));
+  }
+  printf("# %s, swing: largest tracking error %.2f deg over a %.0f-degree swing\n", model,
+         sworst * 57.29577951308232, travel * 57.29577951308232);
+  if (strstr(model, "levelling")) {
+    assert_true(travel == 0.0 && sworst < 1e-3);
+  } else {
+    assert_true(fabs(travel - 1.5707963267948966) < 1e-9);
+    assert_true(sworst < swing_within * travel);
+  }
   ddh_energy e;
   assert_int_equal(ddh_energy_get(r.m, r.d, &e), DDH_OK);
   double in = e.electrical_in + e.fuel;
@@ -557,11 +575,11 @@ static void excavator_cycle(const char *model, double within) {
 
 static void excavator_cycles(void **state) {
   (void)state;
-  excavator_cycle("excavator-zonal", 0.01);
-  excavator_cycle("excavator-zonal-levelling", 0.01);
-  excavator_cycle("excavator-zonal-genset", 0.01);
-  excavator_cycle("excavator-ls", 0.02);
-  excavator_cycle("excavator-ls-levelling", 0.02);
+  excavator_cycle("excavator-zonal", 0.01, 0.01);
+  excavator_cycle("excavator-zonal-levelling", 0.01, 0.01);
+  excavator_cycle("excavator-zonal-genset", 0.01, 0.01);
+  excavator_cycle("excavator-ls", 0.02, 0.2);
+  excavator_cycle("excavator-ls-levelling", 0.02, 0.2);
 }
 
 int main(int argc, char **argv) {

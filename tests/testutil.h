@@ -11,7 +11,7 @@
 
 #include "ddh/ddh.h"
 
-#define TU_MAXCOL 8
+#define TU_MAXCOL 12
 #ifndef DDH_PI
 #define DDH_PI 3.14159265358979323846
 #endif

@@ -99,6 +99,7 @@ enum {
   DDH_LOSS_ENGINE,      /* engines: combustion and friction */
   DDH_LOSS_VALVE,       /* directional valves' metering edges (a load-sensing block) */
   DDH_LOSS_COMPENSATOR, /* pressure compensators */
+  DDH_LOSS_MECHANICAL,  /* the machine's own bearings: a swing's slewing ring */
   DDH_LOSS_GROUPS
 };
 extern const char *const ddh_loss_group_name[DDH_LOSS_GROUPS];
@@ -144,13 +145,17 @@ ddh_status ddh_audit_simulate_zone(const ddh_model *m, const ddh_run_opts *opts,
  * reference of what positions it (a drive, an operator). Sampled at the output interval
  * (opts->every), where the ledger is read exactly. */
 typedef struct ddh_cycle_cyl {
-  int cylinder;             /* component index */
+  int cylinder;             /* component index (a cylinder, or a rotary actuator: a swing) */
   int tracker;              /* what positions it (component index), 0 with err NaN: nothing */
-  double stroke;            /* [m] */
+  int rotary;               /* 1: a rotary actuator; its figures in rad, N m, rad/s */
+  double stroke;            /* [m]; a rotary actuator's: its reference's span [rad] (NaN:
+                               nothing positions it) */
   double took, returned;    /* hydraulic work into it while positive, out of it while
-                               negative [J] */
+                               negative (a rotary one's: the work of the torque turning
+                               it) [J] */
   double peak_power;        /* largest hydraulic power into it [W] */
-  double err_max, err_rms;  /* position against its reference [m], NaN: nothing positions it */
+  double err_max, err_rms;  /* position against its reference [m] ([rad]), NaN: nothing
+                               positions it */
 } ddh_cycle_cyl;
 typedef struct ddh_cycle {
   double duration;                  /* [s] */

@@ -148,6 +148,59 @@ components:
   bucket_drive: {<<: *drive, motor: bucket_motor, pump: bucket_p1, cylinder: bucket_cyl,
                  holding_valve: bucket_lhv, max_velocity: 120 mm/s}
 
+  # ---- the swing: a servo motor on the bus through a 1:300 swing gear (planetary and
+  # pinion on the slewing ring), its speed requested by the operator's lever
+  swing_motor:                    # a 350-Nm class servo motor (typical data)
+    type: pmsm
+    torque_constant: 2.5 Nm/A
+    resistance: 0.04 ohm
+    inductance: 1.2 mH
+    inertia: 0.05 kg.m2
+    max_torque: 350 Nm
+    rated_torque: 160 Nm
+    max_speed: 3000 rpm
+    rated_speed: 2000 rpm
+    dc_voltage: 650 V
+    speed_kp: 60 Nm.s/rad
+    speed_ki: 450 Nm/rad
+    converter_resistance: 0.02 ohm  # a 150-A converter
+  swing_gear: {type: gearbox, input: swing_motor, ratio: 300, efficiency: 0.95, inertia: 0.01 kg.m2}
+  swing:                          # OpenHydraulics' carriage and the front about the swing axis
+    type: swing
+    shaft: swing_gear
+    inertia: 170000 kg.m2
+    friction_torque: 1.5 kNm
+  swing_op:                       # 90 degrees to the truck in 4 s, and back
+    type: operator
+    motor: swing_motor
+    swing: swing
+    angle_gain: 3.8 1/rad
+    angle_feedforward: 0.955 s/rad  # 300 / (3000 rpm): the gear's speed at full lever
+    sample_time: 10 ms
+    response_time: 0.1 s
+    # 0 to 90 degrees in 4.5 s from 9 s and back from 15 s, each a half cosine sampled
+    # every 0.1 s, in degrees
+    angle_reference:
+      [[0.0 s, 0 deg], [9.0 s, 0 deg], [9.1 s, 0.11 deg], [9.2 s, 0.44 deg], [9.3 s, 0.98 deg],
+       [9.4 s, 1.74 deg], [9.5 s, 2.71 deg], [9.6 s, 3.89 deg], [9.7 s, 5.27 deg], [9.8 s, 6.84 deg],
+       [9.9 s, 8.59 deg], [10.0 s, 10.53 deg], [10.1 s, 12.63 deg], [10.2 s, 14.89 deg], [10.3 s, 17.3 deg],
+       [10.4 s, 19.84 deg], [10.5 s, 22.5 deg], [10.6 s, 25.27 deg], [10.7 s, 28.14 deg], [10.8 s, 31.09 deg],
+       [10.9 s, 34.11 deg], [11.0 s, 37.19 deg], [11.1 s, 40.3 deg], [11.2 s, 43.43 deg], [11.3 s, 46.57 deg],
+       [11.4 s, 49.7 deg], [11.5 s, 52.81 deg], [11.6 s, 55.89 deg], [11.7 s, 58.91 deg], [11.8 s, 61.86 deg],
+       [11.9 s, 64.73 deg], [12.0 s, 67.5 deg], [12.1 s, 70.16 deg], [12.2 s, 72.7 deg], [12.3 s, 75.11 deg],
+       [12.4 s, 77.37 deg], [12.5 s, 79.47 deg], [12.6 s, 81.41 deg], [12.7 s, 83.16 deg], [12.8 s, 84.73 deg],
+       [12.9 s, 86.11 deg], [13.0 s, 87.29 deg], [13.1 s, 88.26 deg], [13.2 s, 89.02 deg], [13.3 s, 89.56 deg],
+       [13.4 s, 89.89 deg], [13.5 s, 90 deg], [15.0 s, 90 deg], [15.1 s, 89.89 deg], [15.2 s, 89.56 deg],
+       [15.3 s, 89.02 deg], [15.4 s, 88.26 deg], [15.5 s, 87.29 deg], [15.6 s, 86.11 deg], [15.7 s, 84.73 deg],
+       [15.8 s, 83.16 deg], [15.9 s, 81.41 deg], [16.0 s, 79.47 deg], [16.1 s, 77.37 deg], [16.2 s, 75.11 deg],
+       [16.3 s, 72.7 deg], [16.4 s, 70.16 deg], [16.5 s, 67.5 deg], [16.6 s, 64.73 deg], [16.7 s, 61.86 deg],
+       [16.8 s, 58.91 deg], [16.9 s, 55.89 deg], [17.0 s, 52.81 deg], [17.1 s, 49.7 deg], [17.2 s, 46.57 deg],
+       [17.3 s, 43.43 deg], [17.4 s, 40.3 deg], [17.5 s, 37.19 deg], [17.6 s, 34.11 deg], [17.7 s, 31.09 deg],
+       [17.8 s, 28.14 deg], [17.9 s, 25.27 deg], [18.0 s, 22.5 deg], [18.1 s, 19.84 deg], [18.2 s, 17.3 deg],
+       [18.3 s, 14.89 deg], [18.4 s, 12.63 deg], [18.5 s, 10.53 deg], [18.6 s, 8.59 deg], [18.7 s, 6.84 deg],
+       [18.8 s, 5.27 deg], [18.9 s, 3.89 deg], [19.0 s, 2.71 deg], [19.1 s, 1.74 deg], [19.2 s, 0.98 deg],
+       [19.3 s, 0.44 deg], [19.4 s, 0.11 deg], [19.5 s, 0 deg]]
+
   front:
     type: excavator
     boom_cylinder: boom_cyl

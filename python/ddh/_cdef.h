@@ -244,6 +244,7 @@ DDH_LOSS_BRAKE,
 DDH_LOSS_ENGINE,
 DDH_LOSS_VALVE,
 DDH_LOSS_COMPENSATOR,
+DDH_LOSS_MECHANICAL,
 DDH_LOSS_GROUPS
 };
 extern const char *const ddh_loss_group_name[DDH_LOSS_GROUPS];
@@ -276,6 +277,7 @@ ddh_error *err);
 typedef struct ddh_cycle_cyl {
 int cylinder;
 int tracker;
+int rotary;
 double stroke;
 double took, returned;
 double peak_power;

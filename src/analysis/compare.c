@@ -3,8 +3,10 @@
  * value and litres; the electrical supplies net of what they took back), its largest power
  * over an output interval, the losses by group, and per cylinder the hydraulic work it
  * took and returned and how closely it followed the reference of what positions it (a
- * drive, an operator: ddh_ctype.tracks). The run is advanced output interval by output
- * interval, so that the ledger is read exactly at each sample. */
+ * drive, an operator: ddh_ctype.tracks), and the same for a rotary actuator (a swing:
+ * its angle, the torque that turns it, and as its travel the span of its reference). The
+ * run is advanced output interval by output interval, so that the ledger is read exactly
+ * at each sample. */
 #include "internal.h"
 
 #include <stdlib.h>
@@ -28,25 +30,28 @@ static double source_now(const ddh_model *m, ddh_data *d) {
 ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle *out,
                          ddh_error *err) {
   memset(out, 0, sizeof *out);
+  const unsigned actuator = DDH_ROLE_CYLINDER | DDH_ROLE_ROTARY;
   int ncyl = 0;
   for (int i = 0; i < m->ncomps; i++) {
-    ncyl += (m->comp[i].type->roles & DDH_ROLE_CYLINDER) != 0;
+    ncyl += (m->comp[i].type->roles & actuator) != 0;
   }
   out->cyl = calloc((size_t)ncyl + 1, sizeof *out->cyl);
   int *refch = malloc(((size_t)ncyl + 1) * sizeof *refch); /* its reference's output, -1 */
   double *pw = calloc((size_t)ncyl + 1, sizeof *pw);         /* its power at the last sample */
+  double *span = calloc(2 * (size_t)ncyl + 1, sizeof *span);  /* its reference's min, max */
   double *y = malloc(((size_t)ddh_output_count(m) + 1) * sizeof *y);
   ddh_data *d = NULL;
-  ddh_status st = out->cyl && refch && pw && y ? ddh_data_create(m, &d, err)
+  ddh_status st = out->cyl && refch && pw && span && y ? ddh_data_create(m, &d, err)
                                                : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   st = st ? st : ddh_reset(m, d, opts, err);
   for (int i = 0, k = 0; i < m->ncomps && out->cyl; i++) {
     const ddh_comp *c = &m->comp[i];
-    if (!(c->type->roles & DDH_ROLE_CYLINDER)) {
+    if (!(c->type->roles & actuator)) {
       continue;
     }
     out->cyl[k].cylinder = i;
-    out->cyl[k].stroke = c->u.cylinder.stroke;
+    out->cyl[k].rotary = !(c->type->roles & DDH_ROLE_CYLINDER);
+    out->cyl[k].stroke = out->cyl[k].rotary ? NAN : c->u.cylinder.stroke;
     out->cyl[k].err_max = out->cyl[k].err_rms = NAN;
     refch[k] = -1;
     for (int j = 0; j < m->ncomps; j++) { /* what positions it */
@@ -100,7 +105,9 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
       pw[c] = p;
       cc->peak_power = p > cc->peak_power ? p : cc->peak_power;
       if (refch[c] >= 0) {
-        double e = fabs(y[cy->y] - y[refch[c]]);
+        double r = y[refch[c]], e = fabs(y[cy->y] - r);
+        span[2 * c] = nsamp == 0 || r < span[2 * c] ? r : span[2 * c];
+        span[2 * c + 1] = nsamp == 0 || r > span[2 * c + 1] ? r : span[2 * c + 1];
         cc->err_max = nsamp == 0 || e > cc->err_max ? e : cc->err_max;
         cc->err_rms = (nsamp == 0 ? 0.0 : cc->err_rms) + e * e;
       }
@@ -115,6 +122,9 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
   for (int c = 0; !st && c < ncyl; c++) {
     if (refch[c] >= 0) {
       out->cyl[c].err_rms = sqrt(out->cyl[c].err_rms / (double)nsamp);
+      if (out->cyl[c].rotary) {
+        out->cyl[c].stroke = span[2 * c + 1] - span[2 * c];
+      }
     }
   }
   if (!st) {
@@ -143,6 +153,7 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
   out->delivered = out->source - out->loss[DDH_LOSS_ENGINE] - out->loss[DDH_LOSS_STORAGE];
   free(refch);
   free(pw);
+  free(span);
   free(y);
   ddh_data_free(d);
   if (st) {

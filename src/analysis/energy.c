@@ -14,7 +14,7 @@ const char *const ddh_loss_group_name[DDH_LOSS_GROUPS] = {
     "electrical_machine", "converter",  "pump_volumetric", "pump_hydromechanical",
     "cylinder_friction",  "throttling", "relief",          "accumulator",
     "electrical_supply",  "energy_storage", "brake_chopper", "engine",
-    "valve",              "compensator"};
+    "valve",              "compensator",    "mechanical"};
 
 /* which loss group a ledger item belongs to: its component type says (DDH_LG); every loss
  * names one (test_components checks the tables), the fallback only keeps the index valid */

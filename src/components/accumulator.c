@@ -209,11 +209,12 @@ static void post(const ddh_model *m, const ddh_comp *c, const double *x, ddh_wor
 }
 
 static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
+  (void)m;
   if (!isnan(c->u.acc.tau) && !isnan(c->u.acc.gas_loss_at)) {
     return ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: %s: gas_loss_at and thermal_time_constant: the gas-loss fault is "
                     "one of the polytropic model; give one of them",
-                    m->path, c->line, c->name);
+                    c->file, c->line, c->name);
   }
   return DDH_OK;
 }

@@ -15,7 +15,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   ddh_node *n = &m->node[c->u.ambient.port];
   if (n->fixed) {
     return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: node \"%s\" already has an ambient",
-                    m->path, c->line, c->name, n->name);
+                    c->file, c->line, c->name, n->name);
   }
   n->fixed = 1;
   n->p_fixed = c->u.ambient.temperature;

@@ -66,7 +66,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
     return ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: %s: give the open-circuit voltage as open_circuit_voltage (a curve "
                     "over SOC) or as nominal_voltage, one of them",
-                    m->path, c->line, c->name);
+                    c->file, c->line, c->name);
   }
   if (b->ocv >= 0) {
     const ddh_table *t = &m->curves[b->ocv];
@@ -74,7 +74,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
       return ddh_fail(err, DDH_ERR_RANGE,
                       "%s:%d: %s.open_circuit_voltage: the SOC column runs from %g %% to %g %%; "
                       "it must lie in [0 %%, 100 %%]",
-                      m->path, c->line, c->name, 100 * t->t[0], 100 * t->t[t->n - 1]);
+                      c->file, c->line, c->name, 100 * t->t[0], 100 * t->t[t->n - 1]);
     }
   }
   return DDH_OK;

@@ -75,7 +75,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   S *b = &c->u.boom;
   if (b->cyl < 0) {
     return ddh_fail(err, DDH_ERR_NETLIST,
-                    "%s:%d: %s: a boom must be carried by exactly one cylinder", m->path, c->line,
+                    "%s:%d: %s: a boom must be carried by exactly one cylinder", c->file, c->line,
                     c->name);
   }
   double mt = 0.0;
@@ -83,7 +83,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
     ddh_comp *t = &m->comp[b->tip];
     if (t->type != &ddh_type_mass) {
       return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s.tip_load: \"%s\" is a %s, not a mass",
-                      m->path, c->line, c->name, t->name, t->type->name);
+                      c->file, c->line, c->name, t->name, t->type->name);
     }
     mt = t->u.mass.mass;
   }
@@ -105,7 +105,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   b->moment = m->env.gravity * (b->boom_mass * b->boom_cg + mt * b->tip_length);
   if (b->jp <= 0) {
     return ddh_fail(err, DDH_ERR_RANGE, "%s:%d: %s: the boom has no inertia (masses are zero)",
-                    m->path, c->line, c->name);
+                    c->file, c->line, c->name);
   }
   /* the cylinder must be able to reach every extension of its stroke */
   if (b->cyl >= 0) {
@@ -116,7 +116,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
       return ddh_fail(err, DDH_ERR_RANGE,
                       "%s:%d: %s: the pin-to-pin length %.4g..%.4g m over the stroke must lie "
                       "strictly inside (%.4g, %.4g) m that the pin geometry allows",
-                      m->path, c->line, c->name, s0, s1, smin, smax);
+                      c->file, c->line, c->name, s0, s1, smin, smax);
     }
   }
   return DDH_OK;

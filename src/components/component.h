@@ -158,6 +158,10 @@ enum {
   DDH_ROLE_MECHANISM = 128u, /* a load carried by several cylinders whose accelerations it
                                 solves together (its post pass) from their rod forces in fa;
                                 its force against each one's extension in lf[cylinder] */
+  DDH_ROLE_ROTARY = 256u,    /* a machine's rotary actuator (a swing): its first state and
+                                channel its angle, its channels 1 and 2 its speed and the
+                                torque that turns it (ddh compare counts it with the
+                                cylinders) */
 };
 
 typedef struct ddh_ctype {
@@ -256,7 +260,7 @@ extern const ddh_ctype ddh_type_pmsm, ddh_type_pump, ddh_type_gearbox, ddh_type_
     ddh_type_drive, ddh_type_ambient, ddh_type_thermal_conductance, ddh_type_cooler, ddh_type_battery,
     ddh_type_supercapacitor, ddh_type_dc_dc, ddh_type_brake_chopper, ddh_type_dc_load,
     ddh_type_engine, ddh_type_generator, ddh_type_ems, ddh_type_excavator, ddh_type_ls_pump,
-    ddh_type_ls_valve, ddh_type_operator;
+    ddh_type_ls_valve, ddh_type_operator, ddh_type_swing;
 extern const ddh_ctype *const ddh_ctypes[];
 extern const int ddh_nctypes;
 const ddh_ctype *ddh_ctype_find(const char *name);

@@ -185,16 +185,35 @@ typedef struct ddh_ls_valve {
   double cmd0;            /* command without an operator or input, -1..1 */
 } ddh_ls_valve;
 
-/* An operator at a lever: a sampled proportional law from a cylinder's position error to a
- * valve's spool command (operator.c) */
+/* An operator at a lever: a sampled proportional law from a cylinder's position error (or
+ * a swing's angle error) to a valve's spool command (or a motor's speed request)
+ * (operator.c) */
 typedef struct ddh_operator {
-  int valve, cylinder;    /* the valve section it moves, the cylinder it watches */
+  int valve, motor;       /* what it moves: a valve section's spool, or a motor's speed */
+  int cylinder, swing;    /* what it watches */
   int reference;          /* curve: the cylinder's position against time */
-  double gain;            /* spool command per metre of error [1/m] */
-  double feedforward;     /* spool command per m/s of the reference's speed [s/m] */
+  int angle_reference;    /* curve: the swing's angle against time */
+  double gain;            /* command per metre of error [1/m] */
+  double feedforward;     /* command per m/s of the reference's speed [s/m] */
   double deadband;        /* position error it leaves alone [m] */
+  double angle_gain;      /* command per radian of error [1/rad] */
+  double angle_feedforward; /* command per rad/s of the reference's speed [s/rad] */
+  double angle_deadband;  /* angle error it leaves alone [rad] */
+  double full_speed;      /* the motor's speed at full lever [rad/s] */
   double period;          /* sample time [s] */
+  double lag;             /* the lever's time constant [s] (0: none) */
 } ddh_operator;
+
+/* An excavator's upper structure on its slewing ring (swing.c) */
+enum { DDH_SWING_ANGLE };
+typedef struct ddh_swing {
+  int shaft;              /* the rotational node it turns with (a swing gear's output) */
+  double inertia;         /* about the swing axis [kg m^2] */
+  double friction_torque; /* the slewing ring's Coulomb friction [N m] */
+  double viscous;         /* its viscous friction [N m s/rad] */
+  double speed_smoothing; /* [rad/s] */
+  double angle0;          /* [rad] */
+} ddh_swing;
 
 /* An excavator's front (excavator.c): boom, arm and bucket, a planar chain of links on
  * revolute joints, each turned by a cylinder pinned to it and to the link before it */

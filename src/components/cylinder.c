@@ -67,20 +67,20 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   if (p->rod_d >= p->piston_d) {
     return ddh_fail(err, DDH_ERR_RANGE,
                     "%s:%d: %s.rod_diameter: %.4g m must be smaller than piston_diameter %.4g m",
-                    m->path, c->line, c->name, p->rod_d, p->piston_d);
+                    c->file, c->line, c->name, p->rod_d, p->piston_d);
   }
   if (p->x0 > p->stroke) {
     return ddh_fail(err, DDH_ERR_RANGE,
                     "%s:%d: %s.initial_position: %.4g m is outside the stroke [0, %.4g] m",
-                    m->path, c->line, c->name, p->x0, p->stroke);
+                    c->file, c->line, c->name, p->x0, p->stroke);
   }
   if (p->fs < p->fc) {
     return ddh_fail(err, DDH_ERR_RANGE,
                     "%s:%d: %s.friction_static: %.4g N must be >= friction_coulomb %.4g N",
-                    m->path, c->line, c->name, p->fs, p->fc);
+                    c->file, c->line, c->name, p->fs, p->fc);
   }
   if (p->cap == p->rod) {
-    return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: cap and rod name the same node", m->path,
+    return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: cap and rod name the same node", c->file,
                     c->line, c->name);
   }
   p->a1 = 0.25 * DDH_PI * p->piston_d * p->piston_d;
@@ -218,13 +218,13 @@ static ddh_status equilibrium(ddh_model *m, const ddh_comp *c, int pass, ddh_err
     return ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: %s: give initial_pressure of node \"%s\" or \"%s\"; the other "
                     "follows from static equilibrium",
-                    m->path, c->line, c->name, nc->name, nr->name);
+                    c->file, c->line, c->name, nc->name, nr->name);
   }
   if (nc->p0 <= 0 || nr->p0 <= 0) {
     return ddh_fail(err, DDH_ERR_RANGE,
                     "%s:%d: %s: static equilibrium needs a non-positive chamber pressure "
                     "(cap %.4g Pa, rod %.4g Pa); raise the given initial_pressure",
-                    m->path, c->line, c->name, nc->p0, nr->p0);
+                    c->file, c->line, c->name, nc->p0, nr->p0);
   }
   return DDH_OK;
 }

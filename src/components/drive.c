@@ -282,7 +282,7 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
       return ddh_fail(err, DDH_ERR_RANGE,
                       "%s:%d: %s: default_command %g: a balance valve must be normally closed "
                       "(default_command: 0), or the load falls without the drive",
-                      m->path, bv->line, bv->name, v->cmd0);
+                      bv->file, bv->line, bv->name, v->cmd0);
     }
     if (c->bal_target > c->bal_start) {
       return ddh_fail(err, DDH_ERR_RANGE,

@@ -49,23 +49,23 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
               {e->generator, &ddh_type_generator, "generator"}};
   for (int k = 0; k < 3; k++) {
     if (m->comp[want[k].idx].type != want[k].t) {
-      return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s.%s: \"%s\" is a %s, not a %s", m->path,
+      return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s.%s: \"%s\" is a %s, not a %s", c->file,
                       c->line, c->name, want[k].key, m->comp[want[k].idx].name,
                       m->comp[want[k].idx].type->name, want[k].t->name);
     }
   }
   if (!(e->soc_on < e->soc_off)) {
     return ddh_fail(err, DDH_ERR_RANGE,
-                    "%s:%d: %s: start_soc (%g %%) must be below stop_soc (%g %%)", m->path,
+                    "%s:%d: %s: start_soc (%g %%) must be below stop_soc (%g %%)", c->file,
                     c->line, c->name, 100 * e->soc_on, 100 * e->soc_off);
   }
   if (!(e->pmin <= e->pmax)) {
     return ddh_fail(err, DDH_ERR_RANGE, "%s:%d: %s: min_power (%g W) must be at most max_power (%g W)",
-                    m->path, c->line, c->name, e->pmin, e->pmax);
+                    c->file, c->line, c->name, e->pmin, e->pmax);
   }
   if (m->comp[e->generator].u.generator.shaft != m->comp[e->engine].u.engine.shaft) {
     return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: generator \"%s\" is not on engine \"%s\"'s shaft",
-                    m->path, c->line, c->name, m->comp[e->generator].name,
+                    c->file, c->line, c->name, m->comp[e->generator].name,
                     m->comp[e->engine].name);
   }
   return DDH_OK;

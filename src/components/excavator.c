@@ -287,13 +287,13 @@ static ddh_status four_bar_setup(const ddh_model *m, ddh_comp *c, double bx, ddh
   const ddh_exc_link *l = &e->l[DDH_EXC_BUCKET];
   if (!(l->rb > 0.0)) {
     return ddh_fail(err, DDH_ERR_RANGE, "%s:%d: %s: the coupler's pin sits on the bucket's joint",
-                    m->path, c->line, c->name);
+                    c->file, c->line, c->name);
   }
   if (isnan(f->rocker) || isnan(f->coupler)) {
     return ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: %s: a four-bar linkage (bucket_rocker_x given) needs "
                     "bucket_rocker_length and bucket_coupler_length",
-                    m->path, c->line, c->name);
+                    c->file, c->line, c->name);
   }
   f->ax = f->rocker_x - e->l[DDH_EXC_ARM].length;
   f->ay = f->rocker_y;
@@ -308,7 +308,7 @@ static ddh_status four_bar_setup(const ddh_model *m, ddh_comp *c, double bx, ddh
       return ddh_fail(err, DDH_ERR_RANGE,
                       "%s:%d: %s: the bucket cylinder's pin-to-pin length %.4g m does not reach "
                       "the rocker: it must lie strictly inside (%.4g, %.4g) m over the stroke",
-                      m->path, c->line, c->name, s, fabs(f->ca - f->rocker), f->ca + f->rocker);
+                      c->file, c->line, c->name, s, fabs(f->ca - f->rocker), f->ca + f->rocker);
     }
     double psi, q1, q2;
     ddh_pin_joint(f->ca, f->rocker, s, f->s1, &psi, &q1, &q2);
@@ -319,7 +319,7 @@ static ddh_status four_bar_setup(const ddh_model *m, ddh_comp *c, double bx, ddh
                       "%s:%d: %s: at a bucket cylinder length of %.4g m the coupler (%.4g m) "
                       "cannot join the rocker's joint, %.4g m from the bucket's joint, to the "
                       "bucket's pin, %.4g m from it",
-                      m->path, c->line, c->name, s, f->coupler, d, l->rb);
+                      c->file, c->line, c->name, s, f->coupler, d, l->rb);
     }
   }
   return DDH_OK;
@@ -334,12 +334,12 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
     if (!(cy->type->roles & DDH_ROLE_CYLINDER) || cy->u.cylinder.load != self) {
       return ddh_fail(err, DDH_ERR_NETLIST,
                       "%s:%d: %s.%s_cylinder: \"%s\" must be a cylinder whose load is \"%s\"",
-                      m->path, c->line, c->name, link_name[i], cy->name, c->name);
+                      c->file, c->line, c->name, link_name[i], cy->name, c->name);
     }
     for (int j = 0; j < i; j++) {
       if (e->l[j].cyl == l->cyl) {
         return ddh_fail(err, DDH_ERR_NETLIST,
-                        "%s:%d: %s: the %s and the %s name the same cylinder \"%s\"", m->path,
+                        "%s:%d: %s: the %s and the %s name the same cylinder \"%s\"", c->file,
                         c->line, c->name, link_name[j], link_name[i], cy->name);
       }
     }
@@ -366,7 +366,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
     }
     if (!(l->ra > 0.0) || !(l->rb > 0.0)) {
       return ddh_fail(err, DDH_ERR_RANGE,
-                      "%s:%d: %s: the %s cylinder's %s pin sits on the %s's joint", m->path,
+                      "%s:%d: %s: the %s cylinder's %s pin sits on the %s's joint", c->file,
                       c->line, c->name, link_name[i], l->ra > 0.0 ? "rod" : "base",
                       link_name[i]);
     }
@@ -376,14 +376,14 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
       return ddh_fail(err, DDH_ERR_RANGE,
                       "%s:%d: %s: the %s cylinder's pin-to-pin length %.4g..%.4g m over its "
                       "stroke must lie strictly inside (%.4g, %.4g) m that its pins allow",
-                      m->path, c->line, c->name, link_name[i], s0, s1, smin, smax);
+                      c->file, c->line, c->name, link_name[i], s0, s1, smin, smax);
     }
   }
   if (e->ncarried != DDH_EXC_LINKS) {
     return ddh_fail(err, DDH_ERR_NETLIST,
                     "%s:%d: %s: %d cylinders name it as their load; an excavator's front has "
                     "three (boom, arm, bucket)",
-                    m->path, c->line, c->name, e->ncarried);
+                    c->file, c->line, c->name, e->ncarried);
   }
   if (isnan(e->payload_x)) {
     e->payload_x = e->l[DDH_EXC_BUCKET].cg_x;

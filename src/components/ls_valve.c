@@ -77,7 +77,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
         return ddh_fail(err, DDH_ERR_NETLIST,
                         "%s:%d: %s: p, t, a, b and ls must name five different nodes (\"%s\" "
                         "twice)",
-                        m->path, c->line, c->name, m->node[n[i]].name);
+                        c->file, c->line, c->name, m->node[n[i]].name);
       }
     }
   }

@@ -97,19 +97,19 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   if ((sheet_v || sheet_hm) && (isnan(p->rated_speed) || isnan(p->rated_dp))) {
     return ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: %s: a datasheet efficiency needs rated_speed and rated_pressure",
-                    m->path, c->line, c->name);
+                    c->file, c->line, c->name);
   }
   if (sheet_v && (!isnan(p->leak_internal) || !isnan(p->leak_external))) {
     return ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: %s: give either volumetric_efficiency or the leakage coefficients, "
                     "not both",
-                    m->path, c->line, c->name);
+                    c->file, c->line, c->name);
   }
   if (sheet_hm && !isnan(p->pressure_loss)) {
     return ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: %s: give either hydromechanical_efficiency or pressure_torque_loss, "
                     "not both",
-                    m->path, c->line, c->name);
+                    c->file, c->line, c->name);
   }
   if (sheet_v) {
     double k = (1.0 - p->eta_v) * p->displacement * p->rated_speed / p->rated_dp;
@@ -130,7 +130,7 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
       return ddh_fail(err, DDH_ERR_RANGE,
                       "%s:%d: %s: hydromechanical_efficiency %.4g is higher than the friction "
                       "torques allow (needs <= %.4g)",
-                      m->path, c->line, c->name, p->eta_hm, t_ideal / (t_ideal + rest));
+                      c->file, c->line, c->name, p->eta_hm, t_ideal / (t_ideal + rest));
     }
   }
   if (isnan(p->pressure_loss)) {
@@ -144,12 +144,12 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   p->ke = p->leak_external * scale;
   if (p->a == p->b) {
     return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: ports a and b name the same node \"%s\"",
-                    m->path, c->line, c->name, m->node[p->a].name);
+                    c->file, c->line, c->name, m->node[p->a].name);
   }
   if (p->drain_limit_short < p->drain_limit) {
     return ddh_fail(err, DDH_ERR_RANGE,
                     "%s:%d: %s: drain_limit_short (%.4g Pa) must be >= drain_limit (%.4g Pa)",
-                    m->path, c->line, c->name, p->drain_limit_short, p->drain_limit);
+                    c->file, c->line, c->name, p->drain_limit_short, p->drain_limit);
   }
   return DDH_OK;
 }

@@ -11,7 +11,7 @@ const ddh_ctype *const ddh_ctypes[] = {
     &ddh_type_thermal_conductance, &ddh_type_cooler, &ddh_type_battery, &ddh_type_supercapacitor,
     &ddh_type_dc_dc, &ddh_type_brake_chopper, &ddh_type_dc_load, &ddh_type_engine,
     &ddh_type_generator,     &ddh_type_ems,       &ddh_type_excavator, &ddh_type_ls_pump,
-    &ddh_type_ls_valve,      &ddh_type_operator,
+    &ddh_type_ls_valve,      &ddh_type_operator,  &ddh_type_swing,
 };
 const int ddh_nctypes = (int)(sizeof ddh_ctypes / sizeof ddh_ctypes[0]);
 

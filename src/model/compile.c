@@ -226,8 +226,8 @@ static ddh_status apply(const ddh_spec *s, const netlist_ix *ix, const spec_bloc
     if (pi < 0) {
       char keys[1500];
       list_keys(tab, n, skip, keys, sizeof keys);
-      st = ddh_fail(err, DDH_ERR_KEY, "%s: %s: unknown key \"%s\" for a %s (allowed: %s)", at,
-                    owner, e->key, kind, keys);
+      st = ddh_fail(err, DDH_ERR_KEY, "%s: %s: unknown key \"%s\" for %s %s (allowed: %s)", at,
+                    owner, e->key, strchr("aeiou", kind[0]) && kind[0] ? "an" : "a", kind, keys);
       break;
     }
     const ddh_param *p = &tab[pi];
@@ -302,10 +302,39 @@ static ddh_status apply(const ddh_spec *s, const netlist_ix *ix, const spec_bloc
   return st;
 }
 
+/* the model's copy of the file name `origin` (a block's; NULL or not a file: the model's
+ * own), kept once in m->files; NULL when out of memory */
+static const char *file_of(ddh_model *m, const char *origin) {
+  if (!origin || !origin[0] || strncmp(origin, "--set", 5) == 0) {
+    origin = m->nfiles > 0 ? m->files[0] : m->path;
+  }
+  for (int i = 0; i < m->nfiles; i++) {
+    if (strcmp(m->files[i], origin) == 0) {
+      return m->files[i];
+    }
+  }
+  char **nf = realloc(m->files, ((size_t)m->nfiles + 1) * sizeof *nf);
+  if (!nf) {
+    return NULL;
+  }
+  m->files = nf;
+  size_t len = strlen(origin) + 1;
+  m->files[m->nfiles] = malloc(len);
+  if (!m->files[m->nfiles]) {
+    return NULL;
+  }
+  memcpy(m->files[m->nfiles], origin, len);
+  return m->files[m->nfiles++];
+}
+
 void ddh_model_free(ddh_model *m) {
   if (!m) {
     return;
   }
+  for (int i = 0; i < m->nfiles; i++) {
+    free(m->files[i]);
+  }
+  free(m->files);
   for (int i = 0; i < m->ntables; i++) {
     free(m->tables[i].t);
     free(m->tables[i].v);
@@ -768,7 +797,7 @@ static ddh_status initial_pressures(ddh_model *m, ddh_error *err) {
       return ddh_fail(err, DDH_ERR_KEY,
                       "%s:%d: node %s: missing key \"initial_pressure\" (only cylinder chambers "
                       "can be found from equilibrium)",
-                      m->path, m->node[i].line, m->node[i].name);
+                      m->node[i].file, m->node[i].line, m->node[i].name);
     }
   }
   return DDH_OK;
@@ -885,7 +914,7 @@ static ddh_status eval_order(ddh_model *m, ddh_error *err) {
   for (int i = 0; !st && placed < n && i < n; i++) {
     if (indeg[i] > 0) {
       st = ddh_fail(err, DDH_ERR_NETLIST,
-                    "%s:%d: %s: its shafts or load references go round in a circle", m->path,
+                    "%s:%d: %s: its shafts or load references go round in a circle", m->comp[i].file,
                     m->comp[i].line, m->comp[i].name);
     }
   }
@@ -1151,14 +1180,15 @@ static ddh_status shaft_nodes(ddh_model *m, ddh_error *err) {
         return ddh_fail(err, DDH_ERR_NETLIST,
                         "%s:%d: %s: its shaft would be node \"%s\", which the model has already; "
                         "name the shaft with %s: or rename the other",
-                        m->path, c->line, c->name, n->name, c->type->par[k].name);
+                        c->file, c->line, c->name, n->name, c->type->par[k].name);
       }
     }
     if (len >= (int)sizeof n->name) {
       return ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: the name is too long for its shaft's",
-                      m->path, c->line, c->name);
+                      c->file, c->line, c->name);
     }
     n->line = c->line;
+    n->file = c->file;
     n->domain = DDH_DOMAIN_ROTATIONAL;
     n->volume = n->p0 = n->wall_modulus = n->capacitance = n->v0 = n->inertia = n->w0 = NAN;
     *(int *)((char *)&c->u + c->type->par[k].off) = m->nnodes++;
@@ -1193,7 +1223,7 @@ static ddh_status resolve_shafts(ddh_model *m, ddh_error *err) {
         return ddh_fail(err, DDH_ERR_NETLIST,
                         "%s:%d: %s.%s: \"%s\" is a %s; a shaft is a pmsm or a gearbox, or a "
                         "rotational node",
-                        m->path, c->line, c->name, p->name, t->name, t->type->name);
+                        c->file, c->line, c->name, p->name, t->name, t->type->name);
       }
       *v = ddh_comp_ref(t, &t->type->par[tk]);
     }
@@ -1220,7 +1250,7 @@ static ddh_status shaft_inertias(ddh_model *m, ddh_error *err) {
     }
     if (d > nn) {
       st = ddh_fail(err, DDH_ERR_NETLIST,
-                    "%s:%d: shaft %s: the gearboxes driving it go round in a circle", m->path,
+                    "%s:%d: shaft %s: the gearboxes driving it go round in a circle", m->node[i].file,
                     m->node[i].line, m->node[i].name);
     }
     depth[i] = d;
@@ -1245,7 +1275,7 @@ static ddh_status shaft_inertias(ddh_model *m, ddh_error *err) {
       st = ddh_fail(err, DDH_ERR_NETLIST,
                     "%s:%d: shaft %s has no inertia: give it inertia, or turn a motor, pump or "
                     "gearbox with inertia on it",
-                    m->path, n->line, n->name);
+                    n->file, n->line, n->name);
     }
   }
   free(depth);
@@ -1262,6 +1292,10 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   snprintf(m->path, sizeof m->path, "%s", s->path);
+  if (!file_of(m, m->path)) {
+    ddh_model_free(m);
+    return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
   snprintf(m->name, sizeof m->name, "%s", s->name ? s->name : "");
   snprintf(m->description, sizeof m->description, "%s", s->description ? s->description : "");
   ddh_status st = DDH_OK;
@@ -1325,6 +1359,11 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     ddh_node *n = &m->node[i];
     snprintf(n->name, sizeof n->name, "%s", s->nodes[i].name);
     n->line = s->nodes[i].line;
+    n->file = file_of(m, s->nodes[i].origin);
+    if (!n->file) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      break;
+    }
     st = apply(s, &ix, &s->nodes[i], ddh_node_params, ddh_node_nparams, n, n->name, "node", NULL, n->given,
                err);
   }
@@ -1369,6 +1408,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     snprintf(c->name, sizeof c->name, "controller");
     c->type = ddh_ctype_find("drive");
     c->line = s->sec[SEC_CONTROLLER].name ? s->sec[SEC_CONTROLLER].line : 0;
+    c->file = m->files[0];
     st = apply(s, &ix, &s->sec[SEC_CONTROLLER], ddh_controller_params, ddh_controller_nparams,
                &c->u.drive.ctrl, "controller", "controller section", NULL, NULL, err);
     if (!st) {
@@ -1386,6 +1426,11 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     ddh_comp *c = &m->comp[i];
     snprintf(c->name, sizeof c->name, "%s", b->name);
     c->line = b->line;
+    c->file = file_of(m, b->origin);
+    if (!c->file) {
+      st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+      break;
+    }
     const spec_entry *te = ddh_spec_find(b, "type");
     if (!te || !te->text) {
       st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: %s: missing key \"type\"", b->origin, b->line,
@@ -1444,7 +1489,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       st = ddh_fail(err, DDH_ERR_NETLIST,
                     "%s:%d: %s.heat: \"%s\" is a %s node; the heat of a component's losses goes "
                     "to a thermal node",
-                    m->path, c->line, c->name, m->node[c->heat].name,
+                    c->file, c->line, c->name, m->node[c->heat].name,
                     ddh_domains[m->node[c->heat].domain].name);
       break;
     }
@@ -1470,13 +1515,13 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
         if (n->domain != want) {
           st = ddh_fail(err, DDH_ERR_NETLIST,
                         "%s:%d: %s.%s: \"%s\" is a %s node; the %s port of a %s takes a %s node",
-                        m->path, c->line, c->name, p->name, n->name, ddh_domains[n->domain].name,
+                        c->file, c->line, c->name, p->name, n->name, ddh_domains[n->domain].name,
                         p->name, c->type->name, ddh_domains[want].name);
         } else if ((p->flags & PF_DRIVES) && n->driver >= 0) {
           st = ddh_fail(err, DDH_ERR_NETLIST,
                         "%s:%d: %s.%s: shaft \"%s\" is already driven by \"%s\"; a shaft has "
                         "one driver",
-                        m->path, c->line, c->name, p->name, n->name, m->comp[n->driver].name);
+                        c->file, c->line, c->name, p->name, n->name, m->comp[n->driver].name);
         } else if (p->flags & PF_DRIVES) {
           n->driver = i;
         }
@@ -1486,7 +1531,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
           st = ddh_fail(err, DDH_ERR_NETLIST,
                         "%s:%d: %s.load: \"%s\" is a %s; a load is a mass, a boom or an "
                         "excavator",
-                        m->path, c->line, c->name, l->name, l->type->name);
+                        c->file, c->line, c->name, l->name, l->type->name);
         }
       }
     }
@@ -1506,7 +1551,7 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       int *slot = l && l->type->carrier ? l->type->carrier(l, c) : NULL;
       if (slot && *slot >= 0) {
         st = ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: %s: load \"%s\" is already carried by \"%s\"",
-                      m->path, c->line, c->name, l->name, m->comp[*slot].name);
+                      c->file, c->line, c->name, l->name, m->comp[*slot].name);
       } else if (slot) {
         *slot = i;
       }
@@ -1534,19 +1579,19 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
     const ddh_node *n = &m->node[i];
     if (n->nports == 0) {
       st = ddh_fail(err, DDH_ERR_NETLIST, "%s:%d: node %s is dangling: no component port names it",
-                    m->path, n->line, n->name);
+                    n->file, n->line, n->name);
     } else if (foreign_key(n) >= 0) {
       int k = foreign_key(n), kd = ddh_node_param_domain[k];
       st = ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: node %s: \"%s\" is a key of %s nodes; a %s node has %s (give "
                     "domain: %s for a %s node)",
-                    m->path, n->line, n->name, ddh_node_params[k].name, ddh_domains[kd].name,
+                    n->file, n->line, n->name, ddh_node_params[k].name, ddh_domains[kd].name,
                     ddh_domains[n->domain].name, ddh_domains[n->domain].keys,
                     ddh_domains[kd].name, ddh_domains[kd].name);
     } else if (n->domain == DDH_DOMAIN_DC) {
       if (isnan(n->capacitance) || isnan(n->v0)) {
         st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"%s\" (a dc node, in %s)",
-                      m->path, n->line, n->name,
+                      n->file, n->line, n->name,
                       isnan(n->capacitance) ? "capacitance" : "initial_voltage",
                       isnan(n->capacitance) ? "mF" : "V");
       }
@@ -1554,16 +1599,16 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
       st = ddh_fail(err, DDH_ERR_KEY,
                     "%s:%d: node %s: missing key \"heat_capacity\" (a thermal node, in kJ/K; "
                     "or hold it with an ambient)",
-                    m->path, n->line, n->name);
+                    n->file, n->line, n->name);
     } else if (n->domain == DDH_DOMAIN_HYDRAULIC && n->thermal >= 0 &&
                m->node[n->thermal].domain != DDH_DOMAIN_THERMAL) {
       st = ddh_fail(err, DDH_ERR_NETLIST,
                     "%s:%d: %s.thermal: \"%s\" is a %s node; the oil's temperature comes from "
                     "a thermal node",
-                    m->path, n->line, n->name, m->node[n->thermal].name,
+                    n->file, n->line, n->name, m->node[n->thermal].name,
                     ddh_domains[m->node[n->thermal].domain].name);
     } else if (n->domain == DDH_DOMAIN_HYDRAULIC && !n->fixed && isnan(n->volume)) {
-      st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"volume\" (in L)", m->path,
+      st = ddh_fail(err, DDH_ERR_KEY, "%s:%d: node %s: missing key \"volume\" (in L)", n->file,
                     n->line, n->name);
     }
   }

@@ -196,6 +196,7 @@ extern const signed char ddh_node_param_domain[];
 typedef struct ddh_node {
   char name[DDH_NAME_MAX];
   int line;
+  const char *file; /* the file that line is in (the model's, or an instance's: m->files) */
   int domain;          /* DDH_DOMAIN_* */
   double capacitance;  /* DC node: bus capacitance [F] */
   double v0;           /* DC node: initial voltage [V] */
@@ -257,6 +258,7 @@ struct ddh_comp {
   char name[DDH_NAME_MAX];
   const ddh_ctype *type;
   int line;
+  const char *file; /* the file that line is in (the model's, or an instance's: m->files) */
   int x, q, y, s, r; /* offsets: state, quadrature, output, scratch, root */
   int nx;            /* its states: the type's, or what its nx_of says (<= the type's) */
   int rt;            /* offset of its ratings */
@@ -274,6 +276,7 @@ struct ddh_comp {
     ddh_ls_pump lsp;
     ddh_ls_valve lsv;
     ddh_operator op;
+    ddh_swing swing;
     ddh_valve valve;
     ddh_orifice orifice;
     ddh_hose hose;
@@ -327,6 +330,8 @@ void ddh_jstruct_free(ddh_jstruct *js);
 
 struct ddh_model {
   char path[512];
+  char **files; /* the files its nodes and components come from (instances' own), nfiles */
+  int nfiles;
   char name[128];
   char description[256];
   ddh_fluid fluid;

@@ -306,7 +306,7 @@ double ddh_oil_mass(const ddh_model *m, ddh_data *d) {
 static void track(ddh_data *d, double t_prev, double t) {
   const ddh_model *m = d->m;
   for (int i = 0; i < m->nnodes; i++) {
-    double p = m->node[i].fixed ? m->node[i].p_fixed : d->x[m->node[i].x];
+    double p = ddh_node_p(m, i, d->x); /* a driven shaft's: its source's over the ratio */
     d->pmin[i] = p < d->pmin[i] ? p : d->pmin[i];
     d->pmax[i] = p > d->pmax[i] ? p : d->pmax[i];
     if (p < m->fluid.vapour_pressure && m->node[i].domain == DDH_DOMAIN_HYDRAULIC) {
@@ -599,7 +599,7 @@ ddh_status ddh_node_stats(const ddh_model *m, const ddh_data *d, int i, double *
     *pmax = d->pmax[i];
   }
   if (pfinal) {
-    *pfinal = m->node[i].fixed ? m->node[i].p_fixed : d->x[m->node[i].x];
+    *pfinal = ddh_node_p(m, i, d->x);
   }
   if (cav) {
     *cav = d->cav[i];

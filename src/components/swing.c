@@ -1,0 +1,97 @@
+/* swing.c - an excavator's upper structure on its slewing ring: an inertia about the swing
+ * axis that turns with a rotational node (the output of its swing gear, or a motor's
+ * shaft), with the ring's Coulomb and viscous friction,
+ *   T_f = T_c tanh(w / w_s) + b w,    dphi/dt = w,
+ * w the node's speed. Its inertia joins the node's (reflected through the gear onto the
+ * motor's shaft, whose kinetic energy is then the swing's too); the friction's work is the
+ * loss group `mechanical`. Its channels are the angle, the speed and the torque the gear
+ * puts on it, J dw/dt + T_f. See docs/components/swing.md. */
+#include "internal.h"
+
+#define S ddh_swing
+#define PR(f, n, si, sh, d, lo, hi, fl, doc) {n, P_REAL, offsetof(S, f), si, sh, d, lo, hi, fl, doc}
+static const ddh_param params[] = {
+    {"shaft", P_SHAFT, offsetof(S, shaft), "", "", NAN, 0, 0, PF_REQ,
+     "the rotational node it turns with: its swing gear's output (a gearbox's), or the shaft "
+     "of the motor that turns it directly"},
+    PR(inertia, "inertia", "kg.m2", "kg.m2", NAN, 0, 1e8, PF_REQ | PF_LOX,
+       "inertia of the upper structure and the front about the swing axis"),
+    PR(friction_torque, "friction_torque", "N.m", "kNm", 0, 0, 1e7, 0,
+       "the slewing ring's Coulomb friction torque"),
+    PR(viscous, "viscous_friction", "N.m.s", "Nm.s/rad", 0, 0, 1e8, PF_ANGLE,
+       "the slewing ring's viscous friction"),
+    PR(speed_smoothing, "speed_smoothing", "rad/s", "rad/s", 0.005, 0, 1, PF_LOX | PF_ANGLE,
+       "speed over which the friction's sign(w) is smoothed (tanh)"),
+    PR(angle0, "initial_angle", "rad", "deg", 0, -1e3, 1e3, PF_ANGLE, "angle at t = 0"),
+};
+#undef PR
+
+static const char *const xname[] = {"angle"};
+static const double xnom[] = {1e-3}; /* rad */
+static const ddh_equant quants[] = {
+    {"friction", EQ_LOSS, "the slewing ring's friction", DDH_LG(DDH_LOSS_MECHANICAL)}};
+static const ddh_chan chans[] = {
+    {"angle", "rad", "swing angle"},
+    {"speed", "rad_s", "swing speed"},
+    {"torque", "Nm", "torque its gear puts on it (inertia and friction)"},
+    {"friction", "Nm", "the slewing ring's friction torque"},
+};
+
+static void init(const ddh_model *m, const ddh_comp *c, double *x) {
+  (void)m;
+  x[c->x + DDH_SWING_ANGLE] = c->u.swing.angle0;
+}
+
+static double friction(const S *s, double om) {
+  return s->friction_torque * ddh_ssign(om, s->speed_smoothing) + s->viscous * om;
+}
+
+static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
+                 ddh_work *w) {
+  (void)m;
+  (void)t;
+  (void)x;
+  const S *s = &c->u.swing;
+  double om = w->p[s->shaft], tf = friction(s, om);
+  w->tq[s->shaft] -= tf;
+  dx[c->x + DDH_SWING_ANGLE] = om;
+  w->qd[c->q] = tf * om;
+  w->sc[c->s] = tf;
+}
+
+/* the acceleration of its node: a driven shaft's is its source's over the ratios */
+static double accel(const ddh_model *m, int i, const ddh_work *w) {
+  double r = 1.0;
+  while (m->node[i].kin_from >= 0) {
+    r *= m->node[i].kin_ratio;
+    i = m->node[i].kin_from;
+  }
+  return w->pdot[i] / r;
+}
+
+static void out(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
+                double *y) {
+  const S *s = &c->u.swing;
+  double tf = w->sc[c->s];
+  y[0] = x[c->x + DDH_SWING_ANGLE];
+  y[1] = w->p[s->shaft];
+  y[2] = s->inertia * accel(m, s->shaft, w) + tf;
+  y[3] = tf;
+}
+
+static void attach(ddh_model *m, const ddh_comp *c) {
+  m->node[c->u.swing.shaft].j_total += c->u.swing.inertia;
+}
+
+const ddh_ctype ddh_type_swing = {
+    .name = "swing",
+    .roles = DDH_ROLE_ROTARY,
+    .summary = "an excavator's upper structure on its slewing ring (inertia, friction, angle)",
+    .par = params, .npar = (int)(sizeof params / sizeof params[0]),
+    .nx = 1, .xname = xname, .xnom = xnom,
+    .nq = 1, .q = quants,
+    .ny = 4, .y = chans,
+    .nscratch = 1,
+    .init = init, .eval = eval, .out = out,
+    .attach = attach,
+};
