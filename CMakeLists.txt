@@ -77,7 +77,7 @@ set(DDH_SOURCES ${DDH_CORE_SOURCES}
   src/model/spec.c src/model/compose.c src/model/units.c src/sim/sparse_lu.c
   src/io/csv.c src/io/json.c src/util/outfile.c src/util/dtoa.c src/io/mat.c src/io/samples.c
   src/analysis/leakage.c src/analysis/energy.c src/analysis/machine.c src/analysis/thermal.c src/analysis/sweep.c src/analysis/fit.c
-  src/analysis/size.c src/analysis/compare.c src/plot/ticks.c src/plot/figure.c
+  src/analysis/size.c src/analysis/size_machine.c src/analysis/compare.c src/plot/ticks.c src/plot/figure.c
   src/io/measured.c src/io/fmu_export.c)
 
 # The drive's control program: freestanding C99, the same sources as `make ctrl-arm`

@@ -425,6 +425,55 @@ static void test_compare(void **state) {
                    1);
 }
 
+/* ddh size --machine: the two-unit machine on its cycle. Each cylinder is sized at the
+ * largest speed of its run (nothing positions it: open loop), read here from an
+ * in-process run; the motors' draw integrates their DC power (the ledger's electrical
+ * input less what they regenerated, to the 10-ms trapezoids); the shift's figures follow
+ * from it; the verdict fails (line A runs above the pumps' 0.3-MPa drain limit) and the
+ * exit status says so. */
+static void test_size_machine(void **state) {
+  (void)state;
+  const char *two = tu_model("two-zones-bus");
+  assert_int_equal(tu_sh(out, sizeof out, "%s size %s --machine --shift 8h --json", DDH_EXE, two),
+                   3);
+  const char *cols[] = {"z1_cylinder.velocity_m_s", "z2_cylinder.velocity_m_s", NULL};
+  tu_run r;
+  ddh_run_opts o = {0};
+  tu_simulate(&r, "two-zones-bus", NULL, &o, cols);
+  for (int k = 0; k < 2; k++) {
+    double v = fmax(tu_max(&r, k, 0, 1e9), -tu_min(&r, k, 0, 1e9));
+    const char *u = strstr(out, k ? "\"z2_cylinder\"" : "\"z1_cylinder\"");
+    assert_non_null(u);
+    /* (the two runs stop their integrators at other times: they agree to the tolerance) */
+    assert_near(tu_json_number(u, "", "speed_m_s"), v, 1e-4 * v);
+    assert_non_null(strstr(u, "above the drain limit"));
+  }
+  double net = tu_item(r.m, r.d, "z1_motor.electrical_in") - tu_item(r.m, r.d, "z1_motor.regenerated") +
+               tu_item(r.m, r.d, "z2_motor.electrical_in") - tu_item(r.m, r.d, "z2_motor.regenerated");
+  tu_free(&r);
+  const char *top = strstr(out, "\"demand_J\"");
+  assert_non_null(top);
+  double dem = tu_json_number(top, "", "demand_J"), cyc = tu_json_number(out, "", "cycles");
+  double shift = tu_json_number(top, "", "shift_energy_J");
+  print_message("size --machine: draw %.2f J per cycle against the ledger's %.2f J\n", dem, net);
+  assert_true(fabs(dem - net) < 0.01 * net);
+  assert_near(cyc, 8 * 3600 / 14.0, 1e-9 * cyc);
+  assert_near(shift, dem * cyc, 1e-9 * shift);
+  assert_near(tu_json_number(top, "", "battery_capacity_Ah"), shift / (560 * 0.8) / 3600,
+              1e-9 * shift);
+  assert_true(tu_json_number(top, "", "buffer_J") > 0 &&
+              tu_json_number(top, "", "demand_peak_W") > tu_json_number(top, "", "demand_mean_W"));
+  assert_non_null(strstr(out, "\"ok\": false}"));
+  /* the text form; and the usage errors */
+  assert_int_equal(tu_sh(out, sizeof out, "%s size %s --machine --battery-window 50%%", DDH_EXE,
+                         two),
+                   3);
+  assert_non_null(strstr(out, "a shift of 8 h is 2057 cycles"));
+  assert_non_null(strstr(out, "(50 % of it used)"));
+  assert_int_equal(tu_sh(out, sizeof out, "%s size %s --machine --speed 0.1m/s", DDH_EXE, two), 2);
+  assert_int_equal(tu_sh(out, sizeof out, "%s size %s --machine --shift -1h", DDH_EXE, two), 2);
+}
+
 static void test_zone_option(void **state) {
   (void)state;
   const char *two = tu_model("two-zones-bus");
@@ -497,6 +546,7 @@ int main(void) {
       cmocka_unit_test(test_machine_energy),
       cmocka_unit_test(test_zone_option),
       cmocka_unit_test(test_compare),
+      cmocka_unit_test(test_size_machine),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -154,9 +154,20 @@ typedef struct ddh_cycle_cyl {
                                negative (a rotary one's: the work of the torque turning
                                it) [J] */
   double peak_power;        /* largest hydraulic power into it [W] */
+  double peak_speed;        /* largest |velocity| [m/s] ([rad/s]) */
+  double ref_speed;         /* largest |speed| of its reference between samples (NaN:
+                               nothing positions it) [m/s] ([rad/s]) */
+  double pos_min, pos_max;  /* the range of its position [m] ([rad]) */
   double err_max, err_rms;  /* position against its reference [m] ([rad]), NaN: nothing
                                positions it */
 } ddh_cycle_cyl;
+typedef struct ddh_cycle_motor {
+  int motor;                /* component index (an electrical machine) */
+  double peak_torque;       /* largest |electromagnetic torque| [N m] */
+  double rms_torque;        /* its RMS over the cycle (the winding's heating) [N m] */
+  double peak_speed;        /* largest |speed| [rad/s] */
+  double peak_power;        /* largest |torque x speed| [W] */
+} ddh_cycle_motor;
 typedef struct ddh_cycle {
   double duration;                  /* [s] */
   double source;                    /* from the sources: fuel + electrical_in - regenerated [J] */
@@ -169,8 +180,14 @@ typedef struct ddh_cycle {
   double loss[DDH_LOSS_GROUPS];     /* [J] */
   int ncyl;
   ddh_cycle_cyl *cyl;               /* [ncyl], in the model's order */
+  int nmotor;
+  ddh_cycle_motor *motor;           /* [nmotor], in the model's order */
+  double *p_min, *p_max;            /* [nodes]: each node's extremes over the run (its
+                                       pressure, voltage, speed or temperature, SI) */
   int nt;
   double *t, *source_t;             /* [nt]: the samples' times [s], the source energy then [J] */
+  double *demand_t;                 /* [nt]: the electrical machines' draw from their DC supply
+                                       then, the sum of the outputs *.dc_power_W [W] */
 } ddh_cycle;
 ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle *out,
                          ddh_error *err);
@@ -351,6 +368,8 @@ typedef struct ddh_size_opts {
   int same_series;     /* 1: only pairs of one series (a tandem unit) */
   const char *cylinder; /* the cylinder to size for (NULL: the model's only one); its zone's
                            pumps and motor are the ones checked */
+  double travel;       /* the part of the stroke the accumulators exchange over [m] (0: the
+                          whole stroke) */
 } ddh_size_opts;
 
 #define DDH_SIZE_PAIRS 32
@@ -380,6 +399,65 @@ typedef struct ddh_size_result {
 /* Size the DDH of a model (its cylinder, load and motor) from a catalog. */
 ddh_status ddh_size(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
                     const ddh_size_opts *o, ddh_size_result *r, ddh_error *err);
+/* A whole machine sized from its work cycle (`ddh size --machine`): the model's scenario is
+ * run once (ddh_cycle_run); then every cylinder gets a DDH unit, ddh_size at the largest
+ * speed its reference asks for, with accumulators that take the volume balance of the
+ * travel the cycle uses within the pressure bands its line A and rod side ran in (a
+ * cylinder without a DDH unit in the model: the options' bands); every electrical machine
+ * is checked against its ratings with its peak and RMS torque and its peak speed; and the
+ * electrical machines' draw over the cycle, repeated for a shift, sizes a battery (its
+ * capacity at the bus voltage over a usable window of its charge, its peak current) and a
+ * genset (its mean power) with the buffer that takes the peaks (the largest swing of the
+ * draw's integral about its mean, and the supercapacitor that holds it between the bus
+ * voltage and a lower one). */
+typedef struct ddh_size_machine_opts {
+  double shift;         /* [s] (a working day: 8 h) */
+  double soc_window;    /* usable share of a battery's capacity (0.8) [-] */
+  double v_low;         /* a supercapacitor's lowest voltage over the bus voltage (0.5) [-] */
+  double a_lo, a_hi, b_lo, b_hi; /* bands for a cylinder without a DDH unit [Pa] */
+  double index;         /* accumulators' polytropic index [-] */
+  double eta_hm;        /* NaN: each zone's pumps' */
+  int same_series;
+  const ddh_run_opts *run; /* the cycle's run (NULL: the model's settings) */
+} ddh_size_machine_opts;
+typedef struct ddh_size_unit {
+  int cylinder;                  /* component index */
+  int has_unit;                  /* the model gives it a DDH unit (two pumps, one on its rod
+                                    side, sharing a line A) */
+  double speed;                  /* largest speed its reference asks for over the cycle
+                                    (nothing positions it: its own largest) [m/s] */
+  double travel;                 /* the range of its position over the cycle [m] */
+  double a_lo, a_hi, b_lo, b_hi; /* the bands it is sized in [Pa] */
+  int sized;                     /* 0: it does not move in the cycle (size not filled) */
+  ddh_size_result size;
+} ddh_size_unit;
+typedef struct ddh_size_motor {
+  ddh_cycle_motor run;           /* its peaks over the cycle */
+  double max_torque, rated_torque, max_speed; /* its ratings (NaN: not given) */
+  int ok;                        /* peak within max_torque, RMS within rated, speed within max */
+} ddh_size_motor;
+typedef struct ddh_size_machine {
+  ddh_cycle cycle;               /* the run */
+  int nunits, nmotors;
+  ddh_size_unit *unit;           /* [nunits]: the cylinders, in the model's order */
+  ddh_size_motor *motor;         /* [nmotors] */
+  double cycles;                 /* cycles per shift */
+  double demand;                 /* the electrical machines' net draw per cycle [J] */
+  double demand_mean, demand_peak; /* its mean and largest power [W] */
+  double buffer;                 /* largest swing of its integral about the mean [J] */
+  double shift_energy;           /* demand x cycles [J] */
+  double bus_voltage;            /* the first DC node's initial voltage [V] (NaN: none) */
+  double battery_capacity;       /* for a shift [A s] (NaN without a bus) */
+  double battery_peak_current;   /* demand_peak / bus_voltage [A] */
+  double supercap;               /* capacitance holding the buffer [F] */
+  double fuel_shift;             /* the engines' fuel per shift [m3] (0: no engine) */
+  int ok;                        /* every unit and machine meets its ratings */
+} ddh_size_machine;
+ddh_status ddh_size_machine_run(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
+                                const ddh_size_machine_opts *o, ddh_size_machine *out,
+                                ddh_error *err);
+void ddh_size_machine_free(ddh_size_machine *s);
+
 /* Gas volume of an accumulator precharged to p0 that takes in dv while its pressure goes
  * from p_lo to p_hi, polytropic index n: dv / ((p0/p_lo)^(1/n) - (p0/p_hi)^(1/n)) [m^3]. */
 double ddh_accumulator_volume(double dv, double p0, double p_lo, double p_hi, double n);

@@ -281,8 +281,18 @@ int rotary;
 double stroke;
 double took, returned;
 double peak_power;
+double peak_speed;
+double ref_speed;
+double pos_min, pos_max;
 double err_max, err_rms;
 } ddh_cycle_cyl;
+typedef struct ddh_cycle_motor {
+int motor;
+double peak_torque;
+double rms_torque;
+double peak_speed;
+double peak_power;
+} ddh_cycle_motor;
 typedef struct ddh_cycle {
 double duration;
 double source;
@@ -294,8 +304,12 @@ double potential, stored, boundary, residual;
 double loss[DDH_LOSS_GROUPS];
 int ncyl;
 ddh_cycle_cyl *cyl;
+int nmotor;
+ddh_cycle_motor *motor;
+double *p_min, *p_max;
 int nt;
 double *t, *source_t;
+double *demand_t;
 } ddh_cycle;
 ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle *out,
 ddh_error *err);
@@ -434,6 +448,7 @@ double index;
 double eta_hm;
 int same_series;
 const char *cylinder;
+double travel;
 } ddh_size_opts;
 typedef struct ddh_size_pair {
 int p1, p2;
@@ -459,6 +474,51 @@ char verdict[512];
 } ddh_size_result;
 ddh_status ddh_size(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
 const ddh_size_opts *o, ddh_size_result *r, ddh_error *err);
+typedef struct ddh_size_machine_opts {
+double shift;
+double soc_window;
+double v_low;
+double a_lo, a_hi, b_lo, b_hi;
+double index;
+double eta_hm;
+int same_series;
+const ddh_run_opts *run;
+} ddh_size_machine_opts;
+typedef struct ddh_size_unit {
+int cylinder;
+int has_unit;
+double speed;
+double travel;
+double a_lo, a_hi, b_lo, b_hi;
+int sized;
+ddh_size_result size;
+} ddh_size_unit;
+typedef struct ddh_size_motor {
+ddh_cycle_motor run;
+double max_torque, rated_torque, max_speed;
+int ok;
+} ddh_size_motor;
+typedef struct ddh_size_machine {
+ddh_cycle cycle;
+int nunits, nmotors;
+ddh_size_unit *unit;
+ddh_size_motor *motor;
+double cycles;
+double demand;
+double demand_mean, demand_peak;
+double buffer;
+double shift_energy;
+double bus_voltage;
+double battery_capacity;
+double battery_peak_current;
+double supercap;
+double fuel_shift;
+int ok;
+} ddh_size_machine;
+ddh_status ddh_size_machine_run(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
+const ddh_size_machine_opts *o, ddh_size_machine *out,
+ddh_error *err);
+void ddh_size_machine_free(ddh_size_machine *s);
 double ddh_accumulator_volume(double dv, double p0, double p_lo, double p_hi, double n);
 double ddh_standard_accumulator(double v);
 ddh_status ddh_csv_read(const char *path, int ncols, const char *const *names,

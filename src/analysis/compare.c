@@ -4,9 +4,10 @@
  * over an output interval, the losses by group, and per cylinder the hydraulic work it
  * took and returned and how closely it followed the reference of what positions it (a
  * drive, an operator: ddh_ctype.tracks), and the same for a rotary actuator (a swing:
- * its angle, the torque that turns it, and as its travel the span of its reference). The
- * run is advanced output interval by output interval, so that the ledger is read exactly
- * at each sample. */
+ * its angle, the torque that turns it, and as its travel the span of its reference); per
+ * electrical machine its peak and RMS torque and its peak speed; every node's extremes.
+ * The run is advanced output interval by output interval, so that the ledger is read
+ * exactly at each sample. */
 #include "internal.h"
 
 #include <stdlib.h>
@@ -15,10 +16,14 @@
 void ddh_cycle_free(ddh_cycle *c) {
   if (c) {
     free(c->cyl);
+    free(c->motor);
+    free(c->p_min);
     free(c->t);
     c->cyl = NULL;
-    c->t = c->source_t = NULL;
-    c->ncyl = c->nt = 0;
+    c->motor = NULL;
+    c->p_min = c->p_max = NULL;
+    c->t = c->source_t = c->demand_t = NULL;
+    c->ncyl = c->nmotor = c->nt = 0;
   }
 }
 
@@ -31,18 +36,25 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
                          ddh_error *err) {
   memset(out, 0, sizeof *out);
   const unsigned actuator = DDH_ROLE_CYLINDER | DDH_ROLE_ROTARY;
-  int ncyl = 0;
+  int ncyl = 0, nmot = 0;
   for (int i = 0; i < m->ncomps; i++) {
     ncyl += (m->comp[i].type->roles & actuator) != 0;
+    nmot += (m->comp[i].type->roles & DDH_ROLE_MOTOR) != 0;
   }
   out->cyl = calloc((size_t)ncyl + 1, sizeof *out->cyl);
+  out->motor = calloc((size_t)nmot + 1, sizeof *out->motor);
+  out->p_min = calloc(2 * (size_t)m->nnodes + 1, sizeof *out->p_min);
+  out->p_max = out->p_min ? out->p_min + m->nnodes : NULL;
+  int *tqch = malloc(((size_t)nmot + 1) * sizeof *tqch); /* its torque's output, -1 */
   int *refch = malloc(((size_t)ncyl + 1) * sizeof *refch); /* its reference's output, -1 */
-  double *pw = calloc((size_t)ncyl + 1, sizeof *pw);         /* its power at the last sample */
+  double *pw = calloc(2 * (size_t)ncyl + 1, sizeof *pw); /* its power and reference at the last
+                                                           sample */
   double *span = calloc(2 * (size_t)ncyl + 1, sizeof *span);  /* its reference's min, max */
   double *y = malloc(((size_t)ddh_output_count(m) + 1) * sizeof *y);
   ddh_data *d = NULL;
-  ddh_status st = out->cyl && refch && pw && span && y ? ddh_data_create(m, &d, err)
-                                               : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  ddh_status st = out->cyl && out->motor && out->p_min && tqch && refch && pw && span && y
+                      ? ddh_data_create(m, &d, err)
+                      : ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   st = st ? st : ddh_reset(m, d, opts, err);
   for (int i = 0, k = 0; i < m->ncomps && out->cyl; i++) {
     const ddh_comp *c = &m->comp[i];
@@ -52,7 +64,7 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
     out->cyl[k].cylinder = i;
     out->cyl[k].rotary = !(c->type->roles & DDH_ROLE_CYLINDER);
     out->cyl[k].stroke = out->cyl[k].rotary ? NAN : c->u.cylinder.stroke;
-    out->cyl[k].err_max = out->cyl[k].err_rms = NAN;
+    out->cyl[k].err_max = out->cyl[k].err_rms = out->cyl[k].ref_speed = NAN;
     refch[k] = -1;
     for (int j = 0; j < m->ncomps; j++) { /* what positions it */
       const ddh_comp *p = &m->comp[j];
@@ -65,11 +77,21 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
     k++;
   }
   out->ncyl = ncyl;
+  for (int i = 0, k = 0; i < m->ncomps && out->motor && tqch; i++) {
+    if (m->comp[i].type->roles & DDH_ROLE_MOTOR) { /* its first channel is its speed */
+      char nm[DDH_NAME_MAX + 16];
+      snprintf(nm, sizeof nm, "%s.torque_Nm", m->comp[i].name);
+      out->motor[k].motor = i;
+      tqch[k++] = ddh_output_index(m, nm);
+    }
+  }
+  out->nmotor = nmot;
   const double every = opts && opts->every > 0 ? opts->every : m->scen.output_interval;
   const double tend = opts && opts->t_end > 0 ? opts->t_end : m->scen.duration;
   long nmax = (long)ceil(tend / every - 1e-9) + 2;
-  out->t = st ? NULL : malloc(2 * (size_t)nmax * sizeof *out->t);
+  out->t = st ? NULL : malloc(3 * (size_t)nmax * sizeof *out->t);
   out->source_t = out->t ? out->t + nmax : NULL;
+  out->demand_t = out->t ? out->t + 2 * nmax : NULL;
   if (!st && !out->t) {
     st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
@@ -86,7 +108,9 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
     }
     double s1 = source_now(m, d);
     if (out->nt < nmax) {
+      double dem = ddh_channel_sum(m, y, "dc_power_W");
       out->t[out->nt] = t1;
+      out->demand_t[out->nt] = isnan(dem) ? 0.0 : dem;
       out->source_t[out->nt++] = s1;
     }
     if (k > 0 && t1 > tprev) {
@@ -104,13 +128,32 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
       }
       pw[c] = p;
       cc->peak_power = p > cc->peak_power ? p : cc->peak_power;
+      cc->peak_speed = fabs(v) > cc->peak_speed ? fabs(v) : cc->peak_speed;
+      double x = y[cy->y];
+      cc->pos_min = k == 0 || x < cc->pos_min ? x : cc->pos_min;
+      cc->pos_max = k == 0 || x > cc->pos_max ? x : cc->pos_max;
       if (refch[c] >= 0) {
         double r = y[refch[c]], e = fabs(y[cy->y] - r);
+        if (k > 0 && t1 > tprev) {
+          double vr = fabs(r - pw[ncyl + c]) / (t1 - tprev);
+          cc->ref_speed = isnan(cc->ref_speed) || vr > cc->ref_speed ? vr : cc->ref_speed;
+        } else if (k == 0) {
+          cc->ref_speed = 0.0;
+        }
+        pw[ncyl + c] = r;
         span[2 * c] = nsamp == 0 || r < span[2 * c] ? r : span[2 * c];
         span[2 * c + 1] = nsamp == 0 || r > span[2 * c + 1] ? r : span[2 * c + 1];
         cc->err_max = nsamp == 0 || e > cc->err_max ? e : cc->err_max;
         cc->err_rms = (nsamp == 0 ? 0.0 : cc->err_rms) + e * e;
       }
+    }
+    for (int k2 = 0; k2 < nmot; k2++) {
+      ddh_cycle_motor *mm = &out->motor[k2];
+      double w = y[m->comp[mm->motor].y], tq = tqch[k2] >= 0 ? y[tqch[k2]] : 0.0;
+      mm->peak_torque = fmax(mm->peak_torque, fabs(tq));
+      mm->rms_torque += tq * tq; /* the sum of squares until the end */
+      mm->peak_speed = fmax(mm->peak_speed, fabs(w));
+      mm->peak_power = fmax(mm->peak_power, fabs(tq * w));
     }
     nsamp++;
     s0 = s1;
@@ -118,6 +161,12 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
     if (t1 >= tend) {
       break;
     }
+  }
+  for (int k = 0; !st && k < nmot; k++) {
+    out->motor[k].rms_torque = sqrt(out->motor[k].rms_torque / (double)nsamp);
+  }
+  for (int i = 0; !st && i < m->nnodes; i++) {
+    ddh_node_stats(m, d, i, &out->p_min[i], &out->p_max[i], NULL, NULL);
   }
   for (int c = 0; !st && c < ncyl; c++) {
     if (refch[c] >= 0) {
@@ -154,6 +203,7 @@ ddh_status ddh_cycle_run(const ddh_model *m, const ddh_run_opts *opts, ddh_cycle
   free(refch);
   free(pw);
   free(span);
+  free(tqch);
   free(y);
   ddh_data_free(d);
   if (st) {

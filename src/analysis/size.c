@@ -131,16 +131,32 @@ ddh_status ddh_size(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
   }
   const int zone = m->zone[ci];
   r->cylinder = ci;
+  /* its unit's shaft: that of a pump on its rod side (a machine's zone may hold several
+   * units, joined by their load), and the motor on it; else the zone's first motor */
+  int shaft = -1;
+  const int rod = m->comp[ci].u.cylinder.rod;
+  for (int i = 0; i < m->ncomps && shaft < 0; i++) {
+    const ddh_comp *p = &m->comp[i];
+    if ((p->type->roles & DDH_ROLE_PUMP) && (p->u.pump.a == rod || p->u.pump.b == rod)) {
+      shaft = p->u.pump.shaft;
+    }
+  }
+  for (int i = 0; i < m->ncomps && mi < 0; i++) {
+    if ((m->comp[i].type->roles & DDH_ROLE_MOTOR) && m->comp[i].u.pmsm.shaft == shaft) {
+      mi = i;
+    }
+  }
   for (int i = 0; i < m->ncomps && mi < 0; i++) {
     if ((m->comp[i].type->roles & DDH_ROLE_MOTOR) && ddh_comp_in_zone(m, i, zone)) {
       mi = i;
     }
   }
-  /* the efficiency: as given, or the zone's pumps' datasheet value (the first that states
-   * one), or 0.9 */
+  /* the efficiency: as given, or its unit's pumps' datasheet value (the first that states
+   * one; without a unit's shaft, the zone's), or 0.9 */
   double eta = o->eta_hm;
   for (int i = 0; isnan(eta) && i < m->ncomps; i++) {
-    if ((m->comp[i].type->roles & DDH_ROLE_PUMP) && ddh_comp_in_zone(m, i, zone) &&
+    if ((m->comp[i].type->roles & DDH_ROLE_PUMP) &&
+        (shaft >= 0 ? m->comp[i].u.pump.shaft == shaft : ddh_comp_in_zone(m, i, zone)) &&
         !isnan(m->comp[i].u.pump.eta_hm)) {
       eta = m->comp[i].u.pump.eta_hm;
     }
@@ -190,9 +206,10 @@ ddh_status ddh_size(const ddh_model *m, const ddh_catalog_pump *cat, int ncat,
   const ddh_size_pair *b = &r->pair[0];
   const ddh_catalog_pump *p1 = &cat[b->p1], *p2 = &cat[b->p2];
   /* stroke volumes (ideal pumps): the rod side takes l A1 (R_A - R_Q) while lifting, line A
-   * gives l A1 (1 - R_Q); both come back on lowering */
-  r->dv_b = cy->stroke * cy->a1 * fabs(r->ra - b->rq);
-  r->dv_a = cy->stroke * cy->a1 * (1.0 - b->rq);
+   * gives l A1 (1 - R_Q); both come back on lowering (l: the stroke, or the travel used) */
+  const double l = o->travel > 0 ? fmin(o->travel, cy->stroke) : cy->stroke;
+  r->dv_b = l * cy->a1 * fabs(r->ra - b->rq);
+  r->dv_a = l * cy->a1 * (1.0 - b->rq);
   r->acc_b_precharge = 0.9 * o->b_lo;
   r->acc_a_precharge = 0.9 * o->a_lo;
   r->acc_b_volume = ddh_accumulator_volume(r->dv_b, r->acc_b_precharge, o->b_lo, o->b_hi, o->index);
