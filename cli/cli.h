@@ -53,6 +53,11 @@ int cmd_report(int argc, char **argv);
 int cmd_fmu(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 /* the paper's figure set of a model into dir (figures.c) */
+/* compare.c: the report's section on model a (with its overrides) against model b on
+ * their work cycles, as HTML into f, and its figure (the energy from the sources of both)
+ * into the SVG file svg (NULL: none); 0, or 1 with the message in err */
+int cli_compare_html(FILE *f, const cli_model_opts *a, const char *b, const char *svg,
+                     ddh_error *err);
 int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, FILE *note,
                    int *made);
 

@@ -48,21 +48,48 @@ static int match(const side *a, int k, const side *b) {
   return -1;
 }
 
-static void cell(const char *fmt, double v) {
-  char buf[48];
-  if (isnan(v)) {
-    printf("  %18s", "-");
-  } else {
-    snprintf(buf, sizeof buf, fmt, v);
-    printf("  %18s", buf);
+/* where the side-by-side table goes: text on stdout, or the rows of an HTML table */
+typedef struct sink {
+  FILE *f;
+  bool html;
+} sink;
+
+static void html_text(FILE *f, const char *s) {
+  for (; *s; s++) {
+    fputs(*s == '<' ? "&lt;" : *s == '>' ? "&gt;" : *s == '&' ? "&amp;" : (char[2]){*s, 0}, f);
   }
 }
 
-static void row(const char *label, const char *fmt, double a, double b) {
-  printf("  %-30s", label);
-  cell(fmt, a);
-  cell(fmt, b);
-  printf("\n");
+static void cell(const sink *o, const char *fmt, double v) {
+  char buf[48];
+  snprintf(buf, sizeof buf, fmt, v);
+  if (o->html) {
+    fprintf(o->f, "<td>%s</td>", isnan(v) ? "-" : buf);
+  } else {
+    fprintf(o->f, "  %18s", isnan(v) ? "-" : buf);
+  }
+}
+
+static void row(const sink *o, const char *label, const char *fmt, double a, double b) {
+  if (o->html) {
+    fputs("<tr><td class=\"l\">", o->f);
+    html_text(o->f, label + strspn(label, " "));
+    fputs("</td>", o->f);
+  } else {
+    fprintf(o->f, "  %-30s", label);
+  }
+  cell(o, fmt, a);
+  cell(o, fmt, b);
+  fputs(o->html ? "</tr>\n" : "\n", o->f);
+}
+
+/* a heading row (text: a line of its own) */
+static void heading(const sink *o, const char *label) {
+  if (o->html) {
+    fprintf(o->f, "<tr><th class=\"l\" colspan=\"3\">%s</th></tr>\n", label);
+  } else {
+    fprintf(o->f, "  %s\n", label);
+  }
 }
 
 /* what B saves against A, of the energy from the sources or (delivered) of what the
@@ -76,37 +103,45 @@ static double saving_delivered(const side *s) {
   return a > 0 ? 100.0 * (a - b) / a : NAN;
 }
 
-static void print_text(const side *s) {
-  printf("ddh compare: %s (A) against %s (B)\n", s[0].mo.model, s[1].mo.model);
-  printf("  %-30s  %18s  %18s\n", "", ddh_model_name(s[0].m), ddh_model_name(s[1].m));
-  row("cycle [s]", "%.3f", s[0].c.duration, s[1].c.duration);
-  row("energy from the sources [kJ]", "%.1f", kj(s[0].c.source), kj(s[1].c.source));
-  row("  fuel [MJ]", "%.4f", s[0].c.fuel > 0 ? 1e-6 * s[0].c.fuel : NAN,
+static void table(const side *s, const sink *o) {
+  if (o->html) {
+    fputs("<table><tr><th class=\"l\"></th><th>", o->f);
+    html_text(o->f, ddh_model_name(s[0].m));
+    fputs(" (A)</th><th>", o->f);
+    html_text(o->f, ddh_model_name(s[1].m));
+    fputs(" (B)</th></tr>\n", o->f);
+  } else {
+    fprintf(o->f, "ddh compare: %s (A) against %s (B)\n", s[0].mo.model, s[1].mo.model);
+    fprintf(o->f, "  %-30s  %18s  %18s\n", "", ddh_model_name(s[0].m), ddh_model_name(s[1].m));
+  }
+  row(o, "cycle [s]", "%.3f", s[0].c.duration, s[1].c.duration);
+  row(o, "energy from the sources [kJ]", "%.1f", kj(s[0].c.source), kj(s[1].c.source));
+  row(o, "  fuel [MJ]", "%.4f", s[0].c.fuel > 0 ? 1e-6 * s[0].c.fuel : NAN,
       s[1].c.fuel > 0 ? 1e-6 * s[1].c.fuel : NAN);
-  row("  fuel [L]", "%.4f", s[0].c.fuel > 0 ? 1e3 * s[0].c.fuel_volume : NAN,
+  row(o, "  fuel [L]", "%.4f", s[0].c.fuel > 0 ? 1e3 * s[0].c.fuel_volume : NAN,
       s[1].c.fuel > 0 ? 1e3 * s[1].c.fuel_volume : NAN);
   double ea = s[0].c.electrical_in - s[0].c.regenerated;
   double eb = s[1].c.electrical_in - s[1].c.regenerated;
-  row("  electrical, net [kWh]", "%.5f", s[0].c.electrical_in > 0 ? ea / 3.6e6 : NAN,
+  row(o, "  electrical, net [kWh]", "%.5f", s[0].c.electrical_in > 0 ? ea / 3.6e6 : NAN,
       s[1].c.electrical_in > 0 ? eb / 3.6e6 : NAN);
-  printf("  %-30s  %18s  %17.1f%%\n", "saving of B against A", "", saving(s));
-  row("delivered to the machine [kJ]", "%.1f", kj(s[0].c.delivered), kj(s[1].c.delivered));
-  printf("  %-30s  %18s  %17.1f%%\n", "  saving at the prime movers", "", saving_delivered(s));
-  row("peak power of the sources [kW]", "%.2f", kj(s[0].c.peak_source_power),
+  row(o, "saving of B against A [%]", "%.1f", NAN, saving(s));
+  row(o, "delivered to the machine [kJ]", "%.1f", kj(s[0].c.delivered), kj(s[1].c.delivered));
+  row(o, "  saving at the prime movers [%]", "%.1f", NAN, saving_delivered(s));
+  row(o, "peak power of the sources [kW]", "%.2f", kj(s[0].c.peak_source_power),
       kj(s[1].c.peak_source_power));
-  row("potential energy change [kJ]", "%.2f", kj(s[0].c.potential), kj(s[1].c.potential));
-  row("stored energy change [kJ]", "%.2f", kj(s[0].c.stored), kj(s[1].c.stored));
-  row("work against the soil etc. [kJ]", "%.2f", kj(s[0].c.boundary), kj(s[1].c.boundary));
-  row("ledger residual [kJ]", "%.3f", kj(s[0].c.residual), kj(s[1].c.residual));
-  printf("  losses [kJ]\n");
+  row(o, "potential energy change [kJ]", "%.2f", kj(s[0].c.potential), kj(s[1].c.potential));
+  row(o, "stored energy change [kJ]", "%.2f", kj(s[0].c.stored), kj(s[1].c.stored));
+  row(o, "work against the soil etc. [kJ]", "%.2f", kj(s[0].c.boundary), kj(s[1].c.boundary));
+  row(o, "ledger residual [kJ]", "%.3f", kj(s[0].c.residual), kj(s[1].c.residual));
+  heading(o, "losses [kJ]");
   for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
     if (s[0].c.loss[g] != 0.0 || s[1].c.loss[g] != 0.0) {
       char lab[64];
       snprintf(lab, sizeof lab, "  %s", ddh_loss_group_name[g]);
-      row(lab, "%.2f", kj(s[0].c.loss[g]), kj(s[1].c.loss[g]));
+      row(o, lab, "%.2f", kj(s[0].c.loss[g]), kj(s[1].c.loss[g]));
     }
   }
-  printf("  actuators\n");
+  heading(o, "actuators");
   for (int k = 0; k < s[0].c.ncyl; k++) {
     const ddh_cycle_cyl *a = &s[0].c.cyl[k];
     int j = match(&s[0], k, &s[1]);
@@ -114,18 +149,21 @@ static void print_text(const side *s) {
     char lab[160];
     const char *nm = ddh_model_component_name(s[0].m, a->cylinder);
     snprintf(lab, sizeof lab, "  %s took [kJ]", nm);
-    row(lab, "%.2f", kj(a->took), b ? kj(b->took) : NAN);
+    row(o, lab, "%.2f", kj(a->took), b ? kj(b->took) : NAN);
     snprintf(lab, sizeof lab, "  %s returned [kJ]", nm);
-    row(lab, "%.2f", kj(a->returned), b ? kj(b->returned) : NAN);
+    row(o, lab, "%.2f", kj(a->returned), b ? kj(b->returned) : NAN);
     snprintf(lab, sizeof lab, "  %s peak power [kW]", nm);
-    row(lab, "%.2f", kj(a->peak_power), b ? kj(b->peak_power) : NAN);
+    row(o, lab, "%.2f", kj(a->peak_power), b ? kj(b->peak_power) : NAN);
     /* a rotary actuator's (a swing's) errors in degrees, a cylinder's in mm */
     const double sc = a->rotary ? 57.29577951308232 : 1e3;
     const char *u = a->rotary ? "deg" : "mm";
     snprintf(lab, sizeof lab, "  %s error max [%s]", nm, u);
-    row(lab, "%.2f", sc * a->err_max, b ? sc * b->err_max : NAN);
+    row(o, lab, "%.2f", sc * a->err_max, b ? sc * b->err_max : NAN);
     snprintf(lab, sizeof lab, "  %s error RMS [%s]", nm, u);
-    row(lab, "%.3f", sc * a->err_rms, b ? sc * b->err_rms : NAN);
+    row(o, lab, "%.3f", sc * a->err_rms, b ? sc * b->err_rms : NAN);
+  }
+  if (o->html) {
+    fputs("</table>\n", o->f);
   }
 }
 
@@ -201,6 +239,38 @@ static int plot(const char *path, const side *s, ddh_error *err) {
            ddh_model_name(s[0].m), saving(s));
   ddh_status st = ddh_plot_panels(path, title, "time [s]", &p, 1, 900, 450, err);
   free(y);
+  return st != DDH_OK;
+}
+
+int cli_compare_html(FILE *f, const cli_model_opts *a, const char *b, const char *svg,
+                     ddh_error *err) {
+  side s[2];
+  memset(s, 0, sizeof s);
+  s[0].mo = *a;
+  s[1].mo.model = b;
+  ddh_status st = DDH_OK;
+  for (int i = 0; i < 2 && !st; i++) {
+    s[i].m = cli_load(&s[i].mo);
+    st = !s[i].m ? DDH_ERR_ARG : ddh_cycle_run(s[i].m, NULL, &s[i].c, err);
+    if (!s[i].m) {
+      snprintf(err->msg, sizeof err->msg, "%s: cannot be loaded (above)", s[i].mo.model);
+    }
+  }
+  if (!st) {
+    fputs("<h2>Against ", f);
+    html_text(f, b);
+    fputs("</h2>\n<p>Both machines on their work cycles, as <code>ddh compare</code> gives "
+          "them (docs/compare.md): the energy from their sources, what they delivered to the "
+          "machine, the losses by kind and, per actuator matched by name, the work it took "
+          "and returned and how closely it followed its reference.</p>\n",
+          f);
+    table(s, &(sink){f, true});
+    st = svg && plot(svg, s, err) ? DDH_ERR_IO : DDH_OK;
+  }
+  for (int i = 0; i < 2; i++) {
+    ddh_cycle_free(&s[i].c);
+    ddh_model_free(s[i].m);
+  }
   return st != DDH_OK;
 }
 
@@ -280,7 +350,7 @@ int cmd_compare(int argc, char **argv) {
       jnum(saving_delivered(s));
       printf("}\n");
     } else {
-      print_text(s);
+      table(s, &(sink){stdout, false});
     }
     ddh_error err = {0};
     if (plot_path && plot(plot_path, s, &err)) {

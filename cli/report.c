@@ -12,10 +12,12 @@
 #include <unistd.h>
 
 static const char help[] =
-    "usage: ddh report MODEL -o report.html [--set NAME.KEY=VALUE]...\n\n"
+    "usage: ddh report MODEL -o report.html [--compare OTHER.yaml] [--set NAME.KEY=VALUE]...\n\n"
     "Write one self-contained HTML file (inline SVG figures, no scripts, no network) with the\n"
     "run summary, the energy audit and its Sankey diagram, the leakage-line cases, the\n"
-    "paper's figure set and the model's parameters. It opens in any browser.\n";
+    "paper's figure set and the model's parameters. It opens in any browser.\n\n"
+    "  --compare OTHER.yaml  a section on the model against another machine on their work\n"
+    "                        cycles, as ddh compare MODEL OTHER.yaml gives it, with its figure\n";
 
 static void esc(FILE *f, const char *s) {
   for (; s && *s; s++) {
@@ -94,9 +96,25 @@ static void cell(FILE *f, double v, int dec) {
   }
 }
 
+/* the figures' files and their folder, gone */
+static void cleanup_figs(char **fig, int n, char *dir, int have_dir) {
+  for (int i = 0; i < n; i++) {
+    if (fig[i]) {
+      unlink(fig[i]);
+      ddh_outfile_forget(fig[i]);
+      free(fig[i]);
+    }
+  }
+  if (have_dir) {
+    rmdir(dir);
+    ddh_outfile_forget(dir);
+  }
+  free(dir);
+}
+
 int cmd_report(int argc, char **argv) {
   cli_model_opts mo = {0};
-  const char *out = NULL;
+  const char *out = NULL, *other = NULL;
   for (int i = 1; i < argc; i++) {
     const char *v;
     int rc = -1;
@@ -108,6 +126,8 @@ int cmd_report(int argc, char **argv) {
     }
     if ((v = cli_value(argc, argv, &i, "--out")) || (v = cli_value(argc, argv, &i, "-o"))) {
       out = v;
+    } else if ((v = cli_value(argc, argv, &i, "--compare"))) {
+      other = v;
     } else {
       return cli_usage_error("report", "unknown or incomplete option \"%s\"", argv[i]);
     }
@@ -115,12 +135,21 @@ int cmd_report(int argc, char **argv) {
   if (!mo.model || !out) {
     return cli_usage_error("report", "needs MODEL and -o report.html");
   }
-  if (cli_check_output("report", out, mo.model, NULL)) {
+  if (cli_check_output("report", out, mo.model, other)) {
     return 2;
   }
   ddh_model *m = cli_load(&mo);
   if (!m) {
     return 1;
+  }
+  if (other) { /* the other machine loads, before anything runs */
+    cli_model_opts oo = {.model = other};
+    ddh_model *om = cli_load(&oo);
+    if (!om) {
+      ddh_model_free(m);
+      return 1;
+    }
+    ddh_model_free(om);
   }
   ddh_error err = {0};
   /* the run */
@@ -153,7 +182,7 @@ int cmd_report(int argc, char **argv) {
                                       "fig11-flows",                 "fig12-accumulator-b",
                                       "fig13-pressures",             "fig14-sankey",
                                       "machine-power",               "machine-storage",
-                                      "machine-sankey"};
+                                      "machine-sankey",              "compare-energy"};
   enum { NFIG = sizeof names / sizeof names[0] };
   const char *tmpdir = getenv("TMPDIR");
   size_t nd = strlen(tmpdir && tmpdir[0] ? tmpdir : "/tmp") + 32;
@@ -327,18 +356,22 @@ int cmd_report(int argc, char **argv) {
       fputs("</em></p>\n", f);
     }
   }
-  for (int i = 0; i < NFIG; i++) {
-    if (fig[i]) {
-      unlink(fig[i]);
-      ddh_outfile_forget(fig[i]);
-      free(fig[i]);
+  /* against another machine */
+  if (other && cli_compare_html(f, &mo, other, fig[NFIG - 1], &err) == 0) {
+    if (fig[NFIG - 1] && inline_svg(f, fig[NFIG - 1], "cmp-") == 0) {
+      made++;
     }
+  } else if (other) {
+    ddh_outfile_abort(of);
+    cleanup_figs(fig, NFIG, dir, have_dir);
+    if (notes) {
+      fclose(notes);
+    }
+    ddh_data_free(d);
+    ddh_model_free(m);
+    return cli_fail(&err);
   }
-  if (have_dir) {
-    rmdir(dir);
-    ddh_outfile_forget(dir);
-  }
-  free(dir);
+  cleanup_figs(fig, NFIG, dir, have_dir);
   if (notes) {
     fclose(notes);
   }

@@ -323,6 +323,34 @@ static void test_machine_figures(void **state) {
   assert_non_null(strstr(text, "zone of arm_cylinder"));
   free(text);
   unlink(html);
+  /* with --compare, a section on the machine against another, and its figure: the saving
+   * it shows is ddh compare's */
+  assert_int_equal(tu_sh(out, sizeof out, "%s report %s --compare %s -o %s", DDH_EXE,
+                         tu_model("two-zones-bus"), tu_model("zonal-two-axes"), html),
+                   0);
+  assert_non_null(strstr(out, "report with 3 figures")); /* its 2 machine figures, 1 compared */
+  text = tu_slurp(html);
+  const char *sec = strstr(text, "<h2>Against ");
+  assert_non_null(sec);
+  assert_non_null(strstr(sec, "<td class=\"l\">saving of B against A [%]</td><td>-</td><td>"));
+  const char *cellp = "saving of B against A [%]</td><td>-</td><td>";
+  double shown = atof(strstr(sec, cellp) + strlen(cellp));
+  assert_non_null(strstr(sec, "id=\"cmp-")); /* the figure, its ids its own */
+  assert_non_null(strstr(sec, "z1_cylinder took [kJ]"));
+  free(text);
+  unlink(html);
+  char js[8192];
+  assert_int_equal(tu_sh(js, sizeof js, "%s compare %s %s --json", DDH_EXE,
+                         tu_model("two-zones-bus"), tu_model("zonal-two-axes")),
+                   0);
+  double sav = atof(strstr(js, "\"saving_percent\": ") + 18);
+  print_message("report --compare: saving %.1f %% (compare: %.3f %%)\n", shown, sav);
+  assert_near(shown, sav, 0.05 + 1e-9);
+  /* an other model that does not load: an error, and no report */
+  assert_int_equal(tu_sh(out, sizeof out, "%s report %s --compare %s/nosuch.yaml -o %s", DDH_EXE,
+                         tu_model("two-zones-bus"), dir, html),
+                   1);
+  assert_true(access(html, F_OK) != 0);
   tu_sh(out, sizeof out, "rm -rf %s", dir);
 }
 
