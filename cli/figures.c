@@ -23,8 +23,8 @@ static const char help[] =
     "  fig12-accumulator-b           rod side with and without accumulator B (Fig 12)\n"
     "  fig13-pressures               pressures with ideal pumps, the paper's assumption (Fig 13)\n"
     "  fig14-sankey                  the lift's Sankey diagram (Fig 14)\n"
-    "A machine (a model of several zones) gets its own set instead:\n"
-    "  machine-power                 each zone's DC power (regeneration below 0), the bus's\n"
+    "A machine (a model of several zones, or not one DDH unit) gets its own set instead:\n"
+    "  machine-power                 each drive's DC power (regeneration below 0), the bus's\n"
     "                                sources and loads, the bus voltage\n"
     "  machine-storage               batteries' SOC and current, engines' fuel rate and speed\n"
     "  machine-sankey                the machine's energy: supplied, losses by kind, stored\n";
@@ -196,7 +196,8 @@ static ddh_plot_panel pick_panel(const ddh_model *m, const allrows *r, const cha
 }
 
 static bool zone_power(const ddh_model *m, const char *nm, int c) {
-  return c >= 0 && ddh_component_zone(m, c) >= 0 && ends_with(nm, ".dc_power_W");
+  (void)m; /* every drive's, in a zone or not (a swing's motor is on the bus alone) */
+  return c >= 0 && ends_with(nm, ".dc_power_W");
 }
 static bool source_power(const ddh_model *m, const char *nm, int c) {
   return c >= 0 && ddh_component_zone(m, c) < 0 && ends_with(nm, ".power_W");
@@ -225,7 +226,7 @@ static bool engine_speed(const ddh_model *m, const char *nm, int c) {
   return c >= 0 && ends_with(nm, ".speed_rad_s") && has_channel(m, c, "fuel_rate_kg_s");
 }
 
-/* A machine's figure set: power per zone and on the bus, storage and genset, the Sankey */
+/* A machine's figure set: power per drive and on the bus, storage and genset, the Sankey */
 static int machine_figures(const cli_model_opts *mo, ddh_model *m, const char *dir,
                            const char *fmt, int *made, ddh_error *err) {
   allrows r = {0};
@@ -236,14 +237,16 @@ static int machine_figures(const cli_model_opts *mo, ddh_model *m, const char *d
   int nkeep = 0;
   char path[1200], title[400];
   if (!rc) {
-    ddh_plot_panel p[3] = {pick_panel(m, &r, "zones' DC power [kW]", zone_power, 1e-3, keep, &nkeep),
+    ddh_plot_panel p[3] = {pick_panel(m, &r, "drives' DC power [kW]", zone_power, 1e-3, keep, &nkeep),
                            pick_panel(m, &r, "bus side [kW]", source_power, 1e-3, keep, &nkeep),
                            pick_panel(m, &r, "bus voltage [V]", bus_voltage, 1.0, keep, &nkeep)};
-    snprintf(title, sizeof title, "%s: power per zone (below 0: regenerating) and on the bus",
+    snprintf(title, sizeof title, "%s: power per drive (below 0: regenerating) and on the bus",
              ddh_model_name(m));
-    rc = ddh_plot_panels(figure(path, sizeof path, dir, "machine-power", fmt), title,
-                         "time [s]", p, p[1].nlines ? 3 : 2, 900, 700, err) != DDH_OK;
-    *made += !rc;
+    if (p[0].nlines > 0) { /* (a machine without electric drives has no such figure) */
+      rc = ddh_plot_panels(figure(path, sizeof path, dir, "machine-power", fmt), title,
+                           "time [s]", p, p[1].nlines ? 3 : 2, 900, 700, err) != DDH_OK;
+      *made += !rc;
+    }
   }
   if (!rc) {
     ddh_plot_panel q[4];
@@ -329,16 +332,14 @@ int cli_figure_set(const cli_model_opts *mo, const char *dir, const char *fmt, F
     return 1;
   }
   ddh_error err = {0};
-  if (ddh_zone_count(m) > 1) { /* a machine: its own set */
+  ddh_ddh_topology t;
+  /* a machine (several zones, or no single DDH unit: an excavator's front joins its units
+   * into one zone, a conventional machine has none) gets its own set */
+  if (ddh_zone_count(m) > 1 || ddh_ddh_find(m, &t, &err) != DDH_OK) {
     int made = 0, rc = machine_figures(mo, m, dir, fmt, &made, &err);
     ddh_model_free(m);
     *made_out = made;
     return rc ? cli_fail(&err) : 0;
-  }
-  ddh_ddh_topology t;
-  if (ddh_ddh_find(m, &t, &err)) {
-    ddh_model_free(m);
-    return cli_fail(&err);
   }
   /* names: the motor, the pumps, lines A, B, C and the accumulators on A and B */
   char motor[64] = "", pp1[64], pp2[64], na[64], nb[64], nc[64], acc_a[64] = "", acc_b[64] = "";

@@ -323,6 +323,14 @@ static void test_machine_figures(void **state) {
   assert_non_null(strstr(text, "zone of arm_cylinder"));
   free(text);
   unlink(html);
+  /* a conventional machine (no DDH unit, no electric drive): its storage (the engine's fuel
+   * rate and speed) and its Sankey, no power-per-drive figure */
+  assert_int_equal(tu_sh(out, sizeof out, "rm -rf %s && %s figures %s -o %s", dir, DDH_EXE,
+                         tu_model("excavator-ls"), dir),
+                   0);
+  assert_non_null(strstr(out, "2 figures"));
+  const char *ls_names[] = {"machine-storage", "machine-sankey"};
+  drawn(dir, ls_names, 2);
   /* with --compare, a section on the machine against another, and its figure: the saving
    * it shows is ddh compare's */
   assert_int_equal(tu_sh(out, sizeof out, "%s report %s --compare %s -o %s", DDH_EXE,
