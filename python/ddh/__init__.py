@@ -25,7 +25,8 @@ from ._lib import ffi, lib, library_path
 
 __all__ = [
     "Error", "Model", "Result", "Session", "load", "params", "types", "inputs", "sweep",
-    "leakage", "energy", "size", "thermal", "quantity", "library_path", "__version__",
+    "leakage", "energy", "size", "size_machine", "compare", "thermal", "quantity",
+    "library_path", "__version__",
 ]
 
 __version__ = ffi.string(lib.ddh_version()).decode()
@@ -811,6 +812,134 @@ def thermal(model, cycles=2000, hours=None, rate="1 K/h", limit="60 degC", ambie
         lib.ddh_thermal_result_free(r)
 
 
+def _catalog_path(catalog):
+    """the pump catalog given, or the shipped data/pumps.yaml"""
+    if catalog is not None:
+        return catalog
+    here = os.path.dirname(os.path.abspath(__file__))
+    for c in (os.path.join(here, "data", "pumps.yaml"),
+              os.path.join(os.path.dirname(os.path.dirname(here)), "data", "pumps.yaml")):
+        if os.path.exists(c):
+            return c
+    raise Error(lib.DDH_ERR_IO, "no pump catalog found: give catalog=PATH")
+
+
+def _cycle(m, c):
+    """a ddh_cycle as a dict (energies in J, powers in W; a swing's figures in rad)"""
+    name = lambda i: _str(lib.ddh_model_component_name(m, i))
+    acts = {}
+    for k in range(c.ncyl):
+        a = c.cyl[k]
+        acts[name(a.cylinder)] = {
+            "rotary": bool(a.rotary), "stroke": a.stroke, "took_J": a.took,
+            "returned_J": a.returned, "peak_power_W": a.peak_power, "peak_speed": a.peak_speed,
+            "reference_speed": a.ref_speed, "position_min": a.pos_min, "position_max": a.pos_max,
+            "error_max": a.err_max, "error_rms": a.err_rms}
+    motors = {name(c.motor[k].motor): {"peak_torque_Nm": c.motor[k].peak_torque,
+                                       "rms_torque_Nm": c.motor[k].rms_torque,
+                                       "peak_speed_rad_s": c.motor[k].peak_speed,
+                                       "peak_power_W": c.motor[k].peak_power}
+              for k in range(c.nmotor)}
+    return {
+        "duration_s": c.duration, "source_J": c.source, "delivered_J": c.delivered,
+        "fuel_J": c.fuel, "fuel_volume_m3": c.fuel_volume, "electrical_in_J": c.electrical_in,
+        "regenerated_J": c.regenerated, "peak_source_power_W": c.peak_source_power,
+        "potential_change_J": c.potential, "stored_change_J": c.stored,
+        "boundary_J": c.boundary, "residual_J": c.residual,
+        "losses_J": {_str(lib.ddh_loss_group_name[g]): c.loss[g]
+                     for g in range(lib.DDH_LOSS_GROUPS)},
+        "actuators": acts, "motors": motors,
+        "time_s": np.array([c.t[i] for i in range(c.nt)]),
+        "source_J_t": np.array([c.source_t[i] for i in range(c.nt)]),
+        "demand_W_t": np.array([c.demand_t[i] for i in range(c.nt)])}
+
+
+def compare(a, b, every=None, rtol=None):
+    """Two machines on their work cycles, as `ddh compare A B --json`: for each ("a", "b")
+    the energy from its sources, what it delivered, the losses by group, per actuator the
+    work it took and returned and its tracking errors, per motor its peaks; and the saving
+    of b against a in %, at the sources and at the prime movers (docs/compare.md)."""
+    sides = []
+    for model in (a, b):
+        if not isinstance(model, Model):
+            model = load(model)
+        c = ffi.new("ddh_cycle *")
+        err = ffi.new("ddh_error *")
+        _check(lib.ddh_cycle_run(model._m, _run_opts(every=every, rtol=rtol), c, err), err)
+        try:
+            sides.append(_cycle(model._m, c))
+        finally:
+            lib.ddh_cycle_free(c)
+    sa, sb = sides
+    pct = lambda x, y: 100.0 * (x - y) / x if x > 0 else math.nan
+    return {"a": sa, "b": sb, "saving_percent": pct(sa["source_J"], sb["source_J"]),
+            "saving_delivered_percent": pct(sa["delivered_J"], sb["delivered_J"])}
+
+
+def size_machine(model, catalog=None, shift="8 h", battery_window=0.8, supercap_low=0.5,
+                 line_a=("0.18 MPa", "0.38 MPa"), line_b=("0.93 MPa", "1.0 MPa"), index=1.4,
+                 eta_hm=None, same_series=False):
+    """A whole machine sized from its work cycle, as `ddh size --machine`: per cylinder
+    a DDH unit (ddh.size at the largest speed its reference asks for, accumulators for the
+    travel it uses, in the bands its unit ran in; line_a/line_b for a cylinder without
+    one), per motor its peaks against its ratings, and the supply for a shift: a battery's
+    capacity and peak current, a genset's mean power and the supercapacitor that buffers
+    the rest (docs/size.md)."""
+    if not isinstance(model, Model):
+        model = load(model)
+    catalog = _catalog_path(catalog)
+    cat = ffi.new("ddh_catalog_pump **")
+    ncat = ffi.new("int *")
+    err = ffi.new("ddh_error *")
+    _check(lib.ddh_catalog_load(os.fspath(catalog).encode(), cat, ncat, err), err)
+    cat_p = cat[0]
+    s = ffi.new("ddh_size_machine *")
+    try:
+        o = ffi.new("ddh_size_machine_opts *")
+        o.shift = quantity(shift, "s")
+        o.soc_window = quantity(battery_window, "1")
+        o.v_low = float(supercap_low)
+        o.a_lo, o.a_hi = quantity(line_a[0], "Pa"), quantity(line_a[1], "Pa")
+        o.b_lo, o.b_hi = quantity(line_b[0], "Pa"), quantity(line_b[1], "Pa")
+        o.index = float(index)
+        o.eta_hm = float(eta_hm) if eta_hm is not None else math.nan
+        o.same_series = 1 if same_series else 0
+        _check(lib.ddh_size_machine_run(model._m, cat_p, ncat[0], o, s, err), err)
+        name = lambda i: _str(lib.ddh_model_component_name(model._m, i))
+        pumps = [ffi.string(cat_p[i].name).decode() for i in range(ncat[0])]
+        units = []
+        for k in range(s.nunits):
+            u = s.unit[k]
+            d = {"cylinder": name(u.cylinder), "ddh_unit": bool(u.has_unit),
+                 "speed_m_s": u.speed, "travel_m": u.travel,
+                 "a_band_Pa": (u.a_lo, u.a_hi), "b_band_Pa": (u.b_lo, u.b_hi),
+                 "sized": bool(u.sized)}
+            if u.sized:
+                r = u.size
+                p = r.pair[r.best]
+                d.update({"R_A": r.ra, "p1": pumps[p.p1], "p2": pumps[p.p2], "R_Q": p.rq,
+                          "speed_rad_s": p.speed, "accumulator_a_m3": r.acc_a_volume,
+                          "accumulator_b_m3": r.acc_b_volume, "p_cap_Pa": r.p_cap,
+                          "torque_Nm": r.torque, "ok": bool(r.ok), "verdict": _str(r.verdict)})
+            units.append(d)
+        motors = [{"motor": name(mm.run.motor), "peak_torque_Nm": mm.run.peak_torque,
+                   "rms_torque_Nm": mm.run.rms_torque, "peak_speed_rad_s": mm.run.peak_speed,
+                   "max_torque_Nm": mm.max_torque, "rated_torque_Nm": mm.rated_torque,
+                   "max_speed_rad_s": mm.max_speed, "ok": bool(mm.ok)}
+                  for mm in (s.motor[k] for k in range(s.nmotors))]
+        return {"cycle_s": s.cycle.duration, "cycles": s.cycles, "units": units,
+                "motors": motors, "demand_J": s.demand, "demand_mean_W": s.demand_mean,
+                "demand_peak_W": s.demand_peak, "buffer_J": s.buffer,
+                "shift_energy_J": s.shift_energy, "bus_voltage_V": s.bus_voltage,
+                "battery_capacity_Ah": s.battery_capacity / 3600.0,
+                "battery_peak_current_A": s.battery_peak_current,
+                "supercapacitor_F": s.supercap, "fuel_shift_m3": s.fuel_shift,
+                "ok": bool(s.ok)}
+    finally:
+        lib.ddh_size_machine_free(s)
+        lib.ddh_free(cat_p)
+
+
 def size(model, speed, catalog=None, line_a=("0.18 MPa", "0.38 MPa"),
          line_b=("0.93 MPa", "1.0 MPa"), index=1.4, eta_hm=None, same_series=False,
          cylinder=None, top=5):
@@ -820,15 +949,7 @@ def size(model, speed, catalog=None, line_a=("0.18 MPa", "0.38 MPa"),
     torque and speed against its ratings."""
     if not isinstance(model, Model):
         model = load(model)
-    if catalog is None:
-        here = os.path.dirname(os.path.abspath(__file__))
-        for c in (os.path.join(here, "data", "pumps.yaml"),
-                  os.path.join(os.path.dirname(os.path.dirname(here)), "data", "pumps.yaml")):
-            if os.path.exists(c):
-                catalog = c
-                break
-        else:
-            raise Error(lib.DDH_ERR_IO, "no pump catalog found: give catalog=PATH")
+    catalog = _catalog_path(catalog)
     cat = ffi.new("ddh_catalog_pump **")
     ncat = ffi.new("int *")
     err = ffi.new("ddh_error *")

@@ -177,6 +177,35 @@ def test_analyses_as_dicts():
     assert abs(mach["residual_J"]) < 0.01 * mach["supplied_J"]
 
 
+def test_compare_and_size_machine_as_the_cli_gives_them():
+    """ddh.compare and ddh.size_machine are `ddh compare --json` and `ddh size --machine
+    --json` (the CLI prints ten digits)"""
+    a, b = os.path.join(MODELS, "two-zones-bus.yaml"), os.path.join(MODELS, "zonal-two-axes.yaml")
+    c = ddh.compare(a, b)
+    j = json.loads(cli("compare", a, b, "--json"))
+    assert c["saving_percent"] == pytest.approx(j["saving_percent"], rel=1e-9)
+    for side in ("a", "b"):
+        assert c[side]["source_J"] == pytest.approx(j[side]["source_J"], rel=1e-9)
+        for g, v in j[side]["losses_J"].items():
+            assert c[side]["losses_J"][g] == pytest.approx(v, rel=1e-9, abs=1e-12)
+        for n, act in j[side]["actuators"].items():
+            assert c[side]["actuators"][n]["took_J"] == pytest.approx(act["took_J"], rel=1e-9)
+    t, s = c["a"]["time_s"], c["a"]["source_J_t"]
+    assert len(t) == len(s) and s[-1] == pytest.approx(c["a"]["source_J"], rel=1e-9)
+    p = subprocess.run([EXE, "size", a, "--machine", "--json"], capture_output=True, text=True)
+    assert p.returncode == 3, p.stderr  # its verdict fails: line A above the drain limit
+    jm = json.loads(p.stdout)
+    sm = ddh.size_machine(a)
+    assert not sm["ok"] and not jm["ok"]
+    assert sm["cycles"] == pytest.approx(jm["cycles"], rel=1e-9)
+    assert sm["battery_capacity_Ah"] == pytest.approx(jm["battery_capacity_Ah"], rel=1e-9)
+    for u, ju in zip(sm["units"], jm["units"]):
+        assert u["cylinder"] == ju["cylinder"] and u["p1"] == ju["p1"]
+        assert u["speed_m_s"] == pytest.approx(ju["speed_m_s"], rel=1e-9)
+        assert u["verdict"] == ju["verdict"]
+    assert [m["motor"] for m in sm["motors"]] == [m["motor"] for m in jm["motors"]]
+
+
 def test_thermal_as_the_cli_gives_it():
     model = os.path.join(MODELS, "prototype2-thermal.yaml")
     cli_th = json.loads(cli("thermal", model, "--cycles", "20", "--json"))
