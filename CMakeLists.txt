@@ -19,6 +19,13 @@ option(DDH_MPI "Build ddh sweep with MPI, if an MPI is installed" ON)
 option(DDH_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes)
+# GCC 12.2 (Debian 12's) at -O3 vectorizes a total over an array of structs, of a member and
+# of each entry of an array member, wrongly (tests/test_vectorize.c: 743 for 428), and the
+# machine audits sum so: its loop vectorizer stays off (prototype2: 3.53 against 3.64 ms per
+# run with it, the same within the host's noise)
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-tree-loop-vectorize)
+endif()
 if(DDH_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -276,7 +276,7 @@ static int machine_figures(const cli_model_opts *mo, ddh_model *m, const char *d
   free(r.y);
   ddh_machine_audit a;
   if (!rc && ddh_machine_audit_simulate(m, NULL, &a, err) == DDH_OK) {
-    double loss[DDH_LOSS_GROUPS] = {0}, stored = a.bus_stored;
+    double loss[DDH_LOSS_GROUPS] = {0}, stored = a.bus_stored + a.mech_stored;
     for (int z = 0; z < a.nzones; z++) {
       for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
         loss[g] += a.zone[z].loss[g];
@@ -286,7 +286,7 @@ static int machine_figures(const cli_model_opts *mo, ddh_model *m, const char *d
     /* the input: what the supplies gave net, with what the stores gave up if they did; the
      * losses by kind, largest first, those under 2 % of the input together */
     double input = a.supplied - a.taken_back + (stored < 0.0 ? -stored : 0.0);
-    ddh_sankey_band b[DDH_LOSS_GROUPS + 1];
+    ddh_sankey_band b[DDH_LOSS_GROUPS + 2];
     int nb = 0;
     double rest = 0.0;
     for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
@@ -304,6 +304,9 @@ static int machine_figures(const cli_model_opts *mo, ddh_model *m, const char *d
     }
     if (rest > 1e-3 * input) {
       b[nb++] = (ddh_sankey_band){"other losses", rest};
+    }
+    if (a.mech_boundary > 1e-3 * input) { /* what the front did against the soil */
+      b[nb++] = (ddh_sankey_band){"outside work", a.mech_boundary};
     }
     snprintf(title, sizeof title, "%s: the machine's energy over its cycle", ddh_model_name(m));
     rc = ddh_plot_sankey(figure(path, sizeof path, dir, "machine-sankey", fmt), title,

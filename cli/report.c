@@ -279,6 +279,11 @@ int cmd_report(int argc, char **argv) {
                 sum);
       }
     }
+    if (ma.mech_stored != 0.0 || ma.mech_boundary != 0.0) {
+      fprintf(f, "<tr><td class=\"l\">mechanisms (work against outside forces %.1f J)</td>"
+                 "<td>-</td><td>-</td><td>%.1f</td><td>-</td></tr>\n",
+              ma.mech_boundary, ma.mech_stored);
+    }
     fprintf(f,
             "</table>\n<p>Supplied: %.1f J electrical (%.1f J taken back), %.1f J of fuel. The "
             "zones regenerated %.1f J; other zones used %.1f J of it at once (%.1f %%). "

@@ -25,6 +25,11 @@ foreach(t test_units test_components test_physics test_paper test_badinput test_
     test_solver test_compose test_outputs)
   ddh_test(${t})
 endforeach()
+# the compiler against a sum it got wrong at -O3 (CMakeLists.txt: -fno-tree-loop-vectorize):
+# built at -O3 whatever the build type, with the project's other flags
+add_executable(test_vectorize test_vectorize.c)
+target_compile_options(test_vectorize PRIVATE -O3)
+ddh_add_test(test_vectorize test_vectorize)
 # test_control's long duty-cycle tests (and the excavator's cycles) run as their own CTest
 # entries, in parallel with the rest (run the executable without arguments for all of it)
 ddh_test(test_control NOTEST)

@@ -573,8 +573,43 @@ static void excavator_cycle(const char *model, double within, double swing_withi
   tu_free(&r);
 }
 
+/* the zonal excavator's units are zones of their own (the front, which they move together,
+ * is on none), the swing's drive a fourth: what one unit regenerates the others use at
+ * once, and the machine's ledger closes over zones, bus and front */
+static void excavator_zones(void) {
+  ddh_model *m = tu_load("excavator-zonal", NULL);
+  assert_int_equal(ddh_zone_count(m), 4);
+  ddh_machine_audit a;
+  ddh_error err;
+  assert_int_equal(ddh_machine_audit_simulate(m, NULL, &a, &err), DDH_OK);
+  double s_bus = a.mech_stored + a.mech_boundary + a.bus_stored, s_zones = 0.0;
+  for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+    s_bus += a.bus_loss[g];
+  }
+  for (int z = 0; z < a.nzones; z++) {
+    const ddh_machine_zone *q = &a.zone[z];
+    double l = q->stored;
+    for (int g = 0; g < DDH_LOSS_GROUPS; g++) {
+      l += q->loss[g];
+    }
+    s_zones += l;
+  }
+  const double sum = s_bus + s_zones;
+  const double net = a.electrical - a.taken_back;
+  printf("# excavator-zonal: zones regenerated %.1f kJ, other zones used %.1f kJ at once; the "
+         "front did %.1f kJ against the soil; zones + bus + front %.1f kJ against %.1f kJ "
+         "supplied net\n",
+         1e-3 * a.regenerated, 1e-3 * a.reused, 1e-3 * a.mech_boundary, 1e-3 * sum, 1e-3 * net);
+  assert_string_equal(ddh_model_component_name(m, a.zone[3].cylinder), "swing");
+  assert_true(a.reused > 0.3 * a.regenerated && a.mech_boundary > 40e3);
+  assert_true(fabs(sum + a.residual - net) < 1e-6 * net);
+  ddh_machine_audit_free(&a);
+  ddh_model_free(m);
+}
+
 static void excavator_cycles(void **state) {
   (void)state;
+  excavator_zones();
   excavator_cycle("excavator-zonal", 0.01, 0.01);
   excavator_cycle("excavator-zonal-levelling", 0.01, 0.01);
   excavator_cycle("excavator-zonal-genset", 0.01, 0.01);

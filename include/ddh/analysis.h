@@ -198,7 +198,8 @@ void ddh_cycle_free(ddh_cycle *c);
  * its stores and sources) likewise, and the regenerated energy that other zones used at
  * once (netted per output interval). */
 typedef struct ddh_machine_zone {
-  int cylinder;                 /* its first cylinder (component index), -1: none */
+  int cylinder;                 /* its first actuator (component index: a cylinder, or a
+                                   swing), -1: none */
   double dc_in, dc_out;         /* drawn from and returned to the bus [J] */
   double loss[DDH_LOSS_GROUPS]; /* [J] */
   double stored;                /* change of what it stores (oil, gas, kinetic, potential) [J] */
@@ -214,6 +215,9 @@ typedef struct ddh_machine_audit {
   double fuel_mass, fuel_volume; /* [kg], [m^3] (NaN: no engine) */
   double bus_loss[DDH_LOSS_GROUPS]; /* of what sits on no zone [J] */
   double bus_stored;            /* their stored change: DC links, supercapacitors, RC pairs [J] */
+  double mech_stored;           /* the mechanisms' on no zone (an excavator's front, which its
+                                   units move together): potential and kinetic [J] */
+  double mech_boundary;         /* their work against outside forces (the soil) [J] */
   double soc0, soc1;            /* the batteries' SOC at start and end, summed (NaN: none) */
   double regenerated;           /* returned to the bus by all zones [J] */
   double reused;                /* of that, drawn at once by other zones [J] */

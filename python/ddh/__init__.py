@@ -746,6 +746,8 @@ def energy(model, cylinder=None, threshold="1 mm/s", machine=False, every=None, 
                     "electrical_J": a.electrical, "taken_back_J": a.taken_back,
                     "fuel_J": a.fuel, "fuel_kg": a.fuel_mass, "fuel_m3": a.fuel_volume,
                     "bus_losses_J": _groups(a.bus_loss), "bus_stored_J": a.bus_stored,
+                    "mechanisms_stored_J": a.mech_stored,
+                    "mechanisms_boundary_J": a.mech_boundary,
                     "soc_start": a.soc0, "soc_end": a.soc1, "regenerated_J": a.regenerated,
                     "reused_J": a.reused, "retaken_J": a.retaken, "supplied_J": a.supplied,
                     "residual_J": a.residual}

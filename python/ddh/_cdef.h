@@ -331,6 +331,8 @@ double fuel;
 double fuel_mass, fuel_volume;
 double bus_loss[DDH_LOSS_GROUPS];
 double bus_stored;
+double mech_stored;
+double mech_boundary;
 double soc0, soc1;
 double regenerated;
 double reused;

@@ -79,7 +79,8 @@ ddh_status ddh_machine_audit_simulate(const ddh_model *m, const ddh_run_opts *op
   }
   for (int i = 0; i < m->ncomps; i++) {
     int z = m->zone[i];
-    if (z >= 0 && a->zone[z].cylinder < 0 && (m->comp[i].type->roles & DDH_ROLE_CYLINDER)) {
+    if (z >= 0 && a->zone[z].cylinder < 0 &&
+        (m->comp[i].type->roles & (DDH_ROLE_CYLINDER | DDH_ROLE_ROTARY))) {
       a->zone[z].cylinder = i;
     }
   }
@@ -132,7 +133,8 @@ ddh_status ddh_machine_audit_simulate(const ddh_model *m, const ddh_run_opts *op
     int z = m->zone[i];
     double *loss = z >= 0 ? a->zone[z].loss : a->bus_loss;
     double ds = ddh_comp_stored_change(m, d, i);
-    *(z >= 0 ? &a->zone[z].stored : &a->bus_stored) += ds;
+    const bool mech = z < 0 && (c->type->roles & DDH_ROLE_MECHANISM);
+    *(z >= 0 ? &a->zone[z].stored : mech ? &a->mech_stored : &a->bus_stored) += ds;
     for (int j = 0; j < c->type->nq; j++) {
       const ddh_equant *q = &c->type->q[j];
       double v = ddh_energy_item_value(m, d, c->q + j);
@@ -141,6 +143,9 @@ ddh_status ddh_machine_audit_simulate(const ddh_model *m, const ddh_run_opts *op
         loss[g] += v;
       } else if (kind == EQ_STORE) { /* a quadrature store of a component (none yet) */
         *(z >= 0 ? &a->zone[z].stored : &a->bus_stored) += v;
+      }
+      if (mech && kind == EQ_BOUNDARY) {
+        a->mech_boundary += v;
       }
       if (z >= 0 && q->role == DDH_QR_DC_IN) {
         a->zone[z].dc_in += v;

@@ -2,9 +2,12 @@
  * hydraulic nodes, shafts, loads and component references (a drive with its motor and
  * cylinder), read off the components' parameter tables like the Jacobian's pattern. DC
  * nodes join no zones: one bus feeds them all; nor do thermal nodes (one ambient may take
- * every zone's heat). A part without a cylinder (a genset) is no zone: it feeds the bus. A component on DC nodes alone (a source,
- * later a battery or genset) belongs to no zone (-1). Zones are numbered in the order of
- * their first component. Analyses of one actuator (energy, leakage, size) take its zone. */
+ * every zone's heat); nor does a mechanism (an excavator's front), which several
+ * actuators move together: each keeps its own unit's zone, and the mechanism is on none.
+ * A part without an actuator (a cylinder, or a rotary one: a swing) is no zone: a genset
+ * feeds the bus. A component on DC nodes alone (a source, a battery) belongs to no zone
+ * (-1). Zones are numbered in the order of their first component. Analyses of one actuator
+ * (energy, leakage, size) take its zone. */
 #include "internal.h"
 
 #include <stdlib.h>
@@ -56,7 +59,8 @@ ddh_status ddh_model_zones(ddh_model *m, ddh_error *err) {
           join(parent, ci, nc + idx);
           linked[ci] = 1;
         }
-      } else if (idx < nc && idx != ci) {
+      } else if (idx < nc && idx != ci && !(m->comp[idx].type->roles & DDH_ROLE_MECHANISM) &&
+                 !(c->type->roles & DDH_ROLE_MECHANISM)) {
         join(parent, ci, idx);
         linked[ci] = linked[idx] = 1;
       }
@@ -72,7 +76,7 @@ ddh_status ddh_model_zones(ddh_model *m, ddh_error *err) {
     return ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
   }
   for (int ci = 0; ci < nc; ci++) {
-    if (linked[ci] && (m->comp[ci].type->roles & DDH_ROLE_CYLINDER)) {
+    if (linked[ci] && (m->comp[ci].type->roles & (DDH_ROLE_CYLINDER | DDH_ROLE_ROTARY))) {
       actuated[find(parent, ci)] = 1;
     }
   }
