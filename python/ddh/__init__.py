@@ -814,16 +814,23 @@ def thermal(model, cycles=2000, hours=None, rate="1 K/h", limit="60 degC", ambie
         lib.ddh_thermal_result_free(r)
 
 
-def _catalog_path(catalog):
-    """the pump catalog given, or the shipped data/pumps.yaml"""
-    if catalog is not None:
-        return catalog
-    here = os.path.dirname(os.path.abspath(__file__))
-    for c in (os.path.join(here, "data", "pumps.yaml"),
-              os.path.join(os.path.dirname(os.path.dirname(here)), "data", "pumps.yaml")):
-        if os.path.exists(c):
-            return c
-    raise Error(lib.DDH_ERR_IO, "no pump catalog found: give catalog=PATH")
+def _catalog(catalog):
+    """the pump catalog given (or the shipped data/pumps.yaml) loaded: its pumps and their
+    count; the caller frees the pumps with lib.ddh_free"""
+    if catalog is None:
+        here = os.path.dirname(os.path.abspath(__file__))
+        for c in (os.path.join(here, "data", "pumps.yaml"),
+                  os.path.join(os.path.dirname(os.path.dirname(here)), "data", "pumps.yaml")):
+            if os.path.exists(c):
+                catalog = c
+                break
+        else:
+            raise Error(lib.DDH_ERR_IO, "no pump catalog found: give catalog=PATH")
+    cat = ffi.new("ddh_catalog_pump **")
+    ncat = ffi.new("int *")
+    err = ffi.new("ddh_error *")
+    _check(lib.ddh_catalog_load(os.fspath(catalog).encode(), cat, ncat, err), err)
+    return cat[0], ncat[0]
 
 
 def _cycle(m, c):
@@ -889,12 +896,8 @@ def size_machine(model, catalog=None, shift="8 h", battery_window=0.8, supercap_
     the rest (docs/size.md)."""
     if not isinstance(model, Model):
         model = load(model)
-    catalog = _catalog_path(catalog)
-    cat = ffi.new("ddh_catalog_pump **")
-    ncat = ffi.new("int *")
+    cat_p, ncat = _catalog(catalog)
     err = ffi.new("ddh_error *")
-    _check(lib.ddh_catalog_load(os.fspath(catalog).encode(), cat, ncat, err), err)
-    cat_p = cat[0]
     s = ffi.new("ddh_size_machine *")
     try:
         o = ffi.new("ddh_size_machine_opts *")
@@ -906,9 +909,9 @@ def size_machine(model, catalog=None, shift="8 h", battery_window=0.8, supercap_
         o.index = float(index)
         o.eta_hm = float(eta_hm) if eta_hm is not None else math.nan
         o.same_series = 1 if same_series else 0
-        _check(lib.ddh_size_machine_run(model._m, cat_p, ncat[0], o, s, err), err)
+        _check(lib.ddh_size_machine_run(model._m, cat_p, ncat, o, s, err), err)
         name = lambda i: _str(lib.ddh_model_component_name(model._m, i))
-        pumps = [ffi.string(cat_p[i].name).decode() for i in range(ncat[0])]
+        pumps = [ffi.string(cat_p[i].name).decode() for i in range(ncat)]
         units = []
         for k in range(s.nunits):
             u = s.unit[k]
@@ -951,12 +954,8 @@ def size(model, speed, catalog=None, line_a=("0.18 MPa", "0.38 MPa"),
     torque and speed against its ratings."""
     if not isinstance(model, Model):
         model = load(model)
-    catalog = _catalog_path(catalog)
-    cat = ffi.new("ddh_catalog_pump **")
-    ncat = ffi.new("int *")
+    cat_p, ncat = _catalog(catalog)
     err = ffi.new("ddh_error *")
-    _check(lib.ddh_catalog_load(os.fspath(catalog).encode(), cat, ncat, err), err)
-    cat_p = cat[0]
     try:
         o = ffi.new("ddh_size_opts *")
         o.speed = quantity(speed, "m/s")
@@ -968,8 +967,8 @@ def size(model, speed, catalog=None, line_a=("0.18 MPa", "0.38 MPa"),
         cname = _cylinder_arg(cylinder)
         o.cylinder = cname
         r = ffi.new("ddh_size_result *")
-        _check(lib.ddh_size(model._m, cat_p, ncat[0], o, r, err), err)
-        pumps = [ffi.string(cat_p[i].name).decode() for i in range(ncat[0])]
+        _check(lib.ddh_size(model._m, cat_p, ncat, o, r, err), err)
+        pumps = [ffi.string(cat_p[i].name).decode() for i in range(ncat)]
         pairs = [{"p1": pumps[p.p1], "p2": pumps[p.p2], "R_Q": p.rq, "mismatch": p.mismatch,
                   "speed_rad_s": p.speed, "speed_ok": bool(p.speed_ok)}
                  for p in (r.pair[i] for i in range(min(r.npairs, top)))]
