@@ -53,6 +53,8 @@ int cmd_report(int argc, char **argv);
 int cmd_fmu(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 /* the paper's figure set of a model into dir (figures.c) */
+/* common.c: s as HTML text into f (<, >, & and " escaped) */
+void cli_html(FILE *f, const char *s);
 /* compare.c: the report's section on model a (with its overrides) against model b on
  * their work cycles, as HTML into f, and its figure (the energy from the sources of both)
  * into the SVG file svg (NULL: none); 0, or 1 with the message in err */

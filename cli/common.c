@@ -100,6 +100,27 @@ const char *cli_fixed(char buf[48], double v, int decimals) {
   return buf;
 }
 
+void cli_html(FILE *f, const char *s) {
+  for (; s && *s; s++) {
+    switch (*s) {
+    case '<':
+      fputs("&lt;", f);
+      break;
+    case '>':
+      fputs("&gt;", f);
+      break;
+    case '&':
+      fputs("&amp;", f);
+      break;
+    case '"':
+      fputs("&quot;", f);
+      break;
+    default:
+      fputc(*s, f);
+    }
+  }
+}
+
 int cli_check_output(const char *cmd, const char *out, const char *in1, const char *in2) {
   const char *in[2] = {in1, in2};
   for (int k = 0; out && k < 2; k++) {

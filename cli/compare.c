@@ -54,12 +54,6 @@ typedef struct sink {
   bool html;
 } sink;
 
-static void html_text(FILE *f, const char *s) {
-  for (; *s; s++) {
-    fputs(*s == '<' ? "&lt;" : *s == '>' ? "&gt;" : *s == '&' ? "&amp;" : (char[2]){*s, 0}, f);
-  }
-}
-
 static void cell(const sink *o, const char *fmt, double v) {
   char buf[48];
   snprintf(buf, sizeof buf, fmt, v);
@@ -73,7 +67,7 @@ static void cell(const sink *o, const char *fmt, double v) {
 static void row(const sink *o, const char *label, const char *fmt, double a, double b) {
   if (o->html) {
     fputs("<tr><td class=\"l\">", o->f);
-    html_text(o->f, label + strspn(label, " "));
+    cli_html(o->f, label + strspn(label, " "));
     fputs("</td>", o->f);
   } else {
     fprintf(o->f, "  %-30s", label);
@@ -106,9 +100,9 @@ static double saving_delivered(const side *s) {
 static void table(const side *s, const sink *o) {
   if (o->html) {
     fputs("<table><tr><th class=\"l\"></th><th>", o->f);
-    html_text(o->f, ddh_model_name(s[0].m));
+    cli_html(o->f, ddh_model_name(s[0].m));
     fputs(" (A)</th><th>", o->f);
-    html_text(o->f, ddh_model_name(s[1].m));
+    cli_html(o->f, ddh_model_name(s[1].m));
     fputs(" (B)</th></tr>\n", o->f);
   } else {
     fprintf(o->f, "ddh compare: %s (A) against %s (B)\n", s[0].mo.model, s[1].mo.model);
@@ -258,7 +252,7 @@ int cli_compare_html(FILE *f, const cli_model_opts *a, const char *b, const char
   }
   if (!st) {
     fputs("<h2>Against ", f);
-    html_text(f, b);
+    cli_html(f, b);
     fputs("</h2>\n<p>Both machines on their work cycles, as <code>ddh compare</code> gives "
           "them (docs/compare.md): the energy from their sources, what they delivered to the "
           "machine, the losses by kind and, per actuator matched by name, the work it took "

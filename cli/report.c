@@ -19,27 +19,6 @@ static const char help[] =
     "  --compare OTHER.yaml  a section on the model against another machine on their work\n"
     "                        cycles, as ddh compare MODEL OTHER.yaml gives it, with its figure\n";
 
-static void esc(FILE *f, const char *s) {
-  for (; s && *s; s++) {
-    switch (*s) {
-    case '<':
-      fputs("&lt;", f);
-      break;
-    case '>':
-      fputs("&gt;", f);
-      break;
-    case '&':
-      fputs("&amp;", f);
-      break;
-    case '"':
-      fputs("&quot;", f);
-      break;
-    default:
-      fputc(*s, f);
-    }
-  }
-}
-
 /* write s, giving every id and every reference to one (id="x", href="#x", url(#x)) the
  * prefix: cairo names glyphs and clip paths alike in every SVG, and inlined in one page the
  * later figures would otherwise use the first one's */
@@ -207,7 +186,7 @@ int cmd_report(int argc, char **argv) {
              cli_figure_set(&mo, dir, "svg", notes, &made) == 0;
   const char *name = ddh_model_name(m)[0] ? ddh_model_name(m) : mo.model;
   fprintf(f, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>ddh report: ");
-  esc(f, name);
+  cli_html(f, name);
   fputs("</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:auto;padding:1em;"
         "color:#222}table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;"
         "padding:2px 8px;text-align:right}th{background:#eee}td.l,th.l{text-align:left}"
@@ -215,16 +194,16 @@ int cmd_report(int argc, char **argv) {
         "</style></head><body>\n",
         f);
   fputs("<h1>ddh report: ", f);
-  esc(f, name);
+  cli_html(f, name);
   fputs("</h1>\n<p>", f);
-  esc(f, ddh_model_description(m));
+  cli_html(f, ddh_model_description(m));
   fputs("</p>\n<p>Model file <code>", f);
-  esc(f, mo.model);
+  cli_html(f, mo.model);
   fprintf(f, "</code>, ddh %s", ddh_version());
   for (int i = 0; i < mo.nsets; i++) {
     fputs(i ? ", " : "; overrides: ", f);
     fputs("<code>", f);
-    esc(f, mo.sets[i]);
+    cli_html(f, mo.sets[i]);
     fputs("</code>", f);
   }
   fputs(".</p>\n", f);
@@ -244,7 +223,7 @@ int cmd_report(int argc, char **argv) {
     double lo, hi, fin;
     ddh_node_stats(m, d, i, &lo, &hi, &fin, NULL);
     fputs("<tr><td class=\"l\">", f);
-    esc(f, ddh_model_node_name(m, i));
+    cli_html(f, ddh_model_node_name(m, i));
     fputs("</td>", f);
     cell(f, 1e-6 * lo, 4);
     cell(f, 1e-6 * hi, 4);
@@ -267,7 +246,7 @@ int cmd_report(int argc, char **argv) {
       fputs("<tr><td class=\"l\">", f);
       if (z < ma.nzones && ma.zone[z].cylinder >= 0) {
         fputs("zone of ", f);
-        esc(f, ddh_model_component_name(m, ma.zone[z].cylinder));
+        cli_html(f, ddh_model_component_name(m, ma.zone[z].cylinder));
       } else {
         fputs("bus, storage, sources", f);
       }
@@ -336,7 +315,7 @@ int cmd_report(int argc, char **argv) {
       cell(f, 1e-6 * lk[k].pump[1].p_peak, 3);
       cell(f, 1e-6 * lk[k].pump[1].p_mean, 3);
       fprintf(f, "<td class=\"l %s\">", lk[k].ok ? "ok" : "fail");
-      esc(f, lk[k].ok ? "ok" : lk[k].reason);
+      cli_html(f, lk[k].ok ? "ok" : lk[k].reason);
       fputs("</td></tr>\n", f);
     }
     fputs("</table>\n<p>Drain pressures above ambient; limits: the continuous one on the time "
@@ -357,7 +336,7 @@ int cmd_report(int argc, char **argv) {
     char line[512];
     while (fgets(line, sizeof line, notes)) {
       fputs("<p><em>", f);
-      esc(f, line);
+      cli_html(f, line);
       fputs("</em></p>\n", f);
     }
   }
@@ -386,9 +365,9 @@ int cmd_report(int argc, char **argv) {
     const char *cn = ddh_model_component_name(m, i), *ct = ddh_model_component_type(m, i);
     int ti = ddh_type_index(ct);
     fputs("<h3>", f);
-    esc(f, cn);
+    cli_html(f, cn);
     fputs(" (", f);
-    esc(f, ct);
+    cli_html(f, ct);
     fputs(")</h3>\n<table>", f);
     for (int k = 0; k < ddh_type_param_count(ti); k++) {
       ddh_param_info pi;
@@ -398,17 +377,17 @@ int cmd_report(int argc, char **argv) {
       double v;
       const char *port = ddh_model_component_port(m, i, pi.name);
       fputs("<tr><td class=\"l\">", f);
-      esc(f, pi.name);
+      cli_html(f, pi.name);
       fputs("</td><td class=\"l\">", f);
       if (port) {
-        esc(f, port);
+        cli_html(f, port);
       } else if (ddh_model_param(m, key, &v) == DDH_OK && !isnan(v)) {
         fprintf(f, "%.6g %s", v, pi.si_unit);
       } else {
         fputs("-", f);
       }
       fputs("</td><td class=\"l\">", f);
-      esc(f, pi.doc);
+      cli_html(f, pi.doc);
       fputs("</td></tr>", f);
     }
     fputs("</table>\n", f);
