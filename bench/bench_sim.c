@@ -199,7 +199,10 @@ static int no_sample(void *user, double t, const double *y, int ny) {
 /* --csv MODEL [EVERY] [RUNS] [FILE]: the cost of writing the time series at a fine output
  * interval against the run that samples the same outputs and writes nothing; in turns, so
  * that the machine's drift falls on both alike. FILE (default a temporary in /tmp) may be
- * /dev/null, to tell the formatting from the file system's part. */
+ * /dev/null, to tell the formatting from the file system's part. Each timed run writes a
+ * new file (the last run's is removed before it, untimed); replacing an existing file
+ * costs what the file system takes to free the old one's blocks (ext4: milliseconds for a
+ * file of 12 MB, whoever writes the new one), printed apart. */
 static int csv_cost(const char *path, double every, int runs, const char *to) {
   ddh_error err = {0};
   ddh_model *m = NULL;
@@ -215,8 +218,13 @@ static int csv_cost(const char *path, double every, int runs, const char *to) {
   }
   ddh_run_opts o = {.every = every};
   double *ts = malloc(2 * (size_t)runs * sizeof *ts), *tc = ts + runs;
+  double *tr = malloc((size_t)runs * sizeof *tr);
   long rows = 0;
-  for (int i = -2; i < runs; i++) {
+  for (int i = -2; i < 2 * runs; i++) {
+    bool replace = i >= runs; /* the second half: over the last run's file */
+    if (!to && !replace) {
+      remove(out);
+    }
     double a = bench_now_s();
     if (ddh_simulate(m, d, &o, no_sample, NULL, &err)) {
       fprintf(stderr, "bench: %s\n", err.msg);
@@ -230,7 +238,9 @@ static int csv_cost(const char *path, double every, int runs, const char *to) {
       return 1;
     }
     double c = bench_now_s();
-    if (i >= 0) {
+    if (replace) {
+      tr[i - runs] = c - b - (b - a);
+    } else if (i >= 0) {
       ts[i] = b - a;
       tc[i] = c - b - (b - a);
     }
@@ -241,9 +251,10 @@ static int csv_cost(const char *path, double every, int runs, const char *to) {
   if (!to) {
     remove(out);
   }
-  double qs[4], qc[4];
+  double qs[4], qc[4], qr[4];
   bench_quartiles(ts, runs, qs);
   bench_quartiles(tc, runs, qc);
+  bench_quartiles(tr, runs, qr);
   printf("ddh bench: %s written as CSV every %g ms to %s, %d runs in turns\n", path,
          1e3 * every, to ? to : "a file", runs);
   printf("  simulation, sampled  median %.3f ms  (q1 %.3f, q3 %.3f)\n", 1e3 * qs[1], 1e3 * qs[0],
@@ -257,6 +268,11 @@ static int csv_cost(const char *path, double every, int runs, const char *to) {
   printf("  output               %ld rows x %d columns%s, %.0f ns per number\n", rows,
          ddh_output_count(m) + 1, size,
          1e9 * qc[1] / ((double)rows * (ddh_output_count(m) + 1)));
+  if (!to) {
+    printf("  over an existing file median %.3f ms  (q1 %.3f, q3 %.3f): %.2fx\n", 1e3 * qr[1],
+           1e3 * qr[0], 1e3 * qr[2], qr[1] / qs[1]);
+  }
+  free(tr);
   free(ts);
   ddh_data_free(d);
   ddh_model_free(m);

@@ -40,6 +40,10 @@ void ddh_format_fixed(char *buf, size_t n, double v, int decimals);
  * buffer with that much room after the last. */
 #define DDH_DTOA_MAX 48
 int ddh_dtoa(double v, char *out);
+/* v[0 .. n-1] as ddh_dtoa writes them, separated by commas, a NaN as an empty field (a CSV
+ * row's fields); returns the length written. out needs 26 bytes a number and
+ * DDH_DTOA_MAX more. */
+int ddh_dtoa_fields(const double *v, int n, char *out);
 
 /* ---------- units (src/model/units.c) ---------- */
 typedef struct ddh_units ddh_units;
