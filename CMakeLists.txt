@@ -158,7 +158,7 @@ target_link_libraries(ddh-bench-ctrl PRIVATE m)
 
 if(DDH_FUZZ)
   # one target per input format: the YAML model, the flat (FMU) model, a measured CSV, the
-  # pump catalog, a simulation state
+  # pump catalog, a simulation state; and one for the numbers the CSV writer makes
   add_executable(fuzz_model tests/fuzz/fuzz_model.c)
   add_executable(fuzz_flat tests/fuzz/fuzz_model.c)
   target_compile_definitions(fuzz_flat PRIVATE FUZZ_FLAT=1)
@@ -170,7 +170,10 @@ if(DDH_FUZZ)
   target_include_directories(fuzz_state PRIVATE src)
   target_compile_definitions(fuzz_state PRIVATE
     DDH_FUZZ_STATE_MODEL="${PROJECT_SOURCE_DIR}/models/prototype2-position.yaml")
-  foreach(t fuzz_model fuzz_flat fuzz_csv fuzz_catalog fuzz_state)
+  # the CSV's numbers: read back bit for bit, no longer than the shortest
+  add_executable(fuzz_dtoa tests/fuzz/fuzz_dtoa.c)
+  target_include_directories(fuzz_dtoa PRIVATE src)
+  foreach(t fuzz_model fuzz_flat fuzz_csv fuzz_catalog fuzz_state fuzz_dtoa)
     target_link_libraries(${t} PRIVATE ddh_static)
     target_link_options(${t} PRIVATE -fsanitize=fuzzer)
   endforeach()

@@ -54,11 +54,12 @@ check-clang: deps-test
 	cmake --build build-clang -j $(JOBS)
 
 # fuzz every reader (libFuzzer): the YAML model with its compiler, the flat (FMU) model, a
-# measured CSV, the pump catalog, an FMU/simulation state; FUZZ_SECONDS each (default 60)
+# measured CSV, the pump catalog, an FMU/simulation state; and the CSV's number writer
+# (doubles from the input's bytes); FUZZ_SECONDS each (default 60)
 FUZZ_SECONDS ?= 60
 fuzz: deps-test
 	CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DDDH_FUZZ=ON -DDDH_TESTS=OFF -DDDH_MPI=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_model fuzz_flat fuzz_csv fuzz_catalog fuzz_state
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_model fuzz_flat fuzz_csv fuzz_catalog fuzz_state fuzz_dtoa
 	mkdir -p build-fuzz/corpus-model build-fuzz/corpus-flat build-fuzz/corpus-csv build-fuzz/corpus-catalog
 	cp models/*.yaml build-fuzz/corpus-model/
 	cp tests/fuzz/seeds/flat/*.ddh build-fuzz/corpus-flat/
@@ -69,7 +70,8 @@ fuzz: deps-test
 	build-fuzz/fuzz_flat -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 build-fuzz/corpus-flat && \
 	build-fuzz/fuzz_csv -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 build-fuzz/corpus-csv && \
 	build-fuzz/fuzz_catalog -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 build-fuzz/corpus-catalog && \
-	build-fuzz/fuzz_state -max_total_time=$(FUZZ_SECONDS) -max_len=768 -timeout=10
+	build-fuzz/fuzz_state -max_total_time=$(FUZZ_SECONDS) -max_len=768 -timeout=10 && \
+	build-fuzz/fuzz_dtoa -max_total_time=$(FUZZ_SECONDS) -max_len=512 -timeout=10
 
 bench: build
 	$(BUILD)/ddh-bench models/prototype2.yaml
