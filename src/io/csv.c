@@ -10,10 +10,11 @@
  * stays in its processor's cache, and writes it out from there when it is the next due;
  * a chunk finished before an earlier one is copied into a text of its own, which whoever
  * writes the earlier one writes after it (a ring of chunk texts written cold costs a
- * quarter more than the formatting itself). When there is a backlog the row call formats
- * a chunk itself, if that leaves the worker one, so that the run and the worker keep both
- * processors busy (a third thread would only take turns with them); it waits only when
- * every chunk is in flight. Commit hands over the last partial chunk, helps with what is
+ * quarter more than the formatting itself). When four chunks wait, the row call formats
+ * one itself, leaving the worker the others, so that the run and the worker keep both
+ * processors busy (a third thread would only take turns with them; helping at a smaller
+ * backlog leaves the worker idle while the run formats); it waits only when every chunk is
+ * in flight. Commit hands over the last partial chunk, helps with what is
  * left and joins the worker; with one processor (or no thread to be had) rows are
  * formatted and written in the calling thread. */
 #define _POSIX_C_SOURCE 200809L
@@ -263,8 +264,8 @@ ddh_status ddh_csv_row(ddh_csv *w, double t, const double *y) {
   c->seq = w->fill++;
   c->state = CHUNK_FILLED;
   pthread_cond_signal(&w->work);
-  /* a backlog: help with a chunk, if that leaves the worker some; wait only when every
-   * chunk is in flight and none is left to help with */
+  /* a backlog of four: help with one; wait only when every chunk is in flight and too few
+   * are left to help with */
   csv_chunk *next = &w->ch[w->fill % w->nchunks];
   for (;;) {
     if (format_one(&w->slot[0], 4)) {

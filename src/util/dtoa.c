@@ -22,9 +22,9 @@
  * Then the digits: four at a time from a table of the 10 000 groups, placed with 8-byte
  * stores. Only a decimal inside the interval by less than the error (never seen) is passed
  * over, for one digit more than a shortest algorithm with exact arithmetic (Steele & White,
- * Ryu) would write. Both the digits and the shortness are checked in test_units against
- * strtod and %.17g on random bit patterns, decimals and the neighbours of powers of two and
- * ten. */
+ * Ryu) would write. That every number reads back, and has no more digits than the fewest of
+ * printf's %.*g that do, is checked by test_units (random bit patterns, short decimals, the
+ * neighbours of powers of two and of ten) and by the fuzz_dtoa target (any bit pattern). */
 #define _POSIX_C_SOURCE 200809L
 #include "base.h"
 
