@@ -220,8 +220,8 @@ static int csv_cost(const char *path, double every, int runs, const char *to) {
   double *ts = malloc(2 * (size_t)runs * sizeof *ts), *tc = ts + runs;
   double *tr = malloc((size_t)runs * sizeof *tr);
   long rows = 0;
-  for (int i = -2; i < 2 * runs; i++) {
-    bool replace = i >= runs; /* the second half: over the last run's file */
+  for (int i = -2; i < (to ? runs : 2 * runs); i++) {
+    bool replace = i >= runs; /* the second half, for a file: over the last run's */
     if (!to && !replace) {
       remove(out);
     }
@@ -254,7 +254,9 @@ static int csv_cost(const char *path, double every, int runs, const char *to) {
   double qs[4], qc[4], qr[4];
   bench_quartiles(ts, runs, qs);
   bench_quartiles(tc, runs, qc);
-  bench_quartiles(tr, runs, qr);
+  if (!to) {
+    bench_quartiles(tr, runs, qr);
+  }
   printf("ddh bench: %s written as CSV every %g ms to %s, %d runs in turns\n", path,
          1e3 * every, to ? to : "a file", runs);
   printf("  simulation, sampled  median %.3f ms  (q1 %.3f, q3 %.3f)\n", 1e3 * qs[1], 1e3 * qs[0],
