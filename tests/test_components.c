@@ -242,9 +242,12 @@ static void test_shaft_nodes(void **state) {
 /* A sampled current loop (current_sample_time 250 us) on a locked rotor, stepped to 5 Nm:
  * at every sample the current is the hand recursion of the converter's PI with the
  * winding's exact zero-order-hold response, i+ = a i + (1 - a) u/R, a = exp(-T R/L)
- * (R, L the equivalent axis's 1.5 R_ll, 1.5 L_ll), and the voltage is held in between. */
-static void test_sampled_current_loop(void **state) {
-  (void)state;
+ * (R, L the equivalent axis's 1.5 R_ll, 1.5 L_ll), and the voltage is held in between.
+ * The same where a drive would hold the torque reference for `hold` (four samples: the
+ * loop's samples then run within the interval, ddh_pmsm_hold): the current at every
+ * sample, and the copper loss booked at the intervals' ends against the integral of
+ * R i(t)^2 along the hand recursion's exact response (Simpson, 64 panels a sample). */
+static void sampled_loop(double hold) {
   rig r = rig_make(
       "nodes: {na: {}, nb: {}, nd: {}, s: {domain: rotational, inertia: 100 kg.m2}}\n"
       "components:\n"
@@ -252,9 +255,14 @@ static void test_sampled_current_loop(void **state) {
       "17.5 mH, inertia: 0.002 kg.m2, max_torque: 13 Nm, max_speed: 4000 rpm,"
       " current_sample_time: 250 us}\n" TANKS
       "scenario: {duration: 5 ms, motor_torque: [[0 s, 5 Nm], [1 s, 5 Nm]]}\n");
+  int mi = ddh_model_component_index(r.m, "m");
+  if (hold > 0.0) {
+    assert_true(ddh_pmsm_hold(&r.m->comp[mi], hold) == hold);
+    assert_int_equal(r.m->comp[mi].u.pmsm.nsub, 4);
+  }
   const double T = 250e-6, R = 1.5 * 5.9, L = 1.5 * 17.5e-3, kt = 1.3;
   const double wc = 2.0 * DDH_PI * 500.0, kp = L * wc, ki = R * wc, a = exp(-T * R / L);
-  double i = 0.0, z = 0.0, worst = 0.0, u = 0.0;
+  double i = 0.0, z = 0.0, worst = 0.0, u = 0.0, copper = 0.0;
   ddh_error err;
   ddh_run_opts o = {.rtol = 1e-10};
   ddh_data_free(r.d);
@@ -264,20 +272,33 @@ static void test_sampled_current_loop(void **state) {
     double e = 5.0 / kt - i;
     u = kp * e + z; /* the rotor is locked: no back-EMF */
     z += T * ki * e;
+    for (int n = 0; n <= 64; n++) { /* R i^2 over the sample, i(tau) exact */
+      double ai = exp(-n * T / 64 * R / L), it = ai * i + (1.0 - ai) * u / R;
+      copper += (n == 0 || n == 64 ? 1.0 : (n % 2 ? 4.0 : 2.0)) * T / 192.0 * R * it * it;
+    }
     i = a * i + (1.0 - a) * u / R;
     assert_int_equal(ddh_advance(r.m, r.d, k * T, &err), DDH_OK);
     double sim = rig_out(&r, "m.current_A");
     worst = fmax(worst, fabs(sim - i));
   }
-  print_message("sampled current loop: 20 samples of 250 us within %.2e A of the hand recursion "
-                "(%.4f A at 5 ms, reference %.4f A)\n", worst, i, 5.0 / kt);
+  double booked = tu_item(r.m, r.d, "m.copper");
+  print_message("sampled current loop%s: 20 samples of 250 us within %.2e A of the hand "
+                "recursion (%.4f A at 5 ms, reference %.4f A); copper %.9f J, by hand %.9f J\n",
+                hold > 0.0 ? ", 4 a held interval" : "", worst, i, 5.0 / kt, booked, copper);
   assert_true(worst < 1e-6);
+  assert_near(booked, copper, 1e-7 * copper);
   /* the voltage held since the last sample, less its back-EMF feed-forward: the rotor
    * (100 kg m2) has reached 2.5e-4 rad/s, kt w = 0.3 mV */
   double w = rig_out(&r, "m.speed_rad_s");
   assert_true(w > 0.0 && w < 3e-4);
   assert_near(rig_out(&r, "m.voltage_V"), u, 1.3 * w + 1e-9 * fabs(u));
   rig_free(&r);
+}
+
+static void test_sampled_current_loop(void **state) {
+  (void)state;
+  sampled_loop(0.0);
+  sampled_loop(1e-3);
 }
 
 /* Two motors on one shaft: their torques add on the node; a motor's shaft_torque is what

@@ -453,6 +453,66 @@ static void test_klu(void **state) {
   assert_near(b[0], a[0], 1e-6);
 }
 
+/* A drive's motor with a sampled current loop (prototype2-position: 16 kHz under a 4-kHz
+ * drive) runs the loop's four samples within each drive sample, and the fixed step crosses
+ * the sample in one step; against the integrator stopped at every one of the loop's
+ * samples (the hold undone, 62.5-us steps): the final position, line C's peak, the
+ * energy drawn and the copper loss agree, and both ledgers close. */
+static void held_run(bool held, double *res) {
+  ddh_model *m = tu_load("prototype2-position", NULL);
+  int mo = ddh_model_component_index(m, "motor"), dr = m->drives[0];
+  assert_int_equal(m->comp[mo].u.pmsm.nsub, 4);
+  if (!held) {
+    ddh_pmsm_hold(&m->comp[mo], 0.0);
+    m->comp[dr].u.drive.step_max = 0.0;
+  }
+  ddh_data *d = NULL;
+  ddh_error err;
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  if (ddh_simulate(m, d, NULL, NULL, NULL, &err)) {
+    fail_msg("%s", err.msg);
+  }
+  double *y = malloc((size_t)ddh_output_count(m) * sizeof *y);
+  assert_non_null(y);
+  assert_int_equal(ddh_outputs(m, d, y), DDH_OK);
+  ddh_energy es;
+  assert_int_equal(ddh_energy_get(m, d, &es), DDH_OK);
+  int lc = -1;
+  for (int i = 0; i < ddh_model_node_count(m); i++) {
+    lc = strcmp(ddh_model_node_name(m, i), "line_c") == 0 ? i : lc;
+  }
+  assert_true(lc >= 0);
+  res[0] = y[ddh_output_index(m, "cylinder.position_m")];
+  res[1] = d->pmax[lc];
+  res[2] = tu_item(m, d, "motor.electrical_in");
+  res[3] = tu_item(m, d, "motor.copper");
+  res[4] = es.residual / es.electrical_in;
+  res[5] = (double)d->acc.steps;
+  res[6] = d->pmin[lc];
+  free(y);
+  ddh_data_free(d);
+  ddh_model_free(m);
+}
+
+static void test_held_current_loop(void **state) {
+  (void)state;
+  double h[7], s[7];
+  held_run(true, h);
+  held_run(false, s);
+  print_message("current loop within the drive's sample: %.0f steps against %.0f; final "
+                "position %.9f m against %.9f m, line C's peak %.1f Pa against %.1f Pa (minimum %.1f "
+                "against %.1f), "
+                "electrical in %.3f J against %.3f J, copper %.3f J against %.3f J, "
+                "residual %.2e against %.2e of the input\n",
+                h[5], s[5], h[0], s[0], h[1], s[1], h[6], s[6], h[2], s[2], h[3], s[3], h[4], s[4]);
+  assert_true(h[5] * 3.9 < s[5]);
+  assert_near(h[0], s[0], 1e-6);
+  assert_near(h[1], s[1], 5e-4 * s[1]);
+  assert_near(h[2], s[2], 1e-3 * s[2]);
+  assert_near(h[3], s[3], 1e-3 * s[3]);
+  assert_true(fabs(h[4]) < 5e-4 && fabs(s[4]) < 5e-5);
+}
+
 /* snapshots from outside (13.5): a state whose bytes were changed is refused by its
  * checksum; one changed and resealed (so that the checksum passes) is refused by the field
  * checks when a field is out of range; one that passes both steps on without reading out
@@ -578,7 +638,7 @@ int main(void) {
       cmocka_unit_test(test_events_exact_motion),    cmocka_unit_test(test_methods_agree),
       cmocka_unit_test(test_tolerance_proportional), cmocka_unit_test(test_no_states),
       cmocka_unit_test(test_jacobian_pattern),       cmocka_unit_test(test_klu),
-      cmocka_unit_test(test_state_checks),
+      cmocka_unit_test(test_state_checks),           cmocka_unit_test(test_held_current_loop),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

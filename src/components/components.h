@@ -42,6 +42,9 @@ typedef struct ddh_pmsm {
   double conv_resistance;  /* converter conduction loss resistance [ohm] */
   double current_bw;       /* current-loop bandwidth [1/s] (given in Hz) */
   double current_ts;       /* the current loop's sample time [s]; 0: continuous */
+  double hold;             /* a sampled loop's torque reference is held this long (its drive's
+                              sample, 0: none): the loop's samples run within it */
+  int nsub;                /* current samples in each held interval (1: one) */
   double speed_kp;         /* speed-loop proportional gain [N m s/rad] */
   double speed_ki;         /* speed-loop integral gain [N m/rad] */
   /* derived */

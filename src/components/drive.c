@@ -349,6 +349,7 @@ static ddh_status check(ddh_model *m, ddh_comp *dc, ddh_error *err) {
   ddhc_drive_cfg *d = &dc->u.drive.cfg;
   ddhc_drive_defaults(d);
   dc->u.drive.ts = 1.0 / c->speed_rate;
+  dc->u.drive.step_max = ddh_pmsm_hold(&m->comp[c->motor], dc->u.drive.ts);
   d->ts_speed = (ddhc_real)dc->u.drive.ts;
   d->pos_divider = (int)floor(ratio + 0.5);
   d->displacement = (ddhc_real)p1->displacement;

@@ -112,6 +112,8 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
   double wc = 2.0 * DDH_PI * p->current_bw;
   p->kp_i = p->l_eq * wc;
   p->ki_i = p->r_eq * wc;
+  p->hold = 0.0; /* until a drive holds its torque reference (ddh_pmsm_hold) */
+  p->nsub = 1;
   return DDH_OK;
 }
 
@@ -158,6 +160,100 @@ static double voltage(const ddh_comp *c, const drive_cmd *d, double i, double z,
   return clampd(*uraw, p->bus >= 0 ? sqrt(1.5) * (*vbus > 0.0 ? *vbus : 0.0) : p->u_max);
 }
 
+/* the winding's resistance at the temperature of its heat node in state x
+ * (resistance_temperature without one) */
+static double resistance_at(const ddh_model *m, const ddh_comp *c, const double *x) {
+  const S *p = &c->u.pmsm;
+  return c->heat >= 0 ? p->r_eq * (1.0 + p->r_alpha * (ddh_node_p(m, c->heat, x) - p->r_temp))
+                      : p->r_eq;
+}
+
+/* the torque-free heating current commanded [A] */
+static double heating_current(const ddh_model *m, const ddh_comp *c, const ddh_work *w) {
+  double ih = w->in_heat[c - m->comp];
+  return isnan(ih) ? 0.0 : fabs(ih);
+}
+
+/* the electrical powers at voltage u and current i, resistance r, heating current ih:
+ * pw = {DC power drawn, DC power returned, copper, converter, terminal} [W]. A torque-free
+ * (d-axis) heating current adds its copper loss, drawn from the bus (the d-axis current
+ * loop is taken as ideal, its voltage R i_d small against the bus). */
+static void electrical(const S *p, double u, double i, double r, double ih, double *pw) {
+  double ph = r * ih * ih, imag = ih > 0.0 ? hypot(i, ih) : i;
+  double pconv =
+      p->conv_idle + p->conv_switch * ddh_sabs(imag, 1e-3) + p->conv_resistance * imag * imag;
+  double pdc = u * i + ph + pconv;
+  pw[0] = pdc > 0 ? pdc : 0.0;
+  pw[1] = pdc < 0 ? -pdc : 0.0;
+  pw[2] = r * i * i + ph;
+  pw[3] = pconv;
+  pw[4] = u * i + ph;
+}
+
+/* A sampled current loop's discrete state (sample() below): the voltage of its last
+ * sample, the PI's integrator, whether it has started, the held interval's start time and
+ * speed there, the slope of the current state across it, the electrical powers' means over
+ * it, the winding's a = R/L and c1 = -kt (dw/dt) / L, and for each of its samples j the
+ * current there, c0 = (u_j - kt w_j) / L and the voltage u_j */
+enum { DS_U, DS_Z, DS_ON, DS_T0, DS_W0, DS_DI, DS_PIN, DS_POUT, DS_CU, DS_CONV, DS_TERM, DS_A,
+       DS_C1, DS_SUB };
+#define NSUB_MAX 16
+#define NDS (DS_SUB + 3 * NSUB_MAX)
+
+/* phi1(z) = (1 - e^-z) / z = sum (-z)^k / (k+1)! and phi2(z) = (z - 1 + e^-z) / z^2 =
+ * sum (-z)^k / (k+2)!: their series to k = 9 below 0.1 (within 1e-17; a sample is usually
+ * a hundredth of the winding's L/R), else through expm1 */
+static void phis(double z, double *f1, double *f2) {
+  if (fabs(z) < 0.1) {
+    double s = 1.0 / 39916800.0; /* 1/11! */
+    double f = 11.0;
+    double t2 = s; /* phi2's sum, from k = 9 down */
+    for (int k = 8; k >= 0; k--) {
+      s *= f--; /* 1/(k+2)! */
+      t2 = s - z * t2;
+    }
+    *f2 = t2;
+    *f1 = 1.0 - z * t2;
+  } else {
+    double em = expm1(-z);
+    *f1 = -em / z;
+    *f2 = (z + em) / (z * z);
+  }
+}
+
+/* the winding's current tau after a sample that found current i0 and set c0, under
+ * L di/dt = u - R i - kt (w0 + s tau), i.e. di/dt = c0 - a i + c1 tau */
+static double winding_phi(double i0, double c0, double a, double c1, double tau, double f1,
+                          double f2) {
+  return i0 + tau * f1 * (c0 - a * i0) + c1 * tau * tau * f2;
+}
+
+static double winding(double i0, double c0, double a, double c1, double tau) {
+  double f1, f2;
+  phis(a * tau, &f1, &f2);
+  return winding_phi(i0, c0, a, c1, tau, f1, f2);
+}
+
+/* the length of a held interval and of its samples */
+static double period(const ddh_comp *c) {
+  return c->u.pmsm.hold > 0.0 ? c->u.pmsm.hold : c->u.pmsm.current_ts;
+}
+
+/* which of the held interval's samples holds at t */
+static int sub_of(const S *p, const double *ds, double t) {
+  double tsub = (p->hold > 0.0 ? p->hold : p->current_ts) / p->nsub;
+  double k = floor((t - ds[DS_T0]) / tsub);
+  return k < 0.0 ? 0 : (k >= p->nsub ? p->nsub - 1 : (int)k);
+}
+
+/* the winding's current at t within the held interval */
+static double sampled_current(const S *p, const double *ds, double t) {
+  int j = sub_of(p, ds, t);
+  double tsub = (p->hold > 0.0 ? p->hold : p->current_ts) / p->nsub;
+  const double *sj = ds + DS_SUB + 3 * j;
+  return winding(sj[0], sj[1], ds[DS_A], ds[DS_C1], t - ds[DS_T0] - j * tsub);
+}
+
 static void init(const ddh_model *m, const ddh_comp *c, double *x) {
   (void)m;
   for (int i = 0; i < 4; i++) {
@@ -169,26 +265,36 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
                  ddh_work *w) {
   const S *p = &c->u.pmsm;
   double om = w->p[p->shaft], i = x[c->x + DDH_PMSM_CURRENT];
+  const double *ds = w->ds + c->ds;
+  bool held = p->current_ts > 0.0 && ds[DS_ON] != 0.0; /* a sampled loop, once started */
+  if (held) {
+    i = sampled_current(p, ds, t);
+  }
   drive_cmd d = command(m, c, t, x, w);
   /* speed loop integrator with back-calculation anti-windup */
   dx[c->x + DDH_PMSM_SPEED_INTEGRAL] = d.torque_mode ? 0.0
                                : p->speed_ki * (d.wref - om) +
                                      (d.tref - d.traw) * (p->speed_ki / p->speed_kp);
-  /* current loop: PI + back-EMF feed-forward, voltage-limited; or, sampled, the voltage
-   * its last sample holds */
+  /* current loop: PI + back-EMF feed-forward, voltage-limited; or, sampled, the winding's
+   * response to the voltages its samples hold (sample() below) */
   double ei, uraw, vbus, u;
+  double r = resistance_at(m, c, x);
   if (p->current_ts > 0.0) {
-    u = w->ds[c->ds + 0];
     vbus = p->bus >= 0 ? w->p[p->bus] : p->dc_voltage;
     dx[c->x + DDH_PMSM_CURRENT_INTEGRAL] = 0.0;
+    if (held) {
+      u = ds[DS_SUB + 3 * sub_of(p, ds, t) + 2];
+      dx[c->x + DDH_PMSM_CURRENT] = ds[DS_DI];
+    } else { /* before the first sample: the current the start settled holds */
+      u = r * i + p->kt * om;
+      dx[c->x + DDH_PMSM_CURRENT] = 0.0;
+    }
   } else {
     u = voltage(c, &d, i, x[c->x + DDH_PMSM_CURRENT_INTEGRAL], om,
                 p->bus >= 0 ? w->p[p->bus] : 0.0, &ei, &uraw, &vbus);
     dx[c->x + DDH_PMSM_CURRENT_INTEGRAL] = p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i);
+    dx[c->x + DDH_PMSM_CURRENT] = (u - r * i - p->kt * om) / p->l_eq;
   }
-  /* the winding at the temperature of its heat node (resistance_temperature without one) */
-  double r = c->heat >= 0 ? p->r_eq * (1.0 + p->r_alpha * (w->p[c->heat] - p->r_temp)) : p->r_eq;
-  dx[c->x + DDH_PMSM_CURRENT] = (u - r * i - p->kt * om) / p->l_eq;
   /* the torque it applies to its shaft node */
   double te = p->kt * i;
   double sgn = ddh_ssign(om, p->speed_smoothing);
@@ -203,26 +309,33 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   dx[c->x + DDH_PMSM_ANGLE] = om;
   /* a torque-free (d-axis) heating current: its copper loss, drawn from the bus (the
    * d-axis current loop is taken as ideal, its voltage R i_d small against the bus) */
-  double ih = w->in_heat[c - m->comp];
-  ih = isnan(ih) ? 0.0 : fabs(ih);
-  double ph = r * ih * ih, imag = ih > 0.0 ? hypot(i, ih) : i;
-  /* DC bus */
-  double pconv =
-      p->conv_idle + p->conv_switch * ddh_sabs(imag, 1e-3) + p->conv_resistance * imag * imag;
-  double pdc = u * i + ph + pconv;
+  double ih = heating_current(m, c, w);
+  double *q = w->qd + c->q;
+  double pdc;
+  if (held) { /* the electrical side at its means over the held interval (sample()) */
+    pdc = ds[DS_PIN] - ds[DS_POUT];
+    q[0] = ds[DS_PIN];
+    q[1] = ds[DS_POUT];
+    q[2] = ds[DS_CU];
+    q[5] = ds[DS_CONV];
+    q[8] = ds[DS_TERM];
+  } else {
+    double pw[5];
+    electrical(p, u, i, r, ih, pw);
+    pdc = pw[0] - pw[1];
+    q[0] = pw[0];
+    q[1] = pw[1];
+    q[2] = pw[2];
+    q[5] = pw[3];
+    q[8] = pw[4];
+  }
   if (p->bus >= 0) { /* the converter's DC current; a collapsed bus delivers nothing */
     w->idc[p->bus] -= vbus > 1e-3 ? pdc / vbus : 0.0;
   }
-  double *q = w->qd + c->q;
-  q[0] = pdc > 0 ? pdc : 0.0;
-  q[1] = pdc < 0 ? -pdc : 0.0;
-  q[2] = r * i * i + ph;
   q[3] = tfe * om;
   q[4] = tf * om;
-  q[5] = pconv;
   q[6] = tm * om;
   q[7] = te * om;
-  q[8] = u * i + ph;
   double *s = w->sc + c->s;
   /* in torque mode: the speed reference of whoever commands the torque (a drive's speed
    * loop), NaN if nobody gives one (a torque table) */
@@ -231,6 +344,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   s[2] = tm;
   s[3] = u;
   s[4] = pdc;
+  s[5] = i; /* a sampled loop's: the winding's at t (the state is exact at the samples) */
 }
 
 /* after an evaluation: the torque the rest of its shaft node draws (the pumps' and
@@ -248,7 +362,7 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
   y[1] = s[0];
   y[2] = s[1];
   y[3] = ddh_pmsm_load_torque(m, c, w);
-  y[4] = x[c->x + DDH_PMSM_CURRENT];
+  y[4] = s[5];
   y[5] = s[3];
   y[6] = s[4];
   y[7] = x[c->x + DDH_PMSM_ANGLE];
@@ -275,32 +389,98 @@ void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const do
                          ddh_node_p(m, p->shaft, x), p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0,
                          &ei, &uraw, v_dc);
   if (p->current_ts > 0.0) {
-    *voltage_out = w->ds[c->ds + 0];
+    *voltage_out = w->ds[c->ds + DS_U];
   }
 }
 
-/* A sampled current loop (current_sample_time > 0): the converter's PI at its sample, the
- * voltage held until the next; discrete state: the voltage, the integrator, and whether it
- * has started (the first sample takes the integrator the start's settling gave x) */
-static double period(const ddh_comp *c) { return c->u.pmsm.current_ts; }
-
+/* A sampled current loop (current_sample_time T > 0): the converter's PI at each sample
+ * t_j, its voltage u_j held until the next. Where a drive holds the torque reference for
+ * n samples (hold = n T, ddh_pmsm_hold), one sample() runs all n at the interval's start:
+ * the winding between them is linear, L di/dt = u_j - R i - kt w, solved exactly with the
+ * speed w taken on its slope over the last interval (the current and the back-EMF the
+ * converter feeds forward with it); the integrators then cross the interval in one step.
+ * Its torque kt i(t) is the exact current at any t within; the electrical powers enter the
+ * ledger at their means over the interval (3-point Gauss-Legendre on each sample), which
+ * any integrator's steps across it sum exactly; the current state moves along the chord
+ * to the interval's end value, so that a drive's reading and the magnetic energy are exact
+ * at every sample. Discrete state: the DS_ layout above. */
 static void sample_reset(const ddh_model *m, const ddh_comp *c, double *ds) {
   (void)m;
   (void)c;
-  ds[0] = ds[1] = ds[2] = 0.0;
+  for (int k = 0; k < NDS; k++) {
+    ds[k] = 0.0;
+  }
 }
 
 static void sample(const ddh_model *m, const ddh_comp *c, double t, const double *x, ddh_work *w,
                    double *ds) {
   const S *p = &c->u.pmsm;
   drive_cmd d = command(m, c, t, x, w);
-  double z = ds[2] != 0.0 ? ds[1] : x[c->x + DDH_PMSM_CURRENT_INTEGRAL];
-  double ei, uraw, vbus;
-  double u = voltage(c, &d, x[c->x + DDH_PMSM_CURRENT], z, ddh_node_p(m, p->shaft, x),
-                     p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0, &ei, &uraw, &vbus);
-  ds[0] = u;
-  ds[1] = z + p->current_ts * (p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i));
-  ds[2] = 1.0;
+  double om = ddh_node_p(m, p->shaft, x), i = x[c->x + DDH_PMSM_CURRENT], i0 = i;
+  double vnode = p->bus >= 0 ? ddh_node_p(m, p->bus, x) : 0.0;
+  /* the speed's slope over the last interval (none at the first sample) */
+  double slope = ds[DS_ON] != 0.0 && t > ds[DS_T0] ? (om - ds[DS_W0]) / (t - ds[DS_T0]) : 0.0;
+  double z = ds[DS_ON] != 0.0 ? ds[DS_Z] : x[c->x + DDH_PMSM_CURRENT_INTEGRAL];
+  double r = resistance_at(m, c, x);
+  double ih = heating_current(m, c, w);
+  double a = r / p->l_eq, c1 = -p->kt * slope / p->l_eq;
+  double hold = period(c), tsub = hold / p->nsub;
+  static const double gx[3] = {0.1127016653792583, 0.5, 0.8872983346207417};
+  static const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  double sum[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, u = 0.0;
+  double tau[4], f1[4], f2[4]; /* the Gauss points' and the sample's end, the same for each */
+  for (int g = 0; g < 4; g++) {
+    tau[g] = (g < 3 ? gx[g] : 1.0) * tsub;
+    phis(a * tau[g], &f1[g], &f2[g]);
+  }
+  for (int j = 0; j < p->nsub; j++) {
+    double wj = om + slope * j * tsub, ei, uraw, vbus;
+    u = voltage(c, &d, i, z, wj, vnode, &ei, &uraw, &vbus);
+    z += tsub * (p->ki_i * ei + (u - uraw) * (p->ki_i / p->kp_i));
+    double c0 = (u - p->kt * wj) / p->l_eq;
+    double *sj = ds + DS_SUB + 3 * j;
+    sj[0] = i;
+    sj[1] = c0;
+    sj[2] = u;
+    for (int g = 0; g < 3; g++) {
+      double pw[5];
+      electrical(p, u, winding_phi(i, c0, a, c1, tau[g], f1[g], f2[g]), r, ih, pw);
+      for (int k = 0; k < 5; k++) {
+        sum[k] += gw[g] * pw[k];
+      }
+    }
+    i = winding_phi(i, c0, a, c1, tau[3], f1[3], f2[3]);
+  }
+  double *mean = ds + DS_PIN;
+  for (int k = 0; k < 5; k++) {
+    mean[k] = sum[k] / p->nsub;
+  }
+  ds[DS_U] = u;
+  ds[DS_Z] = z;
+  ds[DS_ON] = 1.0;
+  ds[DS_T0] = t;
+  ds[DS_W0] = om;
+  ds[DS_DI] = (i - i0) / hold;
+  ds[DS_A] = a;
+  ds[DS_C1] = c1;
+}
+
+/* a drive holding the torque reference for ts: the samples within one interval (when ts is
+ * a whole number of them, at most NSUB_MAX); the integrator may then cross it in one step */
+double ddh_pmsm_hold(ddh_comp *c, double ts) {
+  S *p = &c->u.pmsm;
+  p->hold = 0.0;
+  p->nsub = 1;
+  if (!(p->current_ts > 0.0)) {
+    return 0.0;
+  }
+  double n = floor(ts / p->current_ts + 0.5);
+  if (n < 1.0 || n > NSUB_MAX || fabs(n * p->current_ts - ts) > 1e-9 * ts) {
+    return 0.0;
+  }
+  p->hold = ts;
+  p->nsub = (int)n;
+  return ts;
 }
 
 /* on a bus node, the motor's DC power is a transfer within the model, not its supply */
@@ -366,7 +546,7 @@ const ddh_ctype ddh_type_pmsm = {
     .q = quants,
     .ny = 8,
     .y = chans,
-    .nscratch = 5,
+    .nscratch = 6,
     .setup = setup,
     .init = init,
     .eval = eval,
@@ -379,7 +559,7 @@ const ddh_ctype ddh_type_pmsm = {
     .in = inputs,
     .input = input,
     .input_range = input_range,
-    .nds = 3,
+    .nds = NDS,
     .period = period,
     .sample_reset = sample_reset,
     .sample = sample,

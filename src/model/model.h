@@ -168,6 +168,8 @@ typedef struct ddh_drive {
   int table_pos, table_vel, table_home; /* scenario tables, -1: none */
   int slot;           /* its index among the model's drives (its discrete state) */
   double ts;          /* speed-loop sample time [s] */
+  double step_max;    /* the longest fixed step its motor allows under it, 0: no bound of
+                         its own (ddh_pmsm_hold) [s] */
   ddhc_drive_cfg cfg; /* the drive program's configuration */
 } ddh_drive;
 
@@ -399,12 +401,16 @@ void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, con
 void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
                      double *y);
 
-/* what a drive reads off a pmsm's converter at (t, x) under the inputs in w: current [A],
- * voltage [V], DC voltage [V]; from the motor's own states, no evaluation of the network */
 /* a battery's current out of it [A] and its SOC in state x (battery.c) */
 double ddh_battery_reading(const ddh_model *m, const ddh_comp *c, const double *x, double *soc);
 /* after an evaluation: the torque the rest of a pmsm's shaft node draws from it [N m] */
 double ddh_pmsm_load_torque(const ddh_model *m, const ddh_comp *c, const ddh_work *w);
+/* a drive that samples every ts tells its pmsm (c) that its torque reference is held that
+ * long; a sampled current loop then runs its samples within each interval; the longest
+ * fixed step the motor's equations allow under it [s] */
+double ddh_pmsm_hold(ddh_comp *c, double ts);
+/* what a drive reads off a pmsm's converter at (t, x) under the inputs in w: current [A],
+ * voltage [V], DC voltage [V]; from the motor's own states, no evaluation of the network */
 void ddh_pmsm_readings(const ddh_model *m, const ddh_comp *c, double t, const double *x,
                        const ddh_work *w, double *current, double *voltage, double *v_dc);
 

@@ -22,8 +22,10 @@ const ddh_param ddh_solver_params[] = {
      "integrator: esdirk (variable-step implicit Runge-Kutta, order 4), bdf (CVODE, "
      "variable order and step), sdirk (fixed-step implicit, real-time style); auto: sdirk "
      "with the drive's controller in the loop, else esdirk"},
-    PR(ddh_solver_par, fixed_step, "fixed_step", "s", "ms", 6.25e-5, 0, 1, PF_LOX,
-       "step of the sdirk method (with a controller: the largest that divides its sample)"),
+    PR(ddh_solver_par, fixed_step, "fixed_step", "s", "ms", NAN, 0, 1, PF_OPT | PF_LOX,
+       "step of the sdirk method; with a controller the largest at most that long that divides "
+       "its sample; not given: 62.5 us, or one step a sample where the controller's motor "
+       "runs a sampled current loop (docs/numerics.md)"),
     {"linear_solver", P_CHOICE, offsetof(ddh_solver_par, linear), "", "auto|dense|klu", 0, 0, 0, 0,
      "Newton matrices of the esdirk and sdirk methods, per block of the circuit: dense "
      "inverse, or sparse LU by SuiteSparse KLU; auto: KLU for blocks of more than 32 states"},

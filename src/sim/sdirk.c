@@ -167,15 +167,20 @@ static ddh_status interp(ddh_data *d, double ts, double *out, ddh_error *err) {
   return DDH_OK;
 }
 
-/* the step: solver.fixed_step, or with drives the largest at most that long that divides
- * the fastest one's sample (the others' samples end steps where they fall) */
+/* the step: solver.fixed_step (not given: 62.5 us), and with drives the largest at most
+ * that long that divides the fastest one's sample (the others' samples end steps where
+ * they fall); not given, a drive whose motor's sampled current loop runs within its
+ * sample allows one step a sample */
+#define DEFAULT_STEP 6.25e-5
 static ddh_status reset(ddh_data *d, ddh_error *err) {
   (void)err;
   const ddh_model *m = d->m;
-  d->sd.h = m->solver.fixed_step;
+  bool given = !isnan(m->solver.fixed_step);
+  d->sd.h = given ? m->solver.fixed_step : DEFAULT_STEP;
   for (int k = 0; k < m->ndrives; k++) {
-    double ts = m->comp[m->drives[k]].u.drive.ts;
-    double h = ts / ceil(ts / m->solver.fixed_step - 1e-9);
+    const ddh_drive *dr = &m->comp[m->drives[k]].u.drive;
+    double hmax = given ? m->solver.fixed_step : (dr->step_max > 0.0 ? dr->step_max : DEFAULT_STEP);
+    double h = dr->ts / ceil(dr->ts / hmax - 1e-9);
     d->sd.h = k == 0 || h < d->sd.h ? h : d->sd.h;
   }
   ddh_nw_forget(d);

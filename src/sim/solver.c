@@ -356,6 +356,14 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   }
   memcpy(d->x, m->x0, (size_t)m->nx * sizeof(double));
   memset(d->xq, 0, (size_t)(m->nq + 1) * sizeof(double));
+  /* the sampled controllers from their start, before the first evaluation reads them */
+  for (int k = 0; k < m->nsamplers; k++) {
+    const ddh_comp *c = &m->comp[m->samplers[k]];
+    d->samp_k[k] = 0.0;
+    if (c->type->sample_reset) {
+      c->type->sample_reset(m, c, d->ds + c->ds);
+    }
+  }
   /* start the drives in balance with their loads; twice, so that what one settles (a
    * generator's current) is the load another settles to (the engine driving it) */
   for (int pass = 0; pass < 2; pass++) {
@@ -372,13 +380,6 @@ ddh_status ddh_reset(const ddh_model *m, ddh_data *d, const ddh_run_opts *o, ddh
   }
   if (ddh_rhs_eval(m, &d->w, 0.0, d->x, d->dx)) {
     return ddh_fail(err, DDH_ERR_RANGE, "%s: the initial state is outside the fluid model", m->path);
-  }
-  for (int k = 0; k < m->nsamplers; k++) { /* the sampled controllers from their start */
-    const ddh_comp *c = &m->comp[m->samplers[k]];
-    d->samp_k[k] = 0.0;
-    if (c->type->sample_reset) {
-      c->type->sample_reset(m, c, d->ds + c->ds);
-    }
   }
   if (m->has_ctrl) {
     /* the drive program takes over the motor, holding the load it finds */
