@@ -309,7 +309,7 @@ typedef struct ddh_tank {
 /* Sharp-edged orifice flow [m^3/s] with a laminar region below p_trans, so that
  * dQ/d(dp) stays finite at dp = 0 (Q = cd*A*sqrt(2/rho)*dp/(dp^2+p_trans^2)^(1/4)). */
 static inline double ddh_orifice_law(double cd_area, double dp, double rho, double p_trans) {
-  return cd_area * sqrt(2.0 / rho) * dp / pow(dp * dp + p_trans * p_trans, 0.25);
+  return cd_area * dp * sqrt(2.0 / (rho * sqrt(dp * dp + p_trans * p_trans)));
 }
 
 /* C1 opening 0..1 for s in [0,1]: 3s^2 - 2s^3 */
