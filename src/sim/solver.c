@@ -181,9 +181,11 @@ ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
     goto fail;
   }
 #ifndef DDH_NO_KLU
+  int dense_max = ddh_integrator_of(m) == &ddh_integrator_sdirk ? DDH_DENSE_MAX
+                                                                : DDH_DENSE_MAX_VARIABLE;
   for (int b = 0; b < m->jac.nblocks; b++) {
     int nb = m->jac.bstart[b + 1] - m->jac.bstart[b];
-    if (m->solver.linear == 2 || (m->solver.linear == 0 && nb > DDH_DENSE_MAX)) {
+    if (m->solver.linear == 2 || (m->solver.linear == 0 && nb > dense_max)) {
       st = ddh_klu_create(m, b, &d->nw.klu[b], err);
       if (st) {
         goto fail;
