@@ -234,24 +234,22 @@ static double winding(double i0, double c0, double a, double c1, double tau) {
   return winding_phi(i0, c0, a, c1, tau, f1, f2);
 }
 
-/* the length of a held interval and of its samples */
+/* the length of a held interval (one sample where nothing holds it) */
 static double period(const ddh_comp *c) {
   return c->u.pmsm.hold > 0.0 ? c->u.pmsm.hold : c->u.pmsm.current_ts;
 }
 
 /* which of the held interval's samples holds at t */
 static int sub_of(const S *p, const double *ds, double t) {
-  double tsub = (p->hold > 0.0 ? p->hold : p->current_ts) / p->nsub;
-  double k = floor((t - ds[DS_T0]) / tsub);
+  double k = floor((t - ds[DS_T0]) / p->current_ts);
   return k < 0.0 ? 0 : (k >= p->nsub ? p->nsub - 1 : (int)k);
 }
 
 /* the winding's current at t within the held interval */
 static double sampled_current(const S *p, const double *ds, double t) {
   int j = sub_of(p, ds, t);
-  double tsub = (p->hold > 0.0 ? p->hold : p->current_ts) / p->nsub;
   const double *sj = ds + DS_SUB + 3 * j;
-  return winding(sj[0], sj[1], ds[DS_A], ds[DS_C1], t - ds[DS_T0] - j * tsub);
+  return winding(sj[0], sj[1], ds[DS_A], ds[DS_C1], t - ds[DS_T0] - j * p->current_ts);
 }
 
 static void init(const ddh_model *m, const ddh_comp *c, double *x) {
@@ -307,9 +305,6 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   double tm = te - tf - tfe;
   w->tq[p->shaft] += tm;
   dx[c->x + DDH_PMSM_ANGLE] = om;
-  /* a torque-free (d-axis) heating current: its copper loss, drawn from the bus (the
-   * d-axis current loop is taken as ideal, its voltage R i_d small against the bus) */
-  double ih = heating_current(m, c, w);
   double *q = w->qd + c->q;
   double pdc;
   if (held) { /* the electrical side at its means over the held interval (sample()) */
@@ -321,7 +316,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
     q[8] = ds[DS_TERM];
   } else {
     double pw[5];
-    electrical(p, u, i, r, ih, pw);
+    electrical(p, u, i, r, heating_current(m, c, w), pw);
     pdc = pw[0] - pw[1];
     q[0] = pw[0];
     q[1] = pw[1];
@@ -424,7 +419,7 @@ static void sample(const ddh_model *m, const ddh_comp *c, double t, const double
   double r = resistance_at(m, c, x);
   double ih = heating_current(m, c, w);
   double a = r / p->l_eq, c1 = -p->kt * slope / p->l_eq;
-  double hold = period(c), tsub = hold / p->nsub;
+  double hold = period(c), tsub = p->current_ts;
   static const double gx[3] = {0.1127016653792583, 0.5, 0.8872983346207417};
   static const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
   double sum[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, u = 0.0;
