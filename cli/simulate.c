@@ -56,10 +56,13 @@ static void text_summary(FILE *so, const ddh_model *m, ddh_data *d, const run_ct
   ddh_solver_stats s;
   ddh_solver_stats_get(d, &s);
   double dur = ddh_time(d);
-  fprintf(so, "  %.4g s simulated in %.3g ms (%.0fx real time), %ld %s steps, %ld RHS evaluations\n",
+  char step[48] = "";
+  if (!isnan(s.fixed_step)) {
+    snprintf(step, sizeof step, " of %.4g us", 1e6 * s.fixed_step);
+  }
+  fprintf(so, "  %.4g s simulated in %.3g ms (%.0fx real time), %ld %s steps%s, %ld RHS evaluations\n",
          dur, 1e3 * s.wall_s, s.wall_s > 0 ? dur / s.wall_s : 0.0, s.steps,
-         ddh_method_name(s.method),
-         s.rhs_evals + s.lin_rhs_evals);
+         ddh_method_name(s.method), step, s.rhs_evals + s.lin_rhs_evals);
   for (int i = 0; i < r->ncyl; i++) {
     const char *name = ddh_output_name(m, r->pos[i]);
     int len = (int)(strchr(name, '.') - name);

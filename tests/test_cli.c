@@ -236,6 +236,7 @@ static void test_ratings_reported(void **state) {
   assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s --json", DDH_EXE, tu_model("prototype1")),
                    0);
   assert_true(tu_json_number(out, "\"line_p2\"", "below_air_release_s") > 5.0);
+  assert_true(isnan(tu_json_number(out, "\"solver\"", "fixed_step_s"))); /* esdirk: null */
   assert_true(tu_json_number(out, "\"p2.min_inlet_pressure\"", "time_beyond_s") > 5.0);
   assert_near(tu_json_number(out, "\"p2.min_inlet_pressure\"", "worst"), 16.7e3, 0.5e3);
   assert_int_equal(tu_sh(out, sizeof out, "%s simulate %s", DDH_EXE, tu_model("prototype2-acc-a-only")),

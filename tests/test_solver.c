@@ -489,6 +489,9 @@ static void held_run(bool held, double *res) {
   res[4] = es.residual / es.electrical_in;
   res[5] = (double)d->acc.steps;
   res[6] = d->pmin[lc];
+  ddh_solver_stats ss;
+  assert_int_equal(ddh_solver_stats_get(d, &ss), DDH_OK);
+  assert_near(ss.fixed_step, held ? 250e-6 : 62.5e-6, 1e-15); /* one step a drive sample */
   free(y);
   ddh_data_free(d);
   ddh_model_free(m);

@@ -76,7 +76,8 @@ typedef struct ddh_solver_stats {
   long steps, rhs_evals, jac_evals, lin_rhs_evals, err_test_fails, nonlin_fails;
   long events, reinits;
   double wall_s;
-  int method; /* the integrator of this run: DDH_METHOD_* */
+  int method;        /* the integrator of this run: DDH_METHOD_* */
+  double fixed_step; /* the fixed-step method's step [s]; NaN for a variable-step one */
 } ddh_solver_stats;
 enum { DDH_METHOD_BDF = 1, DDH_METHOD_SDIRK = 2, DDH_METHOD_ESDIRK = 3 };
 /* the name of a DDH_METHOD_* as solver.method spells it ("?" for another value) */

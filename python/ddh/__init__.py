@@ -185,7 +185,7 @@ def _solver(d):
     _check(lib.ddh_solver_stats_get(d, s))
     out = {k: getattr(s, k) for k in (
         "steps", "rhs_evals", "jac_evals", "lin_rhs_evals", "err_test_fails",
-        "nonlin_fails", "events", "reinits", "wall_s")}
+        "nonlin_fails", "events", "reinits", "wall_s", "fixed_step")}
     out["method"] = _str(lib.ddh_method_name(s.method))
     return out
 

@@ -111,6 +111,7 @@ long steps, rhs_evals, jac_evals, lin_rhs_evals, err_test_fails, nonlin_fails;
 long events, reinits;
 double wall_s;
 int method;
+double fixed_step;
 } ddh_solver_stats;
 enum { DDH_METHOD_BDF = 1, DDH_METHOD_SDIRK = 2, DDH_METHOD_ESDIRK = 3 };
 const char *ddh_method_name(int method);

@@ -109,6 +109,7 @@ def test_summary_and_energy_as_the_cli_gives_them():
     assert math.isclose(losses, e["losses"], rel_tol=1e-12)
     assert e["items"]["p1.leakage"]["kind"] == "loss"
     assert r.solver["steps"] > 0 and r.solver["method"] in ("bdf", "sdirk", "esdirk")
+    assert math.isnan(r.solver["fixed_step"])  # prototype2 runs the variable-step esdirk
 
 
 def test_session_inputs_and_snapshots():

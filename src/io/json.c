@@ -207,6 +207,7 @@ ddh_status ddh_summary_json(const ddh_model *m, ddh_data *d, FILE *f) {
   kv(f, "method", s.method, true);
   fprintf(f, "\"integrator\": \"%s\", ", ddh_method_name(s.method));
   kv(f, "rtol", d->rtol, true);
+  kv(f, "fixed_step_s", s.fixed_step, true);
   kv(f, "steps", (double)s.steps, true);
   kv(f, "rhs_evals", (double)(s.rhs_evals + s.lin_rhs_evals), true);
   kv(f, "jac_evals", (double)s.jac_evals, true);

@@ -235,6 +235,7 @@ ddh_status ddh_solver_stats_get(const ddh_data *d, ddh_solver_stats *s) {
   }
   *s = d->acc;
   s->method = d->ig->method;
+  s->fixed_step = s->method == DDH_METHOD_SDIRK ? d->sd.h : NAN;
   if (d->ig->stats) {
     d->ig->stats(d, s);
   }
