@@ -299,6 +299,18 @@ static void test_sampled_current_loop(void **state) {
   (void)state;
   sampled_loop(0.0);
   sampled_loop(1e-3);
+  /* what a drive's sample may hold: a whole number of the loop's samples, at most 16 of
+   * them; else (and for a continuous loop) nothing, and the loop samples on its own */
+  ddh_comp c = {0};
+  ddh_pmsm *p = &c.u.pmsm;
+  p->current_ts = 62.5e-6;
+  assert_true(ddh_pmsm_hold(&c, 250e-6) == 250e-6 && p->nsub == 4 && p->hold == 250e-6);
+  assert_true(ddh_pmsm_hold(&c, 1e-3) == 1e-3 && p->nsub == 16);
+  assert_true(ddh_pmsm_hold(&c, 1.0 / 3000.0) == 0.0 && p->nsub == 1 && p->hold == 0.0);
+  assert_true(ddh_pmsm_hold(&c, 2e-3) == 0.0 && p->nsub == 1); /* 32 samples */
+  assert_true(ddh_pmsm_hold(&c, 31.25e-6) == 0.0 && p->nsub == 1); /* shorter than one */
+  p->current_ts = 0.0;
+  assert_true(ddh_pmsm_hold(&c, 250e-6) == 0.0 && p->nsub == 1);
 }
 
 /* Two motors on one shaft: their torques add on the node; a motor's shaft_torque is what
