@@ -245,9 +245,8 @@ static int sub_of(const S *p, const double *ds, double t) {
   return k < 0.0 ? 0 : (k >= p->nsub ? p->nsub - 1 : (int)k);
 }
 
-/* the winding's current at t within the held interval */
-static double sampled_current(const S *p, const double *ds, double t) {
-  int j = sub_of(p, ds, t);
+/* the winding's current at t within the held interval, sample j holding */
+static double sampled_current(const S *p, const double *ds, int j, double t) {
   const double *sj = ds + DS_SUB + 3 * j;
   return winding(sj[0], sj[1], ds[DS_A], ds[DS_C1], t - ds[DS_T0] - j * p->current_ts);
 }
@@ -265,8 +264,9 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   double om = w->p[p->shaft], i = x[c->x + DDH_PMSM_CURRENT];
   const double *ds = w->ds + c->ds;
   bool held = p->current_ts > 0.0 && ds[DS_ON] != 0.0; /* a sampled loop, once started */
+  int j = held ? sub_of(p, ds, t) : 0;
   if (held) {
-    i = sampled_current(p, ds, t);
+    i = sampled_current(p, ds, j, t);
   }
   drive_cmd d = command(m, c, t, x, w);
   /* speed loop integrator with back-calculation anti-windup */
@@ -281,7 +281,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
     vbus = p->bus >= 0 ? w->p[p->bus] : p->dc_voltage;
     dx[c->x + DDH_PMSM_CURRENT_INTEGRAL] = 0.0;
     if (held) {
-      u = ds[DS_SUB + 3 * sub_of(p, ds, t) + 2];
+      u = ds[DS_SUB + 3 * j + 2];
       dx[c->x + DDH_PMSM_CURRENT] = ds[DS_DI];
     } else { /* before the first sample: the current the start settled holds */
       u = r * i + p->kt * om;
