@@ -150,8 +150,10 @@ components:
   swing:                          # as in the zonal machine (units/excavator-front-ddh.yaml)
     type: swing
     shaft: swing_gear
-    inertia: 170000 kg.m2
+    inertia: 108700 kg.m2
     friction_torque: 1.5 kNm
+    front: front
+    front_radius: -0.164 m
   swing_v: {<<: *section, a: swing_a, b: swing_b, area: 180 mm2, meter_out_a: 0.3, meter_out_b: 0.3,
             port_relief: 25 MPa}
   swing_op:

@@ -1379,6 +1379,86 @@ static void test_excavator_energy(void **state) {
   rig_free(&r);
 }
 
+/* the front's inertia about a swing axis, its foot pin R forward of it, by hand: each
+ * body's m (R + x)^2 and each link's inertia about its centre of gravity times cos^2 of its
+ * angle (EXC_BOOM, EXC_ARM, EXC_BUCKET and the four-bar's bucket angle) */
+static double exc_swing_inertia_by_hand(const double x[3], double R) {
+  const double base[2][2] = {{0.819, -0.725}, {4.22 - 7.11, 1.33}};
+  const double rod[2][2] = {{2.85, 1.18}, {-0.92, 0.217}};
+  const double s0[2] = {2.48, 2.26}, sense[2] = {1, -1}, len[3] = {7.11, 3.654, 1.4};
+  const double mass[4] = {1307, 700.5, 500, 1500}, inertia[3] = {8060, 2191, 100};
+  const double cg[4][2] = {{3.44, 0.65}, {1.176, 0.296}, {0.5, -0.6}, {0.7, -0.3}};
+  double p[2] = {0, 0}, th = 0, J = 0;
+  for (int i = 0; i < 3; i++) {
+    double phi;
+    if (i < 2) {
+      double ra = hypot(base[i][0], base[i][1]), rb = hypot(rod[i][0], rod[i][1]);
+      double s = s0[i] + x[i];
+      double psi = sense[i] * acos((ra * ra + rb * rb - s * s) / (2 * ra * rb));
+      phi = psi - atan2(rod[i][1], rod[i][0]) + atan2(base[i][1], base[i][0]);
+    } else {
+      phi = exc_four_bar(2.30 + x[i]);
+    }
+    th += phi;
+    for (int b = i; b < (i == 2 ? 4 : i + 1); b++) {
+      double r = R + p[0] + cos(th) * cg[b][0] - sin(th) * cg[b][1];
+      J += mass[b] * r * r;
+    }
+    J += inertia[i] * cos(th) * cos(th);
+    p[0] += len[i] * cos(th);
+    p[1] += len[i] * sin(th);
+  }
+  return J;
+}
+
+/* the front on a swing that turns freely (no torque, no friction) while the oil in its
+ * closed chambers moves the front: the angular momentum about the swing axis,
+ * (J_0 + J_f(pose)) w, stays what it was, and the ledger closes with the swing's kinetic
+ * energy (the shaft's store and swing_kinetic) and the work the centrifugal force does on
+ * the front */
+static void test_excavator_on_swing(void **state) {
+  (void)state;
+  rig r = rig_make(
+      "nodes: {bc: {volume: 2 L}, br: {volume: 2 L, initial_pressure: 1 MPa},"
+      " ac: {volume: 1 L, initial_pressure: 1 MPa}, ar: {volume: 1 L},"
+      " kc: {volume: 1 L}, kr: {volume: 1 L, initial_pressure: 1 MPa},"
+      " ss: {domain: rotational, initial_speed: 0.6 rad/s}}\ncomponents:\n" EXC_CYLS(
+          ", friction_coulomb: 0, friction_static: 0, friction_viscous: 0")
+          EXC_FRONT(EXC_BOOM, EXC_ARM, EXC_BUCKET, EXC_FOURBAR)
+      "  sw: {type: swing, shaft: ss, inertia: 20000 kg.m2, front: front,"
+      " front_radius: -0.164 m}\n"
+      "scenario: {duration: 0.6 s}\n");
+  const double x0[3] = {1.19, 0.71, 0.45}, R = -0.164, J0 = 20000;
+  const double L0 = (J0 + exc_swing_inertia_by_hand(x0, R)) * 0.6;
+  rig_run(&r, 1e-10);
+  const double x1[3] = {rig_out(&r, "boom_cyl.position_m"), rig_out(&r, "arm_cyl.position_m"),
+                        rig_out(&r, "bucket_cyl.position_m")};
+  const double w1 = rig_out(&r, "sw.speed_rad_s");
+  const double L1 = (J0 + exc_swing_inertia_by_hand(x1, R)) * w1;
+  ddh_energy e;
+  assert_int_equal(ddh_energy_get(r.m, r.d, &e), DDH_OK);
+  double kin = 0.0, share = 0.0;
+  for (int q = 0; q < ddh_energy_item_count(r.m); q++) {
+    const char *nm = ddh_energy_item_name(r.m, q);
+    kin = !strcmp(nm, "ss.kinetic") ? ddh_energy_item_value(r.m, r.d, q) : kin;
+    share = !strcmp(nm, "front.swing_kinetic") ? ddh_energy_item_value(r.m, r.d, q) : share;
+  }
+  const double j1 = J0 + exc_swing_inertia_by_hand(x1, R), jst = J0 + exc_swing_inertia_by_hand(x0, R);
+  print_message("front on a swing: J %.2f -> %.2f kg m2, w 0.6 -> %.9f rad/s, angular "
+                "momentum %.9g -> %.9g N m s; swing kinetic energy %.6g J (shaft %.6g, "
+                "swing_kinetic %.6g), residual %.3g J\n",
+                jst, j1, w1, L0, L1, 0.5 * j1 * w1 * w1 - 0.5 * jst * 0.36, kin, share,
+                e.residual);
+  /* the front moved: the inertia (and the speed) changed by 9e-4, against which the
+   * momentum holds to 1e-8 */
+  assert_true(fabs(j1 - jst) > 5e-4 * jst);
+  assert_near(L1, L0, 1e-8 * L0);
+  assert_near(kin + share, 0.5 * j1 * w1 * w1 - 0.5 * jst * 0.36, 1e-6 * fabs(share) + 1e-9);
+  double moved = fabs(e.stored_change) + fabs(kin) + fabs(share);
+  assert_true(fabs(e.residual) < 1e-7 * moved);
+  rig_free(&r);
+}
+
 /* with the arm's mass at its joint and a massless bucket, the front is a boom with a tip
  * mass: its boom cylinder moves as the boom component's does */
 static void test_excavator_is_a_boom(void **state) {
@@ -1683,6 +1763,7 @@ int main(void) {
       cmocka_unit_test(test_boom_kinematics),
       cmocka_unit_test(test_excavator_statics),
       cmocka_unit_test(test_excavator_energy),
+      cmocka_unit_test(test_excavator_on_swing),
       cmocka_unit_test(test_excavator_is_a_boom),
       cmocka_unit_test(test_ls_valve),
       cmocka_unit_test(test_ls_pump),

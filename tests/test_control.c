@@ -613,7 +613,9 @@ static void excavator_cycles(void **state) {
   excavator_cycle("excavator-zonal", 0.01, 0.01);
   excavator_cycle("excavator-zonal-levelling", 0.01, 0.01);
   excavator_cycle("excavator-zonal-genset", 0.01, 0.01);
-  excavator_cycle("excavator-ls", 0.02, 0.2);
+  /* the conventional swing, braked by its crossover reliefs, overshoots (26 degrees at most
+   * on the swing's real inertia: docs/models.md) */
+  excavator_cycle("excavator-ls", 0.02, 0.35);
   excavator_cycle("excavator-ls-levelling", 0.02, 0.2);
 }
 

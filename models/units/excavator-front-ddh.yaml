@@ -148,7 +148,7 @@ components:
   bucket_drive: {<<: *drive, motor: bucket_motor, pump: bucket_p1, cylinder: bucket_cyl,
                  holding_valve: bucket_lhv, max_velocity: 120 mm/s}
 
-  # ---- the swing: a servo motor on the bus through a 1:300 swing gear (planetary and
+  # ---- the swing: a servo motor on the bus through a 1:400 swing gear (planetary and
   # pinion on the slewing ring), its speed requested by the operator's lever
   swing_motor:                    # a 350-Nm class servo motor (typical data)
     type: pmsm
@@ -164,18 +164,20 @@ components:
     speed_kp: 60 Nm.s/rad
     speed_ki: 450 Nm/rad
     converter_resistance: 0.02 ohm  # a 150-A converter
-  swing_gear: {type: gearbox, input: swing_motor, ratio: 300, efficiency: 0.95, inertia: 0.01 kg.m2}
-  swing:                          # OpenHydraulics' carriage and the front about the swing axis
+  swing_gear: {type: gearbox, input: swing_motor, ratio: 400, efficiency: 0.95, inertia: 0.01 kg.m2}
+  swing:                          # OpenHydraulics' carriage about the swing axis, carrying the front
     type: swing
     shaft: swing_gear
-    inertia: 170000 kg.m2
+    inertia: 108700 kg.m2
     friction_torque: 1.5 kNm
+    front: front                  # whose inertia about the axis follows its pose
+    front_radius: -0.164 m        # the boom foot pin, behind the axis
   swing_op:                       # 90 degrees to the truck in 4 s, and back
     type: operator
     motor: swing_motor
     swing: swing
     angle_gain: 3.8 1/rad
-    angle_feedforward: 0.955 s/rad  # 300 / (3000 rpm): the gear's speed at full lever
+    angle_feedforward: 1.273 s/rad  # 400 / (3000 rpm): the gear's speed at full lever
     sample_time: 10 ms
     response_time: 0.1 s
     # 0 to 90 degrees in 4.5 s from 9 s and back from 15 s, each a half cosine sampled

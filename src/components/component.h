@@ -323,6 +323,9 @@ struct ddh_work {
   double *tq;    /* per node: net torque applied to a rotational node [N m] (what a load
                     draws counts negative) */
   double *heat;  /* per node: net heat flow into a thermal node [W] */
+  double *jv;    /* per rotational node: inertia that varies with the state (a front's about
+                    its swing axis) [kg m^2]; components add theirs in the eval pass, then
+                    rhs.c reflects each driven shaft's onto its source, as j_total is */
   double *nu;    /* per hydraulic node: the oil's kinematic viscosity [m^2/s] */
   double *dx;    /* the state derivatives being made (a post pass may set its own) */
   const int *th; /* per node: the thermal node of its oil, -1 none (NULL: no node has one) */

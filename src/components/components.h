@@ -211,7 +211,9 @@ typedef struct ddh_operator {
 enum { DDH_SWING_ANGLE };
 typedef struct ddh_swing {
   int shaft;              /* the rotational node it turns with (a swing gear's output) */
-  double inertia;         /* about the swing axis [kg m^2] */
+  double inertia;         /* about the swing axis [kg m^2] (with a front: without it) */
+  int front;              /* the excavator's front it carries (-1: none) */
+  double front_radius;    /* the front's boom foot pin, forward of the swing axis [m] */
   double friction_torque; /* the slewing ring's Coulomb friction [N m] */
   double viscous;         /* its viscous friction [N m s/rad] */
   double speed_smoothing; /* [rad/s] */
@@ -255,6 +257,7 @@ typedef struct ddh_excavator {
   double dig_angle;              /* the direction of that force, from the forward axis [rad] */
   int carried[DDH_EXC_LINKS];    /* derived: the cylinders that name it as their load */
   int ncarried;
+  int swing;                     /* derived: the swing that names it as its front (-1) */
 } ddh_excavator;
 
 /* a cylinder between two pins at radii ra, rb from a joint: the joint angle psi between

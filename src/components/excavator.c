@@ -28,7 +28,21 @@
  * solves this 3 x 3 system in its post pass, after its cylinders' evaluations, and sets
  * their accelerations. Its stored energy is the links' and the payload's kinetic and
  * potential energy (the pistons' kinetic energy is their cylinders'); the soil's force on
- * the tip does the boundary work digging_work. See docs/components/excavator.md. */
+ * the tip does the boundary work digging_work.
+ *
+ * On a swing (a swing component naming it as its front) the chain lies in the vertical plane
+ * through the swing axis, its boom foot pin at front_radius R forward of the axis. Its
+ * inertia about that axis is J_f = sum m (R + x)^2 + sum_i I_i cos^2 th_i (x a body's
+ * distance forward of the foot pin; each link a lamina in that plane, slender along its
+ * axis), with G_j = dJ_f/dphi_j. The kinetic energy gains (J_0 + J_f) W^2 / 2 at swing speed
+ * W, so Lagrange's equations add (Kane's, in these coordinates, the same)
+ *   swing:  d/dt ((J_0 + J_f) W) = T      (J_f on the swing's node, w->jv, and the torque
+ *                                          -dJ_f/dt W on it),
+ *   front:  tau_j += W^2 G_j / 2         (swinging pulls the front outwards).
+ * Of the power (dJ_f/dt) W^2 that the torque takes from the swing, half is the change of
+ * the swing's kinetic energy that the shaft's store does not book (the ledger item
+ * swing_kinetic) and half the work the front receives (in its stored energy).
+ * See docs/components/excavator.md. */
 #include "internal.h"
 
 #include <string.h>
@@ -115,6 +129,10 @@ static const ddh_chan chans[] = {
 };
 static const ddh_equant quants[] = {
     {"digging_work", EQ_BOUNDARY, "work done by the bucket tip against the soil's force", 0},
+    {"swing_kinetic", EQ_STORE,
+     "on a swing: the swing's kinetic energy gained as the front's pose changes its inertia "
+     "about the axis, the integral of (dJ_f/dt) w^2 / 2",
+     0},
 };
 
 /* where everything is at the extensions x (the model's state) */
@@ -197,6 +215,9 @@ static double dig_at(const ddh_model *m, const S *e, double t) {
 typedef struct dyn {
   double M[DDH_EXC_LINKS][DDH_EXC_LINKS], h[DDH_EXC_LINKS], tau[DDH_EXC_LINKS];
   double wr[DDH_EXC_LINKS], f[2]; /* joint rates; the soil's force */
+  /* on a swing: the centrifugal torques W^2 G_j / 2, the inertia J_f about the swing axis
+   * and its rate */
+  double tc[DDH_EXC_LINKS], jf, jdot;
 } dyn;
 
 /* one body of mass mb at q on link i */
@@ -251,6 +272,34 @@ static void dynamics(const ddh_model *m, const S *e, const pose *k, double t, dy
   }
 }
 
+/* on a swing turning at W (rad/s, forward radius R of the foot pin): J_f, its rate and the
+ * centrifugal torques (all 0 without one) */
+static void swing_terms(const S *e, const pose *k, double R, double W, dyn *d) {
+  double g[DDH_EXC_LINKS] = {0.0, 0.0, 0.0}, jf = 0.0;
+  for (int i = 0; i <= DDH_EXC_LINKS; i++) { /* the links, then the payload on the bucket */
+    const int li = i < DDH_EXC_LINKS ? i : DDH_EXC_BUCKET;
+    const double mb = i < DDH_EXC_LINKS ? e->l[i].mass : e->payload, *q = k->cg[i];
+    const double r = R + q[0];
+    jf += mb * r * r;
+    for (int j = 0; j <= li; j++) {
+      g[j] -= 2.0 * mb * r * (q[1] - k->p[j][1]); /* dx/dphi_j = -(y - y_j) */
+    }
+    if (i < DDH_EXC_LINKS) {
+      const double c = cos(k->th[i]), s = sin(k->th[i]);
+      jf += e->l[i].inertia * c * c;
+      for (int j = 0; j <= i; j++) {
+        g[j] -= 2.0 * e->l[i].inertia * s * c;
+      }
+    }
+  }
+  d->jf = jf;
+  d->jdot = 0.0;
+  for (int j = 0; j < DDH_EXC_LINKS; j++) {
+    d->jdot += g[j] * d->wr[j];
+    d->tc[j] = 0.5 * W * W * g[j];
+  }
+}
+
 /* the tip's velocity dotted with the soil's force: the power the soil takes is its negative */
 static double soil_power(const pose *k, const dyn *d) {
   const double *tip = k->p[DDH_EXC_LINKS];
@@ -267,10 +316,14 @@ static int *carrier(ddh_comp *l, const ddh_comp *by) {
   S *e = &l->u.exc;
   if (!by) {
     e->ncarried = 0;
+    e->swing = -1;
     for (int i = 0; i < DDH_EXC_LINKS; i++) {
       e->carried[i] = -1;
     }
     return NULL;
+  }
+  if (by->type == &ddh_type_swing) {
+    return &e->swing; /* the upper structure it stands on */
   }
   return by->type == &ddh_type_cylinder && e->ncarried < DDH_EXC_LINKS
              ? &e->carried[e->ncarried++]
@@ -385,6 +438,9 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
                     "three (boom, arm, bucket)",
                     c->file, c->line, c->name, e->ncarried);
   }
+  if (e->swing >= 0) {
+    m->var_inertia = true; /* its inertia about the swing axis, on the swing's shaft */
+  }
   if (isnan(e->payload_x)) {
     e->payload_x = e->l[DDH_EXC_BUCKET].cg_x;
   }
@@ -408,8 +464,17 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   for (int i = 0; i < DDH_EXC_LINKS; i++) {
     w->lf[e->l[i].cyl] = -k.d1[i] * d.tau[i];
   }
+  double sw = 0.0; /* the swing's speed (none in a static evaluation: ddh_load_force) */
+  if (e->swing >= 0 && w->jv) {
+    const ddh_swing *s = &m->comp[e->swing].u.swing;
+    sw = w->p[s->shaft];
+    swing_terms(e, &k, s->front_radius, sw, &d);
+    w->jv[s->shaft] += d.jf;
+    w->tq[s->shaft] -= d.jdot * sw;
+  }
   if (w->qd) {
     w->qd[c->q] = soil_power(&k, &d);
+    w->qd[c->q + 1] = 0.5 * d.jdot * sw * sw;
   }
   if (w->sc) {
     double *s = w->sc + c->s;
@@ -435,7 +500,7 @@ static void post(const ddh_model *m, const ddh_comp *c, const double *x, ddh_wor
       a[i][j] = k.d1[i] * d.M[i][j] * k.d1[j] + (i == j ? e->l[i].mp : 0.0);
       md2 += d.M[i][j] * k.d2[j] * k.v[j] * k.v[j];
     }
-    b[i] = w->fa[e->l[i].cyl] + k.d1[i] * (d.tau[i] - d.h[i] - md2);
+    b[i] = w->fa[e->l[i].cyl] + k.d1[i] * (d.tau[i] + d.tc[i] - d.h[i] - md2);
   }
   /* Cholesky: a is symmetric and positive definite (each piston has mass) */
   double l[N][N] = {{0}};
@@ -485,6 +550,13 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
   y[11] = hypot(d.f[0], d.f[1]);
 }
 
+void ddh_excavator_swing(const ddh_comp *c, const ddh_work *w, double *jf, double *jdot) {
+  dyn d;
+  memcpy(&d, w->sc + c->s, sizeof d);
+  *jf = c->u.exc.swing >= 0 ? d.jf : 0.0;
+  *jdot = c->u.exc.swing >= 0 ? d.jdot : 0.0;
+}
+
 /* the links' and the payload's kinetic and potential energy */
 static double stored(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w) {
   const S *e = &c->u.exc;
@@ -510,7 +582,7 @@ const ddh_ctype ddh_type_excavator = {
     .roles = DDH_ROLE_POTENTIAL | DDH_ROLE_LOAD | DDH_ROLE_MECHANISM,
     .summary = "an excavator's front: boom, arm and bucket turned by three cylinders",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .nq = 1, .q = quants,
+    .nq = 2, .q = quants,
     .ny = (int)(sizeof chans / sizeof chans[0]), .y = chans,
     .nscratch = (int)((sizeof(dyn) + sizeof(pose)) / sizeof(double)),
     .setup = setup, .eval = eval, .post = post, .out = out, .stored = stored,

@@ -70,7 +70,7 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
 static void post(const ddh_model *m, const ddh_comp *c, const double *x, ddh_work *w) {
   (void)x;
   const S *g = &c->u.gearbox;
-  const double jo = m->node[g->output].j_total;
+  const double jo = ddh_node_inertia(m, w, g->output);
   int r = g->input;
   double rr = 1.0; /* w_input = w_root / rr */
   while (m->node[r].kin_from >= 0) {
@@ -84,7 +84,8 @@ static void post(const ddh_model *m, const ddh_comp *c, const double *x, ddh_wor
   const double k = 1.0 / g->efficiency - 1.0;
   const double win = w->p[g->input], sg = ddh_ssign(win, g->speed_smoothing);
   const double tr = -w->tq[g->output] / g->ratio, beta = jo / (g->ratio * g->ratio);
-  const double jin = rn->j_total * rr * rr, sin_ = w->tq[r] * rr, l0 = ddh_sabs(tr, 1e-3);
+  const double jr = ddh_node_inertia(m, w, r), jin = jr * rr * rr;
+  const double sin_ = w->tq[r] * rr, l0 = ddh_sabs(tr, 1e-3);
   double a = sin_ / jin, dl = 0.0;
   for (int it = 0; it < 8; it++) {
     double u = tr + beta * a;
@@ -100,7 +101,7 @@ static void post(const ddh_model *m, const ddh_comp *c, const double *x, ddh_wor
   dl = k * sg * (ddh_sabs(tr + beta * a, 1e-3) - l0);
   /* the free shaft: its net torque, acceleration and kinetic power, less the loss */
   w->tq[r] -= dl / rr;
-  w->pdot[r] = w->tq[r] / rn->j_total;
+  w->pdot[r] = w->tq[r] / jr;
   w->dx[rn->x] = w->pdot[r];
   w->qd[rn->q] = w->p[r] * w->tq[r];
   w->qd[c->q] += dl * win;

@@ -4,8 +4,10 @@
  *   T_f = T_c tanh(w / w_s) + b w,    dphi/dt = w,
  * w the node's speed. Its inertia joins the node's (reflected through the gear onto the
  * motor's shaft, whose kinetic energy is then the swing's too); the friction's work is the
- * loss group `mechanical`. Its channels are the angle, the speed and the torque the gear
- * puts on it, J dw/dt + T_f. See docs/components/swing.md. */
+ * loss group `mechanical`. With a front (an excavator) it carries, the front adds its own
+ * inertia about the axis, J_f(pose), and takes the terms of its change (excavator.c). Its
+ * channels are the angle, the speed and the torque the gear puts on it,
+ * (J + J_f) dw/dt + (dJ_f/dt) w + T_f. See docs/components/swing.md. */
 #include "internal.h"
 
 #define S ddh_swing
@@ -15,7 +17,13 @@ static const ddh_param params[] = {
      "the rotational node it turns with: its swing gear's output (a gearbox's), or the shaft "
      "of the motor that turns it directly"},
     PR(inertia, "inertia", "kg.m2", "kg.m2", NAN, 0, 1e8, PF_REQ | PF_LOX,
-       "inertia of the upper structure and the front about the swing axis"),
+       "inertia about the swing axis of the upper structure and, without `front`, of the "
+       "front; with `front`, of the upper structure alone (the front's varies with its pose)"),
+    {"front", P_LOAD, offsetof(S, front), "", "", NAN, 0, 0, PF_PORTOPT,
+     "the excavator's front it carries: the front's inertia about the swing axis then "
+     "follows its pose, and swinging pulls the front outwards (default: none)"},
+    PR(front_radius, "front_radius", "m", "m", 0, -100, 100, 0,
+       "with front: its boom foot pin, forward of the swing axis (negative: behind it)"),
     PR(friction_torque, "friction_torque", "N.m", "kNm", 0, 0, 1e7, 0,
        "the slewing ring's Coulomb friction torque"),
     PR(viscous, "viscous_friction", "N.m.s", "Nm.s/rad", 0, 0, 1e8, PF_ANGLE,
@@ -75,7 +83,11 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
   double tf = w->sc[c->s];
   y[0] = x[c->x + DDH_SWING_ANGLE];
   y[1] = w->p[s->shaft];
-  y[2] = s->inertia * accel(m, s->shaft, w) + tf;
+  double jf = 0.0, jdot = 0.0;
+  if (s->front >= 0) {
+    ddh_excavator_swing(&m->comp[s->front], w, &jf, &jdot);
+  }
+  y[2] = (s->inertia + jf) * accel(m, s->shaft, w) + jdot * y[1] + tf;
   y[3] = tf;
 }
 

@@ -351,6 +351,7 @@ void ddh_model_free(ddh_model *m) {
   free(m->drives);
   free(m->zone);
   free(m->order);
+  free(m->driven);
   free(m->samplers);
   for (int k = 0; k < 3; k++) {
     free((void *)m->pass[k]);
@@ -1261,11 +1262,17 @@ static ddh_status shaft_inertias(ddh_model *m, ddh_error *err) {
       m->comp[i].type->attach(m, &m->comp[i]);
     }
   }
+  m->driven = st ? NULL : malloc(((size_t)nn + 1) * sizeof *m->driven);
+  if (!st && !m->driven) {
+    st = ddh_fail(err, DDH_ERR_NOMEM, "out of memory");
+  }
+  m->ndriven = 0;
   for (int d = deepest; !st && d > 0; d--) {
     for (int i = 0; i < nn; i++) {
       ddh_node *n = &m->node[i];
       if (depth[i] == d) {
         m->node[n->kin_from].j_total += n->j_total / (n->kin_ratio * n->kin_ratio);
+        m->driven[m->ndriven++] = i; /* (rhs.c reflects a varying inertia in this order) */
       }
     }
   }

@@ -357,6 +357,9 @@ struct ddh_model {
   int ncomps;
   ddh_comp *comp;
   int *order;             /* component indices in evaluation order (from the netlist: compile.c) */
+  bool var_inertia;       /* some component adds an inertia that varies with the state (w->jv) */
+  int ndriven;            /* driven shafts (a gearbox's output) */
+  int *driven;            /* their indices, the farthest from a free shaft first [ndriven] */
   /* the components with each pass, in the order rhs.c calls them (pre: the reverse of the
    * evaluation order; eval and post: that order) */
   const ddh_comp **pass[3];
@@ -401,6 +404,9 @@ void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, con
 void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
                      double *y);
 
+/* after an evaluation: an excavator's front (c) on a swing, its inertia about the swing axis
+ * [kg m^2] and that inertia's rate [kg m^2/s] (0, 0 without a swing) */
+void ddh_excavator_swing(const ddh_comp *c, const ddh_work *w, double *jf, double *jdot);
 /* a battery's current out of it [A] and its SOC in state x (battery.c) */
 double ddh_battery_reading(const ddh_model *m, const ddh_comp *c, const double *x, double *soc);
 /* after an evaluation: the torque the rest of a pmsm's shaft node draws from it [N m] */
@@ -432,6 +438,12 @@ static inline double ddh_node_p(const ddh_model *m, int i, const double *x) {
     i = m->node[i].kin_from;
   }
   return (m->node[i].fixed ? m->node[i].p_fixed : x[m->node[i].x]) / r;
+}
+
+/* what turns with rotational node i in an evaluation, in its terms: its fixed inertia and
+ * what the state adds (after the eval pass) [kg m^2] */
+static inline double ddh_node_inertia(const ddh_model *m, const ddh_work *w, int i) {
+  return m->node[i].j_total + w->jv[i];
 }
 
 /* the kinematic viscosity of the oil in hydraulic node i [m^2/s]: at its thermal node's

@@ -5,7 +5,8 @@
  *                       / (V d(rho)/dp + rho (C_acc + V_line/K_wall))
  *               (the dT/dt term with the fluid's thermal expansion: the oil's thermal node's)
  *   DC:         dV/dt = sum(i) / C
- *   rotational: dw/dt = sum(T) / J_total   (a driven shaft: no equation of its own)
+ *   rotational: dw/dt = sum(T) / J_total   (a driven shaft: no equation of its own; J_total
+ *                                         with what the state adds, w->jv)
  * and the components that need dp/dt (accumulator flows, tank balances); last the heat of
  * every component's losses into the thermal node it names, and
  *   thermal:    dT/dt = sum(Q) / C         (an ambient's node: no equation of its own)
@@ -60,8 +61,9 @@ static void dc_finish(const ddh_node *n, int i, double *dx, ddh_work *w) {
   w->qd[n->q] = w->p[i] * w->idc[i];
 }
 
-static void rotational_finish(const ddh_node *n, int i, double *dx, ddh_work *w) {
-  w->pdot[i] = w->tq[i] / n->j_total; /* torque balance: J dw/dt = sum(T) */
+static void rotational_finish(const ddh_model *m, const ddh_node *n, int i, double *dx,
+                              ddh_work *w) {
+  w->pdot[i] = w->tq[i] / ddh_node_inertia(m, w, i); /* torque balance: J dw/dt = sum(T) */
   dx[n->x] = w->pdot[i];
   w->qd[n->q] = w->p[i] * w->tq[i];
 }
@@ -95,6 +97,7 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
     const ddh_node *n = &m->node[i];
     w->idc[i] = 0.0;
     w->tq[i] = 0.0;
+    w->jv[i] = 0.0;
     w->heat[i] = 0.0;
     if (n->domain == DDH_DOMAIN_HYDRAULIC ? hydraulic_begin(m, n, i, x, w)
                                           : other_begin(m, i, x, w)) {
@@ -124,6 +127,12 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
   for (int k = 0; k < m->npass[1]; k++) {
     m->pass[1][k]->type->eval(m, m->pass[1][k], t, x, dx, w);
   }
+  /* an inertia that varies on a driven shaft turns with its source, through the ratio
+   * squared (the farthest first, so that a chain of gears passes it on) */
+  for (int k = 0; m->var_inertia && k < m->ndriven; k++) {
+    const ddh_node *n = &m->node[m->driven[k]];
+    w->jv[n->kin_from] += w->jv[m->driven[k]] / (n->kin_ratio * n->kin_ratio);
+  }
   /* the oil's thermal expansion takes its temperature's rate: the heat of the losses known
    * by now (every component's but those with a post pass, whose are tiny: an accumulator's
    * regularization) gives it before the nodes' equations */
@@ -148,7 +157,7 @@ int ddh_rhs_eval(const ddh_model *m, ddh_work *w, double t, const double *x, dou
     } else if (n->domain == DDH_DOMAIN_DC) {
       dc_finish(n, i, dx, w);
     } else if (n->domain == DDH_DOMAIN_ROTATIONAL) {
-      rotational_finish(n, i, dx, w);
+      rotational_finish(m, n, i, dx, w);
     }
   }
   for (int k = 0; k < m->npass[2]; k++) {

@@ -92,6 +92,7 @@ static data_lens lens_of(const ddh_model *m) {
   X(w.pdot, z.nn, 0, V_NONE)                                                               \
   X(w.idc, z.nn, 0, V_NONE)                                                                \
   X(w.tq, z.nn, 0, V_NONE)                                                                 \
+  X(w.jv, z.nn, 0, V_NONE)                                                                 \
   X(w.heat, z.nn, 0, V_NONE)                                                               \
   X(w.nu, z.nn, 0, V_NONE)                                                                 \
   X(w.drhot, z.nn, 0, V_NONE)                                                              \
