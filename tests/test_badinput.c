@@ -47,7 +47,11 @@ static const bad cases[] = {
     {"shaft is a pump", "    shaft: motor\n    displacement: 8",
      "    shaft: p1\n    displacement: 8", NULL, "a shaft is a pmsm or a gearbox", 0},
     {"load is a pump", "    load: payload", "    load: p2", NULL,
-     "a load is a mass, a boom or an excavator", 0},
+     "cylinder.load: \"p2\" is a pump; a load is a mass, a boom or an excavator", 0},
+    {"a swing's front is a mass", "  payload:\n    type: mass",
+     "  sw: {type: swing, shaft: motor, inertia: 1 kg.m2, front: payload}\n  payload:\n"
+     "    type: mass",
+     NULL, "sw.front: \"payload\" is a mass; a swing carries an excavator's front", 0},
     {"gearboxes in a circle", "  p2:", "  g1: {type: gearbox, input: g2}\n  g2: {type: gearbox, "
      "input: g1}\n  p2:", NULL, "the gearboxes driving it go round in a circle", 0},
     {"a node has the motor's shaft's name", "  line_c: {volume: 0.1 L}",
@@ -418,6 +422,7 @@ static void test_excavator_refusals(void **state) {
       {"swing_op.motor=swing_gear", "\"swing_gear\" is a gearbox, not an electric motor"},
       {"swing_op.angle_reference=", "give angle_reference, the swing's angle the cycle asks for"},
       {"swing.shaft=bus", "swing.shaft: \"bus\" is a dc node; the shaft port of a swing takes"},
+      {"swing.front=boom_cyl", "swing.front: \"boom_cyl\" is a cylinder; a load is a mass"},
   };
   for (size_t i = 0; i < sizeof xcases / sizeof xcases[0]; i++) {
     const char *sets[1] = {xcases[i].set};

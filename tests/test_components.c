@@ -1445,14 +1445,14 @@ static void test_excavator_on_swing(void **state) {
   }
   const double j1 = J0 + exc_swing_inertia_by_hand(x1, R), jst = J0 + exc_swing_inertia_by_hand(x0, R);
   print_message("front on a swing: J %.2f -> %.2f kg m2, w 0.6 -> %.9f rad/s, angular "
-                "momentum %.9g -> %.9g N m s; swing kinetic energy %.6g J (shaft %.6g, "
+                "momentum %.12g -> %.12g N m s (%.2g); swing kinetic energy %.6g J (shaft %.6g, "
                 "swing_kinetic %.6g), residual %.3g J\n",
-                jst, j1, w1, L0, L1, 0.5 * j1 * w1 * w1 - 0.5 * jst * 0.36, kin, share,
+                jst, j1, w1, L0, L1, L1 / L0 - 1, 0.5 * j1 * w1 * w1 - 0.5 * jst * 0.36, kin, share,
                 e.residual);
   /* the front moved: the inertia (and the speed) changed by 9e-4, against which the
-   * momentum holds to 1e-8 */
+   * momentum holds to 1e-10 (it does to 1e-14) */
   assert_true(fabs(j1 - jst) > 5e-4 * jst);
-  assert_near(L1, L0, 1e-8 * L0);
+  assert_near(L1, L0, 1e-10 * L0);
   assert_near(kin + share, 0.5 * j1 * w1 * w1 - 0.5 * jst * 0.36, 1e-6 * fabs(share) + 1e-9);
   double moved = fabs(e.stored_change) + fabs(kin) + fabs(share);
   assert_true(fabs(e.residual) < 1e-7 * moved);

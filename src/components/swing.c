@@ -45,6 +45,18 @@ static const ddh_chan chans[] = {
     {"friction", "Nm", "the slewing ring's friction torque"},
 };
 
+/* a front is an excavator's (whose carrier hook takes the swing) */
+static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
+  const S *s = &c->u.swing;
+  if (s->front >= 0 && m->comp[s->front].type != &ddh_type_excavator) {
+    return ddh_fail(err, DDH_ERR_NETLIST,
+                    "%s:%d: %s.front: \"%s\" is a %s; a swing carries an excavator's front",
+                    c->file, c->line, c->name, m->comp[s->front].name,
+                    m->comp[s->front].type->name);
+  }
+  return DDH_OK;
+}
+
 static void init(const ddh_model *m, const ddh_comp *c, double *x) {
   (void)m;
   x[c->x + DDH_SWING_ANGLE] = c->u.swing.angle0;
@@ -104,6 +116,6 @@ const ddh_ctype ddh_type_swing = {
     .nq = 1, .q = quants,
     .ny = 4, .y = chans,
     .nscratch = 1,
-    .init = init, .eval = eval, .out = out,
+    .setup = setup, .init = init, .eval = eval, .out = out,
     .attach = attach,
 };

@@ -1536,9 +1536,9 @@ ddh_status ddh_model_compile(const ddh_spec *s, ddh_model **out, ddh_error *err)
         ddh_comp *l = &m->comp[idx];
         if (!(l->type->roles & DDH_ROLE_LOAD)) {
           st = ddh_fail(err, DDH_ERR_NETLIST,
-                        "%s:%d: %s.load: \"%s\" is a %s; a load is a mass, a boom or an "
+                        "%s:%d: %s.%s: \"%s\" is a %s; a load is a mass, a boom or an "
                         "excavator",
-                        c->file, c->line, c->name, l->name, l->type->name);
+                        c->file, c->line, c->name, p->name, l->name, l->type->name);
         }
       }
     }
