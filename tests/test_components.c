@@ -1414,7 +1414,7 @@ static double exc_swing_inertia_by_hand(const double x[3], double R) {
 /* the front on a swing that turns freely (no torque, no friction) while the oil in its
  * closed chambers moves the front: the angular momentum about the swing axis,
  * (J_0 + J_f(pose)) w, stays what it was, and the ledger closes with the swing's kinetic
- * energy (the shaft's store and swing_kinetic) and the work the centrifugal force does on
+ * energy (the shaft's store and sw.inertia_change) and the work the centrifugal force does on
  * the front */
 static void test_excavator_on_swing(void **state) {
   (void)state;
@@ -1441,12 +1441,12 @@ static void test_excavator_on_swing(void **state) {
   for (int q = 0; q < ddh_energy_item_count(r.m); q++) {
     const char *nm = ddh_energy_item_name(r.m, q);
     kin = !strcmp(nm, "ss.kinetic") ? ddh_energy_item_value(r.m, r.d, q) : kin;
-    share = !strcmp(nm, "front.swing_kinetic") ? ddh_energy_item_value(r.m, r.d, q) : share;
+    share = !strcmp(nm, "sw.inertia_change") ? ddh_energy_item_value(r.m, r.d, q) : share;
   }
   const double j1 = J0 + exc_swing_inertia_by_hand(x1, R), jst = J0 + exc_swing_inertia_by_hand(x0, R);
   print_message("front on a swing: J %.2f -> %.2f kg m2, w 0.6 -> %.9f rad/s, angular "
                 "momentum %.12g -> %.12g N m s (%.2g); swing kinetic energy %.6g J (shaft %.6g, "
-                "swing_kinetic %.6g), residual %.3g J\n",
+                "inertia_change %.6g), residual %.3g J\n",
                 jst, j1, w1, L0, L1, L1 / L0 - 1, 0.5 * j1 * w1 * w1 - 0.5 * jst * 0.36, kin, share,
                 e.residual);
   /* the front moved: the inertia (and the speed) changed by 9e-4, against which the

@@ -36,13 +36,11 @@
  * distance forward of the foot pin; each link a lamina in that plane, slender along its
  * axis), with G_j = dJ_f/dphi_j. The kinetic energy gains (J_0 + J_f) W^2 / 2 at swing speed
  * W, so Lagrange's equations add (Kane's, in these coordinates, the same)
- *   swing:  d/dt ((J_0 + J_f) W) = T      (J_f on the swing's node, w->jv, and the torque
- *                                          -dJ_f/dt W on it),
+ *   swing:  d/dt ((J_0 + J_f) W) = T      (swing.c: J_f on its node, and -dJ_f/dt W),
  *   front:  tau_j += W^2 G_j / 2         (swinging pulls the front outwards).
- * Of the power (dJ_f/dt) W^2 that the torque takes from the swing, half is the change of
- * the swing's kinetic energy that the shaft's store does not book (the ledger item
- * swing_kinetic) and half the work the front receives (in its stored energy).
- * See docs/components/excavator.md. */
+ * The front gives J_f and dJ_f/dt to its swing (ddh_excavator_swing); of the power
+ * (dJ_f/dt) W^2 that the swing's torque gives up, half is the work the front receives (in
+ * its stored energy). See docs/components/excavator.md. */
 #include "internal.h"
 
 #include <string.h>
@@ -129,10 +127,6 @@ static const ddh_chan chans[] = {
 };
 static const ddh_equant quants[] = {
     {"digging_work", EQ_BOUNDARY, "work done by the bucket tip against the soil's force", 0},
-    {"swing_kinetic", EQ_STORE,
-     "on a swing: the swing's kinetic energy gained as the front's pose changes its inertia "
-     "about the axis, the integral of (dJ_f/dt) w^2 / 2",
-     0},
 };
 
 /* where everything is at the extensions x (the model's state) */
@@ -438,9 +432,6 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
                     "three (boom, arm, bucket)",
                     c->file, c->line, c->name, e->ncarried);
   }
-  if (e->swing >= 0) {
-    m->var_inertia = true; /* its inertia about the swing axis, on the swing's shaft */
-  }
   if (isnan(e->payload_x)) {
     e->payload_x = e->l[DDH_EXC_BUCKET].cg_x;
   }
@@ -464,17 +455,12 @@ static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *
   for (int i = 0; i < DDH_EXC_LINKS; i++) {
     w->lf[e->l[i].cyl] = -k.d1[i] * d.tau[i];
   }
-  double sw = 0.0; /* the swing's speed (none in a static evaluation: ddh_load_force) */
-  if (e->swing >= 0 && w->jv) {
+  if (e->swing >= 0 && w->p) { /* (none in a static evaluation: ddh_load_force) */
     const ddh_swing *s = &m->comp[e->swing].u.swing;
-    sw = w->p[s->shaft];
-    swing_terms(e, &k, s->front_radius, sw, &d);
-    w->jv[s->shaft] += d.jf;
-    w->tq[s->shaft] -= d.jdot * sw;
+    swing_terms(e, &k, s->front_radius, w->p[s->shaft], &d);
   }
   if (w->qd) {
     w->qd[c->q] = soil_power(&k, &d);
-    w->qd[c->q + 1] = 0.5 * d.jdot * sw * sw;
   }
   if (w->sc) {
     double *s = w->sc + c->s;
@@ -582,7 +568,7 @@ const ddh_ctype ddh_type_excavator = {
     .roles = DDH_ROLE_POTENTIAL | DDH_ROLE_LOAD | DDH_ROLE_MECHANISM,
     .summary = "an excavator's front: boom, arm and bucket turned by three cylinders",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
-    .nq = 2, .q = quants,
+    .nq = 1, .q = quants,
     .ny = (int)(sizeof chans / sizeof chans[0]), .y = chans,
     .nscratch = (int)((sizeof(dyn) + sizeof(pose)) / sizeof(double)),
     .setup = setup, .eval = eval, .post = post, .out = out, .stored = stored,

@@ -4,9 +4,13 @@
  *   T_f = T_c tanh(w / w_s) + b w,    dphi/dt = w,
  * w the node's speed. Its inertia joins the node's (reflected through the gear onto the
  * motor's shaft, whose kinetic energy is then the swing's too); the friction's work is the
- * loss group `mechanical`. With a front (an excavator) it carries, the front adds its own
- * inertia about the axis, J_f(pose), and takes the terms of its change (excavator.c). Its
- * channels are the angle, the speed and the torque the gear puts on it,
+ * loss group `mechanical`. With a front (an excavator) it carries, evaluated before it, the
+ * front's inertia about the axis, J_f(pose), joins its node's in each evaluation (w->jv),
+ * and its equation becomes the angular momentum's, d/dt ((J + J_f) w) = T: the node takes
+ * the torque -(dJ_f/dt) w as well. Of that torque's power, -(dJ_f/dt) w^2, half is the
+ * kinetic energy the shaft's store does not book (J_f changes, not only w: the store item
+ * inertia_change, (dJ_f/dt) w^2 / 2), half the centrifugal force's work on the front
+ * (excavator.c). Its channels are the angle, the speed and the torque the gear puts on it,
  * (J + J_f) dw/dt + (dJ_f/dt) w + T_f. See docs/components/swing.md. */
 #include "internal.h"
 
@@ -37,7 +41,12 @@ static const ddh_param params[] = {
 static const char *const xname[] = {"angle"};
 static const double xnom[] = {1e-3}; /* rad */
 static const ddh_equant quants[] = {
-    {"friction", EQ_LOSS, "the slewing ring's friction", DDH_LG(DDH_LOSS_MECHANICAL)}};
+    {"friction", EQ_LOSS, "the slewing ring's friction", DDH_LG(DDH_LOSS_MECHANICAL)},
+    {"inertia_change", EQ_STORE,
+     "with a front: the kinetic energy the swing gains as the front's pose changes its "
+     "inertia about the axis, the integral of (dJ_f/dt) w^2 / 2 (the shaft's store books "
+     "the rest)",
+     0}};
 static const ddh_chan chans[] = {
     {"angle", "rad", "swing angle"},
     {"speed", "rad_s", "swing speed"},
@@ -54,6 +63,9 @@ static ddh_status setup(ddh_model *m, ddh_comp *c, ddh_error *err) {
                     c->file, c->line, c->name, m->comp[s->front].name,
                     m->comp[s->front].type->name);
   }
+  if (s->front >= 0) {
+    m->var_inertia = true; /* its node's inertia follows the front's pose */
+  }
   return DDH_OK;
 }
 
@@ -68,14 +80,19 @@ static double friction(const S *s, double om) {
 
 static void eval(const ddh_model *m, const ddh_comp *c, double t, const double *x, double *dx,
                  ddh_work *w) {
-  (void)m;
   (void)t;
   (void)x;
   const S *s = &c->u.swing;
   double om = w->p[s->shaft], tf = friction(s, om);
-  w->tq[s->shaft] -= tf;
+  double jf = 0.0, jdot = 0.0; /* the front's inertia about the axis and its rate */
+  if (s->front >= 0) {
+    ddh_excavator_swing(&m->comp[s->front], w, &jf, &jdot);
+  }
+  w->tq[s->shaft] -= tf + jdot * om;
+  w->jv[s->shaft] += jf;
   dx[c->x + DDH_SWING_ANGLE] = om;
   w->qd[c->q] = tf * om;
+  w->qd[c->q + 1] = 0.5 * jdot * om * om;
   w->sc[c->s] = tf;
 }
 
@@ -113,7 +130,7 @@ const ddh_ctype ddh_type_swing = {
     .summary = "an excavator's upper structure on its slewing ring (inertia, friction, angle)",
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .nx = 1, .xname = xname, .xnom = xnom,
-    .nq = 1, .q = quants,
+    .nq = 2, .q = quants,
     .ny = 4, .y = chans,
     .nscratch = 1,
     .setup = setup, .init = init, .eval = eval, .out = out,

@@ -404,7 +404,7 @@ void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, con
 void ddh_out_scratch(const ddh_model *m, const ddh_comp *c, const double *x, const ddh_work *w,
                      double *y);
 
-/* after an evaluation: an excavator's front (c) on a swing, its inertia about the swing axis
+/* after an excavator's front (c) on a swing is evaluated: its inertia about the swing axis
  * [kg m^2] and that inertia's rate [kg m^2/s] (0, 0 without a swing) */
 void ddh_excavator_swing(const ddh_comp *c, const ddh_work *w, double *jf, double *jdot);
 /* a battery's current out of it [A] and its SOC in state x (battery.c) */
