@@ -363,6 +363,77 @@ static void test_two_motors_one_shaft(void **state) {
   rig_free(&r);
 }
 
+static int by_name(const void *a, const void *b) {
+  return strcmp(((const ddh_var *)a)->name, ((const ddh_var *)b)->name);
+}
+
+/* the co-simulation variables of a model: each name once */
+static void vars_unique(const ddh_model *m, const char *what) {
+  ddh_var *v = NULL;
+  int n = ddh_vars_build(m, m->has_ctrl, &v);
+  assert_true(n > 0);
+  qsort(v, (size_t)n, sizeof *v, by_name);
+  for (int i = 1; i < n; i++) {
+    if (strcmp(v[i - 1].name, v[i].name) == 0) {
+      fail_msg("%s: two co-simulation variables are named %s", what, v[i].name);
+    }
+  }
+  free(v);
+}
+
+/* every shipped model's FMU variables are named once each: the LS pump's margin is a
+ * parameter (pump.margin) and an output (pump.margin_Pa, as its CSV column); a dc_load
+ * given a current offers it as an input (aux.current, no parameter) and its channel as
+ * aux.current_A */
+static void test_fmu_variable_names(void **state) {
+  (void)state;
+  static const char *const models[] = {
+      "prototype1", "prototype1-fig14", "prototype2", "prototype2-acc-a-only",
+      "prototype2-case-2", "prototype2-case-3", "prototype2-case-4", "prototype2-cold-start",
+      "prototype2-hose-rupture", "prototype2-position", "prototype2-thermal", "two-zones-bus",
+      "zonal-two-axes", "zonal-two-axes-genset", "excavator-zonal", "excavator-zonal-genset",
+      "excavator-zonal-levelling", "excavator-ls", "excavator-ls-levelling"};
+  for (size_t k = 0; k < sizeof models / sizeof models[0]; k++) {
+    ddh_model *m = NULL;
+    ddh_error err = {0};
+    assert_int_equal(ddh_model_load(tu_model(models[k]), NULL, 0, &m, &err), DDH_OK);
+    vars_unique(m, models[k]);
+    if (!strcmp(models[k], "excavator-ls")) {
+      ddh_var *v = NULL;
+      int n = ddh_vars_build(m, false, &v), kinds = 0;
+      for (int i = 0; i < n; i++) {
+        kinds |= !strcmp(v[i].name, "pump.margin") && v[i].kind == DDH_VAR_PARAM ? 1 : 0;
+        kinds |= !strcmp(v[i].name, "pump.margin_Pa") && v[i].kind == DDH_VAR_OUTPUT ? 2 : 0;
+      }
+      assert_int_equal(kinds, 3);
+      free(v);
+    }
+    ddh_model_free(m);
+  }
+  rig r = rig_make("nodes:\n  bus: {domain: dc, capacitance: 2 mF, initial_voltage: 650 V}\n"
+                   "components:\n"
+                   "  src: {type: dc_source, port: bus, voltage: 650 V, resistance: 0.1 ohm}\n"
+                   "  aux: {type: dc_load, port: bus, current: 20 A}\n"
+                   "scenario: {duration: 1 s}\n");
+  vars_unique(r.m, "a dc_load given current:");
+  ddh_var *v = NULL;
+  int n = ddh_vars_build(r.m, false, &v), found = 0;
+  for (int i = 0; i < n; i++) {
+    if (!strcmp(v[i].name, "aux.current")) {
+      found |= 1;
+      assert_int_equal(v[i].kind, DDH_VAR_INPUT);
+      assert_near(v[i].start, 20.0, 1e-12);
+    }
+    found |= !strcmp(v[i].name, "aux.current_A") && v[i].kind == DDH_VAR_OUTPUT ? 2 : 0;
+  }
+  assert_int_equal(found, 3);
+  free(v);
+  rig_free(&r);
+  print_message("%zu shipped models and a current-drawing dc_load: every FMU variable named "
+                "once\n",
+                sizeof models / sizeof models[0]);
+}
+
 /* A swing on a gear: a motor in torque mode, a 1:10 gear of efficiency 0.9, the swing's
  * inertia J and Coulomb friction T_c behind it. The gear carries the torque that
  * accelerates J as well as the friction, with its loss, so with every sign saturated
@@ -1453,6 +1524,7 @@ static void test_excavator_on_swing(void **state) {
    * momentum holds to 1e-10 (it does to 1e-14) */
   assert_true(fabs(j1 - jst) > 5e-4 * jst);
   assert_near(L1, L0, 1e-10 * L0);
+  assert_near(rig_out(&r, "sw.total_inertia_kgm2"), j1, 1e-10 * j1); /* the channel, by hand */
   assert_near(kin + share, 0.5 * j1 * w1 * w1 - 0.5 * jst * 0.36, 1e-6 * fabs(share) + 1e-9);
   double moved = fabs(e.stored_change) + fabs(kin) + fabs(share);
   assert_true(fabs(e.residual) < 1e-7 * moved);
@@ -1746,6 +1818,7 @@ int main(void) {
       cmocka_unit_test(test_gearbox),
       cmocka_unit_test(test_shaft_nodes),
       cmocka_unit_test(test_swing_gear),
+      cmocka_unit_test(test_fmu_variable_names),
       cmocka_unit_test(test_two_motors_one_shaft),
       cmocka_unit_test(test_thermal_network), cmocka_unit_test(test_viscosity_temperature),
       cmocka_unit_test(test_viscosity_presets), cmocka_unit_test(test_thermal_lumped),

@@ -52,6 +52,7 @@ static const ddh_chan chans[] = {
     {"speed", "rad_s", "swing speed"},
     {"torque", "Nm", "torque its gear puts on it (inertia and friction)"},
     {"friction", "Nm", "the slewing ring's friction torque"},
+    {"total_inertia", "kgm2", "its inertia about the swing axis, with a front's as it stands"},
 };
 
 /* a front is an excavator's (whose carrier hook takes the swing) */
@@ -118,6 +119,7 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
   }
   y[2] = (s->inertia + jf) * accel(m, s->shaft, w) + jdot * y[1] + tf;
   y[3] = tf;
+  y[4] = s->inertia + jf;
 }
 
 static void attach(ddh_model *m, const ddh_comp *c) {
@@ -131,7 +133,7 @@ const ddh_ctype ddh_type_swing = {
     .par = params, .npar = (int)(sizeof params / sizeof params[0]),
     .nx = 1, .xname = xname, .xnom = xnom,
     .nq = 2, .q = quants,
-    .ny = 4, .y = chans,
+    .ny = 5, .y = chans,
     .nscratch = 1,
     .setup = setup, .init = init, .eval = eval, .out = out,
     .attach = attach,

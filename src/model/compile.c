@@ -927,10 +927,12 @@ static ddh_status eval_order(ddh_model *m, ddh_error *err) {
   return st;
 }
 
-/* A channel's SI unit (UDUNITS syntax) from its column suffix: '_' stands for '/', and Nm
- * is N.m: m3_s -> m3/s, Nm -> N.m, 1 -> 1. The one conversion; vars.c uses it too. */
+/* A channel's SI unit (UDUNITS syntax) from its column suffix: '_' stands for '/', Nm is
+ * N.m and kgm2 kg.m2: m3_s -> m3/s, Nm -> N.m, 1 -> 1. The one conversion; vars.c uses it
+ * too. */
 void ddh_chan_unit(const char *suffix, char *out, size_t n) {
-  snprintf(out, n, "%s", strcmp(suffix, "Nm") == 0 ? "N.m" : suffix);
+  snprintf(out, n, "%s",
+           strcmp(suffix, "Nm") == 0 ? "N.m" : (strcmp(suffix, "kgm2") == 0 ? "kg.m2" : suffix));
   for (char *q = out; *q; q++) {
     *q = *q == '_' ? '/' : *q;
   }

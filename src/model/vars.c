@@ -3,7 +3,10 @@
  * energy ledger's totals); the parameters (every real parameter of the fluid, environment,
  * nodes, components and controller that has a value). Built from the compiled model and
  * the parameter tables, so that the exporter's modelDescription.xml and the FMU's binary
- * agree by construction. */
+ * agree by construction. Every name is one variable's: a parameter an input of the same
+ * name sets (a dc_load's current: given, and settable) is that input, and an output that
+ * an input or a parameter names too (an ls_pump's margin, set and measured) takes its CSV
+ * column's name, with the unit (pump.margin_Pa); test_components' test_fmu_variable_names. */
 #define _POSIX_C_SOURCE 200809L
 #include "internal.h"
 
@@ -81,6 +84,58 @@ static int params_of(builder *b, const ddh_model *m, const char *owner, const dd
   }
   (void)m;
   return 0;
+}
+
+static int by_name(const void *a, const void *b) {
+  return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* whether sorted names[n] holds s */
+static bool named(const char *const *names, int n, const char *s) {
+  return n > 0 && bsearch(&s, names, (size_t)n, sizeof *names, by_name) != NULL;
+}
+
+/* each name one variable's (the file's comment): the count kept, -1 out of memory */
+static int unique_names(const ddh_model *m, builder *b) {
+  const char **in = malloc(((size_t)b->n + 1) * sizeof *in);
+  if (!in) {
+    return -1;
+  }
+  int nin = 0;
+  for (int i = 0; i < b->n; i++) {
+    if (b->v[i].kind == DDH_VAR_INPUT) {
+      in[nin++] = b->v[i].name;
+    }
+  }
+  qsort(in, (size_t)nin, sizeof *in, by_name);
+  int kept = 0;
+  for (int i = 0; i < b->n; i++) { /* the parameters an input sets */
+    if (!(b->v[i].kind == DDH_VAR_PARAM && named(in, nin, b->v[i].name))) {
+      b->v[kept++] = b->v[i];
+    }
+  }
+  b->n = kept;
+  const char **taken = malloc(((size_t)b->n + 1) * sizeof *taken);
+  if (!taken) {
+    free(in);
+    return -1;
+  }
+  int nt = 0;
+  for (int i = 0; i < b->n; i++) {
+    if (b->v[i].kind == DDH_VAR_INPUT || b->v[i].kind == DDH_VAR_PARAM) {
+      taken[nt++] = b->v[i].name;
+    }
+  }
+  qsort(taken, (size_t)nt, sizeof *taken, by_name);
+  for (int i = 0; i < b->n; i++) { /* outputs named as an input or a parameter: as columns */
+    ddh_var *v = &b->v[i];
+    if (v->kind == DDH_VAR_OUTPUT && named(taken, nt, v->name)) {
+      snprintf(v->name, sizeof v->name, "%s", m->yname[v->index]);
+    }
+  }
+  free(taken);
+  free(in);
+  return b->n;
 }
 
 int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
@@ -183,8 +238,12 @@ int ddh_vars_build(const ddh_model *m, bool with_ctrl, ddh_var **out) {
       goto oom;
     }
   }
+  int n = unique_names(m, &b);
+  if (n < 0) {
+    goto oom;
+  }
   *out = b.v;
-  return b.n;
+  return n;
 oom:
   free(b.v);
   return -1;
