@@ -108,7 +108,7 @@ static int unique_names(const ddh_model *m, builder *b) {
     }
   }
   qsort(in, (size_t)nin, sizeof *in, by_name);
-  int kept = 0;
+  int kept = 0; /* (the inputs come first: dropping a parameter never moves one) */
   for (int i = 0; i < b->n; i++) { /* the parameters an input sets */
     if (!(b->v[i].kind == DDH_VAR_PARAM && named(in, nin, b->v[i].name))) {
       b->v[kept++] = b->v[i];
