@@ -92,7 +92,6 @@ static data_lens lens_of(const ddh_model *m) {
   X(w.pdot, z.nn, 0, V_NONE)                                                               \
   X(w.idc, z.nn, 0, V_NONE)                                                                \
   X(w.tq, z.nn, 0, V_NONE)                                                                 \
-  X(w.jv, z.nn, 0, V_NONE)                                                                 \
   X(w.heat, z.nn, 0, V_NONE)                                                               \
   X(w.nu, z.nn, 0, V_NONE)                                                                 \
   X(w.drhot, z.nn, 0, V_NONE)                                                              \
@@ -129,7 +128,9 @@ static data_lens lens_of(const ddh_model *m) {
   X(es.ewt, z.nx, 0, V_NONE)                                                               \
   X(es.g0, z.nr, 0, V_NONE)                                                                \
   X(es.g1, z.nr, 0, V_NONE)                                                                \
-  X(es.ga, z.nr, 0, V_NONE)
+  X(es.ga, z.nr, 0, V_NONE)                                                                \
+  X(w.jv, z.nn, 0, V_NONE) /* last: among the work area's arrays it moved the hot ones */    \
+                           /* (prototype2: 2.5-3.5 % slower, at 0.3 % more instructions) */
 
 ddh_status ddh_data_create(const ddh_model *m, ddh_data **out, ddh_error *err) {
   if (!m || !out) {
