@@ -6,6 +6,7 @@
 
 #include "sim/data.h"
 
+#include <dirent.h>
 #include <string.h>
 
 typedef struct rig {
@@ -363,6 +364,11 @@ static void test_two_motors_one_shaft(void **state) {
   rig_free(&r);
 }
 
+static int is_yaml(const struct dirent *e) {
+  size_t n = strlen(e->d_name);
+  return n > 5 && strcmp(e->d_name + n - 5, ".yaml") == 0;
+}
+
 static int by_name(const void *a, const void *b) {
   return strcmp(((const ddh_var *)a)->name, ((const ddh_var *)b)->name);
 }
@@ -387,18 +393,18 @@ static void vars_unique(const ddh_model *m, const char *what) {
  * aux.current_A */
 static void test_fmu_variable_names(void **state) {
   (void)state;
-  static const char *const models[] = {
-      "prototype1", "prototype1-fig14", "prototype2", "prototype2-acc-a-only",
-      "prototype2-case-2", "prototype2-case-3", "prototype2-case-4", "prototype2-cold-start",
-      "prototype2-hose-rupture", "prototype2-position", "prototype2-thermal", "two-zones-bus",
-      "zonal-two-axes", "zonal-two-axes-genset", "excavator-zonal", "excavator-zonal-genset",
-      "excavator-zonal-levelling", "excavator-ls", "excavator-ls-levelling"};
-  for (size_t k = 0; k < sizeof models / sizeof models[0]; k++) {
+  struct dirent **list; /* every models/NAME.yaml, as test_golden takes them */
+  int nmodels = scandir(DDH_MODELS, &list, is_yaml, alphasort);
+  assert_true(nmodels > 0);
+  for (int k = 0; k < nmodels; k++) {
+    char name[256];
+    snprintf(name, sizeof name, "%.*s", (int)strlen(list[k]->d_name) - 5, list[k]->d_name);
+    free(list[k]);
     ddh_model *m = NULL;
     ddh_error err = {0};
-    assert_int_equal(ddh_model_load(tu_model(models[k]), NULL, 0, &m, &err), DDH_OK);
-    vars_unique(m, models[k]);
-    if (!strcmp(models[k], "excavator-ls")) {
+    assert_int_equal(ddh_model_load(tu_model(name), NULL, 0, &m, &err), DDH_OK);
+    vars_unique(m, name);
+    if (!strcmp(name, "excavator-ls")) {
       ddh_var *v = NULL;
       int n = ddh_vars_build(m, false, &v), kinds = 0;
       for (int i = 0; i < n; i++) {
@@ -429,9 +435,10 @@ static void test_fmu_variable_names(void **state) {
   assert_int_equal(found, 3);
   free(v);
   rig_free(&r);
-  print_message("%zu shipped models and a current-drawing dc_load: every FMU variable named "
+  free(list);
+  print_message("%d shipped models and a current-drawing dc_load: every FMU variable named "
                 "once\n",
-                sizeof models / sizeof models[0]);
+                nmodels);
 }
 
 /* A swing on a gear: a motor in torque mode, a 1:10 gear of efficiency 0.9, the swing's
