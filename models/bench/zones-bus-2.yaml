@@ -1,5 +1,5 @@
 # 2 prototype2 units (models/prototype2.yaml) on one DC bus from an ideal 560-V source: the
-# bus couples every zone into one block of the Newton matrix, which KLU factors above 32
+# bus couples every zone into one block of the Newton matrix, which KLU factors above 20
 # states (make bench).
 name: zones-bus-2
 description: 2 prototype2 units on one DC bus

@@ -29,7 +29,7 @@ const ddh_param ddh_solver_params[] = {
     {"linear_solver", P_CHOICE, offsetof(ddh_solver_par, linear), "", "auto|dense|klu", 0, 0, 0, 0,
      "Newton matrices of the esdirk and sdirk methods, per block of the circuit: dense "
      "inverse, or sparse LU by SuiteSparse KLU; auto: KLU for blocks of more than 20 states "
-     "(sdirk: 32)"},
+     "(sdirk: 48)"},
 };
 const int ddh_solver_nparams = (int)(sizeof ddh_solver_params / sizeof ddh_solver_params[0]);
 

@@ -140,9 +140,11 @@ void ddh_klu_solve(ddh_klu *k, const ddh_model *m, double *b);
 long ddh_klu_refactors(const ddh_klu *k);
 /* blocks above this many states are factored by KLU (solver.linear_solver: auto): the
  * fixed-step method makes its Newton matrix anew only with its Jacobian, so its solves
- * (the dense inverse's product) weigh most; the variable-step one makes it at nearly
- * every step (prototype2's 10 states: dense 16 % faster; the LS excavator's 26: KLU 7 %) */
-#define DDH_DENSE_MAX 32
+ * (the dense inverse's product) weigh most (the zonal excavator's 45 and 48 states: dense
+ * 4-5 % faster; five prototype2 units on a bus, 51: KLU 4 %); the variable-step one makes
+ * it at nearly every step (prototype2's 10 states: dense 16 % faster; the LS excavator's
+ * 26: KLU 7 %) */
+#define DDH_DENSE_MAX 48
 #define DDH_DENSE_MAX_VARIABLE 20
 
 void ddh_ctrl_reset(const ddh_model *m, ddh_data *d);

@@ -222,10 +222,27 @@ int ddh_nw_factor(ddh_data *d, double gh) {
   return 0;
 }
 
-/* y = V g for a dense n x n block V, two rows at a time: each g[j] loaded once for both */
+/* y = V g for a dense n x n block V, four rows at a time, then two, then one: each row's
+ * sum is a chain of dependent additions, and four independent chains keep the adder busy
+ * (prototype2-position: 3.5 % less time than two at a time). Each row sums in the order
+ * j = 0 .. n-1 whatever its group, so the result is the same to the bit. */
 static void matvec(const double *restrict v, int n, const double *restrict g,
                    double *restrict y) {
   int i = 0;
+  for (; i + 3 < n; i += 4) {
+    const double *r0 = v + (size_t)i * (size_t)n, *r1 = r0 + n, *r2 = r1 + n, *r3 = r2 + n;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (int j = 0; j < n; j++) {
+      s0 += r0[j] * g[j];
+      s1 += r1[j] * g[j];
+      s2 += r2[j] * g[j];
+      s3 += r3[j] * g[j];
+    }
+    y[i] = s0;
+    y[i + 1] = s1;
+    y[i + 2] = s2;
+    y[i + 3] = s3;
+  }
   for (; i + 1 < n; i += 2) {
     const double *r0 = v + (size_t)i * (size_t)n, *r1 = r0 + n;
     double s0 = 0.0, s1 = 0.0;
