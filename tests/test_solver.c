@@ -1,6 +1,7 @@
 /* test_solver.c - the integrators: the ESDIRK tableau's order and stability conditions,
- * the Newton matrix inverse, an exactly integrable motion with an end-stop event, the
- * methods against each other, and tolerance proportionality. */
+ * the Newton matrix inverse and its solve on every path, an exactly integrable motion
+ * with an end-stop event, the methods against each other, and tolerance
+ * proportionality. */
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
 
@@ -132,6 +133,74 @@ static void test_newton_inverse(void **state) {
   /* a singular M is reported, not inverted */
   double Z[4] = {1, 0, 0, 1}; /* I - 1 * I = 0 */
   assert_int_equal(ddh_nw_invert(2, 1.0, Z, v, piv), 1);
+}
+
+/* One Newton solve, x = (I - gh J)^-1 b, on a model's own Jacobian against the product
+ * (I - gh J) x, block by block: each path of ddh_nw_solve (one block by rows; by columns
+ * from 24 states; KLU; several blocks in order; blocks out of order with a thermal block
+ * whose coupling the Newton matrix leaves out) */
+static void newton_solve_on(const char *name, const char *const *sets, double gh) {
+  ddh_model *m = tu_load(name, sets);
+  ddh_data *d = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  assert_int_equal(ddh_reset(m, d, NULL, &err), DDH_OK);
+  const int n = m->nx;
+  const ddh_jstruct *js = &m->jac;
+  double *f = malloc((size_t)n * sizeof *f), *b = malloc((size_t)n * sizeof *b);
+  double *x = malloc((size_t)n * sizeof *x), *mx = malloc((size_t)n * sizeof *mx);
+  double *scale = malloc((size_t)n * sizeof *scale);
+  assert_true(f && b && x && mx && scale);
+  assert_int_equal(ddh_nw_rhs(d, 0.0, d->x, f, NULL), 0);
+  assert_int_equal(ddh_nw_jacobian(d, 0.0, d->x, f), 0);
+  assert_int_equal(ddh_nw_factor(d, gh), 0);
+  unsigned rng = 777;
+  for (int i = 0; i < n; i++) {
+    rng = rng * 1103515245u + 12345u;
+    b[i] = m->xnom[i] * ((double)(rng >> 8) / 16777216.0 - 0.5);
+    x[i] = b[i];
+  }
+  ddh_nw_solve(d, x);
+  for (int i = 0; i < n; i++) {
+    mx[i] = x[i];
+    scale[i] = fabs(x[i]) + fabs(b[i]);
+  }
+  for (int j = 0; j < n; j++) {
+    for (int z = js->colptr[j]; z < js->colptr[j + 1]; z++) {
+      int i = js->rowidx[z];
+      if (js->block_of[i] == js->block_of[j]) {
+        mx[i] -= gh * d->nw.J[z] * x[j];
+        scale[i] += fabs(gh * d->nw.J[z] * x[j]);
+      }
+    }
+  }
+  double worst = 0.0;
+  for (int i = 0; i < n; i++) {
+    double e = fabs(mx[i] - b[i]) / scale[i];
+    worst = e > worst ? e : worst;
+  }
+  print_message("%-22s %s: %d states, %d blocks, (I - gh J) x - b: %.2g of its terms\n", name,
+                sets && sets[0] ? sets[0] : "", n, js->nblocks, worst);
+  assert_true(worst < 1e-12);
+  free(f);
+  free(b);
+  free(x);
+  free(mx);
+  free(scale);
+  ddh_data_free(d);
+  ddh_model_free(m);
+}
+
+static void test_newton_solve(void **state) {
+  (void)state;
+  const char *dense[] = {"solver.linear_solver=dense", NULL};
+  const char *klu[] = {"solver.linear_solver=klu", NULL};
+  newton_solve_on("prototype2", NULL, 1e-4);        /* 10 states: by rows */
+  newton_solve_on("excavator-zonal", NULL, 7e-5);   /* 45: by columns */
+  newton_solve_on("excavator-zonal", klu, 7e-5);
+  newton_solve_on("bench/zones-4", dense, 1e-4);    /* four blocks of 10, in order */
+  newton_solve_on("prototype2-cold-start", NULL, 7e-5); /* a thermal block */
+  newton_solve_on("bench/zones-bus-4", dense, 1e-4); /* one block of 41, by columns */
 }
 
 /* A frictionless piston between two tanks accelerates uniformly, x = x0 + a t^2 / 2, which
@@ -638,6 +707,7 @@ static void test_state_checks(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_esdirk_tableau),         cmocka_unit_test(test_newton_inverse),
+      cmocka_unit_test(test_newton_solve),
       cmocka_unit_test(test_events_exact_motion),    cmocka_unit_test(test_methods_agree),
       cmocka_unit_test(test_tolerance_proportional), cmocka_unit_test(test_no_states),
       cmocka_unit_test(test_jacobian_pattern),       cmocka_unit_test(test_klu),

@@ -19,7 +19,8 @@ typedef struct ddh_klu ddh_klu;
  * KLU factors) by blocks, and the state the iteration keeps between steps. */
 typedef struct ddh_newton {
   double *J;       /* Jacobian on the model's pattern, by columns [jac.nnz] */
-  double *Mi;      /* (I - g h J)^-1, block by block, dense [jac.boff[nblocks]] */
+  double *Mi;      /* (I - g h J)^-1, block by block, dense (newton.c: by rows, or by
+                      columns in large blocks) [jac.boff[nblocks]] */
   double *sol;     /* solve scratch [nx] */
   double *gb;      /* solve scratch: a block's part of the right-hand side [nx] */
   int *piv;        /* the inversion's row swaps [nx] */

@@ -6,6 +6,11 @@
 
 #include <string.h>
 
+/* dense blocks of at least this many states keep their inverse by columns, whose product
+ * runs in vector registers (the zonal excavator's 45 states: 3.5 % less time a cycle,
+ * zonal-two-axes' 29: 1.5 %; prototype2-position's 13: 3 % more) */
+#define BY_COLUMNS 24
+
 void ddh_nw_forget(ddh_data *d) {
   d->nw.jac_ok = false;
   d->sd.fprev_ok = false;
@@ -158,7 +163,7 @@ int ddh_nw_invert(int n, double gh, const double *restrict J, double *restrict v
 }
 
 /* nw.Mi = (I - gh J)^-1 for the Jacobian in nw.J, block by block (each block's inverse
- * dense by rows at boff[b]); 1 if singular */
+ * dense at boff[b], by rows, or by columns from BY_COLUMNS states); 1 if singular */
 int ddh_nw_factor(ddh_data *d, double gh) {
   const ddh_jstruct *js = &d->m->jac;
   const bool one = js->nblocks == 1;
@@ -200,6 +205,15 @@ int ddh_nw_factor(ddh_data *d, double gh) {
     if (invert_in_place(nb, v, d->nw.piv + n0)) {
       d->nw.gh = NAN;
       return 1;
+    }
+    if (nb >= BY_COLUMNS) { /* stored by columns, for matvec_by_columns */
+      for (int i = 0; i < nb; i++) {
+        for (int j = i + 1; j < nb; j++) {
+          double t = v[i * nb + j];
+          v[i * nb + j] = v[j * nb + i];
+          v[j * nb + i] = t;
+        }
+      }
     }
   }
   /* the states whose row of gh J, in their nominal scales, is negligible: a converged
@@ -263,12 +277,41 @@ static void matvec(const double *restrict v, int n, const double *restrict g,
   }
 }
 
+/* y = V g for a dense n x n block V stored by columns: y += V[:, j] g[j] for j = 0 .. n-1,
+ * the rows independent of each other, so that the loop over them runs in vector
+ * registers; each row sums in the order of j, as matvec's dot products do */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("tree-loop-vectorize")))
+#endif
+static void matvec_by_columns(const double *restrict v, int n, const double *restrict g,
+                              double *restrict y) {
+  for (int i = 0; i < n; i++) {
+    y[i] = 0.0;
+  }
+  for (int j = 0; j < n; j++) {
+    const double *restrict col = v + (size_t)j * (size_t)n;
+    const double gj = g[j];
+    for (int i = 0; i < n; i++) {
+      y[i] += col[i] * gj;
+    }
+  }
+}
+
+static void product(const double *restrict v, int n, const double *restrict g,
+                    double *restrict y) {
+  if (n >= BY_COLUMNS) {
+    matvec_by_columns(v, n, g, y);
+  } else {
+    matvec(v, n, g, y);
+  }
+}
+
 /* b <- M^-1 b, block by block (nw.sol and nw.gb are its scratch) */
 void ddh_nw_solve(const ddh_data *d, double *restrict b) {
   const ddh_jstruct *js = &d->m->jac;
   double *restrict y = d->nw.sol;
   if (js->nblocks == 1 && !d->nw.use_klu) { /* one connected circuit: states in their order */
-    matvec(d->nw.Mi, d->m->nx, b, y);
+    product(d->nw.Mi, d->m->nx, b, y);
     memcpy(b, y, (size_t)d->m->nx * sizeof *b);
     return;
   }
@@ -278,7 +321,7 @@ void ddh_nw_solve(const ddh_data *d, double *restrict b) {
       if (nb == 1) {
         y[n0] = d->nw.Mi[js->boff[bl]] * b[n0];
       } else {
-        matvec(d->nw.Mi + js->boff[bl], nb, b + n0, y + n0);
+        product(d->nw.Mi + js->boff[bl], nb, b + n0, y + n0);
       }
     }
     memcpy(b, y, (size_t)d->m->nx * sizeof *b);
@@ -305,7 +348,7 @@ void ddh_nw_solve(const ddh_data *d, double *restrict b) {
     for (int k = 0; k < nb; k++) { /* the block's part of b, in its order */
       g[k] = b[st[k]];
     }
-    matvec(d->nw.Mi + js->boff[bl], nb, g, yb);
+    product(d->nw.Mi + js->boff[bl], nb, g, yb);
   }
   for (int i = 0; i < d->m->nx; i++) {
     b[js->bstate[i]] = y[i];
