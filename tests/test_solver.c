@@ -566,6 +566,58 @@ static void held_run(bool held, double *res) {
   ddh_model_free(m);
 }
 
+/* The closed loop's default (one fixed step a drive sample) against ESDIRK at a 100 times
+ * tighter tolerance: the final position within 0.01 mm and every hydraulic node's peak
+ * pressure within 0.5 % (the machine-scale core's criterion) */
+static void closed_loop_run(const char *const *sets, double rtol, double *pos, double *pmax,
+                            int *nhyd, long *steps) {
+  ddh_model *m = tu_load("prototype2-position", sets);
+  ddh_data *d = NULL;
+  ddh_error err = {0};
+  assert_int_equal(ddh_data_create(m, &d, &err), DDH_OK);
+  ddh_run_opts o = {.rtol = rtol};
+  if (ddh_simulate(m, d, &o, NULL, NULL, &err)) {
+    fail_msg("%s", err.msg);
+  }
+  double *y = malloc((size_t)ddh_output_count(m) * sizeof *y);
+  assert_non_null(y);
+  assert_int_equal(ddh_outputs(m, d, y), DDH_OK);
+  *pos = y[ddh_output_index(m, "cylinder.position_m")];
+  *nhyd = 0;
+  for (int i = 0; i < ddh_model_node_count(m); i++) {
+    if (strcmp(ddh_model_node_domain(m, i), "hydraulic") == 0) {
+      assert_true(*nhyd < 16);
+      pmax[(*nhyd)++] = d->pmax[i];
+    }
+  }
+  *steps = d->acc.steps;
+  free(y);
+  ddh_data_free(d);
+  ddh_model_free(m);
+}
+
+static void test_closed_loop_accuracy(void **state) {
+  (void)state;
+  const char *tight[] = {"solver.method=esdirk", NULL};
+  double pos[2], pmax[2][16];
+  int nh[2];
+  long steps[2];
+  closed_loop_run(NULL, 1e-6, &pos[0], pmax[0], &nh[0], &steps[0]);
+  closed_loop_run(tight, 1e-8, &pos[1], pmax[1], &nh[1], &steps[1]);
+  assert_int_equal(nh[0], nh[1]);
+  assert_true(nh[0] >= 4);
+  double worst = 0.0;
+  for (int i = 0; i < nh[0]; i++) {
+    double e = fabs(pmax[0][i] / pmax[1][i] - 1.0);
+    worst = e > worst ? e : worst;
+  }
+  print_message("closed loop, %ld fixed steps against %ld ESDIRK steps at rtol 1e-8: final "
+                "position %.3g m off, peak pressures within %.3g %%\n",
+                steps[0], steps[1], pos[0] - pos[1], 100.0 * worst);
+  assert_true(fabs(pos[0] - pos[1]) <= 1e-5);
+  assert_true(worst <= 5e-3);
+}
+
 static void test_held_current_loop(void **state) {
   (void)state;
   double h[7], s[7];
@@ -707,7 +759,7 @@ static void test_state_checks(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_esdirk_tableau),         cmocka_unit_test(test_newton_inverse),
-      cmocka_unit_test(test_newton_solve),
+      cmocka_unit_test(test_newton_solve),           cmocka_unit_test(test_closed_loop_accuracy),
       cmocka_unit_test(test_events_exact_motion),    cmocka_unit_test(test_methods_agree),
       cmocka_unit_test(test_tolerance_proportional), cmocka_unit_test(test_no_states),
       cmocka_unit_test(test_jacobian_pattern),       cmocka_unit_test(test_klu),
