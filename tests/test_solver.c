@@ -137,8 +137,8 @@ static void test_newton_inverse(void **state) {
 
 /* One Newton solve, x = (I - gh J)^-1 b, on a model's own Jacobian against the product
  * (I - gh J) x, block by block: each path of ddh_nw_solve (one block by rows; by columns
- * from 24 states; KLU; several blocks in order; blocks out of order with a thermal block
- * whose coupling the Newton matrix leaves out) */
+ * from 24 states; KLU; blocks of consecutive states, one of them thermal, whose coupling
+ * the Newton matrix leaves out; blocks whose states interleave, gathered) */
 static void newton_solve_on(const char *name, const char *const *sets, double gh) {
   ddh_model *m = tu_load(name, sets);
   ddh_data *d = NULL;
@@ -198,8 +198,8 @@ static void test_newton_solve(void **state) {
   newton_solve_on("prototype2", NULL, 1e-4);        /* 10 states: by rows */
   newton_solve_on("excavator-zonal", NULL, 7e-5);   /* 45: by columns */
   newton_solve_on("excavator-zonal", klu, 7e-5);
-  newton_solve_on("bench/zones-4", dense, 1e-4);    /* four blocks of 10, in order */
-  newton_solve_on("prototype2-cold-start", NULL, 7e-5); /* a thermal block */
+  newton_solve_on("bench/zones-4", dense, 1e-4);    /* four blocks of 10, interleaved */
+  newton_solve_on("prototype2-cold-start", NULL, 7e-5); /* two in order, one thermal */
   newton_solve_on("bench/zones-bus-4", dense, 1e-4); /* one block of 41, by columns */
 }
 
