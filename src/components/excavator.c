@@ -537,10 +537,12 @@ static void out(const ddh_model *m, const ddh_comp *c, const double *x, const dd
 }
 
 void ddh_excavator_swing(const ddh_comp *c, const ddh_work *w, double *jf, double *jdot) {
-  dyn d;
-  memcpy(&d, w->sc + c->s, sizeof d);
-  *jf = c->u.exc.swing >= 0 ? d.jf : 0.0;
-  *jdot = c->u.exc.swing >= 0 ? d.jdot : 0.0;
+  *jf = *jdot = 0.0;
+  if (c->u.exc.swing >= 0) { /* the two terms its evaluation left in its scratch's dyn */
+    const char *s = (const char *)(w->sc + c->s);
+    memcpy(jf, s + offsetof(dyn, jf), sizeof *jf);
+    memcpy(jdot, s + offsetof(dyn, jdot), sizeof *jdot);
+  }
 }
 
 /* the links' and the payload's kinetic and potential energy */

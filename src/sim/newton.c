@@ -238,8 +238,8 @@ int ddh_nw_factor(ddh_data *d, double gh) {
 
 /* y = V g for a dense n x n block V, four rows at a time, then two, then one: each row's
  * sum is a chain of dependent additions, and four independent chains keep the adder busy
- * (prototype2-position: 1.5 to 3.5 % less time than two at a time). Each row sums in the order
- * j = 0 .. n-1 whatever its group, so the result is the same to the bit. */
+ * (prototype2-position: 1.3 to 3.5 % less time than two at a time). Each row sums in the
+ * order j = 0 .. n-1 whatever its group, so the result is the same to the bit. */
 static void matvec(const double *restrict v, int n, const double *restrict g,
                    double *restrict y) {
   int i = 0;
